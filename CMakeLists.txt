@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.20)
+project(swimcont VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SWIMCONT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWIMCONT_BUILD_TESTS "Build the test suite" ON)
+option(SWIMCONT_BUILD_BENCH "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+set(SWIMCONT_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/swimcont/plugins")
+# All plugins built in this tree land in one folder, so the binary finds them without installation.
+set(SWIMCONT_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/plugins")
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(SWIMCONT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.70 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+find_library(AMD_LIBRARY amd REQUIRED)
+find_library(COLAMD_LIBRARY colamd REQUIRED)
+find_library(BTF_LIBRARY btf REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+
+# The SDK: the model ABI and the C++ helper for writing models (installed, header only).
+add_library(swimcont_sdk INTERFACE)
+add_library(swimcont::sdk ALIAS swimcont_sdk)
+target_include_directories(swimcont_sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(swimcont_sdk INTERFACE Eigen3::Eigen)
+target_compile_features(swimcont_sdk INTERFACE cxx_std_20)
+
+include(cmake/SwimcontPlugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(continuation)
+add_subdirectory(models)
+add_subdirectory(apps)
+
+if(SWIMCONT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()
+if(SWIMCONT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# Installation: binary, plugins, SDK headers and the CMake package.
+install(DIRECTORY include/swimcont DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS swimcont_sdk EXPORT swimcontTargets)
+install(EXPORT swimcontTargets NAMESPACE swimcont:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/swimcontConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/swimcontConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/swimcontConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/swimcontConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/swimcontConfigVersion.cmake
+              cmake/SwimcontPlugin.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)

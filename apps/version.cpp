@@ -1,0 +1,1 @@
+namespace swimcont { const char* version() { return SWIMCONT_VERSION; } }

@@ -1,0 +1,140 @@
+#include "core/model.hpp"
+
+#include "core/errors.hpp"
+#include "core/plugin_loader.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace swimcont {
+
+bool ParameterInfo::admits(double value) const {
+  if (!std::isfinite(value)) return false;
+  if (lower_open ? !(value > lower) : !(value >= lower)) return false;
+  if (upper_open ? !(value < upper) : !(value <= upper)) return false;
+  return true;
+}
+
+std::string ParameterInfo::range_text() const {
+  auto num = [](double v) {
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  return std::string(lower_open ? "(" : "[") + num(lower) + ", " + num(upper) + (upper_open ? ")" : "]");
+}
+
+Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table* table,
+             const std::vector<int64_t>& option_values)
+    : library_(std::move(library)), table_(table), name_(table->name ? table->name : "?") {
+  char error[1024] = {0};
+  instance_ = table_->create(option_values.data(), error, sizeof error);
+  if (!instance_) throw Error("model '" + name_ + "': cannot create an instance: " + error);
+  const swimcont_model_info* info = table_->info(instance_);
+  n_ = static_cast<int>(info->state_dimension);
+  np_ = static_cast<int>(info->parameter_count);
+  ng_ = static_cast<int>(info->observable_count);
+  for (int i = 0; i < n_; ++i) state_names_.emplace_back(info->state_names[i]);
+  for (int i = 0; i < np_; ++i) {
+    const auto& p = info->parameters[i];
+    parameters_.push_back({p.name, p.doc ? p.doc : "", p.default_value, p.lower, p.upper, p.lower_open != 0,
+                           p.upper_open != 0});
+  }
+  for (int i = 0; i < ng_; ++i) observables_.push_back({info->observables[i].name, info->observables[i].doc});
+  frequency_parameter_ = static_cast<int>(info->frequency_parameter);
+  body_velocity_observable_ = static_cast<int>(info->body_velocity_observable);
+  if (info->symmetry_sign) symmetry_sign_ = Eigen::Map<const Eigen::VectorXd>(info->symmetry_sign, n_);
+  if (frequency_parameter_ < 0 || frequency_parameter_ >= np_)
+    throw PluginError("model '" + name_ + "' names no valid frequency parameter");
+}
+
+Model::~Model() {
+  if (instance_) table_->destroy(instance_);
+}
+
+const std::string& Model::library_path() const { return library_->path(); }
+
+int Model::parameter_index(std::string_view name) const {
+  for (int i = 0; i < np_; ++i)
+    if (parameters_[i].name == name) return i;
+  std::string known;
+  for (const auto& p : parameters_) known += (known.empty() ? "" : ", ") + p.name;
+  throw Error("model '" + name_ + "' has no parameter '" + std::string(name) + "' (it has: " + known + ")");
+}
+
+int Model::observable_index(std::string_view name) const {
+  for (int i = 0; i < ng_; ++i)
+    if (observables_[i].name == name) return i;
+  throw Error("model '" + name_ + "' has no observable '" + std::string(name) + "'");
+}
+
+Eigen::VectorXd Model::default_parameters() const {
+  Eigen::VectorXd p(np_);
+  for (int i = 0; i < np_; ++i) p[i] = parameters_[i].default_value;
+  return p;
+}
+
+double Model::period(const Eigen::VectorXd& p) const { return 2.0 * std::numbers::pi / p[frequency_parameter_]; }
+
+void Model::fail(const char* call, double t, const double* z, const double* p, const std::string& why) const {
+  std::ostringstream s;
+  s.precision(17);
+  s << "model '" << name_ << "' (" << library_->path() << "): " << call << " failed at t = " << t << ", state (";
+  for (int i = 0; i < n_; ++i) s << (i ? ", " : "") << state_names_[i] << " = " << z[i];
+  s << "), parameters (";
+  for (int i = 0; i < np_; ++i) s << (i ? ", " : "") << parameters_[i].name << " = " << p[i];
+  s << "): " << why;
+  throw ModelEvaluationError(s.str());
+}
+
+void Model::check(int status, const char* call, double t, const double* z, const double* p, const double* out,
+                  int count) const {
+  if (status != SWIMCONT_OK) {
+    const char* msg = table_->last_error ? table_->last_error(instance_) : nullptr;
+    fail(call, t, z, p, msg && *msg ? msg : "the model reported an error");
+  }
+  for (int i = 0; i < count; ++i)
+    if (!std::isfinite(out[i])) fail(call, t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
+}
+
+void Model::rhs(double t, const double* z, const double* p, double* f) const {
+  check(table_->rhs(instance_, t, z, p, f), "rhs", t, z, p, f, n_);
+}
+void Model::jacobian_state(double t, const double* z, const double* p, double* dfdz) const {
+  check(table_->jacobian_state(instance_, t, z, p, dfdz), "jacobian_state", t, z, p, dfdz, n_ * n_);
+}
+void Model::jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const {
+  check(table_->jacobian_parameters(instance_, t, z, p, dfdp), "jacobian_parameters", t, z, p, dfdp, n_ * np_);
+}
+void Model::jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
+  check(table_->jacobian_time(instance_, t, z, p, dfdt), "jacobian_time", t, z, p, dfdt, n_);
+}
+void Model::observables(double t, const double* z, const double* p, double* g) const {
+  if (ng_ == 0) return;
+  check(table_->observables(instance_, t, z, p, g), "observables", t, z, p, g, ng_);
+}
+
+Eigen::VectorXd Model::rhs(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
+  Eigen::VectorXd f(n_);
+  rhs(t, z.data(), p.data(), f.data());
+  return f;
+}
+Eigen::MatrixXd Model::jacobian_state(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
+  Eigen::MatrixXd J(n_, n_);
+  jacobian_state(t, z.data(), p.data(), J.data());
+  return J;
+}
+Eigen::MatrixXd Model::jacobian_parameters(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
+  Eigen::MatrixXd J(n_, np_);
+  jacobian_parameters(t, z.data(), p.data(), J.data());
+  return J;
+}
+Eigen::VectorXd Model::observables(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
+  Eigen::VectorXd g(ng_);
+  observables(t, z.data(), p.data(), g.data());
+  return g;
+}
+
+}  // namespace swimcont

@@ -1,0 +1,111 @@
+// Model: the C++ face of a loaded plugin (core/plugin_loader.hpp). It owns the plugin
+// handle and the instance, checks every evaluation for failure and non-finite output, and
+// exposes the model's description as plain C++ values. Knows nothing of swimmers.
+#pragma once
+
+#include <swimcont/model_abi.h>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swimcont {
+
+struct ParameterInfo {
+  std::string name;
+  std::string doc;
+  double default_value = 0.0;
+  double lower = 0.0;
+  double upper = 0.0;
+  bool lower_open = false;
+  bool upper_open = false;
+  // True when value lies in the admissible range.
+  bool admits(double value) const;
+  // "(0, inf)" style text of the range.
+  std::string range_text() const;
+};
+
+struct ObservableInfo {
+  std::string name;
+  std::string doc;
+};
+
+struct OptionInfo {
+  std::string name;
+  std::string doc;
+  int64_t default_value = 0;
+  int64_t min_value = 0;
+  int64_t max_value = 0;
+};
+
+class PluginLibrary;  // a dlopen'ed shared library (plugin_loader.hpp)
+
+class Model {
+ public:
+  // Creates an instance from a loaded table; option_values has one entry per table option.
+  Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table* table,
+        const std::vector<int64_t>& option_values);
+  ~Model();
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::string& library_path() const;
+  uint32_t abi_version() const { return table_->abi_version; }
+
+  int state_dimension() const { return n_; }
+  int parameter_count() const { return np_; }
+  int observable_count() const { return ng_; }
+  const std::vector<std::string>& state_names() const { return state_names_; }
+  const std::vector<ParameterInfo>& parameters() const { return parameters_; }
+  const std::vector<ObservableInfo>& observables() const { return observables_; }
+  // Index of a parameter or observable by name; throws Error naming the known ones.
+  int parameter_index(std::string_view name) const;
+  int observable_index(std::string_view name) const;
+  Eigen::VectorXd default_parameters() const;
+
+  // omega: the forcing period is 2 pi / p[frequency_parameter()].
+  int frequency_parameter() const { return frequency_parameter_; }
+  double period(const Eigen::VectorXd& p) const;
+  // First of (v_x, v_y, angular rate) in body coordinates, or -1 (not a planar swimmer).
+  int body_velocity_observable() const { return body_velocity_observable_; }
+  // S of the Z2 symmetry f(S z, t + T/2) = S f(z, t), if the model has one.
+  const std::optional<Eigen::VectorXd>& symmetry_sign() const { return symmetry_sign_; }
+
+  // Evaluations; each throws ModelEvaluationError on failure or non-finite output.
+  void rhs(double t, const double* z, const double* p, double* f) const;
+  void jacobian_state(double t, const double* z, const double* p, double* dfdz) const;
+  void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const;
+  void jacobian_time(double t, const double* z, const double* p, double* dfdt) const;
+  void observables(double t, const double* z, const double* p, double* g) const;
+
+  // Eigen conveniences.
+  Eigen::VectorXd rhs(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const;
+  Eigen::MatrixXd jacobian_state(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const;
+  Eigen::MatrixXd jacobian_parameters(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const;
+  Eigen::VectorXd observables(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const;
+
+ private:
+  [[noreturn]] void fail(const char* call, double t, const double* z, const double* p,
+                         const std::string& why) const;
+  void check(int status, const char* call, double t, const double* z, const double* p, const double* out,
+             int count) const;
+
+  std::shared_ptr<PluginLibrary> library_;
+  const swimcont_model_table* table_;
+  swimcont_model_instance* instance_ = nullptr;
+  std::string name_;
+  int n_ = 0, np_ = 0, ng_ = 0;
+  std::vector<std::string> state_names_;
+  std::vector<ParameterInfo> parameters_;
+  std::vector<ObservableInfo> observables_;
+  int frequency_parameter_ = -1;
+  int body_velocity_observable_ = -1;
+  std::optional<Eigen::VectorXd> symmetry_sign_;
+};
+
+}  // namespace swimcont

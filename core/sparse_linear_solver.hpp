@@ -1,0 +1,30 @@
+// SparseLinearSolver: the small interface behind which the Newton steps' sparse LU lives, so
+// that solvers can be measured side by side. analyze() once per sparsity pattern (a mesh),
+// factorize() per Newton iteration, solve() per right-hand side.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <memory>
+#include <string>
+
+namespace swimcont {
+
+class SparseLinearSolver {
+ public:
+  virtual ~SparseLinearSolver() = default;
+  virtual std::string name() const = 0;
+  // Symbolic analysis of the pattern; must be called again when the pattern changes.
+  virtual void analyze(const Eigen::SparseMatrix<double>& matrix) = 0;
+  // Numeric factorisation; throws NumericalError when the matrix is singular.
+  virtual void factorize(const Eigen::SparseMatrix<double>& matrix) = 0;
+  virtual Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const = 0;
+  // Sign of the determinant of the last factorised matrix (+1, -1, or 0 if unknown).
+  virtual int determinant_sign() const { return 0; }
+};
+
+// "klu" (default: fastest refactorisation measured here), "umfpack" (iterative refinement off).
+std::unique_ptr<SparseLinearSolver> make_sparse_linear_solver(const std::string& name);
+
+}  // namespace swimcont

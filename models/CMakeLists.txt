@@ -1,0 +1,4 @@
+# models: plugins, one folder each. A plugin sees the model ABI and SDK headers only.
+add_subdirectory(nlink)
+add_subdirectory(duffing)
+add_subdirectory(linear_oscillator)

@@ -1,0 +1,1 @@
+swimcont_add_model(swimcont_model_duffing NAME duffing SOURCES duffing.cpp)

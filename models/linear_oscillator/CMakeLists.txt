@@ -1,0 +1,1 @@
+swimcont_add_model(swimcont_model_linear_oscillator NAME linear_oscillator SOURCES linear_oscillator.cpp)

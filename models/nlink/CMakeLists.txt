@@ -1,0 +1,1 @@
+swimcont_add_model(swimcont_model_nlink NAME nlink SOURCES nlink_plugin.cpp)

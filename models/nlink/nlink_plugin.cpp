@@ -1,0 +1,2 @@
+// placeholder, replaced by the N-link swimmer
+#include <swimcont/model_sdk.hpp>

@@ -1,0 +1,23 @@
+# One GoogleTest executable per *_test.cpp, so that one broken file does not hide the rest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB SWIMCONT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${SWIMCONT_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE swimcont_app swimcont_continuation swimcont_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SWIMCONT_BUILD_PLUGIN_DIR="${SWIMCONT_BUILD_PLUGIN_DIR}"
+    SWIMCONT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SWIMCONT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    SWIMCONT_EXECUTABLE="$<TARGET_FILE:swimcont>")
+  add_dependencies(${name} swimcont)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()
+# Every model plugin must be built before tests run.
+foreach(plugin swimcont_model_nlink swimcont_model_duffing swimcont_model_linear_oscillator)
+  foreach(source ${SWIMCONT_TEST_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    add_dependencies(${name} ${plugin})
+  endforeach()
+endforeach()
