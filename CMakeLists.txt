@@ -47,6 +47,8 @@ target_include_directories(swimcont_sdk INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(swimcont_sdk INTERFACE Eigen3::Eigen)
 target_compile_features(swimcont_sdk INTERFACE cxx_std_20)
+# Installed as swimcont::sdk, the name SwimcontPlugin.cmake links out of tree.
+set_target_properties(swimcont_sdk PROPERTIES EXPORT_NAME sdk)
 
 include(cmake/SwimcontPlugin.cmake)
 

@@ -9,3 +9,7 @@ target_compile_definitions(swimcont_app PUBLIC SWIMCONT_VERSION="${PROJECT_VERSI
 add_executable(swimcont main.cpp)
 target_link_libraries(swimcont PRIVATE swimcont_app)
 install(TARGETS swimcont RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# CLI11 is header only; link its target when Debian's package provides one.
+if(TARGET CLI11::CLI11)
+  target_link_libraries(swimcont_app PRIVATE CLI11::CLI11)
+endif()

@@ -1,1 +1,5 @@
-namespace swimcont { const char* version() { return SWIMCONT_VERSION; } }
+#include "apps/version.hpp"
+
+namespace swimcont {
+const char* version() { return SWIMCONT_VERSION; }
+}  // namespace swimcont

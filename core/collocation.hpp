@@ -8,6 +8,11 @@
 // Unknown layout: for interval j = 0..NTST-1 and node l = 0..NCOL-1, the n values of z at
 // node l of interval j, at offset n * (j * NCOL + l). The right end of the last interval is
 // not stored: it is B times the first node (periodicity by construction).
+//
+// Equations: for interval j (width h_j) and Gauss point c, the n rows at offset
+// n * (j * NCOL + c) hold  sum_l D(c, l) z_{j,l} - h_j T f(T s_jc, sum_l L(c, l) z_{j,l}, p),
+// i.e. the collocation equation multiplied by h_j (as AUTO-07p does): the Jacobian blocks are
+// then O(1) whatever the mesh, and the residual is O(h) times the defect of the ODE.
 #pragma once
 
 #include "core/collocation_mesh.hpp"
@@ -17,6 +22,7 @@
 #include <Eigen/SparseCore>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace swimcont {
@@ -58,6 +64,10 @@ class CollocationSystem {
   // interval by interval (methods.md 2): for none, the monodromy M = dz(1)/dz(0); for
   // half_period, DP = S dz(1/2)/dz(0), whose eigenvalues squared are the Floquet multipliers.
   Eigen::MatrixXd period_map_jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const;
+  // The same from a Jacobian that linearise() assembled at the orbit (bordered or not), without
+  // evaluating the model again: the multipliers nearly for free after a Newton step. Needs
+  // NTST >= 2 (with one interval, two blocks share their positions in the matrix).
+  Eigen::MatrixXd period_map_jacobian(const Eigen::SparseMatrix<double>& jacobian) const;
 
   // The orbit at normalised time s in [0, 1] (beyond the span, by the symmetry: z(s + 1/2) = S z(s)).
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u, double s) const;
@@ -82,15 +92,47 @@ class CollocationSystem {
   int size_ = 0;
   Eigen::VectorXd boundary_sign_;  // diagonal of B
   Eigen::VectorXd weights_;
-  // Positions of each assembled entry in the CSC value array, fixed once the pattern exists.
-  mutable std::vector<int> value_positions_;
-  mutable bool pattern_bordered_ = false;
+  // The node values of interval j (l = 0..ncol); the right end of the last interval is B z(0).
+  const double* node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const;
+  // Writes the pattern (values zero) of the unbordered or bordered Jacobian into `matrix`.
+  void build_pattern(bool bordered, Eigen::SparseMatrix<double>& matrix) const;
+  // True when `matrix` already has this system's (bordered or unbordered) pattern.
+  bool has_pattern(bool bordered, const Eigen::SparseMatrix<double>& matrix) const;
+  // Product of the interval transition matrices (condensation) given the blocks
+  // A(c, l) = D(c, l) I - h_j T L(c, l) f_z of interval j, written by `block(j, a_left, a_right)`.
+  Eigen::MatrixXd condense(const std::function<void(int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const;
+
+  int parameter_count_ = 0;
+  // Unbordered CSC pattern: column starts (size + 1) and row indices; the bordered pattern
+  // appends row `size` to every column and one dense last column, so an unbordered position
+  // p in column c becomes p + c there.
+  std::vector<int> column_start_;
+  std::vector<int> row_index_;
+  // Position in the unbordered CSC value array of the entry (row of Gauss point 0, component
+  // 0) of the block of interval j, node l, column component k: value_positions_[(j * (ncol + 1)
+  // + l) * n + k]. The block's rows (Gauss point c, component i) follow at + c * n + i: they are
+  // consecutive rows of one column.
+  std::vector<int> value_positions_;
+  // Workspaces of residual / linearise (so that they allocate nothing once sized). Not thread safe.
+  mutable Eigen::VectorXd z_work_, dz_work_, f_work_, ft_work_, wrapped_work_;
+  mutable Eigen::MatrixXd fz_work_, fp_work_;
 };
+
+// A new mesh of ntst intervals on the same span that equidistributes AUTO-07p's error
+// estimate for the solution u of `system`: the NCOL-th derivative of the piecewise polynomial
+// is constant per interval, its jumps across mesh points estimate the (NCOL + 1)-th derivative
+// z^(NCOL+1), and the local error behaves as h^(NCOL+1) |z^(NCOL+1)|, so the new mesh
+// equidistributes the integral of |z^(NCOL+1)|^(1 / (NCOL + 1)). For half_period the solution
+// continues past s = 1/2 as S z(s - 1/2), so the estimate wraps with the symmetry sign and the
+// full orbit's mesh (this one and its image shifted by 1/2) stays symmetric. Transfer u to the
+// new mesh with `transfer` and re-solve.
+CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorXd& u, int ntst);
 
 // Newton's method on the collocation equations alone (fixed parameters), for starting orbits.
 struct NewtonOptions {
   double tolerance = 1e-10;   // on the max-norm of the update and of the residual
   int max_iterations = 20;
+  std::string linear_solver = "klu";  // make_sparse_linear_solver name
 };
 struct NewtonReport {
   bool converged = false;

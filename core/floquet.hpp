@@ -12,6 +12,10 @@ struct FloquetMultipliers {
   // Sorted by decreasing modulus; eigenvectors column by column in the same order.
   Eigen::VectorXcd values;
   Eigen::MatrixXcd vectors;
+  // Eigenvalues of the map Jacobian they came from, same order: equal to `values` for a
+  // monodromy, eig(DP) for a half map (their signs tell a pitchfork, eig(DP) = -1, from a
+  // fold, +1: methods.md 3).
+  Eigen::VectorXcd map_eigenvalues;
   double largest_modulus() const;
   // Stable when every |mu| <= 1 + tolerance (a multiplier on the unit circle, as at a
   // bifurcation, is not counted as unstable).

@@ -111,6 +111,23 @@ void Model::jacobian_parameters(double t, const double* z, const double* p, doub
 void Model::jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
   check(table_->jacobian_time(instance_, t, z, p, dfdt), "jacobian_time", t, z, p, dfdt, n_);
 }
+void Model::evaluate(double t, const double* z, const double* p, double* f, double* dfdz, double* dfdp,
+                     double* dfdt) const {
+  if (!table_->evaluate) {
+    if (f) rhs(t, z, p, f);
+    if (dfdz) jacobian_state(t, z, p, dfdz);
+    if (dfdp) jacobian_parameters(t, z, p, dfdp);
+    if (dfdt) jacobian_time(t, z, p, dfdt);
+    return;
+  }
+  const int status = table_->evaluate(instance_, t, z, p, f, dfdz, dfdp, dfdt);
+  if (f) check(status, "evaluate (rhs)", t, z, p, f, n_);
+  if (dfdz) check(status, "evaluate (jacobian_state)", t, z, p, dfdz, n_ * n_);
+  if (dfdp) check(status, "evaluate (jacobian_parameters)", t, z, p, dfdp, n_ * np_);
+  if (dfdt) check(status, "evaluate (jacobian_time)", t, z, p, dfdt, n_);
+  if (!f && !dfdz && !dfdp && !dfdt) check(status, "evaluate", t, z, p, nullptr, 0);
+}
+
 void Model::observables(double t, const double* z, const double* p, double* g) const {
   if (ng_ == 0) return;
   check(table_->observables(instance_, t, z, p, g), "observables", t, z, p, g, ng_);

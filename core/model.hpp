@@ -82,6 +82,10 @@ class Model {
   void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const;
   void jacobian_time(double t, const double* z, const double* p, double* dfdt) const;
   void observables(double t, const double* z, const double* p, double* g) const;
+  // Any subset at once (null pointers: not needed); one plugin call when the plugin has
+  // a combined evaluate, which shares the work between f and its Jacobians.
+  void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, double* dfdp,
+                double* dfdt) const;
 
   // Eigen conveniences.
   Eigen::VectorXd rhs(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const;

@@ -2,3 +2,4 @@
 add_subdirectory(nlink)
 add_subdirectory(duffing)
 add_subdirectory(linear_oscillator)
+add_subdirectory(failing_oscillator)

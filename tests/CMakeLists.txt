@@ -15,9 +15,16 @@ foreach(source ${SWIMCONT_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 # Every model plugin must be built before tests run.
-foreach(plugin swimcont_model_nlink swimcont_model_duffing swimcont_model_linear_oscillator)
+foreach(plugin swimcont_model_nlink swimcont_model_duffing swimcont_model_linear_oscillator swimcont_model_failing_oscillator)
   foreach(source ${SWIMCONT_TEST_SOURCES})
     get_filename_component(name ${source} NAME_WE)
     add_dependencies(${name} ${plugin})
   endforeach()
 endforeach()
+# The plugin SDK end to end: install this tree into a temporary prefix, build the out-of-tree
+# plugin tests/external_plugin against it, run the installed swimcont on it (sdk_install_test.sh).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME sdk_install
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/sdk_install ${Python3_EXECUTABLE})
+set_tests_properties(sdk_install PROPERTIES TIMEOUT 900)

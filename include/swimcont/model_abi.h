@@ -100,6 +100,10 @@ typedef struct swimcont_model_table {
                                     const double* p, double* dgdz);
   /* Message for the last failed evaluation on this thread. */
   const char* (*last_error)(const swimcont_model_instance*);
+  /* Optional (may be NULL): every output at once, sharing the work (as Ceres' Evaluate): any
+   * output pointer may be NULL, meaning "not needed". Collocation calls this at every point. */
+  int (*evaluate)(const swimcont_model_instance*, double t, const double* z, const double* p, double* f,
+                  double* dfdz, double* dfdp, double* dfdt);
 } swimcont_model_table;
 
 typedef uint32_t (*swimcont_model_abi_version_fn)(void);

@@ -17,6 +17,9 @@
 //     void jacobian_state(double t, const double* z, const double* p, double* dfdz) const;
 //     void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const;
 //     void jacobian_time(double t, const double* z, const double* p, double* dfdt) const;
+//     // optional: all at once, sharing work; a null output pointer means "not needed"
+//     void evaluate(double t, const double* z, const double* p, double* f, double* dfdz,
+//                   double* dfdp, double* dfdt) const;
 //   };
 //   SWIMCONT_EXPORT_MODEL(Duffing)
 #pragma once
@@ -232,6 +235,21 @@ struct Table {
     });
   }
   static const char* last_error(const swimcont_model_instance*) { return last_error_message.c_str(); }
+  // Combined evaluation: the class's own `evaluate` when it has one, else the pieces above.
+  static int evaluate(const swimcont_model_instance* i, double t, const double* z, const double* p, double* f,
+                      double* dfdz, double* dfdp, double* dfdt) {
+    const auto& inst = self<M>(i);
+    if constexpr (requires { inst.model.evaluate(t, z, p, f, dfdz, dfdp, dfdt); }) {
+      return guarded([&] { inst.model.evaluate(t, z, p, f, dfdz, dfdp, dfdt); });
+    } else {
+      int status = SWIMCONT_OK;
+      if (f) status |= rhs(i, t, z, p, f);
+      if (dfdz && status == SWIMCONT_OK) status |= jacobian_state(i, t, z, p, dfdz);
+      if (dfdp && status == SWIMCONT_OK) status |= jacobian_parameters(i, t, z, p, dfdp);
+      if (dfdt && status == SWIMCONT_OK) status |= jacobian_time(i, t, z, p, dfdt);
+      return status;
+    }
+  }
 
   static const swimcont_model_table* table() {
     static const swimcont_model_table t = [] {
@@ -252,6 +270,7 @@ struct Table {
       tab.observables = &Table::observables;
       tab.observables_jacobian_state = nullptr;
       tab.last_error = &last_error;
+      tab.evaluate = &evaluate;
       return tab;
     }();
     return &t;

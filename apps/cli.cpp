@@ -1,0 +1,84 @@
+// The command line: CLI11 (Debian's libcli11-dev, header only) builds one subcommand per
+// registered command, all with the same options.
+#include "apps/command.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+namespace swimcont::app {
+
+namespace {
+
+struct ParsedOptions {
+  std::string config, output, plugin_file, format = "text";
+  bool force = false, explain = false, verbose = false, quiet = false;
+  std::vector<std::pair<std::string, bool>> flags;
+};
+
+}  // namespace
+
+int swimcont_main(int argc, const char* const* argv) {
+  CLI::App app{"swimcont: periodic gaits of microswimmers (Purcell-type link chains in Stokes flow): "
+               "simulation, continuation of periodic orbits, bifurcations, optimisation.\n"
+               "Run `swimcont <command> --help` for a command's options and `swimcont <command> --explain` "
+               "for the keys of its YAML file."};
+  app.set_version_flag("--version", std::string("swimcont ") + version());
+  app.require_subcommand(0, 1);
+
+  const auto& commands = registered_commands();
+  std::vector<ParsedOptions> parsed(commands.size());
+  std::vector<CLI::App*> subcommands;
+  for (size_t i = 0; i < commands.size(); ++i) {
+    const Command& c = commands[i];
+    ParsedOptions& p = parsed[i];
+    CLI::App* sub = app.add_subcommand(c.name, c.summary);
+    sub->add_option("config", p.config, "YAML configuration file of the run");
+    sub->add_option("-o,--output", p.output, "output folder (overrides the file's 'output')");
+    sub->add_flag("--force", p.force, "reuse a non-empty output folder, replacing the files this run writes");
+    auto* verbose = sub->add_flag("-v,--verbose", p.verbose, "log every step (debug level)");
+    auto* quiet = sub->add_flag("-q,--quiet", p.quiet, "log warnings and errors only");
+    verbose->excludes(quiet);
+    sub->add_flag("--explain", p.explain,
+                  "print the keys of the YAML file (with CONFIG: also its model's options and parameters)");
+    sub->add_option("--format", p.format, "format of --explain")->check(CLI::IsMember({"text", "markdown"}));
+    sub->add_option("--plugin-file", p.plugin_file,
+                    "load the model from this shared library instead of by name (a plugin is code: "
+                    "only this flag loads one from an explicit path)");
+    p.flags.reserve(c.flags.size());
+    for (const auto& f : c.flags) {
+      p.flags.emplace_back(f.name, false);
+      sub->add_flag("--" + f.name, p.flags.back().second, f.doc);
+    }
+    subcommands.push_back(sub);
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);  // prints help, version or the message
+    return status == 0 ? kExitSuccess : kExitUsage;
+  }
+
+  for (size_t i = 0; i < commands.size(); ++i) {
+    if (!subcommands[i]->parsed()) continue;
+    const ParsedOptions& p = parsed[i];
+    CommandLine line;
+    line.command = commands[i].name;
+    if (!p.config.empty()) line.config = p.config;
+    if (!p.output.empty()) line.output = p.output;
+    if (!p.plugin_file.empty()) line.plugin_file = p.plugin_file;
+    line.force = p.force;
+    line.explain = p.explain;
+    line.explain_format = p.format;
+    line.verbosity = p.quiet ? Verbosity::quiet : p.verbose ? Verbosity::verbose : Verbosity::normal;
+    for (const auto& [name, given] : p.flags)
+      if (given) line.flags.insert(name);
+    for (int a = 0; a < argc; ++a) line.arguments.emplace_back(argv[a]);
+    return run_command(commands[i], line);
+  }
+  std::cerr << app.help();
+  return kExitUsage;
+}
+
+}  // namespace swimcont::app

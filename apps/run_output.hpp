@@ -1,0 +1,63 @@
+// A run's output folder and its manifest.json, shared by every command.
+//   - An existing non-empty folder is refused unless --force (then files of the same names are
+//     replaced; other files are left alone). The check happens before anything is created,
+//     so a refused or invalid run leaves no folder behind.
+//   - Every file is written atomically (apps/atomic_file.hpp) and listed in the manifest.
+//   - The manifest records the config as read, swimcont's version, the plugin and its
+//     interface version, the command line, start and end time, the status ("running",
+//     "completed", "interrupted", "failed") and the files written. It is written when the run
+//     starts and rewritten at the end, so even a crashed run leaves a record.
+#pragma once
+
+#include "apps/atomic_file.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swimcont::app {
+
+// Throws UsageError (exit 2) when folder exists and is not an empty folder, unless force.
+void check_output_folder(const std::filesystem::path& folder, bool force);
+
+class OutputFolder {
+ public:
+  // check_output_folder, then creates the folder and its parents.
+  OutputFolder(std::filesystem::path folder, bool force);
+
+  const std::filesystem::path& path() const { return folder_; }
+  std::filesystem::path file(const std::string& name) const { return folder_ / name; }
+  // Writes a whole file atomically and records it.
+  void write(const std::string& name, std::string_view content);
+  // For streamed files: an AtomicFile in this folder; call record(name) after its commit().
+  std::unique_ptr<AtomicFile> open(const std::string& name) const;
+  void record(const std::string& name);
+  const std::vector<std::string>& files() const { return files_; }
+
+ private:
+  std::filesystem::path folder_;
+  std::vector<std::string> files_;
+};
+
+// Current UTC time as ISO 8601, e.g. 2024-05-01T12:00:00Z.
+std::string utc_timestamp();
+
+class RunManifest {
+ public:
+  // command: "simulate"; arguments: the full command line.
+  RunManifest(std::string command, std::vector<std::string> arguments);
+  nlohmann::ordered_json& data() { return data_; }
+  // status: "running", "completed", "interrupted" or "failed"; message: why, for the last two.
+  void set_status(const std::string& status, const std::string& message = "");
+  // Writes manifest.json (atomically) with the folder's files and the end time when not running.
+  void write(OutputFolder& folder);
+
+ private:
+  nlohmann::ordered_json data_;
+};
+
+}  // namespace swimcont::app

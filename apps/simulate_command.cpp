@@ -1,0 +1,299 @@
+#include "apps/simulate_command.hpp"
+
+#include "apps/interrupt.hpp"
+#include "apps/model_config.hpp"
+#include "apps/progress_bar.hpp"
+#include "apps/run_output.hpp"
+#include "core/errors.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace swimcont::app {
+
+namespace {
+
+// Trajectory rows beyond this many numbers (about 10 GB of CSV) are refused up front (issue 4, part 5).
+constexpr double kMaxTrajectoryValues = 5e8;
+
+void append_number(std::string& line, double v) {
+  if (std::isnan(v)) {
+    line += "nan";
+    return;
+  }
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
+  line.append(buf, end);
+}
+
+std::string short_number(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+// periods.csv columns: mean_<observable> is renamed observable_mean_<observable> when a state
+// already owns mean_<name> (e.g. an observable named like a state).
+std::vector<std::string> period_columns(const Model& model, bool locomotion) {
+  std::vector<std::string> c{"period_index", "t_start", "map_change"};
+  if (locomotion)
+    for (const char* n : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"}) c.emplace_back(n);
+  for (const auto& s : model.state_names()) c.push_back("mean_" + s);
+  for (const auto& s : model.state_names()) c.push_back("amplitude_" + s);
+  std::set<std::string> taken(c.begin(), c.end());
+  for (const auto& o : model.observables())
+    c.push_back(taken.count("mean_" + o.name) ? "observable_mean_" + o.name : "mean_" + o.name);
+  return c;
+}
+
+std::string period_row(const PeriodRecord& r) {
+  std::string line = std::to_string(r.index);
+  auto add = [&](double v) {
+    line += ',';
+    append_number(line, v);
+  };
+  add(r.t_start);
+  add(r.map_change);
+  if (r.has_locomotion)
+    for (double v : {r.d, r.V_bar, r.theta_bar, r.delta_theta, r.kappa}) add(v);
+  for (double v : r.state_mean) add(v);
+  for (double v : r.state_amplitude) add(v);
+  for (double v : r.observable_mean) add(v);
+  return line + '\n';
+}
+
+std::string join_csv(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ",") + n;
+  return out + '\n';
+}
+
+int run_simulate(const CommandLine& line) {
+  const Command& command = *find_command("simulate");
+  PreparedRun run = prepare_run(command, line);
+  const Model& model = *run.model.model;
+  const ConfigSection sim = run.root.section("simulate");
+  const int n = model.state_dimension();
+
+  // Checks that need the model, reported at the key like every other config error.
+  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(n);
+  if (sim.given("initial_state")) {
+    const auto v = sim.real_list("initial_state");
+    if (static_cast<int>(v.size()) != n) {
+      std::string names;
+      for (const auto& s : model.state_names()) names += (names.empty() ? "" : ", ") + s;
+      sim.fail("initial_state", "has " + std::to_string(v.size()) + " entries, but model '" + model.name() +
+                                    "' has " + std::to_string(n) + " states (" + names + ")");
+    }
+    z0 = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+  }
+  SimulationOptions options;
+  options.max_periods = sim.integer("periods");
+  options.until_converged = sim.boolean("until_converged");
+  options.convergence_tolerance = sim.real("tolerance");
+  options.samples_per_period = static_cast<int>(sim.integer("samples_per_period"));
+  options.integrator = integrator_options(sim.section("integrator"));
+  const bool locomotion = has_planar_body_velocity(model);
+  const double trajectory_values = (static_cast<double>(options.max_periods) * options.samples_per_period + 1) *
+                                   (1 + n + (locomotion ? 3 : 0));
+  if (trajectory_values > kMaxTrajectoryValues)
+    sim.fail("periods", "periods x samples_per_period would write " + short_number(trajectory_values) +
+                            " numbers to trajectory.csv (about " + short_number(trajectory_values * 20 / 1e9) +
+                            " GB), more than the limit of " + short_number(kMaxTrajectoryValues) +
+                            ": lower periods or samples_per_period");
+
+  // Everything is valid: only now does the output folder come into existence.
+  OutputFolder folder(run.output, line.force);
+  RunManifest manifest("simulate", line.arguments);
+  manifest.data().update(describe_input(run));
+  manifest.write(folder);
+
+  const double T = model.period(run.model.parameters);
+  spdlog::info("simulate: model '{}' ({}), period T = {}, up to {} periods{}, output {}", model.name(),
+               run.model.plugin.path, short_number(T), options.max_periods,
+               options.until_converged ? " or until converged" : "", run.output.string());
+
+  clear_interrupt();
+  InterruptGuard interrupt_guard;
+
+  // The trajectory is streamed into its temporary file and renamed into place at the end.
+  auto trajectory = folder.open("trajectory.csv");
+  {
+    std::vector<std::string> header{"t"};
+    for (const auto& s : model.state_names()) header.push_back(s);
+    if (locomotion)
+      for (const char* p : {"x", "y", "theta"}) header.emplace_back(p);
+    trajectory->stream() << join_csv(header);
+  }
+  // So is the per-period table; only the last period is kept in memory.
+  auto periods_table = folder.open("periods.csv");
+  periods_table->stream() << join_csv(period_columns(model, locomotion));
+  std::string row;
+  std::optional<PeriodRecord> last_period;
+  long periods_done = 0;
+  ProgressBar progress("simulate", options.max_periods,
+                       ProgressBar::stderr_is_terminal() && line.verbosity == Verbosity::normal);
+  SimulationObserver observer;
+  observer.on_sample = [&](double t, const Eigen::VectorXd& z, const Eigen::Vector3d& pose) {
+    row.clear();
+    append_number(row, t);
+    for (int i = 0; i < n; ++i) {
+      row += ',';
+      append_number(row, z[i]);
+    }
+    if (locomotion)
+      for (int i = 0; i < 3; ++i) {
+        row += ',';
+        append_number(row, pose[i]);
+      }
+    row += '\n';
+    trajectory->stream() << row;
+  };
+  observer.on_period = [&](const PeriodRecord& r) {
+    last_period = r;
+    periods_done = r.index;
+    periods_table->stream() << period_row(r);
+    progress.update(r.index, "periods  max|dz| " + short_number(r.map_change) + " (tolerance " +
+                                 short_number(options.convergence_tolerance) + ")");
+    if (locomotion)
+      spdlog::debug("period {}: max |dz| = {}, d = {}, delta_theta = {}", r.index, short_number(r.map_change),
+                    short_number(r.d), short_number(r.delta_theta));
+    else
+      spdlog::debug("period {}: max |dz| = {}", r.index, short_number(r.map_change));
+    return !interrupt_requested();
+  };
+
+  options.keep_all_periods = false;
+  std::string failure;
+  SimulationResult result;
+  try {
+    result = simulate(model, run.model.parameters, z0, options, observer);
+  } catch (const std::exception& e) {
+    failure = e.what();
+  }
+  progress.finish();
+
+  // Write what exists, whatever happened.
+  const bool interrupted = failure.empty() && result.stop == SimulationStop::stopped_by_observer;
+  trajectory->commit();
+  folder.record("trajectory.csv");
+  periods_table->commit();
+  folder.record("periods.csv");
+  const std::string stop_reason = !failure.empty() ? "failed" : interrupted ? "interrupted" : to_string(result.stop);
+  if (last_period) {
+    const nlohmann::ordered_json summary =
+        simulation_summary(model, *last_period, T, options.convergence_tolerance, stop_reason);
+    folder.write("summary.json", summary.dump(2) + "\n");
+  }
+
+  int status = kExitSuccess;
+  if (!failure.empty()) {
+    manifest.set_status("failed", failure);
+    spdlog::error("simulation failed after {} periods: {}", periods_done, failure);
+    status = kExitFailure;
+  } else if (interrupted) {
+    manifest.set_status("interrupted", "stopped by signal " + std::to_string(interrupt_signal()) + " after period " +
+                                           std::to_string(periods_done));
+    spdlog::warn("interrupted after {} periods; the results so far are saved", periods_done);
+    status = interrupted_exit_status();
+  } else {
+    manifest.set_status("completed");
+    const PeriodRecord& last = *last_period;
+    if (result.converged)
+      spdlog::info("converged after {} periods (max |z(kT) - z((k-1)T)| = {} < {})", last.index,
+                   short_number(last.map_change), short_number(options.convergence_tolerance));
+    else if (options.until_converged)
+      spdlog::warn("not converged within {} periods: the last period changed the state by {} (tolerance {})",
+                   last.index, short_number(last.map_change), short_number(options.convergence_tolerance));
+    if (locomotion)
+      spdlog::info("last period: d = {}, V_bar = {}, theta_bar = {}, delta_theta = {}", short_number(last.d),
+                   short_number(last.V_bar), short_number(last.theta_bar), short_number(last.delta_theta));
+  }
+  manifest.write(folder);
+  spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
+  return status;
+}
+
+}  // namespace
+
+std::shared_ptr<const OptionTable> simulate_section_table() {
+  static const auto table = [] {
+    auto t = std::make_shared<OptionTable>(
+        "simulate", "time simulation from an initial state, period by period, until the period map converges");
+    t->add(real_list_option("initial_state", "z(0), one number per state of the model (phi_1, phi_2, ... for a swimmer)")
+               .default_described("zeros"));
+    t->add(integer_option("periods", "maximum number of forcing periods T = 2 pi / omega")
+               .with_default("200")
+               .at_least(1)
+               .at_most(1e9));
+    t->add(boolean_option("until_converged", "stop as soon as the period map has converged").with_default("true"));
+    t->add(real_option("tolerance", "convergence of the period map: max |z(kT) - z((k-1)T)| below this")
+               .with_default("1e-9")
+               .greater_than(0));
+    t->add(integer_option("samples_per_period", "trajectory.csv rows per period")
+               .with_default("100")
+               .at_least(1)
+               .at_most(100000));
+    t->add(table_option("integrator", integrator_table()));
+    return t;
+  }();
+  return table;
+}
+
+std::shared_ptr<const OptionTable> simulate_config_table() {
+  static const auto table = root_config_table(
+      "simulate", "swimcont simulate: the model, the simulation settings and the output folder",
+      simulate_section_table());
+  return table;
+}
+
+Command simulate_command() {
+  return Command{"simulate",
+                 "integrate the model from an initial state for a number of periods or until periodic; "
+                 "write the trajectory, per-period measures (d, V_bar, means, amplitudes) and a summary",
+                 simulate_config_table,
+                 {},
+                 run_simulate};
+}
+
+nlohmann::ordered_json simulation_summary(const Model& model, const PeriodRecord& last, double period,
+                                          double tolerance, const std::string& stop_reason) {
+  nlohmann::ordered_json s;
+  // The paper's names (issue 2): the last period's values.
+  s["d"] = number_or_null(last.d);
+  s["V_bar"] = number_or_null(last.V_bar);
+  s["theta_bar"] = number_or_null(last.theta_bar);
+  s["delta_theta"] = number_or_null(last.delta_theta);
+  s["kappa"] = number_or_null(last.kappa);
+  s["mean_phi"] = to_vector(last.state_mean);
+  s["amplitude_phi"] = to_vector(last.state_amplitude);
+  s["period"] = period;
+  s["converged"] = last.map_change < tolerance;
+  s["periods_run"] = last.index;
+  // Context.
+  s["model"] = model.name();
+  s["state_names"] = model.state_names();
+  s["stop_reason"] = stop_reason;
+  s["map_change"] = last.map_change;
+  s["tolerance"] = tolerance;
+  s["initial_state_of_last_period"] = to_vector(last.state_start);
+  s["final_state"] = to_vector(last.state_end);
+  s["t_end"] = last.t_end;
+  if (last.has_locomotion) s["final_pose"] = {{"x", last.pose_end.x()}, {"y", last.pose_end.y()}, {"theta", last.pose_end.z()}};
+  nlohmann::ordered_json observables = nlohmann::ordered_json::object();
+  for (int i = 0; i < model.observable_count(); ++i) observables[model.observables()[i].name] = last.observable_mean[i];
+  s["mean_observables"] = observables;
+  return s;
+}
+
+}  // namespace swimcont::app

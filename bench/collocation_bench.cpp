@@ -1,0 +1,158 @@
+// Collocation timings on the swimmer's case 4 at omega = 2 (A_1 = 0.5, A_2 = 0, k_1 = 0.01,
+// k_2 = 1), on its symmetric orbit: assembly (linearise), sparse factorisation with KLU and
+// UMFPACK, one full Newton iteration (linearise + factorise + solve), and the monodromy by
+// condensation, for NTST 10..400 at NCOL 4. Full-period formulation unless the benchmark
+// name says "half". Run:
+//   build/bench/collocation_bench --benchmark_min_time=0.2
+// Results go to docs/benchmarks.md.
+#include "core/collocation.hpp"
+#include "core/floquet.hpp"
+#include "core/plugin_loader.hpp"
+#include "core/shooting.hpp"
+#include "core/sparse_linear_solver.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+namespace swimcont {
+namespace {
+
+struct Case4 {
+  std::unique_ptr<Model> model;
+  Eigen::VectorXd p;
+  Eigen::VectorXd z0;  // on the symmetric orbit (shooting)
+};
+
+const Case4& case4() {
+  static const Case4 instance = [] {
+    Case4 c;
+    PluginLoader loader({SWIMCONT_BUILD_PLUGIN_DIR});
+    c.model = PluginLoader::instantiate(loader.open("nlink"), {{"links", 3}});
+    c.p = c.model->default_parameters();
+    c.p[c.model->parameter_index("A_1")] = 0.5;
+    c.p[c.model->parameter_index("A_2")] = 0.0;
+    c.p[c.model->parameter_index("k_1")] = 0.01;
+    c.p[c.model->parameter_index("k_2")] = 1.0;
+    c.p[c.model->parameter_index("omega")] = 2.0;
+    c.z0 = shoot_periodic_orbit(*c.model, c.p, Eigen::Vector2d(-1.154, 0.048), OrbitSymmetry::half_period).initial_state;
+    return c;
+  }();
+  return instance;
+}
+
+// A converged orbit on the given mesh.
+struct Orbit {
+  CollocationSystem system;
+  Eigen::VectorXd u;
+};
+Orbit converged_orbit(int ntst, OrbitSymmetry symmetry) {
+  const Case4& c = case4();
+  const double span = symmetry == OrbitSymmetry::none ? 1.0 : 0.5;
+  Orbit orbit{CollocationSystem(*c.model, CollocationMesh(ntst, 4, span), symmetry), {}};
+  orbit.u = orbit.system.discretise([&](double s) {
+    return s == 0.0 ? c.z0 : integrate_flow(*c.model, c.p, c.z0, 0.0, s * c.model->period(c.p), false).state;
+  });
+  solve_collocation(orbit.system, c.p, orbit.u);
+  return orbit;
+}
+
+void BM_Linearise(benchmark::State& state) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  for (auto _ : state) {
+    orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+    benchmark::DoNotOptimize(jacobian.valuePtr());
+  }
+  state.counters["unknowns"] = orbit.system.size();
+}
+
+void BM_LineariseBordered(benchmark::State& state) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  Eigen::VectorXd border = Eigen::VectorXd::Ones(orbit.system.size() + 1);
+  const int omega = case4().model->frequency_parameter();
+  for (auto _ : state) {
+    orbit.system.linearise(orbit.u, case4().p, omega, &border, jacobian, residual);
+    benchmark::DoNotOptimize(jacobian.valuePtr());
+  }
+}
+
+void factorize_benchmark(benchmark::State& state, const std::string& solver_name) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+  auto solver = make_sparse_linear_solver(solver_name);
+  solver->analyze(jacobian);
+  solver->factorize(jacobian);
+  for (auto _ : state) solver->factorize(jacobian);
+}
+void BM_FactorizeKlu(benchmark::State& state) { factorize_benchmark(state, "klu"); }
+void BM_FactorizeUmfpack(benchmark::State& state) { factorize_benchmark(state, "umfpack"); }
+
+void solve_benchmark(benchmark::State& state, const std::string& solver_name) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+  auto solver = make_sparse_linear_solver(solver_name);
+  solver->analyze(jacobian);
+  solver->factorize(jacobian);
+  for (auto _ : state) benchmark::DoNotOptimize(solver->solve(residual));
+}
+void BM_SolveKlu(benchmark::State& state) { solve_benchmark(state, "klu"); }
+void BM_SolveUmfpack(benchmark::State& state) { solve_benchmark(state, "umfpack"); }
+
+// One Newton iteration at the converged orbit: linearise + factorise + solve (the pattern is
+// analysed once, outside the loop, as solve_collocation and the continuation do).
+void newton_benchmark(benchmark::State& state, const std::string& solver_name, OrbitSymmetry symmetry) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), symmetry);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+  auto solver = make_sparse_linear_solver(solver_name);
+  solver->analyze(jacobian);
+  for (auto _ : state) {
+    orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+    solver->factorize(jacobian);
+    benchmark::DoNotOptimize(solver->solve(residual));
+  }
+}
+void BM_NewtonIterationKlu(benchmark::State& state) { newton_benchmark(state, "klu", OrbitSymmetry::none); }
+void BM_NewtonIterationUmfpack(benchmark::State& state) { newton_benchmark(state, "umfpack", OrbitSymmetry::none); }
+void BM_NewtonIterationKluHalf(benchmark::State& state) { newton_benchmark(state, "klu", OrbitSymmetry::half_period); }
+
+void BM_MonodromyByCondensation(benchmark::State& state) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  for (auto _ : state) benchmark::DoNotOptimize(floquet_multipliers(orbit.system.period_map_jacobian(orbit.u, case4().p)));
+}
+
+// The same from the Jacobian the last Newton step assembled (no model evaluations).
+void BM_MonodromyFromJacobian(benchmark::State& state) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+  for (auto _ : state) benchmark::DoNotOptimize(floquet_multipliers(orbit.system.period_map_jacobian(jacobian)));
+}
+
+#define SWIMCONT_NTST_RANGE ->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMicrosecond)
+BENCHMARK(BM_Linearise) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_LineariseBordered) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FactorizeKlu) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FactorizeUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_SolveKlu) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_SolveUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_NewtonIterationKlu) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_NewtonIterationUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_NewtonIterationKluHalf) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_MonodromyByCondensation) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_MonodromyFromJacobian) SWIMCONT_NTST_RANGE;
+
+}  // namespace
+}  // namespace swimcont
+
+BENCHMARK_MAIN();

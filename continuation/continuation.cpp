@@ -1,0 +1,759 @@
+#include "continuation/continuation.hpp"
+
+#include "core/errors.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <numbers>
+
+namespace swimcont {
+
+const char* to_string(SpecialPointType type) {
+  switch (type) {
+    case SpecialPointType::fold: return "fold";
+    case SpecialPointType::pitchfork: return "pitchfork";
+    case SpecialPointType::period_doubling: return "period_doubling";
+    case SpecialPointType::torus: return "torus";
+    case SpecialPointType::zero: return "zero";
+    case SpecialPointType::extremum: return "extremum";
+    case SpecialPointType::user: return "user";
+    case SpecialPointType::branch_point: return "branch_point";
+  }
+  return "?";
+}
+
+double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u) {
+  const Eigen::VectorXd& w = system.inner_product_weights();
+  return std::sqrt(w.dot(u.cwiseProduct(u)) / system.mesh().span());
+}
+
+double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u) {
+  const auto& sign = system.model().symmetry_sign();
+  if (!sign) return std::numeric_limits<double>::infinity();
+  if (system.symmetry() == OrbitSymmetry::half_period) return 0.0;
+  double scale = 0.0, gap = 0.0;
+  const int samples = 4 * system.mesh().ntst();
+  for (int k = 0; k < samples; ++k) {
+    const double s = 0.5 * k / samples;
+    const Eigen::VectorXd z = system.evaluate(u, s);
+    const Eigen::VectorXd z_half = system.evaluate(u, s + 0.5);
+    scale = std::max(scale, z.cwiseAbs().maxCoeff());
+    gap = std::max(gap, (z_half - sign->cwiseProduct(z)).cwiseAbs().maxCoeff());
+  }
+  return gap / std::max(scale, 1e-300);
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Relative asymmetry below which a full-period orbit is taken to lie on the symmetric set.
+constexpr double kSymmetricSet = 1e-2;
+
+// Test-function values at one point (methods.md 5).
+struct TestValues {
+  double fold = kNaN;      // parameter component of the tangent
+  double branch = kNaN;    // symmetric branch: det(I + DP) (pitchfork); full: det(I - M) (branch point)
+  double doubling = kNaN;  // full branch: det(I + M)
+  int unstable_pairs = 0;  // complex pairs (of DP, or of M) outside the unit circle
+  double pair_distance = kNaN;  // |mu| - 1 of the complex pair nearest the unit circle
+  double pair_angle = kNaN;     // its argument
+  std::vector<double> zeros;
+  std::vector<double> extrema;
+};
+
+bool sign_change(double a, double b) {
+  return std::isfinite(a) && std::isfinite(b) && a != 0.0 && b != 0.0 && (a < 0) != (b < 0);
+}
+
+// A point on the branch in continuation coordinates, with what is needed to test and store it.
+struct Node {
+  BranchPoint point;
+  TestValues tests;
+  double lambda = 0.0;
+};
+
+}  // namespace
+
+struct ContinuationRun::Impl {
+  const Model& model;
+  const ContinuationSettings& settings;
+  const int k;  // free parameter index
+  Eigen::VectorXd base;
+
+  std::shared_ptr<const CollocationSystem> system;
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  std::unique_ptr<SparseLinearSolver> solver;
+  bool analyzed = false;
+  int N = 0;
+  double parameter_weight = 1.0;  // theta of the continuation norm for the parameter component
+
+  Impl(const Model& m, const ContinuationSettings& s, int index, Eigen::VectorXd p)
+      : model(m), settings(s), k(index), base(std::move(p)) {}
+
+  void use(std::shared_ptr<const CollocationSystem> s) {
+    if (s == system) return;
+    system = std::move(s);
+    N = system->size();
+    jacobian = Eigen::SparseMatrix<double>();
+    solver = make_sparse_linear_solver(settings.linear_solver);
+    analyzed = false;
+  }
+
+  Eigen::VectorXd params(double lambda) const {
+    Eigen::VectorXd p = base;
+    p[k] = lambda;
+    return p;
+  }
+
+  // Parameter weight of the norm: with log_scale, arclength measures relative parameter change.
+  void set_scale(double lambda) {
+    parameter_weight = settings.log_scale ? 1.0 / std::max(lambda * lambda, 1e-300) : 1.0;
+  }
+  double parameter_scale(double lambda) const { return settings.log_scale ? std::abs(lambda) : 1.0; }
+
+  // W x: the continuation inner product <x, y> = x^T W y over (u, lambda).
+  Eigen::VectorXd weighted(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd out(N + 1);
+    out.head(N) = system->inner_product_weights().cwiseProduct(x.head(N)) / system->mesh().span();
+    out[N] = parameter_weight * x[N];
+    return out;
+  }
+  double norm(const Eigen::VectorXd& x) const { return std::sqrt(weighted(x).dot(x)); }
+
+  bool factorize(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& border) {
+    system->linearise(u, params(lambda), k, &border, jacobian, residual);
+    try {
+      if (!analyzed) {
+        solver->analyze(jacobian);
+        analyzed = true;
+      }
+      solver->factorize(jacobian);
+    } catch (const NumericalError&) {
+      return false;
+    }
+    return true;
+  }
+
+  // Newton on F(u, lambda) = 0 with the linear constraint border . (u, lambda) = c.
+  // Returns the number of iterations, or -1 on failure (the inputs are then unchanged).
+  int correct(Eigen::VectorXd& u, double& lambda, const Eigen::VectorXd& border, double c,
+              int max_iterations = 0) {
+    if (max_iterations <= 0) max_iterations = settings.newton_max_iterations;
+    Eigen::VectorXd uu = u;
+    double ll = lambda;
+    double previous = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd rhs(N + 1);
+    for (int it = 1; it <= max_iterations; ++it) {
+      try {
+        if (!factorize(uu, ll, border)) return -1;
+      } catch (const ModelEvaluationError&) {
+        return -1;
+      }
+      rhs.head(N) = -residual;
+      rhs[N] = c - border.head(N).dot(uu) - border[N] * ll;
+      const Eigen::VectorXd delta = solver->solve(rhs);
+      if (!delta.allFinite()) return -1;
+      uu += delta.head(N);
+      ll += delta[N];
+      const double size = delta.head(N).cwiseAbs().maxCoeff() / (1.0 + uu.cwiseAbs().maxCoeff()) +
+                          std::abs(delta[N]) / (1.0 + std::abs(ll));
+      if (std::getenv("SC_DEBUG")) fprintf(stderr, "  newton it %d size %.3e\n", it, size);
+      if (size < settings.newton_tolerance) {
+        u = uu;
+        lambda = ll;
+        return it;
+      }
+      if (it > 2 && size > 2.0 * previous && max_iterations <= settings.newton_max_iterations)
+        return -1;  // diverging (the start point, far from converged, gets more latitude)
+      previous = size;
+    }
+    return -1;
+  }
+
+  // Unit tangent at a converged point, oriented along `reference` (<t, reference> > 0).
+  bool tangent(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& reference, Eigen::VectorXd& t) {
+    if (!factorize(u, lambda, weighted(reference))) return false;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(N + 1);
+    rhs[N] = 1.0;
+    t = solver->solve(rhs);
+    const double n = norm(t);
+    if (!std::isfinite(n) || n == 0.0) return false;
+    t /= n;
+    return true;
+  }
+
+  // Multipliers, measures and stability of a converged orbit.
+  void complete(BranchPoint& point) const {
+    const Eigen::MatrixXd map = system->period_map_jacobian(point.u, point.p);
+    if (system->symmetry() == OrbitSymmetry::half_period) {
+      point.multipliers = floquet_multipliers_from_half_map(map);
+      point.half_map_eigenvalues = map.eigenvalues();
+    } else {
+      point.multipliers = floquet_multipliers(map);
+      point.half_map_eigenvalues.resize(0);
+    }
+    point.measures = measure_orbit(*system, point.u, point.p);
+    point.stable = point.multipliers.stable(settings.stability_tolerance);
+  }
+
+  Node make_node(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& tangent, int iterations,
+                 double step) {
+    Node node;
+    node.lambda = lambda;
+    node.point.system = system;
+    node.point.u = u;
+    node.point.p = params(lambda);
+    node.point.tangent = tangent;
+    node.point.newton_iterations = iterations;
+    node.point.step = step;
+    complete(node.point);
+    node.tests = evaluate_tests(node.point);
+    return node;
+  }
+
+  TestValues evaluate_tests(const BranchPoint& point) const {
+    TestValues t;
+    t.fold = point.tangent[N];
+    const bool half = system->symmetry() == OrbitSymmetry::half_period;
+    const Eigen::VectorXcd mu = half ? point.half_map_eigenvalues : point.multipliers.values;
+    std::complex<double> plus(1.0), minus(1.0);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < mu.size(); ++i) {
+      plus *= 1.0 + mu[i];
+      minus *= 1.0 - mu[i];
+      if (std::abs(mu[i].imag()) > 1e-9 * std::max(1.0, std::abs(mu[i])) && mu[i].imag() > 0) {
+        const double dist = std::abs(mu[i]) - 1.0;
+        if (dist > 0) ++t.unstable_pairs;
+        if (std::abs(dist) < std::abs(nearest)) {
+          nearest = dist;
+          t.pair_angle = std::arg(mu[i]);
+        }
+      }
+    }
+    t.pair_distance = std::isfinite(nearest) ? nearest : kNaN;
+    if (half) {
+      t.branch = plus.real();
+    } else {
+      t.branch = minus.real();
+      t.doubling = plus.real();
+    }
+    for (const auto& name : settings.zero_observables)
+      t.zeros.push_back(point.measures.has(name) ? point.measures.get(name) : kNaN);
+    for (const auto& name : settings.extremum_observables)
+      t.extrema.push_back(point.measures.has(name) ? directional_derivative(point, name) : kNaN);
+    return t;
+  }
+
+  // d(observable)/d(arclength) along the tangent, by central differences in the tangent direction.
+  double directional_derivative(const BranchPoint& point, const std::string& name) const {
+    const double eps = 1e-3;  // central differences: O(eps^2) error, round-off / eps noise
+    const Eigen::VectorXd& t = point.tangent;
+    const double lambda = point.p[k];
+    auto at = [&](double h) {
+      const Eigen::VectorXd u = point.u + h * t.head(N);
+      return measure_orbit(*system, u, params(lambda + h * t[N]), false).get(name);
+    };
+    return (at(eps) - at(-eps)) / (2.0 * eps);
+  }
+};
+
+ContinuationRun::ContinuationRun(const Model& model, Eigen::VectorXd parameters, ContinuationSettings settings,
+                                 StepCallback callback)
+    : model_(model), parameters_(std::move(parameters)), settings_(std::move(settings)),
+      callback_(std::move(callback)) {
+  free_index_ = model_.parameter_index(settings_.parameter);
+  if (settings_.log_scale && !(parameters_[free_index_] > 0.0))
+    throw Error("continuation in log scale needs a positive '" + settings_.parameter + "'");
+  impl_ = std::make_unique<Impl>(model_, settings_, free_index_, parameters_);
+}
+
+ContinuationRun::~ContinuationRun() = default;
+
+bool ContinuationRun::interrupted() const { return settings_.interrupt && settings_.interrupt->load(); }
+
+namespace {
+
+// What kind of special point a sign change of each test announces.
+struct Detection {
+  SpecialPointType type;
+  std::string observable;
+  int index = -1;  // into zeros / extrema
+  enum Test { fold, branch, doubling, torus, zero, extremum } test;
+};
+
+double test_value(const TestValues& t, const Detection& d) {
+  switch (d.test) {
+    case Detection::fold: return t.fold;
+    case Detection::branch: return t.branch;
+    case Detection::doubling: return t.doubling;
+    case Detection::torus: return t.pair_distance;
+    case Detection::zero: return t.zeros[d.index];
+    case Detection::extremum: return t.extrema[d.index];
+  }
+  return kNaN;
+}
+
+}  // namespace
+
+// Traces one branch. `start_tangent` set means the start is a branch point (no correction there,
+// no detection on the first step) and the first step follows that tangent.
+static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
+                         const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent,
+                         int& next_label, const StepCallback& callback, const std::atomic<bool>* interrupt,
+                         double first_step) {
+  const int N = impl.N;
+  Eigen::VectorXd u = u0;
+  double lambda = lambda0;
+  impl.set_scale(lambda);
+  Eigen::VectorXd tangent;
+  int iterations = 0;
+  if (!start_tangent) {
+    Eigen::VectorXd natural = Eigen::VectorXd::Zero(N + 1);
+    natural[N] = 1.0;
+    iterations = impl.correct(u, lambda, natural, lambda, 4 * settings.newton_max_iterations);
+    if (iterations < 0) {
+      branch.stop_reason = "the start orbit did not converge (Newton failed at the start parameter)";
+      return;
+    }
+    Eigen::VectorXd reference = Eigen::VectorXd::Zero(N + 1);
+    reference[N] = settings.direction >= 0 ? 1.0 : -1.0;
+    if (!impl.tangent(u, lambda, reference, tangent)) {
+      branch.stop_reason = "singular Jacobian at the start point";
+      return;
+    }
+  } else {
+    tangent = *start_tangent / impl.norm(*start_tangent);
+  }
+
+  auto report = [&](const Node& node, int step, double ds, const SpecialPoint* special, bool finished) {
+    if (!callback) return;
+    StepReport r;
+    r.branch = branch.id;
+    r.step = step;
+    r.parameter = node.lambda;
+    r.norm = orbit_norm(*impl.system, node.point.u);
+    r.ds = ds;
+    r.newton_iterations = node.point.newton_iterations;
+    r.max_multiplier = node.point.multipliers.largest_modulus();
+    r.stable = node.point.stable;
+    r.special = special;
+    r.finished = finished ? &branch : nullptr;
+    callback(r);
+  };
+
+  Node previous = impl.make_node(u, lambda, tangent, iterations, 0.0);
+  previous.point.label = next_label++;
+  previous.point.label_type = "start";
+  branch.points.push_back(previous.point);
+  report(previous, 0, 0.0, nullptr, false);
+
+  auto in_range = [&](double l) { return l >= settings.lower && l <= settings.upper; };
+  double ds = first_step > 0 ? first_step : settings.ds;
+  bool skip_detection = start_tangent != nullptr;
+  int accepted_since_adapt = 0;
+
+  // Solves at a fixed parameter value between two nodes (user points, range ends).
+  auto solve_at = [&](const Node& a, const Node& b, double value, Node& out) {
+    const double f = (value - a.lambda) / (b.lambda - a.lambda);
+    Eigen::VectorXd uu = a.point.u + f * (b.point.u - a.point.u);
+    double ll = value;
+    Eigen::VectorXd natural = Eigen::VectorXd::Zero(N + 1);
+    natural[N] = 1.0;
+    impl.set_scale(a.lambda);
+    const int its = impl.correct(uu, ll, natural, value);
+    if (its < 0) return false;
+    Eigen::VectorXd t;
+    if (!impl.tangent(uu, ll, a.point.tangent, t)) t = a.point.tangent;
+    out = impl.make_node(uu, ll, t, its, 0.0);
+    return true;
+  };
+
+  // Locates a zero of a test between nodes a and b (arclength sigma_b apart) by the Illinois
+  // variant of regula falsi on the arclength from a, re-solving the orbit at each trial.
+  auto locate = [&](const Node& a, const Node& b, double sigma_b, const Detection& det, Node& out) {
+    double lo = 0.0, hi = sigma_b;
+    double f_lo = test_value(a.tests, det), f_hi = test_value(b.tests, det);
+    double lambda_lo = a.lambda, lambda_hi = b.lambda;
+    const Eigen::VectorXd border = impl.weighted(a.point.tangent);
+    const double c0 = border.head(N).dot(a.point.u) + border[N] * a.lambda;
+    int side = 0;
+    bool found = false;
+    double best = std::numeric_limits<double>::infinity();  // |test| of the point kept in out
+    int failures = 0;
+    for (int it = 0; it < 80; ++it) {
+      double sigma = lo - f_lo * (hi - lo) / (f_hi - f_lo);
+      if (!std::isfinite(sigma) || sigma <= lo || sigma >= hi || it % 4 == 3) sigma = 0.5 * (lo + hi);
+      if (failures > 0) sigma = lo + std::pow(0.5, failures) * (hi - lo);
+      // Guess by interpolating the bracket's ends; near a branch point, where the chord leaves
+      // the branch, by the tangent predictor from a instead.
+      const double f = sigma / sigma_b;
+      Eigen::VectorXd uu = a.point.u + f * (b.point.u - a.point.u);
+      double ll = a.lambda + f * (b.lambda - a.lambda);
+      int its = impl.correct(uu, ll, border, c0 + sigma);
+      if (its < 0) {
+        uu = a.point.u + sigma * a.point.tangent.head(N);
+        ll = a.lambda + sigma * a.point.tangent[N];
+        its = impl.correct(uu, ll, border, c0 + sigma);
+      }
+      if (its < 0) {
+        if (++failures > 6) break;
+        continue;
+      }
+      failures = 0;
+      Eigen::VectorXd t;
+      if (!impl.tangent(uu, ll, a.point.tangent, t)) break;
+      Node trial = impl.make_node(uu, ll, t, its, sigma);
+      const double value = test_value(trial.tests, det);
+      if (!std::isfinite(value)) break;
+      if (std::abs(value) < best) {
+        best = std::abs(value);
+        out = std::move(trial);
+        found = true;
+      }
+      if (value == 0.0) break;
+      if ((value < 0) == (f_lo < 0)) {
+        lo = sigma;
+        f_lo = value;
+        lambda_lo = ll;
+        if (side == -1) f_hi *= 0.5;
+        side = -1;
+      } else {
+        hi = sigma;
+        f_hi = value;
+        lambda_hi = ll;
+        if (side == +1) f_lo *= 0.5;
+        side = +1;
+      }
+      // Located when the bracket is narrow in the parameter (the tolerance is stated in the
+      // parameter; at a fold the parameter is flat, and the orbit there ill-determined).
+      if (std::abs(lambda_hi - lambda_lo) < settings.locate_tolerance && hi - lo < 1e-2 * sigma_b) break;
+      if ((hi - lo) * impl.parameter_scale(ll) < 1e-3 * settings.locate_tolerance) break;
+    }
+    return found;
+  };
+
+  for (int step = 1; step < settings.max_points; ++step) {
+    if (interrupt && interrupt->load()) {
+      branch.stop_reason = "interrupted";
+      break;
+    }
+    // Predictor-corrector with step halving on failure.
+    impl.set_scale(previous.lambda);
+    Eigen::VectorXd next_u;
+    double next_lambda = 0.0;
+    Eigen::VectorXd next_tangent;
+    int its = -1;
+    while (true) {
+      next_u = previous.point.u + ds * tangent.head(N);
+      next_lambda = previous.lambda + ds * tangent[N];
+      const Eigen::VectorXd border = impl.weighted(tangent);
+      const double c = border.head(N).dot(next_u) + border[N] * next_lambda;
+      its = impl.correct(next_u, next_lambda, border, c);
+      bool ok = its >= 0 && impl.tangent(next_u, next_lambda, tangent, next_tangent);
+      // A tangent that turns sharply means the corrector jumped: take a smaller step.
+      if (ok && impl.weighted(tangent).dot(next_tangent) < 0.9 && ds > settings.ds_min * 4) ok = false;
+      if (ok) break;
+      ds *= 0.5;
+      if (ds < settings.ds_min) {
+        branch.stop_reason = "Newton did not converge even with the minimum step ds_min = " +
+                             std::to_string(settings.ds_min) + " (parameter " + std::to_string(previous.lambda) + ")";
+        break;
+      }
+    }
+    if (!branch.stop_reason.empty()) break;
+
+    Node current = impl.make_node(next_u, next_lambda, next_tangent, its, ds);
+
+    // Range end: finish exactly on the bound.
+    bool at_end = false;
+    if (!in_range(current.lambda)) {
+      const double bound = current.lambda > settings.upper ? settings.upper : settings.lower;
+      Node end;
+      if (solve_at(previous, current, bound, end)) current = end;
+      at_end = true;
+      branch.stop_reason = std::string("reached the ") + (bound == settings.upper ? "upper" : "lower") +
+                           " bound of " + settings.parameter;
+    }
+
+    // Special points between previous and current, in order of arclength.
+    std::vector<std::pair<double, Node>> found;  // (arclength from previous, node)
+    std::vector<SpecialPoint> specials;
+    if (settings.detect_bifurcations && !skip_detection) {
+      const bool half = impl.system->symmetry() == OrbitSymmetry::half_period;
+      std::vector<Detection> checks;
+      const bool fold = sign_change(previous.tests.fold, current.tests.fold);
+      if (fold) checks.push_back({SpecialPointType::fold, "", -1, Detection::fold});
+      if (!fold && sign_change(previous.tests.branch, current.tests.branch))
+        checks.push_back({half ? SpecialPointType::pitchfork : SpecialPointType::branch_point, "", -1,
+                          Detection::branch});
+      if (!half && sign_change(previous.tests.doubling, current.tests.doubling))
+        checks.push_back({SpecialPointType::period_doubling, "", -1, Detection::doubling});
+      if (previous.tests.unstable_pairs != current.tests.unstable_pairs &&
+          std::isfinite(previous.tests.pair_distance) && std::isfinite(current.tests.pair_distance))
+        checks.push_back({SpecialPointType::torus, "", -1, Detection::torus});
+      for (size_t i = 0; i < settings.zero_observables.size(); ++i) {
+        const double a = previous.tests.zeros[i], b = current.tests.zeros[i];
+        // On a symmetric branch some observables vanish identically: ignore round-off noise.
+        const double noise = 1e-9 * (1.0 + std::abs(previous.point.measures.get("period")));
+        if (sign_change(a, b) && (std::abs(a) > noise || std::abs(b) > noise))
+          checks.push_back({SpecialPointType::zero, settings.zero_observables[i], static_cast<int>(i), Detection::zero});
+      }
+      for (size_t i = 0; i < settings.extremum_observables.size(); ++i)
+        if (sign_change(previous.tests.extrema[i], current.tests.extrema[i]))
+          checks.push_back({SpecialPointType::extremum, settings.extremum_observables[i], static_cast<int>(i),
+                            Detection::extremum});
+      const double sigma_b = impl.weighted(previous.point.tangent)
+                                 .dot((Eigen::VectorXd(N + 1) << current.point.u - previous.point.u,
+                                       current.lambda - previous.lambda).finished());
+      for (const auto& det : checks) {
+        Node located;
+        if (!locate(previous, current, sigma_b, det, located)) continue;
+        SpecialPoint sp;
+        sp.type = det.type;
+        sp.observable = det.observable;
+        sp.branch = branch.id;
+        sp.stable_before = previous.point.stable;
+        sp.stable_after = current.point.stable;
+        if (det.type == SpecialPointType::torus && half && std::isfinite(located.tests.pair_angle) &&
+            std::abs(std::abs(located.tests.pair_angle) - std::numbers::pi / 2) < 1e-2)
+          sp.type = SpecialPointType::period_doubling;  // eig(DP) = +-i (methods.md 3)
+        if (det.type == SpecialPointType::extremum) {
+          const double v = located.point.measures.get(det.observable);
+          const bool maximum = std::abs(v) >= std::abs(previous.point.measures.get(det.observable)) &&
+                               std::abs(v) >= std::abs(current.point.measures.get(det.observable));
+          sp.note = std::string(maximum ? "maximum" : "minimum") + " of |" + det.observable + "|";
+        }
+        // Located to 1e-8 in the parameter, a point of the parabola lambda - lambda* ~ eps^2 of a
+        // pitchfork is within ~1e-4 of the symmetric set; a genuine asymmetric fold is O(1) away.
+        const double located_asymmetry = half ? 0.0 : asymmetry(*impl.system, located.point.u);
+        if (!half && det.type == SpecialPointType::zero && located_asymmetry < kSymmetricSet)
+          continue;  // an observable that vanishes on symmetric orbits, crossing zero at a pitchfork
+        if (!half && (det.type == SpecialPointType::fold || det.type == SpecialPointType::branch_point) &&
+            located_asymmetry < kSymmetricSet) {
+          // An asymmetric branch that folds onto the symmetric set meets the symmetric branch
+          // at its pitchfork: the branch is complete (beyond it lies the mirror image).
+          sp.note = "the branch meets the symmetric branch here (pitchfork)";
+        }
+        sp.point = located.point;
+        found.emplace_back(located.point.step, located);
+        specials.push_back(std::move(sp));
+      }
+    }
+    skip_detection = false;
+
+    // User points (AUTO's UZ): exact parameter values crossed by this step.
+    for (double value : settings.user_points) {
+      if ((value - previous.lambda) * (value - current.lambda) < 0.0) {
+        Node at;
+        if (!solve_at(previous, current, value, at)) continue;
+        SpecialPoint sp;
+        sp.type = SpecialPointType::user;
+        sp.branch = branch.id;
+        sp.stable_before = sp.stable_after = at.point.stable;
+        sp.point = at.point;
+        const double sigma = impl.weighted(previous.point.tangent)
+                                 .dot((Eigen::VectorXd(N + 1) << at.point.u - previous.point.u,
+                                       at.lambda - previous.lambda).finished());
+        found.emplace_back(sigma, at);
+        specials.push_back(std::move(sp));
+      }
+    }
+
+    // Store located points in arclength order, then the new point.
+    std::vector<size_t> order(found.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return found[a].first < found[b].first; });
+    bool stop_here = false;
+    double end_sigma = std::numeric_limits<double>::infinity();  // where the branch meets the symmetric one
+    for (size_t i = 0; i < specials.size(); ++i)
+      if (specials[i].note.find("meets the symmetric") != std::string::npos) end_sigma = std::min(end_sigma, found[i].first);
+    for (size_t i : order) {
+      SpecialPoint& sp = specials[i];
+      if (found[i].first > end_sigma || (found[i].first == end_sigma && sp.note.find("meets the symmetric") == std::string::npos))
+        continue;  // beyond the end of the branch
+      sp.label = next_label++;
+      sp.point.label = sp.label;
+      sp.point.label_type = to_string(sp.type);
+      sp.index = static_cast<int>(branch.points.size());
+      if (sp.note.find("meets the symmetric") != std::string::npos) {
+        // Not a special point of its own: the pitchfork is already on the symmetric branch.
+        sp.point.label_type = "end";
+        branch.points.push_back(sp.point);
+        stop_here = true;
+        branch.stop_reason = "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
+                             std::to_string(sp.point.p[impl.k]) + ")";
+        break;
+      }
+      branch.points.push_back(sp.point);
+      branch.special_points.push_back(sp);
+      report(found[i].second, step, ds, &branch.special_points.back(), false);
+    }
+    if (stop_here) break;
+
+    if (at_end) {
+      current.point.label = next_label++;
+      current.point.label_type = "end";
+    }
+    branch.points.push_back(current.point);
+    report(current, step, ds, nullptr, false);
+    if (at_end) break;
+
+    // Step control: grow after easy corrections, shrink after hard ones.
+    if (its <= 3) ds = std::min(ds * 1.5, settings.ds_max);
+    else if (its >= 6) ds = std::max(ds * 0.6, settings.ds_min);
+
+    tangent = current.point.tangent;
+    previous = std::move(current);
+
+    // Mesh adaptation: equidistribute the error estimate, keep NTST, re-solve the point.
+    if (settings.adapt_mesh_every > 0 && ++accepted_since_adapt >= settings.adapt_mesh_every) {
+      accepted_since_adapt = 0;
+      auto old_system = impl.system;
+      auto adapted = std::make_shared<CollocationSystem>(
+          impl.model, adapt_mesh(*old_system, previous.point.u, old_system->mesh().ntst()), old_system->symmetry());
+      Eigen::VectorXd uu = old_system->transfer(previous.point.u, *adapted);
+      Eigen::VectorXd tu = old_system->transfer(tangent.head(N), *adapted);
+      impl.use(adapted);
+      const int M = impl.N;
+      Eigen::VectorXd t(M + 1);
+      t << tu, tangent[N];
+      double ll = previous.lambda;
+      Eigen::VectorXd natural = Eigen::VectorXd::Zero(M + 1);
+      natural[M] = 1.0;
+      Eigen::VectorXd new_tangent;
+      if (impl.correct(uu, ll, natural, ll) >= 0 && impl.tangent(uu, ll, t, new_tangent)) {
+        previous = impl.make_node(uu, ll, new_tangent, previous.point.newton_iterations, previous.point.step);
+        tangent = new_tangent;
+      } else {
+        impl.use(old_system);  // keep the old mesh when the new one does not converge
+      }
+    }
+    if (step + 1 >= settings.max_points) branch.stop_reason = "reached the maximum number of points";
+  }
+  if (branch.stop_reason.empty()) branch.stop_reason = "reached the maximum number of points";
+  if (!branch.points.empty() && branch.points.back().label == 0) {
+    branch.points.back().label = next_label++;
+    branch.points.back().label_type = "end";
+  }
+  if (callback) {
+    StepReport r;
+    r.branch = branch.id;
+    r.finished = &branch;
+    callback(r);
+  }
+}
+
+Branch& ContinuationRun::trace(std::shared_ptr<const CollocationSystem> system, const Eigen::VectorXd& u0,
+                               int direction) {
+  Branch branch;
+  ContinuationSettings settings = settings_;
+  if (direction != 0) settings.direction = direction;
+  branch.id = static_cast<int>(branches_.size()) + 1;
+  branch.symmetry = system->symmetry();
+  branch.parameter = settings_.parameter;
+  impl_->use(std::move(system));
+  trace_branch(*impl_, settings, branch, u0, parameters_[free_index_], nullptr, next_label_, callback_,
+               settings_.interrupt, 0.0);
+  branches_.push_back(std::move(branch));
+  return branches_.back();
+}
+
+namespace {
+
+// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
+CollocationMesh doubled_mesh(const CollocationMesh& half) {
+  std::vector<double> points = half.points();
+  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
+  return CollocationMesh(points, half.ncol());
+}
+
+}  // namespace
+
+std::vector<int> ContinuationRun::switch_at(const SpecialPoint& pitchfork) {
+  if (pitchfork.type != SpecialPointType::pitchfork || !pitchfork.point.system ||
+      pitchfork.point.system->symmetry() != OrbitSymmetry::half_period)
+    throw Error("branch switching needs a pitchfork located on a symmetric (half-period) branch");
+  const double lambda = pitchfork.point.p[free_index_];
+
+  const auto& half = *pitchfork.point.system;
+  auto full = std::make_shared<CollocationSystem>(model_, doubled_mesh(half.mesh()), OrbitSymmetry::none);
+  const Eigen::VectorXd u_star = half.transfer(pitchfork.point.u, *full);
+  Impl& impl = *impl_;
+  impl.use(full);
+  impl.set_scale(lambda);
+  const int N = impl.N;
+
+  // Null vector of J_u (the symmetry-breaking direction) by two steps of inverse iteration on
+  // the naturally bordered Jacobian [J_u, J_lambda; e_N^T], singular along (phi, 0) only.
+  Eigen::VectorXd natural = Eigen::VectorXd::Zero(N + 1);
+  natural[N] = 1.0;
+  if (!impl.factorize(u_star, lambda, natural)) throw NumericalError("singular Jacobian at the pitchfork");
+  Eigen::VectorXd x = Eigen::VectorXd::Ones(N + 1);
+  for (int i = 0; i < N; ++i) x[i] = std::sin(1.0 + i);  // generic start vector
+  for (int it = 0; it < 3; ++it) {
+    x = impl.solver->solve(x);
+    x[N] = 0.0;
+    x /= impl.norm(x);
+  }
+  Branch* parent = nullptr;
+  for (auto& b : branches_)
+    if (b.id == pitchfork.branch) parent = &b;
+
+  // Criticality probe: one corrector step onto the new branch; the side it lands on, against
+  // the side where the symmetric orbit is unstable, tells super- from subcritical.
+  std::string criticality = "unknown";
+  {
+    Eigen::VectorXd uu = u_star + settings_.switch_step * x.head(N);
+    double ll = lambda;
+    const Eigen::VectorXd border = impl.weighted(x);
+    const double c = border.head(N).dot(u_star) + border[N] * lambda + settings_.switch_step;
+    if (impl.correct(uu, ll, border, c) >= 0 && pitchfork.stable_before && pitchfork.stable_after &&
+        *pitchfork.stable_before != *pitchfork.stable_after) {
+      // The symmetric orbit is unstable on the side of increasing arclength if stable_after is false.
+      const double before = parent ? parent->points[std::max(0, pitchfork.index - 1)].p[free_index_] : lambda;
+      const double unstable_side = *pitchfork.stable_after ? (before - lambda) : (lambda - before);
+      criticality = (ll - lambda) * unstable_side > 0 ? "supercritical" : "subcritical";
+    }
+  }
+  if (parent)
+    for (auto& sp : parent->special_points)
+      if (sp.label == pitchfork.label) {
+        sp.criticality = criticality;
+        sp.critical_vector = x.head(N);
+        sp.critical_system = full;
+      }
+
+  // An asymmetric branch that already ended on this pitchfork covers it.
+  for (const auto& b : branches_)
+    if (b.symmetry == OrbitSymmetry::none && !b.points.empty() &&
+        std::abs(b.points.back().p[free_index_] - lambda) < 1e-6 * std::max(1.0, std::abs(lambda)) &&
+        b.stop_reason.find("symmetric branch") != std::string::npos)
+      return {};
+
+  std::vector<int> ids;
+  for (int sign : {+1, -1}) {
+    Branch branch;
+    branch.id = static_cast<int>(branches_.size()) + 1;
+    branch.symmetry = OrbitSymmetry::none;
+    branch.parameter = settings_.parameter;
+    branch.parent = pitchfork.branch;
+    branch.parent_label = pitchfork.label;
+    impl.use(full);
+    const Eigen::VectorXd t = sign * x;
+    trace_branch(impl, settings_, branch, u_star, lambda, &t, next_label_, callback_, settings_.interrupt,
+                 settings_.switch_step);
+    ids.push_back(branch.id);
+    branches_.push_back(std::move(branch));
+  }
+  return ids;
+}
+
+}  // namespace swimcont

@@ -1,0 +1,109 @@
+// Pseudo-arclength continuation of periodic orbits of a forced ODE in one parameter
+// (Keller's method, as in AUTO-07p and BifurcationKit's `continuation`), with test functions
+// for folds, pitchforks, period doublings, tori and observable zeros and extrema, each
+// located to a tolerance, and user points sampled exactly (AUTO's UZ).
+//
+//   ContinuationSettings settings;            // what to follow, how far, what to detect
+//   settings.parameter = "omega"; settings.lower = 0.085; settings.upper = 10;
+//   ContinuationRun run(model, p0, settings);
+//   Branch& b = run.trace(system, u0);       // one branch from a converged orbit
+//   run.switch_at(b.special_points[0]);      // the two branches born at a pitchfork
+#pragma once
+
+#include "continuation/branch.hpp"
+#include "core/sparse_linear_solver.hpp"
+
+#include <atomic>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swimcont {
+
+struct ContinuationSettings {
+  // What to follow.
+  std::string parameter = "omega";
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  bool log_scale = false;  // continue in log(parameter): even steps over decades (parameter > 0)
+  int direction = +1;      // initial direction of the parameter
+  // Step control (arclength in the continuation norm).
+  double ds = 0.02;
+  double ds_min = 1e-6;
+  double ds_max = 0.5;
+  int max_points = 2000;   // per branch
+  // Newton corrector.
+  double newton_tolerance = 1e-10;
+  int newton_max_iterations = 8;
+  // Detection and location.
+  bool detect_bifurcations = true;
+  double locate_tolerance = 1e-8;      // in the parameter
+  double stability_tolerance = 1e-6;   // |mu| <= 1 + this counts as stable
+  std::vector<std::string> zero_observables;      // e.g. d, delta_theta
+  std::vector<std::string> extremum_observables;  // e.g. d, V_bar
+  std::vector<double> user_points;                // parameter values sampled exactly
+  // Mesh.
+  int adapt_mesh_every = 0;  // accepted steps between mesh adaptations; 0: never
+  // Linear algebra.
+  std::string linear_solver = "klu";
+  // Branch switching: the size of the first step onto a new branch.
+  double switch_step = 0.05;
+  // Set by a signal handler: the run stops after the current step.
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+// One line of progress, after each accepted step.
+struct StepReport {
+  int branch = 0;
+  int step = 0;
+  double parameter = 0.0;
+  double norm = 0.0;
+  double ds = 0.0;
+  int newton_iterations = 0;
+  double max_multiplier = 0.0;
+  bool stable = false;
+  const SpecialPoint* special = nullptr;  // set when this report announces a located special point
+  const Branch* finished = nullptr;       // set once when a branch ends
+};
+using StepCallback = std::function<void(const StepReport&)>;
+
+class ContinuationRun {
+ public:
+  ContinuationRun(const Model& model, Eigen::VectorXd parameters, ContinuationSettings settings,
+                  StepCallback callback = {});
+  ~ContinuationRun();
+
+  // Traces a branch from the orbit u0 of `system` (corrected first at the start parameter),
+  // with the parameter initially increasing (direction +1) or decreasing (-1); 0: settings.direction.
+  Branch& trace(std::shared_ptr<const CollocationSystem> system, const Eigen::VectorXd& u0, int direction = 0);
+  // Traces the two full-period branches born at a symmetry-breaking pitchfork of a symmetric
+  // branch (methods.md 4); returns their ids (none when an earlier branch already covers it).
+  std::vector<int> switch_at(const SpecialPoint& pitchfork);
+
+  const std::vector<Branch>& branches() const { return branches_; }
+  std::vector<Branch>& branches() { return branches_; }
+  const ContinuationSettings& settings() const { return settings_; }
+  int free_parameter() const { return free_index_; }
+  bool interrupted() const;
+
+  struct Impl;  // linear-algebra workspace and the corrector (continuation.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+  const Model& model_;
+  Eigen::VectorXd parameters_;
+  ContinuationSettings settings_;
+  StepCallback callback_;
+  int free_index_ = 0;
+  std::vector<Branch> branches_;
+  int next_label_ = 1;
+};
+
+// L2 norm over the period of an orbit, sqrt(integral |z|^2 ds): the "norm" of progress lines.
+double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u);
+// Relative distance of a full-period orbit from the symmetric set z(s + 1/2) = S z(s).
+double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u);
+
+}  // namespace swimcont

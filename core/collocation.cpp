@@ -1,0 +1,501 @@
+#include "core/collocation.hpp"
+
+#include "core/errors.hpp"
+#include "core/sparse_linear_solver.hpp"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace swimcont {
+
+CollocationSystem::CollocationSystem(const Model& model, CollocationMesh mesh, OrbitSymmetry symmetry)
+    : model_(&model), mesh_(std::move(mesh)), symmetry_(symmetry) {
+  n_ = model.state_dimension();
+  parameter_count_ = model.parameter_count();
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  size_ = n_ * ntst * ncol;
+  boundary_sign_ = Eigen::VectorXd::Ones(n_);
+  if (symmetry_ == OrbitSymmetry::half_period) {
+    if (!model.symmetry_sign())
+      throw Error("model '" + model.name() + "' declares no symmetry: a half-period (symmetric) orbit is undefined");
+    boundary_sign_ = *model.symmetry_sign();
+    if (std::abs(mesh_.span() - 0.5) > 1e-14)
+      throw Error("a half-period orbit needs a mesh on [0, 1/2] (got span " + std::to_string(mesh_.span()) + ")");
+  } else if (std::abs(mesh_.span() - 1.0) > 1e-14) {
+    throw Error("a full-period orbit needs a mesh on [0, 1] (got span " + std::to_string(mesh_.span()) + ")");
+  }
+
+  // Inner-product weights: exact quadrature of the piecewise interpolant; the end node of
+  // interval j is node 0 of interval j + 1 (for the last one, B z(0), and B is a signature).
+  weights_ = Eigen::VectorXd::Zero(size_);
+  const Eigen::VectorXd& w = mesh_.node_quadrature_weights();
+  for (int j = 0; j < ntst; ++j) {
+    const double h = mesh_.width(j);
+    for (int l = 0; l < ncol; ++l) weights_.segment(n_ * (j * ncol + l), n_).array() += h * w[l];
+    const int next = (j + 1 < ntst) ? j + 1 : 0;
+    weights_.segment(n_ * next * ncol, n_).array() += h * w[ncol];
+  }
+
+  // The unbordered sparsity pattern: column of node (j, l), component k, has the n * ncol rows
+  // of every interval whose equations use that node (dense n x n blocks; the model's f_z is
+  // treated as dense). Node (j, 0) is used by interval j and, as its right end, by interval
+  // j - 1 (interval ntst - 1 for j = 0; the same interval when ntst = 1).
+  column_start_.assign(size_ + 1, 0);
+  row_index_.clear();
+  row_index_.reserve(static_cast<size_t>(size_) * n_ * (ncol + 1));
+  const int block_rows = n_ * ncol;
+  for (int j = 0; j < ntst; ++j) {
+    for (int l = 0; l < ncol; ++l) {
+      std::vector<int> intervals{j};
+      if (l == 0 && ntst > 1) intervals.push_back(j == 0 ? ntst - 1 : j - 1);
+      std::sort(intervals.begin(), intervals.end());
+      for (int k = 0; k < n_; ++k) {
+        const int col = n_ * (j * ncol + l) + k;
+        for (int interval : intervals)
+          for (int r = 0; r < block_rows; ++r) row_index_.push_back(interval * block_rows + r);
+        column_start_[col + 1] = static_cast<int>(row_index_.size());
+      }
+    }
+  }
+  // Block positions: the rows of interval j start inside column col at the offset of its slot.
+  value_positions_.assign(static_cast<size_t>(ntst) * (ncol + 1) * n_, 0);
+  for (int j = 0; j < ntst; ++j) {
+    for (int l = 0; l <= ncol; ++l) {
+      const int node_interval = (l == ncol) ? (j + 1 < ntst ? j + 1 : 0) : j;
+      const int node_l = (l == ncol) ? 0 : l;
+      for (int k = 0; k < n_; ++k) {
+        const int col = n_ * (node_interval * ncol + node_l) + k;
+        const int first_row = j * block_rows;
+        const auto begin = row_index_.begin() + column_start_[col];
+        const auto end = row_index_.begin() + column_start_[col + 1];
+        const auto it = std::lower_bound(begin, end, first_row);
+        value_positions_[(j * (ncol + 1) + l) * n_ + k] = static_cast<int>(it - row_index_.begin());
+      }
+    }
+  }
+
+  z_work_.resize(n_);
+  dz_work_.resize(n_);
+  f_work_.resize(n_);
+  ft_work_.resize(n_);
+  wrapped_work_.resize(n_);
+  fz_work_.resize(n_, n_);
+  fp_work_.resize(n_, parameter_count_);
+}
+
+const double* CollocationSystem::node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const {
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  if (l < ncol) return u.data() + n_ * (j * ncol + l);
+  if (j + 1 < ntst) return u.data() + n_ * (j + 1) * ncol;
+  for (int i = 0; i < n_; ++i) wrapped[i] = boundary_sign_[i] * u[i];
+  return wrapped;
+}
+
+void CollocationSystem::residual(const Eigen::VectorXd& u, const Eigen::VectorXd& p, Eigen::VectorXd& r) const {
+  if (u.size() != size_) throw Error("collocation residual: u has the wrong length");
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  const double period = model_->period(p);
+  const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
+  const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
+  const Eigen::VectorXd& gauss = mesh_.gauss_points();
+  r.resize(size_);
+  for (int j = 0; j < ntst; ++j) {
+    const double h = mesh_.width(j), s0 = mesh_.points()[j];
+    for (int c = 0; c < ncol; ++c) {
+      z_work_.setZero();
+      dz_work_.setZero();
+      for (int l = 0; l <= ncol; ++l) {
+        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u, j, l, wrapped_work_.data()), n_);
+        z_work_.noalias() += L(c, l) * node;
+        dz_work_.noalias() += D(c, l) * node;
+      }
+      const double s = s0 + h * gauss[c];
+      model_->rhs(period * s, z_work_.data(), p.data(), f_work_.data());
+      r.segment(n_ * (j * ncol + c), n_) = dz_work_ - (h * period) * f_work_;
+    }
+  }
+}
+
+bool CollocationSystem::has_pattern(bool bordered, const Eigen::SparseMatrix<double>& matrix) const {
+  const int dim = bordered ? size_ + 1 : size_;
+  const long nnz = static_cast<long>(column_start_.back()) + (bordered ? 2L * size_ + 1 : 0L);
+  if (matrix.rows() != dim || matrix.cols() != dim || !matrix.isCompressed() || matrix.nonZeros() != nnz) return false;
+  // A cheap spot check of the column starts (the full pattern is this system's by construction).
+  const int* outer = matrix.outerIndexPtr();
+  const int shift = bordered ? 1 : 0;
+  return outer[1] == column_start_[1] + shift && outer[size_] == column_start_[size_] + shift * size_;
+}
+
+void CollocationSystem::build_pattern(bool bordered, Eigen::SparseMatrix<double>& matrix) const {
+  const int dim = bordered ? size_ + 1 : size_;
+  const int nnz = column_start_.back() + (bordered ? 2 * size_ + 1 : 0);
+  matrix.resize(dim, dim);
+  matrix.resizeNonZeros(nnz);
+  int* outer = matrix.outerIndexPtr();
+  int* inner = matrix.innerIndexPtr();
+  int pos = 0;
+  for (int col = 0; col < size_; ++col) {
+    outer[col] = pos;
+    for (int q = column_start_[col]; q < column_start_[col + 1]; ++q) inner[pos++] = row_index_[q];
+    if (bordered) inner[pos++] = size_;
+  }
+  if (bordered) {
+    outer[size_] = pos;
+    for (int row = 0; row <= size_; ++row) inner[pos++] = row;
+  }
+  outer[dim] = pos;
+  std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
+}
+
+void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorXd& p, int free_parameter,
+                                  const Eigen::VectorXd* border_row, Eigen::SparseMatrix<double>& jacobian,
+                                  Eigen::VectorXd& residual) const {
+  if (u.size() != size_) throw Error("collocation linearise: u has the wrong length");
+  const bool bordered = free_parameter >= 0;
+  if (bordered && free_parameter >= parameter_count_)
+    throw Error("collocation linearise: free parameter index out of range");
+  if (bordered && border_row && border_row->size() != size_ + 1)
+    throw Error("collocation linearise: the border row must have length size + 1");
+  if (!has_pattern(bordered, jacobian)) build_pattern(bordered, jacobian);
+  double* values = jacobian.valuePtr();
+  // Zero first: with ntst = 1 two blocks share positions and are summed.
+  std::fill(values, values + jacobian.nonZeros(), 0.0);
+
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  const int omega_index = model_->frequency_parameter();
+  const double omega = p[omega_index];
+  const double period = model_->period(p);
+  const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
+  const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
+  const Eigen::VectorXd& gauss = mesh_.gauss_points();
+  residual.resize(size_);
+  double* border_column = bordered ? values + jacobian.outerIndexPtr()[size_] : nullptr;
+
+  for (int j = 0; j < ntst; ++j) {
+    const double h = mesh_.width(j), s0 = mesh_.points()[j];
+    const double scale = h * period;
+    for (int c = 0; c < ncol; ++c) {
+      z_work_.setZero();
+      dz_work_.setZero();
+      for (int l = 0; l <= ncol; ++l) {
+        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u, j, l, wrapped_work_.data()), n_);
+        z_work_.noalias() += L(c, l) * node;
+        dz_work_.noalias() += D(c, l) * node;
+      }
+      const double s = s0 + h * gauss[c];
+      const double t = period * s;
+      const int row0 = n_ * (j * ncol + c);
+      // One plugin call for f, f_z and, when bordered, f_p (and f_t for omega).
+      model_->evaluate(t, z_work_.data(), p.data(), f_work_.data(), fz_work_.data(),
+                       bordered ? fp_work_.data() : nullptr,
+                       bordered && free_parameter == omega_index ? ft_work_.data() : nullptr);
+      residual.segment(row0, n_) = dz_work_ - scale * f_work_;
+
+      // Block (c, l) = D(c, l) I - h T L(c, l) f_z, times B for the wrapped end node.
+      for (int l = 0; l <= ncol; ++l) {
+        const bool wraps = (l == ncol && j + 1 == ntst);
+        const double d = D(c, l), b = scale * L(c, l);
+        for (int k = 0; k < n_; ++k) {
+          const int col = (l == ncol) ? n_ * ((j + 1 < ntst ? j + 1 : 0) * ncol) + k : n_ * (j * ncol + l) + k;
+          const int base = value_positions_[(j * (ncol + 1) + l) * n_ + k] + c * n_ + (bordered ? col : 0);
+          const double sign = wraps ? boundary_sign_[k] : 1.0;
+          for (int i = 0; i < n_; ++i) values[base + i] += sign * ((i == k ? d : 0.0) - b * fz_work_(i, k));
+        }
+      }
+
+      if (bordered) {
+        // dr/dp_k at fixed s. For omega: T = 2 pi / omega and t = T s move too (dT/domega = -T/omega).
+        if (free_parameter == omega_index) {
+          for (int i = 0; i < n_; ++i)
+            border_column[row0 + i] = scale / omega * (f_work_[i] + t * ft_work_[i]) - scale * fp_work_(i, free_parameter);
+        } else {
+          for (int i = 0; i < n_; ++i) border_column[row0 + i] = -scale * fp_work_(i, free_parameter);
+        }
+      }
+    }
+  }
+
+  if (bordered && border_row) {
+    const int* outer = jacobian.outerIndexPtr();
+    // Row `size` is the last entry of each column.
+    for (int col = 0; col < size_; ++col) values[outer[col + 1] - 1] = (*border_row)[col];
+    values[outer[size_ + 1] - 1] = (*border_row)[size_];
+  }
+}
+
+Eigen::MatrixXd CollocationSystem::parameter_derivatives(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const {
+  if (u.size() != size_) throw Error("collocation parameter_derivatives: u has the wrong length");
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  const int omega_index = model_->frequency_parameter();
+  const double omega = p[omega_index];
+  const double period = model_->period(p);
+  const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
+  const Eigen::VectorXd& gauss = mesh_.gauss_points();
+  Eigen::MatrixXd result(size_, parameter_count_);
+  for (int j = 0; j < ntst; ++j) {
+    const double h = mesh_.width(j), s0 = mesh_.points()[j];
+    const double scale = h * period;
+    for (int c = 0; c < ncol; ++c) {
+      z_work_.setZero();
+      for (int l = 0; l <= ncol; ++l)
+        z_work_.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped_work_.data()), n_);
+      const double t = period * (s0 + h * gauss[c]);
+      const int row0 = n_ * (j * ncol + c);
+      model_->evaluate(t, z_work_.data(), p.data(), f_work_.data(), nullptr, fp_work_.data(), ft_work_.data());
+      result.middleRows(row0, n_) = -scale * fp_work_;
+      result.block(row0, omega_index, n_, 1) += scale / omega * (f_work_ + t * ft_work_);
+    }
+  }
+  return result;
+}
+
+Eigen::MatrixXd CollocationSystem::condense(
+    const std::function<void(int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const {
+  const int ntst = mesh_.ntst(), m = n_ * mesh_.ncol();
+  // Linearised equations of interval j: A_left dz_{j,0} + A_right (dz_{j,1}, ..., dz_{j,ncol}) = 0.
+  // Eliminating the interior nodes leaves dz_{j,ncol} = T_j dz_{j,0} (methods.md 2); the
+  // right end here is z itself at the interval end (the identification with B z(0) is not used).
+  Eigen::MatrixXd a_left(m, n_), a_right(m, m), eliminated(m, n_), next(n_, n_);
+  Eigen::MatrixXd product = Eigen::MatrixXd::Identity(n_, n_);
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(m);
+  for (int j = 0; j < ntst; ++j) {
+    blocks(j, a_left, a_right);
+    lu.compute(a_right);
+    eliminated = lu.solve(a_left);
+    next.noalias() = -eliminated.bottomRows(n_) * product;  // T_j times the product so far
+    product.swap(next);
+  }
+  if (symmetry_ == OrbitSymmetry::half_period) product = boundary_sign_.asDiagonal() * product;
+  return product;
+}
+
+Eigen::MatrixXd CollocationSystem::period_map_jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const {
+  if (u.size() != size_) throw Error("collocation period_map_jacobian: u has the wrong length");
+  const int ncol = mesh_.ncol();
+  const double period = model_->period(p);
+  const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
+  const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
+  const Eigen::VectorXd& gauss = mesh_.gauss_points();
+  return condense([&](int j, Eigen::MatrixXd& a_left, Eigen::MatrixXd& a_right) {
+    const double h = mesh_.width(j), s0 = mesh_.points()[j];
+    const double scale = h * period;
+    for (int c = 0; c < ncol; ++c) {
+      z_work_.setZero();
+      for (int l = 0; l <= ncol; ++l)
+        z_work_.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped_work_.data()), n_);
+      const double t = period * (s0 + h * gauss[c]);
+      model_->jacobian_state(t, z_work_.data(), p.data(), fz_work_.data());
+      for (int l = 0; l <= ncol; ++l) {
+        Eigen::Block<Eigen::MatrixXd> block =
+            l == 0 ? a_left.block(c * n_, 0, n_, n_) : a_right.block(c * n_, (l - 1) * n_, n_, n_);
+        block = -scale * L(c, l) * fz_work_;
+        block.diagonal().array() += D(c, l);
+      }
+    }
+  });
+}
+
+Eigen::MatrixXd CollocationSystem::period_map_jacobian(const Eigen::SparseMatrix<double>& jacobian) const {
+  if (mesh_.ntst() < 2) throw Error("period_map_jacobian from a Jacobian needs NTST >= 2");
+  const bool bordered = jacobian.rows() == size_ + 1;
+  if (!has_pattern(bordered, jacobian))
+    throw Error("period_map_jacobian: the matrix is not a Jacobian assembled by this system's linearise");
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  const double* values = jacobian.valuePtr();
+  return condense([&](int j, Eigen::MatrixXd& a_left, Eigen::MatrixXd& a_right) {
+    for (int l = 0; l <= ncol; ++l) {
+      const bool wraps = (l == ncol && j + 1 == ntst);
+      for (int k = 0; k < n_; ++k) {
+        const int col = (l == ncol) ? n_ * ((j + 1 < ntst ? j + 1 : 0) * ncol) + k : n_ * (j * ncol + l) + k;
+        const int base = value_positions_[(j * (ncol + 1) + l) * n_ + k] + (bordered ? col : 0);
+        // The wrapped end node's block was stored times B (a signature: B^2 = I).
+        const double sign = wraps ? boundary_sign_[k] : 1.0;
+        for (int c = 0; c < ncol; ++c)
+          for (int i = 0; i < n_; ++i) {
+            const double v = sign * values[base + c * n_ + i];
+            if (l == 0)
+              a_left(c * n_ + i, k) = v;
+            else
+              a_right(c * n_ + i, (l - 1) * n_ + k) = v;
+          }
+      }
+    }
+  });
+}
+
+namespace {
+// s reduced to [0, 1) by periodicity, and for half_period to [0, 1/2) with a flag for the image half.
+double reduce_time(double s, double span, bool& image) {
+  double r = s - std::floor(s);
+  image = false;
+  if (span < 1.0 && r >= span) {
+    r -= span;
+    image = true;
+  }
+  return r;
+}
+}  // namespace
+
+Eigen::VectorXd CollocationSystem::evaluate(const Eigen::VectorXd& u, double s) const {
+  if (u.size() != size_) throw Error("collocation evaluate: u has the wrong length");
+  bool image = false;
+  const double r = reduce_time(s, mesh_.span(), image);
+  double sigma = 0.0;
+  const int j = mesh_.locate(r, sigma);
+  const Eigen::VectorXd b = mesh_.basis(sigma);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(n_), wrapped(n_);
+  for (int l = 0; l <= mesh_.ncol(); ++l) z += b[l] * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped.data()), n_);
+  if (image) z.array() *= boundary_sign_.array();
+  return z;
+}
+
+Eigen::VectorXd CollocationSystem::evaluate_derivative(const Eigen::VectorXd& u, double s) const {
+  if (u.size() != size_) throw Error("collocation evaluate_derivative: u has the wrong length");
+  bool image = false;
+  const double r = reduce_time(s, mesh_.span(), image);
+  double sigma = 0.0;
+  const int j = mesh_.locate(r, sigma);
+  const Eigen::VectorXd b = mesh_.basis_derivative(sigma) / mesh_.width(j);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(n_), wrapped(n_);
+  for (int l = 0; l <= mesh_.ncol(); ++l) z += b[l] * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped.data()), n_);
+  if (image) z.array() *= boundary_sign_.array();
+  return z;
+}
+
+Eigen::VectorXd CollocationSystem::discretise(const std::function<Eigen::VectorXd(double)>& z_of_s) const {
+  Eigen::VectorXd u(size_);
+  const std::vector<double> times = node_times();
+  for (size_t q = 0; q < times.size(); ++q) {
+    const Eigen::VectorXd z = z_of_s(times[q]);
+    if (z.size() != n_) throw Error("collocation discretise: the function returns a vector of the wrong length");
+    u.segment(n_ * static_cast<int>(q), n_) = z;
+  }
+  return u;
+}
+
+Eigen::VectorXd CollocationSystem::transfer(const Eigen::VectorXd& u, const CollocationSystem& target) const {
+  if (target.state_dimension() != n_) throw Error("collocation transfer: the state dimensions differ");
+  return target.discretise([&](double s) { return evaluate(u, s); });
+}
+
+std::vector<double> CollocationSystem::node_times() const {
+  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  std::vector<double> times;
+  times.reserve(static_cast<size_t>(ntst) * ncol);
+  for (int j = 0; j < ntst; ++j)
+    for (int l = 0; l < ncol; ++l) times.push_back(mesh_.points()[j] + mesh_.width(j) * mesh_.nodes()[l]);
+  return times;
+}
+
+CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorXd& u, int ntst) {
+  const CollocationMesh& mesh = system.mesh();
+  const int old_ntst = mesh.ntst(), ncol = mesh.ncol(), n = system.state_dimension();
+  if (ntst < 1) throw Error("adapt_mesh: NTST must be at least 1");
+  if (u.size() != system.size()) throw Error("adapt_mesh: u has the wrong length");
+  // d^ncol/dsigma^ncol of the Lagrange polynomial of node l: ncol! / prod_{m != l} (x_l - x_m).
+  const Eigen::VectorXd& x = mesh.nodes();
+  Eigen::VectorXd coefficient(ncol + 1);
+  double factorial = 1.0;
+  for (int k = 2; k <= ncol; ++k) factorial *= k;
+  for (int l = 0; l <= ncol; ++l) {
+    double prod = 1.0;
+    for (int m = 0; m <= ncol; ++m)
+      if (m != l) prod *= x[l] - x[m];
+    coefficient[l] = factorial / prod;
+  }
+  const Eigen::VectorXd sign = system.symmetry() == OrbitSymmetry::half_period ? *system.model().symmetry_sign()
+                                                                               : Eigen::VectorXd::Ones(n);
+  auto node = [&](int j, int l) -> Eigen::VectorXd {
+    if (l < ncol) return u.segment(n * (j * ncol + l), n);
+    if (j + 1 < old_ntst) return u.segment(n * (j + 1) * ncol, n);
+    return sign.cwiseProduct(u.head(n));
+  };
+  // The NCOL-th derivative in s, constant on each interval.
+  Eigen::MatrixXd derivative(n, old_ntst);
+  for (int j = 0; j < old_ntst; ++j) {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(n);
+    for (int l = 0; l <= ncol; ++l) d += coefficient[l] * node(j, l);
+    derivative.col(j) = d / std::pow(mesh.width(j), ncol);
+  }
+  // Jump at the right end of interval j, divided by the distance of the interval midpoints:
+  // an estimate of z^(ncol+1) there. Past the span the orbit continues as B z (s - span).
+  Eigen::VectorXd jump(old_ntst);
+  for (int j = 0; j < old_ntst; ++j) {
+    const bool last = (j + 1 == old_ntst);
+    const Eigen::VectorXd next = last ? Eigen::VectorXd(sign.cwiseProduct(derivative.col(0))) : Eigen::VectorXd(derivative.col(j + 1));
+    const double next_width = mesh.width(last ? 0 : j + 1);
+    jump[j] = (next - derivative.col(j)).norm() / (0.5 * (mesh.width(j) + next_width));
+  }
+  // Estimate per interval from the jumps at its two ends, smoothed once with weights
+  // (1/4, 1/2, 1/4) over the neighbours (periodically). The derivative of the collocation
+  // polynomial is only O(h) accurate, the same order as the jump it feeds, so on a mesh that
+  // is already non-uniform the raw estimate is noisy; without the smoothing, repeated
+  // adaptation drifts to worse meshes (measured on strongly forced Duffing orbits: one
+  // smoothing pass keeps the error after 1..8 passes at 5-10x below the uniform mesh's).
+  Eigen::VectorXd raw(old_ntst), density(old_ntst);
+  auto wrap = [&](int j) { return (j + old_ntst) % old_ntst; };
+  for (int j = 0; j < old_ntst; ++j) raw[j] = 0.5 * (jump[wrap(j - 1)] + jump[j]);
+  for (int j = 0; j < old_ntst; ++j) {
+    const double smoothed = 0.25 * raw[wrap(j - 1)] + 0.5 * raw[j] + 0.25 * raw[wrap(j + 1)];
+    density[j] = std::pow(smoothed, 1.0 / (ncol + 1));
+  }
+  const double span = mesh.span();
+  double mean = 0.0;
+  for (int j = 0; j < old_ntst; ++j) mean += density[j] * mesh.width(j);
+  mean /= span;
+  if (!(mean > 0.0) || !std::isfinite(mean)) return CollocationMesh(ntst, ncol, span);
+  // A floor keeps intervals where the estimate vanishes (by chance) from growing without bound.
+  const double floor = 1e-3 * mean;
+  std::vector<double> cumulative(old_ntst + 1, 0.0);
+  for (int j = 0; j < old_ntst; ++j) cumulative[j + 1] = cumulative[j] + mesh.width(j) * std::max(density[j], floor);
+  const double total = cumulative.back();
+  std::vector<double> points(ntst + 1);
+  points[0] = 0.0;
+  points[ntst] = span;
+  int j = 0;
+  for (int k = 1; k < ntst; ++k) {
+    const double target = total * k / ntst;
+    while (j + 1 < old_ntst && cumulative[j + 1] < target) ++j;
+    const double fraction = (target - cumulative[j]) / (cumulative[j + 1] - cumulative[j]);
+    points[k] = mesh.points()[j] + mesh.width(j) * std::clamp(fraction, 0.0, 1.0);
+  }
+  for (int k = 1; k <= ntst; ++k)
+    if (!(points[k] > points[k - 1])) return CollocationMesh(ntst, ncol, span);  // degenerate estimate
+  return CollocationMesh(std::move(points), ncol);
+}
+
+NewtonReport solve_collocation(const CollocationSystem& system, const Eigen::VectorXd& p, Eigen::VectorXd& u,
+                               const NewtonOptions& options) {
+  auto solver = make_sparse_linear_solver(options.linear_solver);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual, update;
+  NewtonReport report;
+  bool analysed = false;
+  for (int it = 0; it <= options.max_iterations; ++it) {
+    system.linearise(u, p, -1, nullptr, jacobian, residual);
+    report.residual_norm = residual.lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(report.residual_norm)) return report;
+    if (it > 0 && report.update_norm <= options.tolerance && report.residual_norm <= options.tolerance) {
+      report.converged = true;
+      return report;
+    }
+    if (it == options.max_iterations) break;
+    if (!analysed) {
+      solver->analyze(jacobian);  // the pattern is fixed for this mesh: analyse once
+      analysed = true;
+    }
+    solver->factorize(jacobian);
+    update = solver->solve(-residual);
+    report.update_norm = update.lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(report.update_norm)) return report;
+    u += update;
+    report.iterations = it + 1;
+  }
+  return report;
+}
+
+}  // namespace swimcont

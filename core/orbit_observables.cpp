@@ -1,0 +1,230 @@
+#include "core/orbit_observables.hpp"
+
+#include "core/errors.hpp"
+
+#include <cmath>
+#include <algorithm>
+#include <complex>
+#include <limits>
+#include <numbers>
+
+namespace swimcont {
+
+double OrbitMeasures::get(std::string_view name) const {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return values[i];
+  throw Error("unknown orbit measure '" + std::string(name) + "'");
+}
+
+bool OrbitMeasures::has(std::string_view name) const {
+  for (const auto& n : names)
+    if (n == name) return true;
+  return false;
+}
+
+std::vector<std::string> orbit_measure_names(const Model& model) {
+  std::vector<std::string> names{"period"};
+  const bool locomotion = model.body_velocity_observable() >= 0;
+  if (locomotion)
+    for (const char* n : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"}) names.emplace_back(n);
+  for (const auto& s : model.state_names()) names.push_back("mean_" + s);
+  for (const auto& s : model.state_names()) names.push_back("amplitude_" + s);
+  if (model.state_dimension() >= 2) names.emplace_back("phase_difference");
+  for (int i = 0; i < model.observable_count(); ++i) {
+    const int b = model.body_velocity_observable();
+    if (locomotion && i >= b && i < b + 3) continue;
+    names.push_back("mean_" + model.observables()[i].name);
+  }
+  return names;
+}
+
+namespace {
+
+// Coefficients a(c, m) = integral_0^{sigma_c} l_m(sigma) d sigma of the Lagrange basis on the
+// Gauss points: the Butcher matrix of the Gauss-Legendre method, used to integrate a
+// quadrature along the orbit at the collocation points.
+Eigen::MatrixXd gauss_integration_matrix(const Eigen::VectorXd& gauss, const Eigen::VectorXd& weights) {
+  const int m = static_cast<int>(gauss.size());
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m, m);
+  for (int c = 0; c < m; ++c)
+    for (int q = 0; q < m; ++q) {
+      const double x = gauss[c] * gauss[q];  // quadrature node of [0, sigma_c]
+      for (int k = 0; k < m; ++k) {
+        double l = 1.0;
+        for (int r = 0; r < m; ++r)
+          if (r != k) l *= (x - gauss[r]) / (gauss[k] - gauss[r]);
+        a(c, k) += gauss[c] * weights[q] * l;
+      }
+    }
+  return a;
+}
+
+// Node l of interval j as a vector (the end node of the last interval is B z(0)).
+Eigen::VectorXd node_value(const CollocationSystem& system, const Eigen::VectorXd& u, int j, int l,
+                           const Eigen::VectorXd& boundary) {
+  const int n = system.state_dimension(), ncol = system.mesh().ncol(), ntst = system.mesh().ntst();
+  if (l < ncol) return u.segment(n * (j * ncol + l), n);
+  if (j + 1 < ntst) return u.segment(n * (j + 1) * ncol, n);
+  return boundary.cwiseProduct(u.head(n));
+}
+
+// Range of each component of the piecewise polynomial over the span: sampled, then refined
+// by bisection on the derivative in the intervals holding the sampled extrema.
+void component_range(const CollocationSystem& system, const Eigen::VectorXd& u, Eigen::VectorXd& lo,
+                     Eigen::VectorXd& hi) {
+  const CollocationMesh& mesh = system.mesh();
+  const int n = system.state_dimension();
+  const int samples = 2 * mesh.ncol();
+  lo = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  hi = -lo;
+  std::vector<double> s_lo(n, 0.0), s_hi(n, 0.0);
+  for (int j = 0; j < mesh.ntst(); ++j)
+    for (int k = 0; k <= samples; ++k) {
+      const double s = mesh.points()[j] + mesh.width(j) * k / samples;
+      const Eigen::VectorXd z = system.evaluate(u, s);
+      for (int i = 0; i < n; ++i) {
+        if (z[i] < lo[i]) lo[i] = z[i], s_lo[i] = s;
+        if (z[i] > hi[i]) hi[i] = z[i], s_hi[i] = s;
+      }
+    }
+  // Refine: the extremum lies within one sample spacing of the best sample.
+  auto refine = [&](int i, double s0, bool maximum) {
+    double best = system.evaluate(u, s0)[i];
+    for (int side : {-1, +1}) {
+      double sigma = 0.0;
+      const double h = mesh.width(mesh.locate(std::clamp(s0, 0.0, mesh.span()), sigma));
+      double a = s0, b = s0 + side * h / samples;
+      if (b < 0.0 || b > mesh.span()) continue;
+      double da = system.evaluate_derivative(u, a)[i], db = system.evaluate_derivative(u, b)[i];
+      if ((da > 0) == (db > 0)) continue;
+      for (int it = 0; it < 40; ++it) {
+        const double m = 0.5 * (a + b);
+        const double dm = system.evaluate_derivative(u, m)[i];
+        if ((dm > 0) == (da > 0)) a = m, da = dm;
+        else b = m, db = dm;
+      }
+      const double v = system.evaluate(u, 0.5 * (a + b))[i];
+      best = maximum ? std::max(best, v) : std::min(best, v);
+    }
+    return best;
+  };
+  for (int i = 0; i < n; ++i) {
+    lo[i] = refine(i, s_lo[i], false);
+    hi[i] = refine(i, s_hi[i], true);
+  }
+  if (system.symmetry() == OrbitSymmetry::half_period) {
+    const Eigen::VectorXd& sign = *system.model().symmetry_sign();
+    for (int i = 0; i < n; ++i)
+      if (sign[i] < 0) {
+        const double l = lo[i], h = hi[i];
+        lo[i] = std::min(l, -h);
+        hi[i] = std::max(h, -l);
+      }
+  }
+}
+
+}  // namespace
+
+OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p,
+                            bool with_amplitudes) {
+  const Model& model = system.model();
+  const CollocationMesh& mesh = system.mesh();
+  const int n = model.state_dimension();
+  const int ng = model.observable_count();
+  const int ncol = mesh.ncol();
+  const double T = model.period(p);
+  const bool half = system.symmetry() == OrbitSymmetry::half_period;
+  const Eigen::VectorXd sign = half ? *model.symmetry_sign() : Eigen::VectorXd::Ones(n);
+  const int b = model.body_velocity_observable();
+  const bool locomotion = b >= 0;
+
+  const Eigen::VectorXd& gauss = mesh.gauss_points();
+  const Eigen::VectorXd& gw = mesh.gauss_weights();
+  const Eigen::MatrixXd A = gauss_integration_matrix(gauss, gw);
+
+  // Accumulators over the full period (both halves of a symmetric orbit).
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd obs_mean = Eigen::VectorXd::Zero(ng);
+  Eigen::VectorXcd harmonic = Eigen::VectorXcd::Zero(n);
+  double theta = 0.0, theta_integral = 0.0, x = 0.0, y = 0.0;
+  Eigen::VectorXd g(ng), z(n), rate(ncol), theta_c(ncol);
+  const Eigen::MatrixXd& basis = mesh.basis_at_gauss();  // (gauss point, node)
+  std::vector<Eigen::VectorXd> nodes(ncol + 1);
+  std::vector<Eigen::VectorXd> vel(ncol, Eigen::VectorXd(2));
+  const int halves = half ? 2 : 1;
+  for (int h = 0; h < halves; ++h) {
+    for (int j = 0; j < mesh.ntst(); ++j) {
+      const double width = mesh.width(j);
+      for (int l = 0; l <= ncol; ++l) nodes[l] = node_value(system, u, j, l, sign);
+      for (int c = 0; c < ncol; ++c) {
+        const double s_local = mesh.points()[j] + width * gauss[c];
+        z.setZero();
+        for (int l = 0; l <= ncol; ++l) z += basis(c, l) * nodes[l];
+        if (h == 1) z = sign.cwiseProduct(z);
+        const double s = s_local + 0.5 * h;
+        const double t = T * s;
+        model.observables(t, z.data(), p.data(), g.data());
+        const double w = width * gw[c];
+        mean += w * z;
+        obs_mean += w * g;
+        harmonic += w * z.cast<std::complex<double>>() * std::polar(1.0, -2.0 * std::numbers::pi * s);
+        if (locomotion) {
+          rate[c] = g[b + 2];
+          vel[c] << g[b], g[b + 1];
+        }
+      }
+      if (!locomotion) continue;
+      // theta at the Gauss points and at the interval end (Gauss collocation of theta' = T omega_b).
+      for (int c = 0; c < ncol; ++c) theta_c[c] = theta + width * T * A.row(c).dot(rate);
+      for (int c = 0; c < ncol; ++c) {
+        const double ct = std::cos(theta_c[c]), st = std::sin(theta_c[c]);
+        x += width * T * gw[c] * (ct * vel[c][0] - st * vel[c][1]);
+        y += width * T * gw[c] * (st * vel[c][0] + ct * vel[c][1]);
+        theta_integral += width * gw[c] * theta_c[c];
+      }
+      theta += width * T * gw.dot(rate);
+    }
+  }
+
+  OrbitMeasures out;
+  out.mean_state = mean;
+  if (with_amplitudes) {
+    Eigen::VectorXd lo, hi;
+    component_range(system, u, lo, hi);
+    out.amplitude_state = 0.5 * (hi - lo);
+  } else {
+    out.amplitude_state = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
+  }
+  out.has_locomotion = locomotion;
+  auto add = [&](std::string name, double value) {
+    out.names.push_back(std::move(name));
+    out.values.push_back(value);
+  };
+  add("period", T);
+  if (locomotion) {
+    // Paper section 4: theta_bar is the period mean of theta, d = Delta r . (cos, sin)(theta_bar).
+    const double theta_bar = theta_integral;
+    const double d = x * std::cos(theta_bar) + y * std::sin(theta_bar);
+    add("d", d);
+    add("V_bar", d / T);
+    add("theta_bar", theta_bar);
+    add("delta_theta", theta);
+    add("kappa", theta / d);
+  }
+  for (int i = 0; i < n; ++i) add("mean_" + model.state_names()[i], mean[i]);
+  for (int i = 0; i < n; ++i) add("amplitude_" + model.state_names()[i], out.amplitude_state[i]);
+  if (n >= 2) {
+    // Lag of the first state's first harmonic behind the second's, in [0, 2 pi).
+    double lag = std::arg(harmonic[1]) - std::arg(harmonic[0]);
+    lag = std::fmod(lag, 2.0 * std::numbers::pi);
+    if (lag < 0) lag += 2.0 * std::numbers::pi;
+    add("phase_difference", lag);
+  }
+  for (int i = 0; i < ng; ++i) {
+    if (locomotion && i >= b && i < b + 3) continue;
+    add("mean_" + model.observables()[i].name, obs_mean[i]);
+  }
+  return out;
+}
+
+}  // namespace swimcont

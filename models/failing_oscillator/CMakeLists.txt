@@ -1,0 +1,1 @@
+swimcont_add_model(swimcont_model_failing_oscillator NAME failing_oscillator SOURCES failing_oscillator.cpp)

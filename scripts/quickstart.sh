@@ -1,0 +1,21 @@
+#!/bin/sh
+# Quick start on a fresh Debian machine: install what is missing, build swimcont (Release, in
+# build/), simulate the paper's case 1 (examples/case1_simulate.yaml) and print its summary.
+# Works from any current directory. SWIMCONT_BUILD_DIR overrides the build folder.
+set -eu
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${SWIMCONT_BUILD_DIR:-$root/build}
+jobs=$(nproc 2>/dev/null || echo 2)
+
+"$root/scripts/install_dependencies.sh"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
+# Only what the example needs: the program and the swimmer plugin (scripts/test.sh builds all).
+cmake --build "$build" -j "$jobs" --target swimcont swimcont_model_nlink
+
+cd "$root"
+"$build/apps/swimcont" simulate examples/case1_simulate.yaml --force
+echo
+echo "== out/case1/summary.json (paper case 1: the last simulated period)"
+cat out/case1/summary.json
+echo
+echo "The trajectory and the per-period table are in $root/out/case1 (trajectory.csv, periods.csv)."

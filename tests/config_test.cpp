@@ -1,0 +1,350 @@
+// The option tables and configuration validation (apps/options.hpp, apps/model_config.hpp):
+// every kind of mistake gives one ConfigError at the right file, line, column and key path.
+#include "apps/command.hpp"
+#include "apps/model_config.hpp"
+#include "apps/options.hpp"
+#include "apps/simulate_command.hpp"
+#include "core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace swimcont::app {
+namespace {
+
+const PluginLoader& build_tree_loader() {
+  static const PluginLoader loader({SWIMCONT_BUILD_PLUGIN_DIR});
+  return loader;
+}
+
+ConfigSection validate_text(const std::string& yaml, const ValidationContext& context = {}) {
+  return validate_config(ConfigDocument::parse(yaml, "case.yaml"), simulate_config_table(), context);
+}
+
+// The ConfigError a text raises (the test fails if it raises none).
+ConfigError error_of(const std::string& yaml, const ValidationContext& context = {}) {
+  try {
+    validate_text(yaml, context);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << yaml;
+  return ConfigError("", YAML::Mark::null_mark(), "", "");
+}
+
+// Loads the model section as a command would (table validation, then the plugin's own checks).
+ConfigError model_error_of(const std::string& yaml) {
+  try {
+    const ConfigSection root = validate_text(yaml);
+    load_model(root.section("model"), std::nullopt, build_tree_loader());
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << yaml;
+  return ConfigError("", YAML::Mark::null_mark(), "", "");
+}
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+const std::string kValid = "model:\n  plugin: duffing\nsimulate:\n  periods: 10\noutput: out\n";
+
+TEST(ConfigValidation, ValidFileReadsValuesAndDefaults) {
+  const ConfigSection root = validate_text(kValid);
+  const ConfigSection sim = root.section("simulate");
+  EXPECT_EQ(sim.integer("periods"), 10);
+  EXPECT_TRUE(sim.given("periods"));
+  EXPECT_FALSE(sim.given("tolerance"));
+  // Defaults come from the table.
+  EXPECT_EQ(sim.real("tolerance"), 1e-9);
+  EXPECT_TRUE(sim.boolean("until_converged"));
+  EXPECT_EQ(sim.integer("samples_per_period"), 100);
+  EXPECT_EQ(sim.section("integrator").real("relative_tolerance"), IntegratorOptions{}.relative_tolerance);
+  EXPECT_EQ(root.string("output"), "out");
+  // The resolved section has every key, defaults filled in.
+  const auto resolved = root.resolved();
+  EXPECT_EQ(resolved["simulate"]["periods"], 10);
+  EXPECT_EQ(resolved["simulate"]["tolerance"], 1e-9);
+  EXPECT_EQ(resolved["simulate"]["integrator"]["max_steps"], IntegratorOptions{}.max_steps);
+}
+
+TEST(ConfigValidation, MessageHasFileLineColumnAndKeyPath) {
+  const ConfigError e = error_of("model:\n  plugin: duffing\nsimulate:\n  period: 10\noutput: out\n");
+  EXPECT_EQ(std::string(e.what()), "case.yaml:4:3: key 'simulate.period': unknown key; did you mean 'simulate.periods'?");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.column(), 3);
+  EXPECT_EQ(e.key_path(), "simulate.period");
+}
+
+TEST(ConfigValidation, UnknownKeyWithoutCloseMatchListsTheKeys) {
+  const ConfigError e = error_of("model:\n  plugin: duffing\nsimulate:\n  banana: 1\noutput: out\n");
+  EXPECT_EQ(e.key_path(), "simulate.banana");
+  EXPECT_TRUE(contains(e.problem(), "periods")) << e.what();
+  EXPECT_TRUE(contains(e.problem(), "initial_state")) << e.what();
+}
+
+TEST(ConfigValidation, UnknownTopLevelSectionSuggestsTheRightOne) {
+  const ConfigError e = error_of("model:\n  plugin: duffing\nsimulat:\n  periods: 3\noutput: out\n");
+  EXPECT_EQ(e.key_path(), "simulat");
+  EXPECT_TRUE(contains(e.problem(), "did you mean 'simulate'?")) << e.what();
+  EXPECT_EQ(e.line(), 3);
+}
+
+TEST(ConfigValidation, SectionOfAnotherCommandIsExplained) {
+  ValidationContext context;
+  context.foreign_keys["continue"] = "section 'continue' belongs to `swimcont continue`";
+  const ConfigError e = error_of("model:\n  plugin: duffing\ncontinue: {}\noutput: out\n", context);
+  EXPECT_TRUE(contains(e.problem(), "swimcont continue")) << e.what();
+}
+
+TEST(ConfigValidation, WrongTypes) {
+  struct Case {
+    std::string line, key, problem;
+  };
+  const std::vector<Case> cases = {
+      {"  periods: [1, 2]", "simulate.periods", "expected an integer, got a list"},
+      {"  periods: 2.5", "simulate.periods", "expected an integer, got '2.5'"},
+      {"  until_converged: maybe", "simulate.until_converged", "expected a boolean"},
+      {"  tolerance: \"1e-9\"", "simulate.tolerance", "quoted string"},
+      {"  tolerance: {a: 1}", "simulate.tolerance", "got a map"},
+      {"  initial_state: 3", "simulate.initial_state", "expected a list of numbers"},
+      {"  initial_state: [1, x]", "simulate.initial_state[1]", "expected a number, got 'x'"},
+      {"  integrator: 5", "simulate.integrator", "expected a section"},
+      {"  periods:", "simulate.periods", "got nothing"},
+  };
+  for (const auto& c : cases) {
+    const ConfigError e = error_of("model:\n  plugin: duffing\nsimulate:\n" + c.line + "\noutput: out\n");
+    EXPECT_EQ(e.key_path(), c.key) << c.line;
+    EXPECT_TRUE(contains(e.problem(), c.problem)) << c.line << " -> " << e.what();
+    EXPECT_EQ(e.line(), 4) << c.line;
+  }
+}
+
+TEST(ConfigValidation, OutOfRangeValuesPointAtTheValue) {
+  const ConfigError e = error_of("model:\n  plugin: duffing\nsimulate:\n  periods: -5\noutput: out\n");
+  EXPECT_EQ(e.key_path(), "simulate.periods");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.column(), 12);  // the value, not the key
+  EXPECT_TRUE(contains(e.problem(), "got -5")) << e.what();
+  const ConfigError t = error_of("model:\n  plugin: duffing\nsimulate:\n  tolerance: 0\noutput: out\n");
+  EXPECT_TRUE(contains(t.problem(), "greater than 0")) << t.what();
+  const ConfigError s = error_of(
+      "model:\n  plugin: duffing\nsimulate:\n  integrator: {relative_tolerance: 2}\noutput: out\n");
+  EXPECT_EQ(s.key_path(), "simulate.integrator.relative_tolerance");
+  const ConfigError n = error_of("model:\n  plugin: duffing\nsimulate:\n  initial_state: [0, .nan]\noutput: out\n");
+  EXPECT_TRUE(contains(n.problem(), "finite")) << n.what();
+}
+
+TEST(ConfigValidation, MissingRequiredKeys) {
+  const ConfigError no_model = error_of("simulate:\n  periods: 3\noutput: out\n");
+  EXPECT_EQ(no_model.key_path(), "model");
+  EXPECT_TRUE(contains(no_model.problem(), "required key is missing")) << no_model.what();
+  EXPECT_EQ(no_model.line(), 1);
+  const ConfigError no_plugin = error_of("output: out\nmodel:\n  parameters: {omega: 1}\n");
+  EXPECT_EQ(no_plugin.key_path(), "model.plugin");
+  EXPECT_EQ(no_plugin.line(), 3);  // the model section's place
+  const ConfigError no_output = error_of("model: {plugin: duffing}\n");
+  EXPECT_EQ(no_output.key_path(), "output");
+  // The command line can provide a required key instead (--output, --plugin-file).
+  ValidationContext context;
+  context.provided_elsewhere = {"output"};
+  EXPECT_NO_THROW(validate_text("model: {plugin: duffing}\n", context));
+}
+
+TEST(ConfigValidation, DuplicateKeysAndBadDocuments) {
+  const ConfigError dup = error_of("model:\n  plugin: duffing\n  plugin: nlink\noutput: out\n");
+  EXPECT_EQ(dup.key_path(), "model.plugin");
+  EXPECT_TRUE(contains(dup.problem(), "duplicate key (first given at line 2)")) << dup.what();
+  const ConfigError list = error_of("- 1\n- 2\n");
+  EXPECT_TRUE(contains(list.problem(), "must be a map of sections")) << list.what();
+  try {
+    ConfigDocument::parse("model: {plugin: duffing\n", "broken.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "broken.yaml:")) << e.what();
+    EXPECT_TRUE(contains(e.problem(), "YAML syntax error")) << e.what();
+    EXPECT_GT(e.line(), 0);
+  }
+  try {
+    ConfigDocument::load("/nonexistent/config.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(contains(e.what(), "/nonexistent/config.yaml: no such configuration file")) << e.what();
+  }
+}
+
+TEST(ConfigValidation, IntegersMayBeWrittenAsIntegralReals) {
+  const ConfigSection root = validate_text("model:\n  plugin: duffing\nsimulate:\n  periods: 1e3\noutput: out\n");
+  EXPECT_EQ(root.section("simulate").integer("periods"), 1000);
+}
+
+TEST(ConfigValidation, EmptySectionMeansDefaults) {
+  const ConfigSection root = validate_text("model:\n  plugin: duffing\nsimulate:\noutput: out\n");
+  EXPECT_EQ(root.section("simulate").integer("periods"), 200);
+}
+
+// --- Model section against the plugin -------------------------------------------------------
+
+TEST(ModelConfig, LoadsModelWithParametersAndDefaults) {
+  const ConfigSection root =
+      validate_text("model:\n  plugin: duffing\n  parameters: {omega: 1.5, b: 0.2}\noutput: out\n");
+  const LoadedModel loaded = load_model(root.section("model"), std::nullopt, build_tree_loader());
+  const Model& m = *loaded.model;
+  EXPECT_EQ(m.name(), "duffing");
+  EXPECT_EQ(loaded.parameters[m.parameter_index("omega")], 1.5);
+  EXPECT_EQ(loaded.parameters[m.parameter_index("b")], 0.2);
+  EXPECT_EQ(loaded.parameters[m.parameter_index("c")], m.default_parameters()[m.parameter_index("c")]);
+  const auto described = loaded.describe();
+  EXPECT_EQ(described["plugin"], "duffing");
+  EXPECT_EQ(described["abi_version"], SWIMCONT_MODEL_ABI_VERSION);
+  EXPECT_EQ(described["parameters"]["omega"], 1.5);
+}
+
+TEST(ModelConfig, UnknownParameterSuggestsTheName) {
+  const ConfigError e = model_error_of("model:\n  plugin: duffing\n  parameters: {omgea: 1}\noutput: out\n");
+  EXPECT_EQ(e.key_path(), "model.parameters.omgea");
+  EXPECT_EQ(e.line(), 3);
+  EXPECT_TRUE(contains(e.problem(), "did you mean 'omega'?")) << e.what();
+}
+
+TEST(ModelConfig, NonPositiveFrequencyIsRejected) {
+  for (const std::string value : {"0", "-1"}) {
+    const ConfigError e = model_error_of("model:\n  plugin: duffing\n  parameters:\n    omega: " + value +
+                                         "\noutput: out\n");
+    EXPECT_EQ(e.key_path(), "model.parameters.omega") << value;
+    EXPECT_EQ(e.line(), 4) << value;
+    EXPECT_EQ(e.column(), 12) << value;
+  }
+  const ConfigError inf = model_error_of("model:\n  plugin: duffing\n  parameters: {omega: .inf}\noutput: out\n");
+  EXPECT_TRUE(contains(inf.problem(), "finite")) << inf.what();
+}
+
+TEST(ModelConfig, OptionsAreCheckedAgainstThePlugin) {
+  const ConfigError links = model_error_of("model:\n  plugin: nlink\n  options: {links: 1}\noutput: out\n");
+  EXPECT_EQ(links.key_path(), "model.options.links");
+  EXPECT_EQ(links.line(), 3);
+  EXPECT_TRUE(contains(links.problem(), "outside the admissible range [2,")) << links.what();
+  const ConfigError unknown = model_error_of("model:\n  plugin: nlink\n  options: {link: 3}\noutput: out\n");
+  EXPECT_TRUE(contains(unknown.problem(), "did you mean 'links'?")) << unknown.what();
+  const ConfigError type = model_error_of("model:\n  plugin: nlink\n  options: {links: 2.5}\noutput: out\n");
+  EXPECT_TRUE(contains(type.problem(), "expected an integer")) << type.what();
+}
+
+TEST(ModelConfig, MissingPluginIsAPluginErrorAtItsKey) {
+  try {
+    const ConfigSection root = validate_text("model:\n  plugin: nlinc\noutput: out\n");
+    load_model(root.section("model"), std::nullopt, build_tree_loader());
+    FAIL();
+  } catch (const PluginConfigError& e) {
+    EXPECT_EQ(e.key_path(), "model.plugin");
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_TRUE(contains(e.problem(), "not found")) << e.what();
+    EXPECT_TRUE(contains(e.problem(), "did you mean 'nlink'?")) << e.what();
+  }
+}
+
+TEST(ModelConfig, PluginNamesArePlainNames) {
+  // A plugin is code: a config cannot point at a library path.
+  try {
+    const ConfigSection root = validate_text("model:\n  plugin: ../../tmp/evil\noutput: out\n");
+    load_model(root.section("model"), std::nullopt, build_tree_loader());
+    FAIL();
+  } catch (const PluginConfigError& e) {
+    EXPECT_TRUE(contains(e.problem(), "not a path")) << e.what();
+  }
+}
+
+TEST(ModelConfig, PluginFileMustMatchTheNamedPlugin) {
+  const std::filesystem::path file = std::filesystem::path(SWIMCONT_BUILD_PLUGIN_DIR) / "swimcont_model_duffing.so";
+  ValidationContext context;
+  context.provided_elsewhere = {"model.plugin"};
+  const ConfigSection anonymous = validate_text("model:\n  parameters: {omega: 2}\noutput: out\n", context);
+  const LoadedModel loaded = load_model(anonymous.section("model"), file, build_tree_loader());
+  EXPECT_TRUE(loaded.from_plugin_file);
+  EXPECT_EQ(loaded.model->name(), "duffing");
+  const ConfigSection named = validate_text("model:\n  plugin: nlink\noutput: out\n");
+  EXPECT_THROW(load_model(named.section("model"), file, build_tree_loader()), ConfigError);
+}
+
+// --- The tables themselves ------------------------------------------------------------------
+
+TEST(OptionTables, DefaultsSatisfyTheirOwnSpecs) {
+  for (const auto& command : registered_commands()) EXPECT_NO_THROW(check_table_defaults(*command.config_table()));
+}
+
+TEST(OptionTables, KeyPathsAreUniqueAndComplete) {
+  const auto paths = accepted_key_paths(*simulate_config_table());
+  std::set<std::string> names;
+  for (const auto& kp : paths) EXPECT_TRUE(names.insert(kp.path).second) << kp.path;
+  for (const char* expected : {"model", "model.plugin", "model.options", "model.parameters", "simulate",
+                               "simulate.initial_state", "simulate.periods", "simulate.until_converged",
+                               "simulate.tolerance", "simulate.samples_per_period", "simulate.integrator",
+                               "simulate.integrator.relative_tolerance", "simulate.integrator.absolute_tolerance",
+                               "simulate.integrator.initial_step", "simulate.integrator.max_steps", "output"})
+    EXPECT_TRUE(names.count(expected)) << expected;
+  EXPECT_EQ(names.size(), 16u);
+}
+
+TEST(OptionTables, ExplainListsEveryKey) {
+  for (const auto& command : registered_commands()) {
+    const auto table = command.config_table();
+    const std::string text = explain_text(*table), markdown = explain_markdown(*table);
+    for (const auto& kp : accepted_key_paths(*table)) {
+      EXPECT_TRUE(contains(text, kp.path)) << kp.path;
+      EXPECT_TRUE(contains(markdown, "`" + kp.path + "`")) << kp.path;
+      EXPECT_TRUE(contains(text, kp.spec->doc)) << kp.path;
+    }
+  }
+}
+
+// The user guide's YAML reference is the option table: every key a command accepts has its row,
+// exactly as `swimcont <command> --explain --format markdown` prints it (type, default, range
+// and doc included), so the docs cannot drift from the code.
+TEST(OptionTables, UserGuideHasTheReferenceRowOfEveryKey) {
+  std::ifstream in(std::string(SWIMCONT_SOURCE_DIR) + "/docs/user-guide.md");
+  ASSERT_TRUE(in) << "docs/user-guide.md is missing";
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const auto& command : registered_commands()) {
+    std::istringstream rows(explain_markdown(*command.config_table()));
+    std::string row;
+    while (std::getline(rows, row)) {
+      if (!row.starts_with("| `")) continue;  // the header lines
+      EXPECT_TRUE(contains(text.str(), row))
+          << "docs/user-guide.md lacks or differs in this row of the `swimcont " << command.name
+          << "` reference (paste the output of swimcont " << command.name
+          << " --explain --format markdown):\n" << row;
+    }
+  }
+}
+
+TEST(OptionTables, DeclaringAKeyTwiceIsAProgrammingError) {
+  OptionTable t("t", "");
+  t.add(integer_option("a", ""));
+  EXPECT_THROW(t.add(real_option("a", "")), std::logic_error);
+}
+
+TEST(Helpers, EditDistanceCountsTranspositionsOnce) {
+  EXPECT_EQ(edit_distance("periods", "periods"), 0u);
+  EXPECT_EQ(edit_distance("period", "periods"), 1u);
+  EXPECT_EQ(edit_distance("omgea", "omega"), 1u);
+  EXPECT_EQ(edit_distance("Omega", "omega"), 0u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(closest_match("tolerence", {"periods", "tolerance"}), "tolerance");
+  EXPECT_EQ(closest_match("zzz", {"periods", "tolerance"}), "");
+}
+
+TEST(Helpers, YamlToJsonKeepsTypesAndOrder) {
+  const auto j = yaml_to_json(YAML::Load("b: 1\na: 2.5\nc: true\nd: \"7\"\ne: [1, x]\n"));
+  EXPECT_EQ(j.begin().key(), "b");
+  EXPECT_TRUE(j["b"].is_number_integer());
+  EXPECT_TRUE(j["a"].is_number_float());
+  EXPECT_TRUE(j["c"].is_boolean());
+  EXPECT_TRUE(j["d"].is_string());
+  EXPECT_EQ(j["e"][1], "x");
+}
+
+}  // namespace
+}  // namespace swimcont::app

@@ -1,0 +1,250 @@
+// Pseudo-arclength continuation, special points and branch switching, each result checked
+// against an independent computation (shooting with the variational equations) or against
+// the paper's numbers with the tolerance they plausibly have.
+#include "continuation/continuation.hpp"
+#include "core/errors.hpp"
+#include "core/plugin_loader.hpp"
+#include "core/shooting.hpp"
+#include "core/starting_orbit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <iostream>
+
+namespace swimcont {
+namespace {
+
+std::unique_ptr<Model> load(const std::string& name, std::vector<std::pair<std::string, int64_t>> options = {}) {
+  return PluginLoader::instantiate(PluginLoader({SWIMCONT_BUILD_PLUGIN_DIR}).open(name), options);
+}
+
+// Case 4 of the paper (eq. case 4): A_1 = 0.5, A_2 = 0, k_1 = 0.01, k_2 = 1.
+Eigen::VectorXd case4_parameters(const Model& m, double omega) {
+  Eigen::VectorXd p = m.default_parameters();
+  p[m.parameter_index("A_1")] = 0.5;
+  p[m.parameter_index("A_2")] = 0.0;
+  p[m.parameter_index("k_1")] = 0.01;
+  p[m.parameter_index("k_2")] = 1.0;
+  p[m.parameter_index("omega")] = omega;
+  return p;
+}
+
+std::vector<const SpecialPoint*> of_type(const Branch& b, SpecialPointType type) {
+  std::vector<const SpecialPoint*> out;
+  for (const auto& sp : b.special_points)
+    if (sp.type == type) out.push_back(&sp);
+  return out;
+}
+
+// The smallest distance of an eigenvalue of `map` from `target`.
+double distance_to_eigenvalue(const Eigen::MatrixXd& map, std::complex<double> target) {
+  const Eigen::VectorXcd values = map.eigenvalues();
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < values.size(); ++i) best = std::min(best, std::abs(values[i] - target));
+  return best;
+}
+
+class Case4Diagram : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = load("nlink", {{"links", 3}}).release();
+    Eigen::VectorXd p = case4_parameters(*model_, 2.0);
+    ContinuationSettings s;
+    s.parameter = "omega";
+    s.lower = 0.085;
+    s.upper = 10.0;
+    s.log_scale = true;
+    s.ds = 0.05;
+    s.ds_max = 0.3;
+    s.user_points = {2.0};
+    s.zero_observables = {"d", "delta_theta"};
+    s.extremum_observables = {"d", "V_bar"};
+    auto system = std::make_shared<CollocationSystem>(*model_, CollocationMesh(60, 4, 0.5), OrbitSymmetry::half_period);
+    Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 5);
+    run_ = new ContinuationRun(*model_, p, s);
+    // Both directions from omega = 2 make the whole symmetric branch.
+    std::cout << "up: " << run_->trace(system, u).stop_reason << "\n";
+    ContinuationSettings down = s;
+    down.direction = -1;
+    down_run_ = new ContinuationRun(*model_, p, down);
+    std::cout << "down: " << down_run_->trace(system, u).stop_reason << "\n";
+    for (ContinuationRun* r : {run_, down_run_}) {
+      const auto specials = r->branches().front().special_points;
+      for (const auto& sp : specials)
+        if (sp.type == SpecialPointType::pitchfork) r->switch_at(sp);
+      for (const auto& b : r->branches())
+        std::cout << "branch " << b.id << " (" << b.points.size() << " points): " << b.stop_reason << "\n";
+    }
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    delete down_run_;
+    delete model_;
+  }
+  static std::vector<const SpecialPoint*> pitchforks() {
+    std::vector<const SpecialPoint*> out;
+    for (ContinuationRun* r : {run_, down_run_}) {
+      auto found = of_type(r->branches().front(), SpecialPointType::pitchfork);
+      out.insert(out.end(), found.begin(), found.end());
+    }
+    std::sort(out.begin(), out.end(), [](auto a, auto b) { return a->point.p[0] < b->point.p[0]; });
+    return out;
+  }
+  static inline Model* model_ = nullptr;
+  static inline ContinuationRun* run_ = nullptr;
+  static inline ContinuationRun* down_run_ = nullptr;
+};
+
+TEST_F(Case4Diagram, TwoSupercriticalPitchforksWhereThePaperHasThem) {
+  const auto pf = pitchforks();
+  ASSERT_EQ(pf.size(), 2u);
+  const int w = model_->parameter_index("omega");
+  const double low = pf[0]->point.p[w], high = pf[1]->point.p[w];
+  std::cout << "case 4 pitchforks: omega = " << std::setprecision(10) << low << ", " << high << "\n";
+  // Paper: 1.16 < omega < 8.77 (scan); an independent computation puts the lower at 1.1715.
+  EXPECT_NEAR(low, 1.1715, 5e-4);
+  EXPECT_NEAR(high, 8.77, 0.01);
+  for (const auto* p : pf) EXPECT_EQ(p->criticality, "supercritical");
+}
+
+TEST_F(Case4Diagram, PitchforksAreHalfMapMultipliersMinusOneByShooting) {
+  // Independent check: at the located omega, shooting on the half-period map (variational
+  // equations) has an eigenvalue of DP at -1 (methods.md 3).
+  for (const auto* pf : pitchforks()) {
+    const Eigen::VectorXd z0 = pf->point.system->evaluate(pf->point.u, 0.0);
+    const ShootingResult shot = shoot_periodic_orbit(*model_, pf->point.p, z0, OrbitSymmetry::half_period);
+    ASSERT_TRUE(shot.converged);
+    EXPECT_LT((shot.initial_state - z0).norm(), 1e-7);
+    EXPECT_LT(distance_to_eigenvalue(shot.map_jacobian, -1.0), 1e-6);
+  }
+}
+
+TEST_F(Case4Diagram, SymmetricOrbitUnstableExactlyBetweenThePitchforks) {
+  const auto pf = pitchforks();
+  ASSERT_EQ(pf.size(), 2u);
+  const int w = model_->parameter_index("omega");
+  int checked = 0;
+  for (ContinuationRun* r : {run_, down_run_})
+    for (const auto& pt : r->branches().front().points) {
+      const double omega = pt.p[w];
+      if (std::abs(omega - pf[0]->point.p[w]) < 1e-3 || std::abs(omega - pf[1]->point.p[w]) < 1e-3) continue;
+      const bool inside = omega > pf[0]->point.p[w] && omega < pf[1]->point.p[w];
+      EXPECT_EQ(pt.stable, !inside) << "omega = " << omega;
+      ++checked;
+    }
+  EXPECT_GT(checked, 30);
+}
+
+TEST_F(Case4Diagram, AsymmetricOrbitsAtOmega2PassNearThePaperInitialConditions) {
+  // Paper, case 4: the two asymmetric solutions start at (0.166, 0.0702) and (-1.975, 0.028).
+  std::vector<Eigen::VectorXd> starts;
+  const int w = model_->parameter_index("omega");
+  for (ContinuationRun* r : {run_, down_run_})
+    for (const auto& b : r->branches()) {
+      if (b.symmetry != OrbitSymmetry::none) continue;
+      EXPECT_NE(b.stop_reason.find("symmetric branch"), std::string::npos) << b.stop_reason;
+      for (const auto& sp : b.special_points)
+        if (sp.type == SpecialPointType::user && std::abs(sp.point.p[w] - 2.0) < 1e-12)
+          starts.push_back(sp.point.system->evaluate(sp.point.u, 0.0));
+    }
+  ASSERT_GE(starts.size(), 2u);
+  auto near = [&](double a, double b) {
+    for (const auto& z : starts)
+      if (std::abs(z[0] - a) < 2e-3 && std::abs(z[1] - b) < 2e-3) return true;
+    return false;
+  };
+  EXPECT_TRUE(near(0.166, 0.0702));
+  EXPECT_TRUE(near(-1.975, 0.028));
+}
+
+TEST_F(Case4Diagram, AsymmetricBranchesAreStableNearTheirPitchforks) {
+  for (ContinuationRun* r : {run_, down_run_})
+    for (const auto& b : r->branches()) {
+      if (b.symmetry != OrbitSymmetry::none || b.points.size() < 3) continue;
+      EXPECT_TRUE(b.points[1].stable);
+      EXPECT_NE(b.points[1].measures.get("delta_theta"), 0.0);  // asymmetric: it swims on an arc
+    }
+}
+
+TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
+  auto model = load("duffing");
+  Eigen::VectorXd p = model->default_parameters();
+  p[model->parameter_index("c")] = 0.1;
+  p[model->parameter_index("b")] = 1.0;
+  p[model->parameter_index("A")] = 2.5;
+  auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(40, 4, 0.5), OrbitSymmetry::half_period);
+  Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
+  ContinuationSettings s;
+  s.parameter = "omega";
+  s.lower = 0.5;
+  s.upper = 5.0;
+  s.ds = 0.05;
+  s.ds_max = 0.2;
+  ContinuationRun run(*model, p, s);
+  const Branch& b = run.trace(system, u);
+  const auto folds = of_type(b, SpecialPointType::fold);
+  ASSERT_EQ(folds.size(), 2u) << b.stop_reason;
+  for (const auto* f : folds) {
+    const Eigen::VectorXd z0 = f->point.system->evaluate(f->point.u, 0.0);
+    const ShootingResult shot = shoot_periodic_orbit(*model, f->point.p, z0, OrbitSymmetry::half_period);
+    ASSERT_TRUE(shot.converged);
+    // A fold of a symmetric orbit: DP has the eigenvalue +1 (methods.md 3).
+    EXPECT_LT(distance_to_eigenvalue(shot.map_jacobian, 1.0), 1e-6);
+    EXPECT_NE(f->stable_before, f->stable_after);
+  }
+}
+
+TEST(Continuation, NewtonFailureHalvesTheStepThenStopsWithTheBranchSaved) {
+  // The model throws for omega > 1.5: every step past it fails, the step is halved down to
+  // ds_min, and the run ends cleanly with the branch so far and the reason.
+  auto model = load("failing_oscillator");
+  Eigen::VectorXd p = model->default_parameters();
+  p[model->parameter_index("fail_above")] = 1.5;
+  auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(20, 4, 0.5), OrbitSymmetry::half_period);
+  Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
+  ContinuationSettings s;
+  s.parameter = "omega";
+  s.lower = 0.5;
+  s.upper = 3.0;
+  s.ds = 0.05;
+  s.ds_min = 1e-4;
+  ContinuationRun run(*model, p, s);
+  const Branch& b = run.trace(system, u);
+  EXPECT_NE(b.stop_reason.find("ds_min"), std::string::npos) << b.stop_reason;
+  ASSERT_GE(b.points.size(), 3u);
+  EXPECT_EQ(b.points.back().label_type, "end");
+  EXPECT_LE(b.points.back().p[0], 1.5);
+  EXPECT_GT(b.points.back().p[0], 1.5 - 1e-3);  // it got as close as the minimum step allows
+}
+
+TEST(Continuation, UserPointsAreSampledExactly) {
+  auto model = load("linear_oscillator");
+  Eigen::VectorXd p = model->default_parameters();
+  auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(20, 4, 0.5), OrbitSymmetry::half_period);
+  Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
+  ContinuationSettings s;
+  s.parameter = "omega";
+  s.lower = 0.5;
+  s.upper = 2.0;
+  s.user_points = {1.25, 1.5};
+  ContinuationRun run(*model, p, s);
+  const Branch& b = run.trace(system, u);
+  const auto users = of_type(b, SpecialPointType::user);
+  ASSERT_EQ(users.size(), 2u);
+  for (const auto* sp : users) {
+    const double omega = sp->point.p[0];
+    EXPECT_TRUE(omega == 1.25 || omega == 1.5);
+    // The exact amplitude A / |k - w^2 + i c w| of x.
+    const double c = p[1], k = p[2], A = p[3];
+    const double amplitude = A / std::abs(std::complex<double>(k - omega * omega, c * omega));
+    EXPECT_NEAR(sp->point.measures.get("amplitude_x"), amplitude, 1e-9);
+  }
+  EXPECT_EQ(b.points.back().p[0], 2.0);
+  EXPECT_NE(b.stop_reason.find("upper bound"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swimcont

@@ -1,0 +1,76 @@
+#!/bin/sh
+# The plugin SDK as a user meets it (issue 2, part 7):
+#   1. install the built tree into a temporary prefix (cmake --install),
+#   2. configure and build tests/external_plugin (a forced Duffing oscillator) against it with
+#      find_package(swimcont) + swimcont_add_model,
+#   3. run the INSTALLED swimcont on it, found through SWIMCONT_PLUGIN_PATH, and check
+#      summary.json: converged, the symmetric orbit's zero mean, T = 2 pi / omega, and the same
+#      numbers as the in-tree duffing plugin (the same equations) to 1e-12,
+#   4. install the plugin into the prefix and run again without SWIMCONT_PLUGIN_PATH: the
+#      installed swimcont finds <prefix>/lib/swimcont/plugins by itself.
+# Usage: sdk_install_test.sh BUILD_DIR SOURCE_DIR WORK_DIR PYTHON
+set -eu
+build=$1 source=$2 work=$3 python=$4
+
+rm -rf "$work"
+mkdir -p "$work"
+prefix="$work/prefix"
+echo "== install $build into $prefix"
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+for f in bin/swimcont lib/swimcont/plugins/swimcont_model_nlink.so lib/swimcont/plugins/swimcont_model_duffing.so \
+         lib/cmake/swimcont/swimcontConfig.cmake lib/cmake/swimcont/SwimcontPlugin.cmake \
+         include/swimcont/model_abi.h include/swimcont/model_sdk.hpp; do
+  if [ ! -e "$prefix/$f" ]; then echo "FAIL: the install lacks $f"; exit 1; fi
+done
+
+echo "== build tests/external_plugin against the installed SDK"
+cmake -S "$source/tests/external_plugin" -B "$work/external" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" > "$work/configure.log"
+cmake --build "$work/external" > "$work/build.log"
+plugin="$work/external/swimcont_model_external_duffing.so"
+if [ ! -f "$plugin" ]; then echo "FAIL: $plugin was not built"; cat "$work/build.log"; exit 1; fi
+
+cd "$work"
+config="$source/tests/external_plugin/external_duffing.yaml"
+echo "== installed swimcont simulate, plugin from SWIMCONT_PLUGIN_PATH"
+SWIMCONT_PLUGIN_PATH="$work/external" "$prefix/bin/swimcont" simulate "$config" --output "$work/run_external"
+# The same run with the in-tree duffing plugin (installed with swimcont), for comparison.
+sed 's/plugin: external_duffing/plugin: duffing/' "$config" > "$work/in_tree.yaml"
+"$prefix/bin/swimcont" simulate "$work/in_tree.yaml" --output "$work/run_in_tree" --quiet
+
+echo "== install the plugin into the prefix; run without SWIMCONT_PLUGIN_PATH"
+cmake --install "$work/external" > "$work/install_plugin.log"
+if [ ! -f "$prefix/lib/swimcont/plugins/swimcont_model_external_duffing.so" ]; then
+  echo "FAIL: swimcont_add_model did not install the plugin into lib/swimcont/plugins"; exit 1
+fi
+env -u SWIMCONT_PLUGIN_PATH "$prefix/bin/swimcont" simulate "$config" --output "$work/run_installed" --quiet
+
+"$python" - "$work" <<'PY'
+import json, math, sys
+work = sys.argv[1]
+def load(name):
+    return json.load(open(f"{work}/{name}/summary.json"))
+ext, ref, inst = load("run_external"), load("run_in_tree"), load("run_installed")
+failures = []
+def expect(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+expect(ext["converged"] is True, "converged")
+expect(ext["periods_run"] > 1, f"periods_run = {ext['periods_run']}")
+expect(abs(ext["period"] - 2 * math.pi / 1.2) < 1e-14, f"period = {ext['period']} = 2 pi / 1.2")
+expect(all(abs(m) < 1e-8 for m in ext["mean_phi"]), f"symmetric orbit: mean (x, v) = {ext['mean_phi']} ~ 0")
+expect(all(a > 0.1 for a in ext["amplitude_phi"]), f"amplitudes {ext['amplitude_phi']}")
+expect(ext["d"] is None, "no body velocity: d is null")
+expect(ext["model"] == "external_duffing", "model name external_duffing")
+for key in ("amplitude_phi", "final_state"):
+    same = all(abs(a - b) <= 1e-12 * max(1.0, abs(b)) for a, b in zip(ext[key], ref[key]))
+    expect(same, f"{key} equals the in-tree duffing plugin's: {ext[key]} vs {ref[key]}")
+expect(ext["periods_run"] == ref["periods_run"], "same number of periods as the in-tree plugin")
+expect(inst["final_state"] == ext["final_state"], "the installed plugin gives the same result")
+manifest = json.load(open(f"{work}/run_installed/manifest.json"))
+expect(manifest["model"]["path"].startswith(f"{work}/prefix/lib/swimcont/plugins/"),
+       f"found in the install prefix: {manifest['model']['path']}")
+sys.exit(1 if failures else 0)
+PY
+echo "sdk install test passed"
