@@ -1,6 +1,7 @@
 // The command line: CLI11 (Debian's libcli11-dev, header only) builds one subcommand per
 // registered command, all with the same options.
 #include "apps/command.hpp"
+#include "apps/plot_command.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -52,6 +53,9 @@ int swimcont_main(int argc, const char* const* argv) {
     }
     subcommands.push_back(sub);
   }
+  // `plot` takes a run's output folder, not a YAML file: its own options (apps/plot_command.hpp).
+  PlotOptions plot_options;
+  CLI::App* plot = add_plot_subcommand(app, plot_options);
 
   try {
     app.parse(argc, argv);
@@ -59,6 +63,7 @@ int swimcont_main(int argc, const char* const* argv) {
     const int status = app.exit(e);  // prints help, version or the message
     return status == 0 ? kExitSuccess : kExitUsage;
   }
+  if (plot->parsed()) return run_plot(plot_options);
 
   for (size_t i = 0; i < commands.size(); ++i) {
     if (!subcommands[i]->parsed()) continue;

@@ -88,7 +88,7 @@ int run_command(const Command& command, const CommandLine& line) {
   }
 }
 
-PreparedRun prepare_run(const Command& command, const CommandLine& line) {
+PreparedRun prepare_run(const Command& command, const CommandLine& line, bool reuse_output) {
   auto document = ConfigDocument::load(*line.config);
   const auto table = command.config_table();
   ValidationContext context;
@@ -107,7 +107,7 @@ PreparedRun prepare_run(const Command& command, const CommandLine& line) {
     output = root.string("output");
     if (output.empty()) root.fail("output", "the output folder must not be empty");
   }
-  check_output_folder(output, line.force);
+  if (!reuse_output) check_output_folder(output, line.force);
   return PreparedRun{document, root, std::move(model), output};
 }
 

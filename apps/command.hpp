@@ -91,13 +91,14 @@ int swimcont_main(int argc, const char* const* argv);
 
 // What every run starts with: the validated file, the loaded model and the output folder,
 // checked (absent, empty, or --force) but not yet created. Throws ConfigError, PluginError, UsageError.
+// reuse_output: the folder is an earlier run's, to be added to (`continue --resume`): not checked here.
 struct PreparedRun {
   std::shared_ptr<const ConfigDocument> document;
   ConfigSection root;
   LoadedModel model;
   std::filesystem::path output;
 };
-PreparedRun prepare_run(const Command& command, const CommandLine& line);
+PreparedRun prepare_run(const Command& command, const CommandLine& line, bool reuse_output = false);
 
 // The manifest's record of the input: config file, config as read and resolved, model.
 nlohmann::ordered_json describe_input(const PreparedRun& run);

@@ -9,20 +9,31 @@
 
 #include <spdlog/spdlog.h>
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <map>
+#include <optional>
+#include <set>
 #include <sstream>
+#include <tuple>
+
+namespace fs = std::filesystem;
 
 namespace swimcont::app {
 
 namespace {
 
-// Branch points beyond this many (collocation values x points) are refused up front (issue 4).
-constexpr double kMaxStoredValues = 2e9;
+using json = nlohmann::ordered_json;
+
+// --- Formatting -------------------------------------------------------------------------------
 
 std::string number_text(double v) {
   if (std::isnan(v)) return "nan";
@@ -38,15 +49,64 @@ std::string short_number(double v) {
   return buf;
 }
 
-nlohmann::ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+// "16 GB", "6.4 PB": a byte count for people (powers of 1000).
+std::string byte_text(double bytes) {
+  static const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int u = 0;
+  while (bytes >= 1000.0 && u < 6) {
+    bytes /= 1000.0;
+    ++u;
+  }
+  char buf[48];
+  std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.3g %s", bytes, units[u]);
+  return buf;
 }
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 const char* symmetry_name(OrbitSymmetry s) { return s == OrbitSymmetry::half_period ? "symmetric" : "full"; }
 
+// A CSV line from cells (appending piecewise: no temporaries, and none of GCC 12's -Wrestrict
+// false positives on `"," + std::string`).
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (i) line += ',';
+    line += cells[i];
+  }
+  line += '\n';
+  return line;
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (char c : line) {
+    if (c == ',') {
+      cells.push_back(cell);
+      cell.clear();
+    } else if (c != '\r') {
+      cell += c;
+    }
+  }
+  cells.push_back(cell);
+  return cells;
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const auto& s : items) {
+    if (!out.empty()) out += separator;
+    out += s;
+  }
+  return out;
+}
+
+// --- Output of points -------------------------------------------------------------------------
+
 // The special point in the interface of issue 3 (special_points.json).
-nlohmann::ordered_json describe_special(const SpecialPoint& sp, const Model& model, const std::string& parameter) {
-  nlohmann::ordered_json j;
+json describe_special(const SpecialPoint& sp, const Model& model, const std::string& parameter) {
+  json j;
   j["label"] = sp.label;
   j["type"] = to_string(sp.type);
   if (sp.type == SpecialPointType::zero || sp.type == SpecialPointType::extremum) j["observable"] = sp.observable;
@@ -64,19 +124,17 @@ nlohmann::ordered_json describe_special(const SpecialPoint& sp, const Model& mod
       std::vector<double>(m.amplitude_state.data(), m.amplitude_state.data() + m.amplitude_state.size());
   j["period"] = m.get("period");
   if (m.has("phase_difference")) j["phase_difference"] = m.get("phase_difference");
-  nlohmann::ordered_json others = nlohmann::ordered_json::object();
+  json others = json::object();
   for (size_t i = 0; i < m.names.size(); ++i) others[m.names[i]] = number_or_null(m.values[i]);
   j["measures"] = others;
   j["max_multiplier"] = sp.point.multipliers.largest_modulus();
-  nlohmann::ordered_json mult = nlohmann::ordered_json::array();
+  json mult = json::array();
   for (Eigen::Index i = 0; i < sp.point.multipliers.values.size(); ++i)
     mult.push_back({sp.point.multipliers.values[i].real(), sp.point.multipliers.values[i].imag()});
   j["multipliers"] = mult;
   j["formulation"] = symmetry_name(sp.point.system->symmetry());
-  j["initial_state"] = [&] {
-    const Eigen::VectorXd z = sp.point.system->evaluate(sp.point.u, 0.0);
-    return std::vector<double>(z.data(), z.data() + z.size());
-  }();
+  const Eigen::VectorXd z = sp.point.system->evaluate(sp.point.u, 0.0);
+  j["initial_state"] = std::vector<double>(z.data(), z.data() + z.size());
   if (!sp.note.empty()) j["note"] = sp.note;
   return j;
 }
@@ -85,34 +143,171 @@ nlohmann::ordered_json describe_special(const SpecialPoint& sp, const Model& mod
 std::string profile_csv(const BranchPoint& pt, const Model& model) {
   const CollocationSystem& sys = *pt.system;
   const double T = model.period(pt.p);
-  std::string out = "s,t";
-  for (const auto& s : model.state_names()) out += "," + s;
-  out += "\n";
+  std::vector<std::string> cells{"s", "t"};
+  for (const auto& s : model.state_names()) cells.push_back(s);
+  std::string out = csv_line(cells);
   const int samples = std::max(200, 4 * sys.mesh().ntst() * sys.mesh().ncol());
   for (int k = 0; k <= samples; ++k) {
     const double s = static_cast<double>(k) / samples;
     const Eigen::VectorXd z = sys.evaluate(pt.u, s);
-    out += number_text(s) + "," + number_text(T * s);
-    for (int i = 0; i < z.size(); ++i) out += "," + number_text(z[i]);
-    out += "\n";
+    cells.assign({number_text(s), number_text(T * s)});
+    for (int i = 0; i < z.size(); ++i) cells.push_back(number_text(z[i]));
+    out += csv_line(cells);
   }
   return out;
 }
 
-// ...and its exact discretisation, to start a later run from it.
-nlohmann::ordered_json profile_json(const BranchPoint& pt, const Model& model) {
-  nlohmann::ordered_json j;
+// ...and its exact discretisation, to start a later run from it (or to resume this one).
+json profile_json(const BranchPoint& pt, const Model& model, int branch) {
+  json j;
   j["label"] = pt.label;
   j["type"] = pt.label_type;
+  j["branch"] = branch;
+  j["model"] = model.name();
   j["formulation"] = symmetry_name(pt.system->symmetry());
   j["ncol"] = pt.system->mesh().ncol();
   j["mesh"] = pt.system->mesh().points();
   j["unknowns"] = std::vector<double>(pt.u.data(), pt.u.data() + pt.u.size());
-  nlohmann::ordered_json params = nlohmann::ordered_json::object();
+  json params = json::object();
   for (int i = 0; i < model.parameter_count(); ++i) params[model.parameters()[i].name] = pt.p[i];
   j["parameters"] = params;
   return j;
 }
+
+// --- Settings -----------------------------------------------------------------------------------
+
+struct ContinuePlan {
+  ContinuationSettings settings;
+  int free = -1;                  // index of the free parameter
+  bool trace_up = true, trace_down = true;
+  bool switch_pitchforks = true;
+};
+
+// A branch ended where it was meant to (a bound of the range, or meeting the symmetric branch);
+// anything else (the minimum step, the point limit, an error, an interrupt) is stated as an early stop.
+bool regular_stop(const std::string& reason) {
+  return reason.starts_with("reached the upper bound") || reason.starts_with("reached the lower bound") ||
+         reason.starts_with("reached the symmetric branch");
+}
+
+// Physical memory of this machine, the ceiling of a sensible run.
+double physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 16e9;
+}
+
+// Refuses up front a run that could need more memory than the machine has (issue 4, part 5),
+// stating the estimate. Per branch every point keeps its orbit and tangent: 2 vectors of
+// `unknowns` = states x NTST x NCOL doubles (twice that on the full period of a switched branch);
+// the Newton matrix has unknowns x (states x (NCOL + 1) + 1) nonzeros of 8 + 4 bytes, about
+// three times that with the LU factors.
+void check_memory(const ConfigSection& cont, const ConfigSection& mesh, const Model& model, bool full_period_possible) {
+  const double states = model.state_dimension();
+  const double ntst = static_cast<double>(mesh.integer("ntst")), ncol = static_cast<double>(mesh.integer("ncol"));
+  const double points = static_cast<double>(cont.integer("max_points"));
+  const double unknowns = states * ntst * ncol * (full_period_possible ? 2.0 : 1.0);
+  const double branch_bytes = points * 2.0 * (unknowns + 1.0) * 8.0;
+  const double matrix_bytes = 3.0 * unknowns * (states * (ncol + 1.0) + 1.0) * 12.0;
+  const double needed = branch_bytes + matrix_bytes, available = physical_memory_bytes();
+  if (needed <= available) return;
+  const std::string estimate =
+      "this run could need about " + byte_text(needed) + " of memory: per branch " + short_number(points) +
+      " points x 2 vectors (orbit, tangent) x " + short_number(unknowns) + " unknowns (" + short_number(states) +
+      " states x NTST " + short_number(ntst) + " x NCOL " + short_number(ncol) +
+      (full_period_possible ? " x 2 for a full period" : "") + ") x 8 bytes = " + byte_text(branch_bytes) +
+      ", and the Newton matrix with its LU factors, about " + byte_text(matrix_bytes) + "; this machine has " +
+      byte_text(available);
+  if (branch_bytes >= matrix_bytes) cont.fail("max_points", estimate + ": lower max_points (or the mesh)");
+  mesh.fail("ntst", estimate + ": lower NTST");
+}
+
+ContinuePlan read_plan(const PreparedRun& run) {
+  const Model& model = *run.model.model;
+  const ConfigSection cont = run.root.section("continue");
+  const ConfigSection mesh = cont.section("mesh");
+  const ConfigSection step = cont.section("step");
+  const ConfigSection detect = cont.section("detect");
+  const ConfigSection start = cont.section("start");
+  ContinuePlan plan;
+  ContinuationSettings& settings = plan.settings;
+
+  // Checks that need the model, at their key.
+  settings.parameter = cont.string("parameter");
+  try {
+    plan.free = model.parameter_index(settings.parameter);
+  } catch (const Error& e) {
+    cont.fail("parameter", e.what());
+  }
+  const std::vector<double> range = cont.real_list("range");
+  if (range.size() != 2) cont.fail("range", "needs two numbers, [lower, upper]");
+  if (!(range[0] < range[1])) cont.fail("range", "is empty: lower must be below upper");
+  const ParameterInfo& info = model.parameters()[plan.free];
+  for (double v : range)
+    if (!info.admits(v) && !(v == info.lower || v == info.upper))
+      cont.fail("range", short_number(v) + " is outside the admissible range " + info.range_text() + " of " +
+                             settings.parameter);
+  settings.lower = range[0];
+  settings.upper = range[1];
+  settings.log_scale = cont.string("scale") == "log";
+  if (settings.log_scale && !(range[0] > 0)) cont.fail("scale", "a log scale needs a positive range");
+  settings.ds = step.real("initial");
+  settings.ds_min = step.real("min");
+  settings.ds_max = step.real("max");
+  if (settings.ds_min > settings.ds || settings.ds > settings.ds_max)
+    step.fail("initial", "needs min <= initial <= max (min " + short_number(settings.ds_min) + ", max " +
+                             short_number(settings.ds_max) + ")");
+  settings.newton_tolerance = cont.section("newton").real("tolerance");
+  settings.newton_max_iterations = static_cast<int>(cont.section("newton").integer("max_iterations"));
+  settings.detect_bifurcations = detect.boolean("bifurcations");
+  settings.locate_tolerance = detect.real("tolerance");
+  const std::vector<std::string> measure_names = orbit_measure_names(model);
+  auto known_measures = [&](std::string_view key, const std::vector<std::string>& names) {
+    for (const auto& n : names)
+      if (std::find(measure_names.begin(), measure_names.end(), n) == measure_names.end()) {
+        const std::string suggestion = closest_match(n, measure_names);
+        detect.fail(key, "'" + n + "' is not an orbit measure of model '" + model.name() + "'" +
+                             (suggestion.empty() ? " (it has: " + join(measure_names, ", ") + ")"
+                                                 : "; did you mean '" + suggestion + "'?"));
+      }
+  };
+  const bool locomotion = model.body_velocity_observable() >= 0;
+  settings.zero_observables = detect.given("zeros") ? detect.string_list("zeros")
+                              : locomotion          ? std::vector<std::string>{"d", "delta_theta"}
+                                                    : std::vector<std::string>{};
+  settings.extremum_observables = detect.given("extrema") ? detect.string_list("extrema")
+                                  : locomotion            ? std::vector<std::string>{"d", "V_bar"}
+                                                          : std::vector<std::string>{};
+  known_measures("zeros", settings.zero_observables);
+  known_measures("extrema", settings.extremum_observables);
+  settings.user_points = cont.given("user_points") ? cont.real_list("user_points") : std::vector<double>{};
+  for (double v : settings.user_points)
+    if (!(v >= settings.lower && v <= settings.upper))
+      cont.fail("user_points", short_number(v) + " is outside the range [" + short_number(settings.lower) + ", " +
+                                   short_number(settings.upper) + "]: no branch can reach it");
+  settings.adapt_mesh_every = static_cast<int>(mesh.integer("adapt_every"));
+  settings.linear_solver = cont.string("linear_solver");
+  const std::string direction = cont.string("direction");
+  plan.trace_up = direction != "down";
+  plan.trace_down = direction != "up";
+  plan.switch_pitchforks = cont.string("switch") == "pitchforks";
+
+  // Start keys that exclude each other.
+  if (start.given("run") && start.given("initial_state"))
+    start.fail("initial_state", "start either from an earlier run (run, label) or from a simulation "
+                                "(initial_state, transient_periods), not both");
+  if (start.given("label") && !start.given("run")) start.fail("label", "needs 'run', the folder of the earlier run");
+  if (start.given("run") && !start.given("label")) start.fail("run", "a start from an earlier run needs 'label' too");
+
+  // Resources, before any number is narrowed to int.
+  check_memory(cont, mesh, model, plan.switch_pitchforks && model.symmetry_sign().has_value());
+  if (cont.integer("max_points") > INT_MAX) cont.fail("max_points", "must be at most " + std::to_string(INT_MAX));
+  if (mesh.integer("ntst") > INT_MAX) mesh.fail("ntst", "must be at most " + std::to_string(INT_MAX));
+  settings.max_points = static_cast<int>(cont.integer("max_points"));
+  settings.interrupt = interrupt_flag();
+  return plan;
+}
+
+// --- Start orbits -------------------------------------------------------------------------------
 
 struct StartOrbit {
   std::shared_ptr<CollocationSystem> system;
@@ -120,39 +315,79 @@ struct StartOrbit {
   Eigen::VectorXd parameters;
 };
 
-// Start from a labelled point of an earlier run's output folder.
-StartOrbit start_from_label(const ConfigSection& start, const Model& model, Eigen::VectorXd parameters,
-                            const std::string& free_parameter) {
-  const std::filesystem::path folder = start.string("run");
-  if (!start.given("label")) start.fail("run", "a start from an earlier run needs 'label' too");
-  const int64_t label = start.integer("label");
-  const std::filesystem::path file = folder / "profiles" / ("label_" + std::to_string(label) + ".json");
+// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
+CollocationMesh doubled_mesh(const CollocationMesh& half) {
+  std::vector<double> points = half.points();
+  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
+  return CollocationMesh(points, half.ncol());
+}
+
+// A labelled point of a `continue` output folder (profiles/label_<k>.json). Its parameters
+// replace those of `parameters` except the ones named in `keep`. Throws Error saying why not.
+StartOrbit load_labelled_orbit(const fs::path& folder, int64_t label, const Model& model, Eigen::VectorXd parameters,
+                               const std::set<std::string>& keep = {}) {
+  const fs::path file = folder / "profiles" / ("label_" + std::to_string(label) + ".json");
   std::ifstream in(file);
-  if (!in) start.fail("label", "no labelled point " + std::to_string(label) + " in " + folder.string() + " (looked for " +
-                                   file.string() + ")");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    start.fail("label", file.string() + " is not valid JSON: " + e.what());
-  }
-  const std::vector<double> mesh = j.at("mesh").get<std::vector<double>>();
-  const int ncol = j.at("ncol").get<int>();
-  const bool half = j.at("formulation").get<std::string>() == "symmetric";
-  const std::vector<double> u = j.at("unknowns").get<std::vector<double>>();
-  // The earlier point's parameters, except those this file sets explicitly, and the free one.
-  for (auto it = j.at("parameters").begin(); it != j.at("parameters").end(); ++it) {
-    const int i = model.parameter_index(it.key());
-    if (it.key() == free_parameter) parameters[i] = it.value().get<double>();
-  }
+  if (!in) throw Error("no labelled point " + std::to_string(label) + " in " + folder.string() + " (no " + file.string() + ")");
   StartOrbit s;
-  s.system = std::make_shared<CollocationSystem>(model, CollocationMesh(mesh, ncol),
-                                                 half ? OrbitSymmetry::half_period : OrbitSymmetry::none);
-  if (static_cast<int>(u.size()) != s.system->size())
-    start.fail("label", file.string() + " holds " + std::to_string(u.size()) + " unknowns, its mesh needs " +
-                            std::to_string(s.system->size()));
-  s.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.contains("model") && j.at("model").get<std::string>() != model.name())
+      throw Error(file.string() + " is an orbit of model '" + j.at("model").get<std::string>() + "', not of '" +
+                  model.name() + "'");
+    const std::vector<double> mesh = j.at("mesh").get<std::vector<double>>();
+    const int ncol = j.at("ncol").get<int>();
+    const bool half = j.at("formulation").get<std::string>() == "symmetric";
+    const std::vector<double> u = j.at("unknowns").get<std::vector<double>>();
+    for (auto it = j.at("parameters").begin(); it != j.at("parameters").end(); ++it) {
+      const int i = model.parameter_index(it.key());
+      if (!keep.count(it.key())) parameters[i] = it.value().get<double>();
+    }
+    s.system = std::make_shared<CollocationSystem>(model, CollocationMesh(mesh, ncol),
+                                                   half ? OrbitSymmetry::half_period : OrbitSymmetry::none);
+    if (half && !model.symmetry_sign()) throw Error(file.string() + " is a symmetric orbit, but the model has no symmetry");
+    if (static_cast<int>(u.size()) != s.system->size())
+      throw Error(file.string() + " holds " + std::to_string(u.size()) + " unknowns, its mesh needs " +
+                  std::to_string(s.system->size()));
+    s.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+    if (!s.u.allFinite()) throw Error(file.string() + " holds unknowns that are not finite");
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(file.string() + " is not a labelled point of `swimcont continue`: " + e.what());
+  }
   s.parameters = parameters;
+  return s;
+}
+
+// Start from a labelled point of an earlier run's output folder (start.run, start.label).
+StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& model_section, const Model& model,
+                            const Eigen::VectorXd& parameters, const ContinuePlan& plan) {
+  const fs::path folder = start.string("run");
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) start.fail("run", "no such folder: " + folder.string());
+  // This file's explicit parameters win over the label's; the free parameter comes from the label.
+  std::set<std::string> keep;
+  for (const auto& e : model_section.map_entries("parameters"))
+    if (e.key != plan.settings.parameter) keep.insert(e.key);
+  StartOrbit s;
+  try {
+    s = load_labelled_orbit(folder, start.integer("label"), model, parameters, keep);
+  } catch (const Error& e) {
+    start.fail("label", e.what());
+  }
+  const std::string symmetric = start.string("symmetric");
+  if (start.given("symmetric") && symmetric == "true" && s.system->symmetry() != OrbitSymmetry::half_period)
+    start.fail("symmetric", "label " + std::to_string(start.integer("label")) +
+                                " is a full-period orbit: it cannot be followed on half a period");
+  if (symmetric == "false" && s.system->symmetry() == OrbitSymmetry::half_period) {
+    // Followed on the full period (methods.md 3: a symmetric orbit extended by its symmetry).
+    auto full = std::make_shared<CollocationSystem>(model, doubled_mesh(s.system->mesh()), OrbitSymmetry::none);
+    s.u = s.system->transfer(s.u, *full);
+    s.system = full;
+  }
+  const double value = s.parameters[plan.free];
+  if (!(value >= plan.settings.lower && value <= plan.settings.upper))
+    start.fail("label", "its " + plan.settings.parameter + " = " + short_number(value) + " is outside continue.range [" +
+                            short_number(plan.settings.lower) + ", " + short_number(plan.settings.upper) + "]");
   return s;
 }
 
@@ -212,16 +447,352 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
   return *s;
 }
 
-// One compact progress line per step (style.md 8).
+StartOrbit start_orbit_of(const PreparedRun& run, const ContinuePlan& plan) {
+  const ConfigSection cont = run.root.section("continue");
+  const ConfigSection start = cont.section("start");
+  const Model& model = *run.model.model;
+  if (start.given("run")) return start_from_label(start, run.root.section("model"), model, run.model.parameters, plan);
+  const double value = run.model.parameters[plan.free];
+  if (!(value >= plan.settings.lower && value <= plan.settings.upper))
+    cont.fail("range", "does not contain the start value " + plan.settings.parameter + " = " + short_number(value) +
+                           " (model.parameters)");
+  return start_from_simulation(start, cont.section("mesh"), model, run.model.parameters,
+                               integrator_options(start.section("integrator")));
+}
+
+// --- The run's record: every branch, point and special point, merged job by job ----------------
+
+struct BranchRecord {
+  int id = 0;
+  std::string formulation;   // "symmetric" (half period) or "full"
+  std::string origin;        // "up" or "down" from the start, "switch+" or "switch-" at a pitchfork
+  int parent = -1, parent_label = -1;
+  std::vector<std::vector<std::string>> rows;  // branches.csv cells, one vector per point
+  std::string stop_reason;
+  std::vector<int> labels;
+};
+
+// Column positions in branches.csv.
+constexpr size_t kColumnBranch = 0, kColumnPoint = 1, kColumnLabel = 2, kColumnType = 3, kColumnParameter = 4;
+
+class RunRecord {
+ public:
+  RunRecord(const Model& model, std::string parameter) : model_(model), parameter_(std::move(parameter)) {
+    columns = {"branch", "point", "label", "type", parameter_, "norm"};
+    for (const auto& n : orbit_measure_names(model)) columns.push_back(n);
+    for (const char* c : {"max_multiplier", "stable", "newton_iterations", "step", "formulation"}) columns.emplace_back(c);
+  }
+
+  std::vector<std::string> columns;
+  std::vector<BranchRecord> branches;
+  json specials = json::array(), users = json::array();
+  std::vector<int> switched;  // pitchforks whose branch switching is done
+  int next_label = 1;
+
+  BranchRecord* find(int id) {
+    for (auto& b : branches)
+      if (b.id == id) return &b;
+    return nullptr;
+  }
+  const BranchRecord* with_origin(const std::string& origin) const {
+    for (const auto& b : branches)
+      if (b.origin == origin) return &b;
+    return nullptr;
+  }
+  bool has_children(int pitchfork_label) const {
+    for (const auto& b : branches)
+      if (b.parent_label == pitchfork_label) return true;
+    return false;
+  }
+  double parameter_of(const std::vector<std::string>& row) const { return std::strtod(row[kColumnParameter].c_str(), nullptr); }
+
+  // Adds the branch `b` of a job: as a new branch (target 0) or appended to branch `target`,
+  // whose last point is b's first (drop_first). Labels become b's label + label_offset; the
+  // profiles of the labelled points are written at once.
+  int merge(Branch& b, int target, bool drop_first, const std::string& origin, int label_offset, OutputFolder& folder) {
+    BranchRecord* rec = target > 0 ? find(target) : nullptr;
+    if (!rec) {
+      BranchRecord fresh;
+      fresh.id = static_cast<int>(branches.size()) + 1;
+      fresh.formulation = symmetry_name(b.symmetry);
+      fresh.origin = origin;
+      fresh.parent = b.parent;
+      fresh.parent_label = b.parent_label;
+      branches.push_back(std::move(fresh));
+      rec = &branches.back();
+      drop_first = false;
+    }
+    const size_t first = drop_first && !b.points.empty() ? 1 : 0;
+    if (first == 1 && !rec->rows.empty() && rec->rows.back()[kColumnType] == "end")
+      rec->rows.back()[kColumnType] = "resumed";  // no longer the end: the branch goes on from here
+    const int index_offset = static_cast<int>(rec->rows.size()) - static_cast<int>(first);
+    std::filesystem::create_directories(folder.path() / "profiles");
+    for (size_t i = first; i < b.points.size(); ++i) {
+      BranchPoint& pt = b.points[i];
+      if (pt.label > 0) {
+        pt.label += label_offset;
+        next_label = std::max(next_label, pt.label + 1);
+        rec->labels.push_back(pt.label);
+        const std::string base = "profiles/label_" + std::to_string(pt.label);
+        folder.write(base + ".csv", profile_csv(pt, model_));
+        folder.write(base + ".json", profile_json(pt, model_, rec->id).dump() + "\n");
+      }
+      rec->rows.push_back(row_of(pt, rec->id, static_cast<int>(rec->rows.size())));
+    }
+    for (auto& sp : b.special_points) {
+      sp.label += label_offset;
+      sp.point.label = sp.label;
+      sp.branch = rec->id;
+      sp.index += index_offset;
+      (sp.type == SpecialPointType::user ? users : specials).push_back(describe_special(sp, model_, parameter_));
+    }
+    rec->stop_reason = b.stop_reason;
+    return rec->id;
+  }
+
+  // The branches as ContinuationRun::switch_at sees them (its parent's points and pitchforks,
+  // each branch's formulation, end and stop reason): parameters only, no orbits.
+  std::vector<Branch> placeholders(const Eigen::VectorXd& base, int free) const {
+    std::vector<Branch> out;
+    for (const auto& rec : branches) {
+      Branch b;
+      b.id = rec.id;
+      b.parent = rec.parent;
+      b.parent_label = rec.parent_label;
+      b.symmetry = rec.formulation == "symmetric" ? OrbitSymmetry::half_period : OrbitSymmetry::none;
+      b.parameter = parameter_;
+      b.stop_reason = rec.stop_reason;
+      for (const auto& row : rec.rows) {
+        BranchPoint pt;
+        pt.p = base;
+        pt.p[free] = parameter_of(row);
+        pt.label = std::atoi(row[kColumnLabel].c_str());
+        pt.label_type = row[kColumnType];
+        b.points.push_back(std::move(pt));
+      }
+      for (const auto& s : specials) {
+        if (s["branch"] != rec.id || s["type"] != "pitchfork") continue;
+        SpecialPoint sp;
+        sp.label = s["label"].get<int>();
+        sp.type = SpecialPointType::pitchfork;
+        sp.branch = rec.id;
+        sp.index = index_of_label(rec, sp.label);
+        if (s.contains("stable_before")) sp.stable_before = s["stable_before"].get<bool>();
+        if (s.contains("stable_after")) sp.stable_after = s["stable_after"].get<bool>();
+        if (s.contains("criticality")) sp.criticality = s["criticality"].get<std::string>();
+        b.special_points.push_back(std::move(sp));
+      }
+      out.push_back(std::move(b));
+    }
+    return out;
+  }
+
+  static int index_of_label(const BranchRecord& rec, int label) {
+    for (size_t i = 0; i < rec.rows.size(); ++i)
+      if (std::atoi(rec.rows[i][kColumnLabel].c_str()) == label) return static_cast<int>(i);
+    return 0;
+  }
+
+  json* special(int label) {
+    for (auto& s : specials)
+      if (s["label"] == label) return &s;
+    return nullptr;
+  }
+
+  // Pitchforks of symmetric branches, in branch order, then along each branch.
+  std::vector<int> symmetric_pitchforks() const {
+    std::vector<std::pair<int, int>> found;  // (branch, label)
+    for (const auto& s : specials)
+      if (s["type"] == "pitchfork" && s.value("formulation", "") == "symmetric")
+        found.emplace_back(s["branch"].get<int>(), s["label"].get<int>());
+    std::sort(found.begin(), found.end());
+    std::vector<int> labels;
+    for (const auto& f : found) labels.push_back(f.second);
+    return labels;
+  }
+
+  bool anything_computed() const {
+    for (const auto& b : branches)
+      if (b.rows.size() > 1) return true;
+    return false;
+  }
+
+  std::string branches_csv() const {
+    std::string out = csv_line(columns);
+    for (const auto& b : branches)
+      for (const auto& row : b.rows) out += csv_line(row);
+    return out;
+  }
+
+  // summary.json: the special points grouped by type (zeros and extrema also by observable),
+  // each group sorted by the free parameter; each branch's stop reason; the status.
+  json summary(const std::string& status) const {
+    std::vector<json> all;
+    for (const auto& list : {&specials, &users})
+      for (const auto& s : *list) all.push_back(s);
+    std::stable_sort(all.begin(), all.end(), [&](const json& a, const json& b) {
+      return a["parameters"][parameter_].get<double>() < b["parameters"][parameter_].get<double>();
+    });
+    json s;
+    s["parameter"] = parameter_;
+    s["status"] = status;
+    s["branches"] = branches.size();
+    json counts = json::object();
+    for (auto type : {SpecialPointType::fold, SpecialPointType::pitchfork, SpecialPointType::period_doubling,
+                      SpecialPointType::torus, SpecialPointType::zero, SpecialPointType::extremum,
+                      SpecialPointType::user, SpecialPointType::branch_point})
+      counts[to_string(type)] = 0;
+    json grouped = json::object();
+    for (const json& sp : all) {
+      const std::string type = sp["type"].get<std::string>();
+      counts[type] = counts[type].get<int>() + 1;
+      json e;
+      e["label"] = sp["label"];
+      e["branch"] = sp["branch"];
+      e[parameter_] = sp["parameters"][parameter_];
+      for (const char* key : {"criticality", "stable_before", "stable_after", "note", "d", "V_bar", "delta_theta",
+                              "kappa", "mean_phi", "initial_state", "formulation"})
+        if (sp.contains(key)) e[key] = sp[key];
+      if (type == "zero" || type == "extremum")
+        grouped[type][sp["observable"].get<std::string>()].push_back(e);
+      else
+        grouped[type].push_back(e);
+    }
+    s["counts"] = counts;
+    s.update(grouped);
+    json stops = json::array(), early = json::array();
+    for (const auto& b : branches) {
+      stops.push_back(b.stop_reason);
+      if (!regular_stop(b.stop_reason)) early.push_back({{"branch", b.id}, {"stop_reason", b.stop_reason}});
+    }
+    s["stop_reasons"] = stops;
+    s["stopped_early"] = early;
+    return s;
+  }
+
+  json manifest_branches() const {
+    json out = json::array();
+    for (const auto& b : branches) {
+      json e;
+      e["id"] = b.id;
+      e["formulation"] = b.formulation;
+      e["origin"] = b.origin;
+      e["parent"] = b.parent > 0 ? json(b.parent) : json(nullptr);
+      e["parent_label"] = b.parent_label > 0 ? json(b.parent_label) : json(nullptr);
+      std::vector<int> children;
+      for (const auto& c : branches)
+        if (c.parent == b.id) children.push_back(c.id);
+      e["children"] = children;
+      e["points"] = b.rows.size();
+      e["stop_reason"] = b.stop_reason;
+      e["labels"] = b.labels;
+      out.push_back(e);
+    }
+    return out;
+  }
+
+  // The record of an earlier run's folder (--resume). The manifest is written last after every
+  // job, so it is the reference: rows and special points beyond what it lists (a run killed
+  // between two writes) are dropped. Throws UsageError when the folder cannot be resumed.
+  static RunRecord load(const fs::path& folder, const json& manifest, const Model& model, const std::string& parameter) {
+    RunRecord r(model, parameter);
+    auto refuse = [&](const std::string& why) {
+      throw UsageError("cannot resume the run in " + folder.string() + ": " + why);
+    };
+    if (!manifest.contains("branches") || !manifest["branches"].is_array()) refuse("its manifest lists no branches");
+    std::map<int, size_t> points_of;
+    for (const auto& e : manifest["branches"]) {
+      if (!e.contains("origin")) refuse("its manifest does not say where each branch comes from (an older swimcont)");
+      BranchRecord b;
+      b.id = e["id"].get<int>();
+      b.formulation = e["formulation"].get<std::string>();
+      b.origin = e["origin"].get<std::string>();
+      b.parent = e["parent"].is_null() ? -1 : e["parent"].get<int>();
+      b.parent_label = e["parent_label"].is_null() ? -1 : e["parent_label"].get<int>();
+      b.stop_reason = e["stop_reason"].get<std::string>();
+      b.labels = e["labels"].get<std::vector<int>>();
+      for (int l : b.labels) r.next_label = std::max(r.next_label, l + 1);
+      points_of[b.id] = e["points"].get<size_t>();
+      if (b.id != static_cast<int>(r.branches.size()) + 1) refuse("its manifest numbers the branches out of order");
+      r.branches.push_back(std::move(b));
+    }
+    if (manifest.contains("switched_at")) r.switched = manifest["switched_at"].get<std::vector<int>>();
+
+    std::ifstream csv(folder / "branches.csv");
+    if (!csv && !r.branches.empty()) refuse("branches.csv is missing");
+    std::string line;
+    if (std::getline(csv, line) && split_csv(line) != r.columns)
+      refuse("branches.csv has other columns than this configuration writes (" + line + ")");
+    while (std::getline(csv, line)) {
+      if (line.empty()) continue;
+      std::vector<std::string> row = split_csv(line);
+      if (row.size() != r.columns.size()) refuse("branches.csv has a row with " + std::to_string(row.size()) +
+                                                 " cells instead of " + std::to_string(r.columns.size()));
+      BranchRecord* b = r.find(std::atoi(row[kColumnBranch].c_str()));
+      if (!b || b->rows.size() >= points_of[b->id]) continue;
+      b->rows.push_back(std::move(row));
+    }
+    std::set<int> labels;
+    for (auto& b : r.branches) {
+      if (b.rows.size() != points_of[b.id])
+        refuse("branches.csv has " + std::to_string(b.rows.size()) + " rows of branch " + std::to_string(b.id) +
+               ", its manifest " + std::to_string(points_of[b.id]));
+      if (!b.rows.empty() && b.rows.back()[kColumnType] == "resumed") b.rows.back()[kColumnType] = "end";
+      labels.insert(b.labels.begin(), b.labels.end());
+    }
+    for (const auto& [file, list] : {std::pair{"special_points.json", &r.specials}, std::pair{"user_points.json", &r.users}}) {
+      std::ifstream in(folder / file);
+      if (!in) continue;
+      try {
+        for (auto& s : json::parse(in))
+          if (labels.count(s["label"].get<int>())) list->push_back(s);
+      } catch (const nlohmann::json::exception& e) {
+        refuse(std::string(file) + " is not valid: " + e.what());
+      }
+    }
+    return r;
+  }
+
+ private:
+  std::vector<std::string> row_of(const BranchPoint& pt, int branch, int index) const {
+    std::vector<std::string> cells{std::to_string(branch), std::to_string(index), std::to_string(pt.label),
+                                   pt.label_type, number_text(pt.p[model_.parameter_index(parameter_)]),
+                                   number_text(orbit_norm(*pt.system, pt.u))};
+    for (size_t i = 6; i + 5 < columns.size(); ++i)
+      cells.push_back(number_text(pt.measures.has(columns[i]) ? pt.measures.get(columns[i]) : NAN));
+    cells.push_back(number_text(pt.multipliers.largest_modulus()));
+    cells.emplace_back(pt.stable ? "1" : "0");
+    cells.push_back(std::to_string(pt.newton_iterations));
+    cells.push_back(number_text(pt.step));
+    cells.emplace_back(symmetry_name(pt.system->symmetry()));
+    return cells;
+  }
+
+  const Model& model_;
+  std::string parameter_;
+};
+
+// --- Progress -----------------------------------------------------------------------------------
+
+// One compact progress line per step (style.md 8), with the branch ids and labels of the record.
 class ProgressPrinter {
  public:
   ProgressPrinter(bool enabled, std::string parameter)
       : enabled_(enabled), color_(enabled && isatty(STDERR_FILENO)), parameter_(std::move(parameter)) {}
+
+  // For the next job: its branches' ids in the record (0: recomputed, not printed), its label offset.
+  void set_job(std::map<int, int> branch_ids, int label_offset) {
+    branch_ids_ = std::move(branch_ids);
+    label_offset_ = label_offset;
+    lines_ = 0;
+  }
+
   void operator()(const StepReport& r) {
-    if (!enabled_) return;
+    const auto it = branch_ids_.find(r.branch);
+    const int branch = it == branch_ids_.end() ? r.branch : it->second;
+    if (!enabled_ || branch == 0) return;
     if (r.finished) {
-      std::fprintf(stderr, "branch %d: %zu points, %s\n", r.branch, r.finished->points.size(),
-                   r.finished->stop_reason.c_str());
+      std::fprintf(stderr, "branch %d: %s\n", branch, r.finished->stop_reason.c_str());
       return;
     }
     if (r.special) {
@@ -229,236 +800,360 @@ class ProgressPrinter {
       std::string what = to_string(sp.type);
       if (!sp.observable.empty()) what += " of " + sp.observable;
       if (!sp.note.empty()) what += " (" + sp.note + ")";
-      std::fprintf(stderr, "%s  >> %-3d %-16s branch %d  %s = %-14.10g  %s%s\n", color_ ? "\033[1;33m" : "", sp.label,
-                   to_string(sp.type), r.branch, parameter_.c_str(), r.parameter, what.c_str(), color_ ? "\033[0m" : "");
+      std::fprintf(stderr, "%s  >> %-3d %-16s branch %d  %s = %-14.10g  %s%s\n", color_ ? "\033[1;33m" : "",
+                   sp.label + label_offset_, to_string(sp.type), branch, parameter_.c_str(), r.parameter, what.c_str(),
+                   color_ ? "\033[0m" : "");
       return;
     }
-    if (r.step % 20 == 0)
+    if (lines_++ % 20 == 0)
       std::fprintf(stderr, "%6s %5s  %-14s %-12s %-10s %3s  %-10s %s\n", "branch", "step", parameter_.c_str(), "norm",
                    "ds", "it", "max|mu|", "stable");
-    std::fprintf(stderr, "%6d %5d  %-14.8g %-12.6g %-10.3g %3d  %-10.6g %s\n", r.branch, r.step, r.parameter, r.norm,
+    std::fprintf(stderr, "%6d %5d  %-14.8g %-12.6g %-10.3g %3d  %-10.6g %s\n", branch, r.step, r.parameter, r.norm,
                  r.ds, r.newton_iterations, r.max_multiplier, r.stable ? "yes" : "no");
   }
 
  private:
   bool enabled_, color_;
   std::string parameter_;
+  std::map<int, int> branch_ids_;
+  int label_offset_ = 0;
+  int lines_ = 0;
 };
 
-// A list of names written as "d, delta_theta" (commas or spaces between names).
-std::vector<std::string> name_list(const ConfigSection& section, std::string_view key) {
-  std::vector<std::string> names;
-  std::string current;
-  for (char c : section.string(key) + ",") {
-    if (c == ',' || c == ' ' || c == '\t') {
-      if (!current.empty()) names.push_back(current);
-      current.clear();
-    } else {
-      current += c;
+// --- The jobs -----------------------------------------------------------------------------------
+
+class ContinueRunner {
+ public:
+  ContinueRunner(const PreparedRun& run, const ContinuePlan& plan, RunRecord& record, OutputFolder& folder,
+                 RunManifest& manifest, ProgressPrinter& printer)
+      : run_(run), model_(*run.model.model), plan_(plan), record_(record), folder_(folder), manifest_(manifest),
+        printer_(printer) {}
+
+  bool interrupted() const { return plan_.settings.interrupt && plan_.settings.interrupt->load(); }
+
+  // Everything the plan asks for that the record lacks, in the order of a fresh run: interrupted
+  // branches first (resume), then the traces from the start, then the switches at pitchforks.
+  void run_all(std::optional<StartOrbit> start) {
+    std::map<int, std::map<int, int>> redo_switches;  // pitchfork label -> (sign -> branch id)
+    for (size_t i = 0; i < record_.branches.size() && !interrupted(); ++i) {
+      const BranchRecord& rec = record_.branches[i];
+      if (rec.stop_reason != "interrupted") continue;
+      if (rec.origin.starts_with("switch") && rec.rows.size() <= 1)
+        redo_switches[rec.parent_label][rec.origin == "switch+" ? +1 : -1] = rec.id;  // only its start: switch again
+      else
+        continue_branch(rec.id);
+    }
+    for (const auto& [label, targets] : redo_switches) {
+      if (interrupted()) break;
+      switch_at(label, targets);
+    }
+    for (const auto& [wanted, origin, direction] :
+         {std::tuple{plan_.trace_up, "up", +1}, std::tuple{plan_.trace_down, "down", -1}}) {
+      if (!wanted || record_.with_origin(origin) || interrupted()) continue;
+      if (!start) start = start_from_record();
+      trace_from_start(*start, direction, origin);
+    }
+    if (!plan_.switch_pitchforks) return;
+    for (int label : record_.symmetric_pitchforks()) {
+      if (interrupted()) break;
+      if (std::count(record_.switched.begin(), record_.switched.end(), label) || record_.has_children(label)) continue;
+      switch_at(label, {});
     }
   }
-  return names;
+
+  // Writes the tables and the manifest (the manifest last: it is what a resumed run trusts).
+  void checkpoint(const std::string& status) {
+    folder_.write("branches.csv", record_.branches_csv());
+    folder_.write("special_points.json", record_.specials.dump(2) + "\n");
+    folder_.write("user_points.json", record_.users.dump(2) + "\n");
+    folder_.write("summary.json", record_.summary(status).dump(2) + "\n");
+    manifest_.data()["branches"] = record_.manifest_branches();
+    manifest_.data()["switched_at"] = record_.switched;
+    manifest_.write(folder_);
+  }
+
+ private:
+  ContinuationRun make_run(const Eigen::VectorXd& parameters, int max_points = 0) {
+    ContinuationSettings settings = plan_.settings;
+    if (max_points > 0) settings.max_points = max_points;
+    return ContinuationRun(model_, parameters, settings, [this](const StepReport& r) { printer_(r); });
+  }
+
+  // The start orbit of a resumed run: the first point of a branch traced from the start.
+  StartOrbit start_from_record() {
+    for (const char* origin : {"up", "down"})
+      if (const BranchRecord* b = record_.with_origin(origin); b && !b->rows.empty())
+        return load_labelled_orbit(folder_.path(), std::atoi(b->rows.front()[kColumnLabel].c_str()), model_,
+                                   run_.model.parameters);
+    return start_orbit_of(run_, plan_);  // nothing traced yet (the run was killed early)
+  }
+
+  void trace_from_start(const StartOrbit& start, int direction, const std::string& origin) {
+    ContinuationRun run = make_run(start.parameters);
+    const int offset = record_.next_label - 1;
+    printer_.set_job({{1, static_cast<int>(record_.branches.size()) + 1}}, offset);
+    spdlog::debug("job: trace {} from {} = {}", origin, plan_.settings.parameter, short_number(start.parameters[plan_.free]));
+    run.trace(start.system, start.u, direction);
+    record_.merge(run.branches().back(), 0, false, origin, offset, folder_);
+    checkpoint("running");
+  }
+
+  // Continues an interrupted branch from its last point (labelled "end"; its profile holds the
+  // exact discretisation), in the direction the branch was going.
+  void continue_branch(int id) {
+    BranchRecord& rec = *record_.find(id);
+    const int label = std::atoi(rec.rows.back()[kColumnLabel].c_str());
+    if (label <= 0) throw Error("branch " + std::to_string(id) + " has no labelled last point to resume from");
+    const int remaining = plan_.settings.max_points - static_cast<int>(rec.rows.size()) + 1;
+    if (remaining < 2) {
+      rec.stop_reason = "reached the maximum number of points";
+      return;
+    }
+    int direction = rec.origin == "down" ? -1 : +1;
+    if (rec.rows.size() >= 2) {
+      const double last = record_.parameter_of(rec.rows.back()), before = record_.parameter_of(rec.rows[rec.rows.size() - 2]);
+      if (last != before) direction = last > before ? +1 : -1;
+    }
+    const StartOrbit from = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
+    spdlog::info("resuming branch {} from label {} ({} = {}, {})", id, label, plan_.settings.parameter,
+                 short_number(from.parameters[plan_.free]), direction > 0 ? "increasing" : "decreasing");
+    ContinuationRun run = make_run(from.parameters, remaining);
+    const int offset = record_.next_label - 2;  // the run's label 1 is the resumed point itself, dropped
+    printer_.set_job({{1, id}}, offset);
+    run.trace(from.system, from.u, direction);
+    record_.merge(run.branches().back(), id, true, rec.origin, offset, folder_);
+    checkpoint("running");
+  }
+
+  // Branch switching at pitchfork `label`; `targets` (resume): sign -> an interrupted branch that
+  // holds only its start, to be continued by the new branch of that sign (the other is dropped).
+  void switch_at(int label, const std::map<int, int>& targets) {
+    const json* described = record_.special(label);
+    if (!described) throw Error("pitchfork " + std::to_string(label) + " is not in special_points.json");
+    SpecialPoint sp;
+    const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
+    sp.label = label;
+    sp.type = SpecialPointType::pitchfork;
+    sp.branch = (*described)["branch"].get<int>();
+    const BranchRecord* parent = record_.find(sp.branch);
+    if (!parent) throw Error("pitchfork " + std::to_string(label) + " lies on branch " + std::to_string(sp.branch) +
+                             ", which the record lacks");
+    sp.index = RunRecord::index_of_label(*parent, label);
+    if (described->contains("stable_before")) sp.stable_before = (*described)["stable_before"].get<bool>();
+    if (described->contains("stable_after")) sp.stable_after = (*described)["stable_after"].get<bool>();
+    sp.point.system = at.system;
+    sp.point.u = at.u;
+    sp.point.p = at.parameters;
+
+    ContinuationRun run = make_run(run_.model.parameters);
+    run.branches() = record_.placeholders(run_.model.parameters, plan_.free);
+    const size_t before = run.branches().size();
+    const int offset = record_.next_label - 1;
+    std::map<int, int> ids;
+    int next_id = static_cast<int>(before) + 1;
+    for (int k = 0; k < 2; ++k) {
+      const int sign = k == 0 ? +1 : -1;
+      ids[static_cast<int>(before) + 1 + k] = targets.empty() ? next_id++ : (targets.count(sign) ? targets.at(sign) : 0);
+    }
+    printer_.set_job(ids, offset);
+    spdlog::debug("job: branch switching at pitchfork {} ({} = {})", label, plan_.settings.parameter,
+                  short_number(at.parameters[plan_.free]));
+    run.switch_at(sp);
+    // The criticality found by the probe belongs to the pitchfork's record.
+    for (const auto& placeholder : run.branches())
+      for (const auto& s : placeholder.special_points)
+        if (s.label == label && !s.criticality.empty()) (*record_.special(label))["criticality"] = s.criticality;
+    for (size_t k = before; k < run.branches().size(); ++k) {
+      const int sign = k == before ? +1 : -1;
+      const std::string origin = sign > 0 ? "switch+" : "switch-";
+      Branch& b = run.branches()[k];
+      b.parent = sp.branch;
+      b.parent_label = label;
+      if (targets.empty())
+        record_.merge(b, 0, false, origin, offset, folder_);
+      else if (targets.count(sign))
+        record_.merge(b, targets.at(sign), true, origin, offset, folder_);
+    }
+    if (!interrupted()) record_.switched.push_back(label);
+    checkpoint("running");
+  }
+
+  const PreparedRun& run_;
+  const Model& model_;
+  const ContinuePlan& plan_;
+  RunRecord& record_;
+  OutputFolder& folder_;
+  RunManifest& manifest_;
+  ProgressPrinter& printer_;
+};
+
+// --- Resume -------------------------------------------------------------------------------------
+
+// The first place where two JSON values differ, as a key path ("" when equal).
+std::string first_difference(const json& a, const json& b, const std::string& path = "") {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      if (!b.contains(it.key())) return p;
+      if (auto d = first_difference(it.value(), b[it.key()], p); !d.empty()) return d;
+    }
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+    return "";
+  }
+  return a == b ? "" : (path.empty() ? "(the whole configuration)" : path);
 }
 
-int run_continue(const CommandLine& line) {
-  const Command& command = *find_command("continue");
-  PreparedRun run = prepare_run(command, line);
-  const Model& model = *run.model.model;
-  const ConfigSection cont = run.root.section("continue");
-  const ConfigSection mesh = cont.section("mesh");
-  const ConfigSection step = cont.section("step");
-  const ConfigSection detect = cont.section("detect");
-  const ConfigSection start = cont.section("start");
-
-  // Checks that need the model, at their key.
-  ContinuationSettings settings;
-  settings.parameter = cont.string("parameter");
-  int free = -1;
+// The earlier run's manifest, if it may be resumed with this configuration; UsageError otherwise.
+json resumable_manifest(const PreparedRun& run) {
+  const fs::path file = run.output / "manifest.json";
+  std::ifstream in(file);
+  if (!in) throw UsageError("--resume: " + run.output.string() + " holds no run to resume (no manifest.json)");
+  json manifest;
   try {
-    free = model.parameter_index(settings.parameter);
-  } catch (const Error& e) {
-    cont.fail("parameter", e.what());
+    manifest = json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError("--resume: " + file.string() + " is not valid JSON: " + e.what());
   }
-  const std::vector<double> range = cont.real_list("range");
-  if (range.size() != 2) cont.fail("range", "needs two numbers, [lower, upper]");
-  if (!(range[0] < range[1])) cont.fail("range", "is empty: lower must be below upper");
-  const ParameterInfo& info = model.parameters()[free];
-  for (double v : range)
-    if (!info.admits(v) && !(v == info.lower || v == info.upper))
-      cont.fail("range", short_number(v) + " is outside the admissible range " + info.range_text() + " of " +
-                             settings.parameter);
-  settings.lower = range[0];
-  settings.upper = range[1];
-  settings.log_scale = cont.string("scale") == "log";
-  if (settings.log_scale && !(range[0] > 0)) cont.fail("scale", "a log scale needs a positive range");
-  const double start_value = run.model.parameters[free];
-  settings.ds = step.real("initial");
-  settings.ds_min = step.real("min");
-  settings.ds_max = step.real("max");
-  if (settings.ds_min > settings.ds || settings.ds > settings.ds_max)
-    step.fail("initial", "needs min <= initial <= max");
-  settings.max_points = static_cast<int>(cont.integer("max_points"));
-  settings.newton_tolerance = cont.section("newton").real("tolerance");
-  settings.newton_max_iterations = static_cast<int>(cont.section("newton").integer("max_iterations"));
-  settings.detect_bifurcations = detect.boolean("bifurcations");
-  settings.locate_tolerance = detect.real("tolerance");
-  const std::vector<std::string> measure_names = orbit_measure_names(model);
-  auto known_measure = [&](const ConfigSection& s, std::string_view key, const std::vector<std::string>& names) {
-    for (const auto& n : names)
-      if (std::find(measure_names.begin(), measure_names.end(), n) == measure_names.end()) {
-        std::string list;
-        for (const auto& m : measure_names) list += (list.empty() ? "" : ", ") + m;
-        s.fail(key, "'" + n + "' is not an orbit measure of model '" + model.name() + "' (it has: " + list + ")");
-      }
-  };
-  const bool locomotion = model.body_velocity_observable() >= 0;
-  settings.zero_observables = detect.given("zeros") ? name_list(detect, "zeros")
-                              : locomotion          ? std::vector<std::string>{"d", "delta_theta"}
-                                                    : std::vector<std::string>{};
-  settings.extremum_observables = detect.given("extrema") ? name_list(detect, "extrema")
-                                  : locomotion            ? std::vector<std::string>{"d", "V_bar"}
-                                                          : std::vector<std::string>{};
-  known_measure(detect, "zeros", settings.zero_observables);
-  known_measure(detect, "extrema", settings.extremum_observables);
-  settings.user_points = cont.given("user_points") ? cont.real_list("user_points") : std::vector<double>{};
-  settings.adapt_mesh_every = static_cast<int>(mesh.integer("adapt_every"));
-  settings.linear_solver = cont.string("linear_solver");
-  const std::string direction = cont.string("direction");
-  const std::string switching = cont.string("switch");
-  const double stored = static_cast<double>(settings.max_points) * model.state_dimension() * mesh.integer("ntst") *
-                        mesh.integer("ncol") * 2.0;
-  if (stored > kMaxStoredValues)
-    cont.fail("max_points", "max_points x NTST x NCOL x states = " + short_number(stored) +
-                                " stored values per branch, more than the limit " + short_number(kMaxStoredValues) +
-                                " (about 16 GB): lower max_points or the mesh");
-  if (!(start_value >= settings.lower && start_value <= settings.upper) && !start.given("run"))
-    cont.fail("range", "does not contain the start value " + settings.parameter + " = " + short_number(start_value));
+  if (manifest.value("command", "") != "continue")
+    throw UsageError("--resume: " + run.output.string() + " holds a run of `swimcont " + manifest.value("command", "?") +
+                     "`, not of `swimcont continue`");
+  const std::string status = manifest.value("status", "");
+  if (status == "completed")
+    throw UsageError("--resume: the run in " + run.output.string() +
+                     " is already completed: nothing to resume (start a new run with another --output, or --force)");
+  if (status == "running") {
+    // Running, or killed without the chance to say so: the process tells.
+    const json process = manifest.value("process", json::object());
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    const long pid = process.value("pid", 0L);
+    if (process.value("host", "") == std::string(host) && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) == 0)
+      throw UsageError("--resume: the run in " + run.output.string() + " is still running (process " +
+                       std::to_string(pid) + ")");
+    spdlog::warn("the run in {} ended without saying so (killed?): resuming from its last saved branch",
+                 run.output.string());
+  }
+  // The same configuration, or the branches would not fit together.
+  json before = manifest.value("resolved_config", json::object()), now = run.root.resolved();
+  before.erase("output");
+  now.erase("output");
+  std::string difference = first_difference(before, now);
+  if (difference.empty()) {
+    const json model_before = manifest.value("model", json::object()), model_now = run.model.describe();
+    for (const char* key : {"plugin", "options", "parameters"})
+      if (model_before.value(key, json()) != model_now[key]) difference = std::string("model.") + key;
+  }
+  if (!difference.empty())
+    throw UsageError("--resume: the configuration differs from the one the run in " + run.output.string() +
+                     " was started with (at '" + difference + "'); resume with the same file");
+  return manifest;
+}
 
-  // The start orbit.
-  StartOrbit orbit = start.given("run")
-                         ? start_from_label(start, model, run.model.parameters, settings.parameter)
-                         : start_from_simulation(start, mesh, model, run.model.parameters,
-                                                 integrator_options(start.section("integrator")));
+// --- The command --------------------------------------------------------------------------------
 
-  // Everything is valid: only now does the output folder come into existence.
-  OutputFolder folder(run.output, line.force);
-  RunManifest manifest("continue", line.arguments);
-  manifest.data().update(describe_input(run));
+int run_continue(const CommandLine& line) {
+  const bool resume = line.flags.count("resume") > 0;
+  if (resume && line.force) throw UsageError("--resume adds to an earlier run; --force would replace it: choose one");
+  const Command& command = *find_command("continue");
+  PreparedRun run = prepare_run(command, line, resume);
+  const Model& model = *run.model.model;
+  const ContinuePlan plan = read_plan(run);
+
+  // Everything that can be checked is checked before the folder is touched.
+  std::optional<StartOrbit> start;
+  std::optional<json> earlier;
+  if (resume) earlier = resumable_manifest(run);
+  else start = start_orbit_of(run, plan);
+  RunRecord record = earlier ? RunRecord::load(run.output, *earlier, model, plan.settings.parameter)
+                             : RunRecord(model, plan.settings.parameter);
+
+  OutputFolder folder = earlier ? OutputFolder::existing(run.output, earlier->value("files", std::vector<std::string>{}))
+                                : OutputFolder(run.output, line.force);
+  RunManifest manifest = earlier ? RunManifest::resume(*earlier, line.arguments) : RunManifest("continue", line.arguments);
+  if (!earlier) {
+    manifest.data().update(describe_input(run));
+    json start_parameters = json::object();
+    for (int i = 0; i < model.parameter_count(); ++i) start_parameters[model.parameters()[i].name] = start->parameters[i];
+    manifest.data()["start_parameters"] = start_parameters;
+  }
   manifest.write(folder);
 
   InterruptGuard interrupt_guard;
   clear_interrupt();
-  static std::atomic<bool> interrupt_flag{false};
-  interrupt_flag = false;
-  settings.interrupt = &interrupt_flag;
-  ProgressPrinter printer(line.verbosity != Verbosity::quiet, settings.parameter);
-  ContinuationRun continuation(model, orbit.parameters, settings, [&](const StepReport& r) {
-    if (interrupt_requested()) interrupt_flag = true;
-    printer(r);
-  });
+  ProgressPrinter printer(line.verbosity != Verbosity::quiet, plan.settings.parameter);
+  ContinueRunner runner(run, plan, record, folder, manifest, printer);
+  if (start)
+    spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
+                 plan.settings.parameter, short_number(plan.settings.lower), short_number(plan.settings.upper),
+                 plan.settings.parameter, short_number(start->parameters[plan.free]),
+                 symmetry_name(start->system->symmetry()), start->system->mesh().ntst(), start->system->mesh().ncol());
+  else
+    spdlog::info("continue --resume: {} branches saved in {}", record.branches.size(), run.output.string());
 
-  spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
-               settings.parameter, short_number(settings.lower), short_number(settings.upper), settings.parameter,
-               short_number(orbit.parameters[free]), symmetry_name(orbit.system->symmetry()),
-               orbit.system->mesh().ntst(), orbit.system->mesh().ncol());
   std::string failure;
   try {
-    if (direction == "both" || direction == "up") continuation.trace(orbit.system, orbit.u, +1);
-    if ((direction == "both" || direction == "down") && !interrupt_flag) continuation.trace(orbit.system, orbit.u, -1);
-    if (switching == "pitchforks") {
-      // Branches are appended while switching: collect the pitchforks first.
-      std::vector<SpecialPoint> pitchforks;
-      for (const auto& b : continuation.branches())
-        for (const auto& sp : b.special_points)
-          if (sp.type == SpecialPointType::pitchfork && b.symmetry == OrbitSymmetry::half_period) pitchforks.push_back(sp);
-      for (const auto& sp : pitchforks) {
-        if (interrupt_flag) break;
-        continuation.switch_at(sp);
-      }
-    }
+    runner.run_all(start);
   } catch (const std::exception& e) {
     failure = e.what();
   }
 
-  // Write what exists, whatever happened.
-  const auto& branches = continuation.branches();
-  const std::vector<std::string> names = orbit_measure_names(model);
-  {
-    std::string csv = "branch,point,label,type," + settings.parameter + ",norm";
-    for (const auto& n : names) csv += "," + n;
-    csv += ",max_multiplier,stable,newton_iterations,step,formulation\n";
-    for (const auto& b : branches)
-      for (size_t i = 0; i < b.points.size(); ++i) {
-        const BranchPoint& pt = b.points[i];
-        csv += std::to_string(b.id) + "," + std::to_string(i) + "," + std::to_string(pt.label) + "," + pt.label_type +
-               "," + number_text(pt.p[free]) + "," + number_text(orbit_norm(*pt.system, pt.u));
-        for (const auto& n : names) csv += "," + number_text(pt.measures.has(n) ? pt.measures.get(n) : NAN);
-        csv += "," + number_text(pt.multipliers.largest_modulus()) + "," + (pt.stable ? "1" : "0") + "," +
-               std::to_string(pt.newton_iterations) + "," + number_text(pt.step) + "," +
-               symmetry_name(pt.system->symmetry()) + "\n";
-      }
-    folder.write("branches.csv", csv);
-  }
-  // Special points, and the user points (AUTO's UZ) in a file of their own of the same form.
-  nlohmann::ordered_json specials = nlohmann::ordered_json::array(), users = nlohmann::ordered_json::array();
-  for (const auto& b : branches)
-    for (const auto& sp : b.special_points)
-      (sp.type == SpecialPointType::user ? users : specials).push_back(describe_special(sp, model, settings.parameter));
-  folder.write("special_points.json", specials.dump(2) + "\n");
-  folder.write("user_points.json", users.dump(2) + "\n");
-  std::filesystem::create_directories(folder.path() / "profiles");
-  for (const auto& b : branches)
-    for (const auto& pt : b.points)
-      if (pt.label > 0) {
-        const std::string base = "profiles/label_" + std::to_string(pt.label);
-        folder.write(base + ".csv", profile_csv(pt, model));
-        folder.write(base + ".json", profile_json(pt, model).dump() + "\n");
-      }
-  nlohmann::ordered_json bj = nlohmann::ordered_json::array();
-  for (const auto& b : branches) {
-    nlohmann::ordered_json e;
-    e["id"] = b.id;
-    e["formulation"] = symmetry_name(b.symmetry);
-    e["parent"] = b.parent > 0 ? nlohmann::ordered_json(b.parent) : nlohmann::ordered_json(nullptr);
-    e["parent_label"] = b.parent_label > 0 ? nlohmann::ordered_json(b.parent_label) : nlohmann::ordered_json(nullptr);
-    std::vector<int> children;
-    for (const auto& c : branches)
-      if (c.parent == b.id) children.push_back(c.id);
-    e["children"] = children;
-    e["points"] = b.points.size();
-    e["stop_reason"] = b.stop_reason;
-    std::vector<int> labels;
-    for (const auto& pt : b.points)
-      if (pt.label > 0) labels.push_back(pt.label);
-    e["labels"] = labels;
-    bj.push_back(e);
-  }
-  manifest.data()["branches"] = bj;
-
-  // The printed summary of the special points.
-  if (line.verbosity != Verbosity::quiet) {
-    std::fprintf(stderr, "\n%-5s %-16s %-12s %6s  %-16s %-8s %-8s %s\n", "label", "type", "observable", "branch",
-                 settings.parameter.c_str(), "stable", "", "note");
-    for (const auto& b : branches)
-      for (const auto& sp : b.special_points)
-        std::fprintf(stderr, "%-5d %-16s %-12s %6d  %-16.10g %-8s %-8s %s\n", sp.label, to_string(sp.type),
-                     sp.observable.c_str(), sp.branch, sp.point.p[free], sp.point.stable ? "yes" : "no",
-                     sp.criticality.c_str(), sp.note.c_str());
-  }
-
+  // The status, then everything written with it.
+  const bool interrupted = interrupt_requested() || runner.interrupted();
   int status = kExitSuccess;
+  std::string state = "completed";
   if (!failure.empty()) {
-    manifest.set_status("failed", failure);
-    spdlog::error("continuation failed: {} (the branches so far are saved)", failure);
+    state = "failed";
     status = kExitFailure;
-  } else if (interrupt_flag || interrupt_requested()) {
-    manifest.set_status("interrupted", "stopped by signal " + std::to_string(interrupt_signal()));
-    spdlog::warn("interrupted; the branches so far are saved");
+  } else if (interrupted) {
+    state = "interrupted";
     status = interrupted_exit_status();
-  } else {
-    manifest.set_status("completed");
+  } else if (!record.anything_computed()) {
+    std::vector<std::string> reasons;
+    for (const auto& b : record.branches) reasons.push_back("branch " + std::to_string(b.id) + ": " + b.stop_reason);
+    failure = "no branch got beyond its start (" + join(reasons, "; ") + ")";
+    state = "failed";
+    status = kExitFailure;
   }
-  manifest.write(folder);
+  if (state == "failed") manifest.set_status(state, failure);
+  else if (state == "interrupted")
+    manifest.set_status(state, "stopped by signal " + std::to_string(interrupt_signal()) +
+                                   "; `swimcont continue CONFIG --resume` continues it");
+  else manifest.set_status(state);
+  try {
+    runner.checkpoint(state);
+  } catch (const std::exception& e) {
+    spdlog::error("cannot write the results: {}", e.what());
+    return kExitFailure;
+  }
+
+  // The printed summary: special points, then how each branch ended.
+  const std::string& parameter = plan.settings.parameter;
+  if (line.verbosity != Verbosity::quiet) {
+    std::vector<json> all;
+    for (const auto& list : {&record.specials, &record.users})
+      for (const auto& s : *list) all.push_back(s);
+    std::sort(all.begin(), all.end(), [](const json& a, const json& b) { return a["label"] < b["label"]; });
+    std::fprintf(stderr, "\n%-5s %-16s %-12s %6s  %-16s %-8s %-14s %s\n", "label", "type", "observable", "branch",
+                 parameter.c_str(), "stable", "criticality", "note");
+    for (const auto& s : all)
+      std::fprintf(stderr, "%-5d %-16s %-12s %6d  %-16.10g %-8s %-14s %s\n", s["label"].get<int>(),
+                   s["type"].get<std::string>().c_str(), s.value("observable", "").c_str(), s["branch"].get<int>(),
+                   s["parameters"][parameter].get<double>(), s["stable"].get<bool>() ? "yes" : "no",
+                   s.value("criticality", "").c_str(), s.value("note", "").c_str());
+    std::fprintf(stderr, "\n%6s %-10s %-8s %6s  %s\n", "branch", "formulation", "origin", "points", "stop reason");
+    for (const auto& b : record.branches)
+      std::fprintf(stderr, "%6d %-10s %-8s %6zu  %s\n", b.id, b.formulation.c_str(), b.origin.c_str(), b.rows.size(),
+                   b.stop_reason.c_str());
+  }
+  for (const auto& b : record.branches)
+    if (!regular_stop(b.stop_reason) && b.stop_reason != "interrupted")
+      spdlog::warn("branch {} stopped early: {}", b.id, b.stop_reason);
+  if (state == "failed") spdlog::error("continuation failed: {} (the branches so far are saved)", failure);
+  else if (state == "interrupted")
+    spdlog::warn("interrupted; the branches so far are saved; `swimcont continue {} --resume{}` continues the run",
+                 line.config ? line.config->string() : "CONFIG",
+                 line.output ? " --output " + line.output->string() : "");
   spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
   return status;
 }
@@ -488,8 +1183,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     auto mesh = std::make_shared<OptionTable>("mesh", "the collocation mesh");
     mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)")
                   .with_default("50")
-                  .at_least(2)
-                  .at_most(1e6));
+                  .at_least(2));
     mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default("4").at_least(2).at_most(7));
     mesh->add(integer_option("adapt_every", "steps between mesh adaptations (error equidistribution); 0: never")
                   .with_default("3")
@@ -497,7 +1191,9 @@ std::shared_ptr<const OptionTable> continue_section_table() {
 
     auto step = std::make_shared<OptionTable>("step", "pseudo-arclength step size control");
     step->add(real_option("initial", "first step").with_default("0.02").greater_than(0));
-    step->add(real_option("min", "smallest step before the run stops").with_default("1e-6").greater_than(0));
+    step->add(real_option("min", "smallest step: a branch whose Newton corrector fails even at this step ends there")
+                  .with_default("1e-6")
+                  .greater_than(0));
     step->add(real_option("max", "largest step").with_default("0.3").greater_than(0));
 
     auto newton = std::make_shared<OptionTable>("newton", "the Newton corrector");
@@ -506,10 +1202,10 @@ std::shared_ptr<const OptionTable> continue_section_table() {
 
     auto detect = std::make_shared<OptionTable>("detect", "special points to detect and locate");
     detect->add(boolean_option("bifurcations", "folds, pitchforks, period doublings, tori").with_default("true"));
-    detect->add(string_option("zeros", "orbit measures whose zeros are located, e.g. \"d, delta_theta\"")
-                    .default_described("\"d, delta_theta\" for swimmers, none otherwise"));
-    detect->add(string_option("extrema", "orbit measures whose extrema along the branch are located, e.g. \"d, V_bar\"")
-                    .default_described("\"d, V_bar\" for swimmers, none otherwise"));
+    detect->add(string_list_option("zeros", "orbit measures whose zeros are located, e.g. [d, delta_theta]")
+                    .default_described("[d, delta_theta] for swimmers, [] otherwise"));
+    detect->add(string_list_option("extrema", "orbit measures whose extrema along the branch are located, e.g. [d, V_bar]")
+                    .default_described("[d, V_bar] for swimmers, [] otherwise"));
     detect->add(real_option("tolerance", "location tolerance in the parameter").with_default("1e-8").greater_than(0));
 
     auto t = std::make_shared<OptionTable>(
@@ -525,7 +1221,9 @@ std::shared_ptr<const OptionTable> continue_section_table() {
                .one_of({"pitchforks", "none"}));
     t->add(real_list_option("user_points", "parameter values at which every branch is sampled exactly")
                .default_described("none"));
-    t->add(integer_option("max_points", "points per branch").with_default("2000").at_least(2).at_most(1e9));
+    t->add(integer_option("max_points", "points per branch (a run that could need more memory than the machine has is refused)")
+               .with_default("2000")
+               .at_least(2));
     t->add(string_option("linear_solver", "sparse LU of the Newton steps").with_default("klu").one_of({"klu", "umfpack"}));
     t->add(table_option("start", start));
     t->add(table_option("mesh", mesh));
@@ -550,7 +1248,8 @@ Command continue_command() {
                  "collocation problem: stability, folds, pitchforks, period doublings, tori, zeros and extrema, "
                  "branch switching at pitchforks",
                  continue_config_table,
-                 {},
+                 {{"resume", "continue an interrupted run in its output folder: every unfinished branch from its "
+                             "last saved point, then the branches not yet traced (same CONFIG)"}},
                  run_continue};
 }
 

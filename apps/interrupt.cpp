@@ -9,9 +9,12 @@ namespace swimcont::app {
 namespace {
 
 volatile std::sig_atomic_t received_signal = 0;
+std::atomic<bool> requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler stores into this flag");
 
 extern "C" void on_interrupt(int signal_number) {
   received_signal = signal_number;
+  requested.store(true);
   static const char message[] =
       "\nswimcont: interrupt received: finishing the current step and saving; interrupt again to abort\n";
   const ssize_t ignored = ::write(STDERR_FILENO, message, sizeof message - 1);  // async-signal-safe
@@ -40,9 +43,16 @@ InterruptGuard::~InterruptGuard() {
 }
 
 bool interrupt_requested() { return received_signal != 0; }
+const std::atomic<bool>* interrupt_flag() { return &requested; }
 int interrupt_signal() { return received_signal; }
-void request_interrupt(int signal_number) { received_signal = signal_number; }
-void clear_interrupt() { received_signal = 0; }
+void request_interrupt(int signal_number) {
+  received_signal = signal_number;
+  requested.store(signal_number != 0);
+}
+void clear_interrupt() {
+  received_signal = 0;
+  requested.store(false);
+}
 int interrupted_exit_status() { return 128 + (received_signal ? static_cast<int>(received_signal) : SIGINT); }
 
 }  // namespace swimcont::app

@@ -4,6 +4,8 @@
 // SA_RESETHAND: a second signal takes the default action and ends the process at once.
 #pragma once
 
+#include <atomic>
+
 namespace swimcont::app {
 
 // Installs the handlers for its lifetime (the previous handlers come back on destruction).
@@ -16,6 +18,9 @@ class InterruptGuard {
 };
 
 bool interrupt_requested();
+// The same request as a flag a computation can poll (ContinuationSettings::interrupt): set by
+// the signal handler itself (a lock-free atomic store is async-signal-safe), cleared with the rest.
+const std::atomic<bool>* interrupt_flag();
 int interrupt_signal();        // the signal received (SIGINT, SIGTERM) or 0
 void request_interrupt(int signal_number);  // as if the signal had arrived (tests, internal stops)
 void clear_interrupt();

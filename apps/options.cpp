@@ -1,6 +1,7 @@
 #include "apps/options.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -50,6 +51,34 @@ std::optional<bool> parse_boolean(const YAML::Node& n) {
 
 bool is_empty(const YAML::Node& n) { return !n.IsDefined() || n.IsNull(); }
 
+// The names of a string list: the entries of a YAML list, or the words of one string separated
+// by commas or white space ("d, delta_theta"). Each with the place it was read from.
+struct NameAt {
+  std::string name;
+  YAML::Mark mark;
+};
+std::vector<NameAt> list_names(const YAML::Node& n) {
+  std::vector<NameAt> out;
+  auto split = [&](const std::string& text, YAML::Mark mark) {
+    std::string current;
+    for (char c : text + ",") {
+      if (c == ',' || std::isspace(static_cast<unsigned char>(c))) {
+        if (!current.empty()) out.push_back({current, mark});
+        current.clear();
+      } else {
+        current += c;
+      }
+    }
+  };
+  if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i)
+      if (n[i].IsScalar()) split(n[i].Scalar(), n[i].Mark());
+  } else if (n.IsScalar()) {
+    split(n.Scalar(), n.Mark());
+  }
+  return out;
+}
+
 std::string describe_node(const YAML::Node& n) {
   if (is_empty(n)) return "nothing (the key has no value)";
   if (n.IsSequence()) return "a list";
@@ -65,6 +94,7 @@ std::string article_type(OptionType type, OptionType element) {
     case OptionType::real: return "a number";
     case OptionType::string: return "a string";
     case OptionType::real_list: return "a list of numbers, like [1, 0.5]";
+    case OptionType::string_list: return "a list of names, like [d, V_bar] (or [] for none)";
     case OptionType::map:
       return std::string("a map of name: ") + (element == OptionType::integer ? "integer" : "number") +
              ", like {name: 1}";
@@ -210,6 +240,30 @@ class Validator {
           number(spec, OptionType::real, v[i], v.Mark(), path + "[" + std::to_string(i) + "]");
         return;
       }
+      case OptionType::string_list: {
+        if (!v.IsSequence() && !(v.IsScalar() && !is_empty(v)))
+          fail(mark, path, "expected " + article_type(spec.type, spec.element_type) + ", got " + describe_node(v));
+        if (v.IsSequence())
+          for (size_t i = 0; i < v.size(); ++i) {
+            const std::string entry = path + "[" + std::to_string(i) + "]";
+            if (!v[i].IsScalar() || is_empty(v[i]))
+              fail(v[i].Mark(), entry, "expected a name, got " + describe_node(v[i]));
+            if (list_names(v[i]).size() != 1)
+              fail(v[i].Mark(), entry, "expected one name per entry, got '" + v[i].Scalar() + "'");
+          }
+        std::map<std::string, int> seen;
+        for (const auto& [name, at] : list_names(v)) {
+          if (auto s = seen.find(name); s != seen.end())
+            fail(at, path, "'" + name + "' is listed twice");
+          seen[name] = at.line + 1;
+          if (!spec.allowed.empty() && std::find(spec.allowed.begin(), spec.allowed.end(), name) == spec.allowed.end()) {
+            const std::string suggestion = closest_match(name, spec.allowed);
+            fail(at, path, "'" + name + "' is not one of: " + join(spec.allowed, ", ") +
+                               (suggestion.empty() ? "" : "; did you mean '" + suggestion + "'?"));
+          }
+        }
+        return;
+      }
       case OptionType::map: {
         if (is_empty(v)) return;  // an empty map
         if (!v.IsMap()) fail(mark, path, "expected " + article_type(spec.type, spec.element_type) + ", got " +
@@ -283,6 +337,7 @@ std::string OptionSpec::type_name() const {
     case OptionType::real: return "number";
     case OptionType::string: return "string";
     case OptionType::real_list: return "list of numbers";
+    case OptionType::string_list: return "list of names";
     case OptionType::map: return element_type == OptionType::integer ? "map of integers" : "map of numbers";
     case OptionType::table: return "section";
   }
@@ -323,6 +378,9 @@ OptionSpec string_option(std::string name, std::string doc) {
 }
 OptionSpec real_list_option(std::string name, std::string doc) {
   return make_option(std::move(name), OptionType::real_list, std::move(doc));
+}
+OptionSpec string_list_option(std::string name, std::string doc) {
+  return make_option(std::move(name), OptionType::string_list, std::move(doc));
 }
 OptionSpec map_option(std::string name, OptionType value_type, std::string doc) {
   if (value_type != OptionType::integer && value_type != OptionType::real)
@@ -480,6 +538,14 @@ std::vector<double> ConfigSection::real_list(std::string_view key) const {
   return out;
 }
 
+std::vector<std::string> ConfigSection::string_list(std::string_view key) const {
+  if (spec(key).type != OptionType::string_list)
+    throw std::logic_error("key '" + key_path(key) + "' is not a list of names");
+  std::vector<std::string> out;
+  for (auto& n : list_names(value_or_default(key))) out.push_back(std::move(n.name));
+  return out;
+}
+
 std::vector<ConfigSection::MapEntry> ConfigSection::map_entries(std::string_view key) const {
   spec(key);
   std::vector<MapEntry> out;
@@ -529,6 +595,7 @@ nlohmann::ordered_json ConfigSection::resolved() const {
       case OptionType::real: out[s.name] = real(s.name); break;
       case OptionType::string: out[s.name] = string(s.name); break;
       case OptionType::real_list: out[s.name] = real_list(s.name); break;
+      case OptionType::string_list: out[s.name] = string_list(s.name); break;
       case OptionType::map: {
         nlohmann::ordered_json m = nlohmann::ordered_json::object();
         for (const auto& e : map_entries(s.name)) {

@@ -47,7 +47,7 @@
 
 namespace swimcont::app {
 
-enum class OptionType { boolean, integer, real, string, real_list, map, table };
+enum class OptionType { boolean, integer, real, string, real_list, string_list, map, table };
 
 class OptionTable;
 
@@ -62,7 +62,7 @@ struct OptionSpec {
   std::string default_doc;                  // default computed at run time, in words ("zeros")
   std::optional<double> lower, upper;       // numeric range (of each element for lists and maps)
   bool lower_open = false, upper_open = false;
-  std::vector<std::string> allowed;         // admissible strings, if restricted
+  std::vector<std::string> allowed;         // admissible strings (of each element for string lists), if restricted
   std::shared_ptr<const OptionTable> table;  // nested table (type == table)
 
   OptionSpec& with_default(std::string yaml);
@@ -84,6 +84,9 @@ OptionSpec integer_option(std::string name, std::string doc);
 OptionSpec real_option(std::string name, std::string doc);
 OptionSpec string_option(std::string name, std::string doc);
 OptionSpec real_list_option(std::string name, std::string doc);
+// A list of names: a YAML list [d, delta_theta], or one string "d, delta_theta" (commas or
+// spaces between names); [] is the empty list. Each name is a plain word; no name twice.
+OptionSpec string_list_option(std::string name, std::string doc);
 // A map of free names (checked later, e.g. against a plugin) to values of value_type.
 OptionSpec map_option(std::string name, OptionType value_type, std::string doc);
 OptionSpec table_option(std::string name, std::shared_ptr<const OptionTable> table);
@@ -170,6 +173,7 @@ class ConfigSection {
   double real(std::string_view key) const;
   std::string string(std::string_view key) const;
   std::vector<double> real_list(std::string_view key) const;
+  std::vector<std::string> string_list(std::string_view key) const;
   struct MapEntry {
     std::string key;
     YAML::Node value;

@@ -3,6 +3,8 @@
 #include "apps/command.hpp"
 #include "core/errors.hpp"
 
+#include <unistd.h>
+
 #include <ctime>
 
 namespace fs = std::filesystem;
@@ -27,6 +29,15 @@ OutputFolder::OutputFolder(fs::path folder, bool force) : folder_(std::move(fold
   if (ec) throw Error("cannot create output folder " + folder_.string() + ": " + ec.message());
 }
 
+OutputFolder OutputFolder::existing(fs::path folder, const std::vector<std::string>& files) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) throw UsageError("output folder " + folder.string() + " does not exist");
+  OutputFolder out;
+  out.folder_ = std::move(folder);
+  for (const auto& f : files) out.record(f);
+  return out;
+}
+
 void OutputFolder::write(const std::string& name, std::string_view content) {
   write_file_atomically(file(name), content);
   record(name);
@@ -40,6 +51,12 @@ void OutputFolder::record(const std::string& name) {
   for (const auto& f : files_)
     if (f == name) return;
   files_.push_back(name);
+}
+
+nlohmann::ordered_json this_process() {
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0) host[0] = 0;
+  return {{"pid", static_cast<long>(getpid())}, {"host", std::string(host)}};
 }
 
 std::string utc_timestamp() {
@@ -61,7 +78,25 @@ RunManifest::RunManifest(std::string command, std::vector<std::string> arguments
   data_["end_time"] = nullptr;
   data_["status"] = "running";
   data_["interrupted"] = false;
+  data_["process"] = this_process();
   data_["files"] = nlohmann::ordered_json::array();
+}
+
+RunManifest RunManifest::resume(nlohmann::ordered_json earlier, std::vector<std::string> arguments) {
+  RunManifest m;
+  m.data_ = std::move(earlier);
+  nlohmann::ordered_json entry;
+  entry["command_line"] = std::move(arguments);
+  entry["start_time"] = utc_timestamp();
+  entry["previous_status"] = m.data_.value("status", "");
+  entry["process"] = this_process();
+  if (!m.data_.contains("resumed") || !m.data_["resumed"].is_array()) m.data_["resumed"] = nlohmann::ordered_json::array();
+  m.data_["resumed"].push_back(entry);
+  m.data_["process"] = this_process();
+  m.data_["end_time"] = nullptr;
+  m.data_.erase("message");
+  m.set_status("running");
+  return m;
 }
 
 void RunManifest::set_status(const std::string& status, const std::string& message) {

@@ -5,8 +5,9 @@
 //   - Every file is written atomically (apps/atomic_file.hpp) and listed in the manifest.
 //   - The manifest records the config as read, swimcont's version, the plugin and its
 //     interface version, the command line, start and end time, the status ("running",
-//     "completed", "interrupted", "failed") and the files written. It is written when the run
-//     starts and rewritten at the end, so even a crashed run leaves a record.
+//     "completed", "interrupted", "failed"), the process id and host of the run (so that a
+//     resumed run can tell a killed run from one still running) and the files written. It is
+//     written when the run starts and rewritten at the end, so even a crashed run leaves a record.
 #pragma once
 
 #include "apps/atomic_file.hpp"
@@ -28,6 +29,9 @@ class OutputFolder {
  public:
   // check_output_folder, then creates the folder and its parents.
   OutputFolder(std::filesystem::path folder, bool force);
+  // The folder of an earlier run, to add to it (`continue --resume`): it must exist; the files
+  // already there (the earlier manifest's list) are kept in the list.
+  static OutputFolder existing(std::filesystem::path folder, const std::vector<std::string>& files);
 
   const std::filesystem::path& path() const { return folder_; }
   std::filesystem::path file(const std::string& name) const { return folder_ / name; }
@@ -39,17 +43,23 @@ class OutputFolder {
   const std::vector<std::string>& files() const { return files_; }
 
  private:
+  OutputFolder() = default;
   std::filesystem::path folder_;
   std::vector<std::string> files_;
 };
 
 // Current UTC time as ISO 8601, e.g. 2024-05-01T12:00:00Z.
 std::string utc_timestamp();
+// {"pid": ..., "host": ...} of this process, for the manifest.
+nlohmann::ordered_json this_process();
 
 class RunManifest {
  public:
   // command: "simulate"; arguments: the full command line.
   RunManifest(std::string command, std::vector<std::string> arguments);
+  // An earlier run's manifest, continued (`continue --resume`): its record is kept, the new
+  // command line is appended to "resumed" and the status goes back to "running".
+  static RunManifest resume(nlohmann::ordered_json earlier, std::vector<std::string> arguments);
   nlohmann::ordered_json& data() { return data_; }
   // status: "running", "completed", "interrupted" or "failed"; message: why, for the last two.
   void set_status(const std::string& status, const std::string& message = "");
@@ -57,6 +67,7 @@ class RunManifest {
   void write(OutputFolder& folder);
 
  private:
+  RunManifest() = default;
   nlohmann::ordered_json data_;
 };
 

@@ -93,6 +93,7 @@ struct ContinuationRun::Impl {
   std::unique_ptr<SparseLinearSolver> solver;
   bool analyzed = false;
   int N = 0;
+  std::string last_failure;  // why the last correction or tangent failed, for the stop reason
   double parameter_weight = 1.0;  // theta of the continuation norm for the parameter component
 
   Impl(const Model& m, const ContinuationSettings& s, int index, Eigen::VectorXd p)
@@ -136,7 +137,8 @@ struct ContinuationRun::Impl {
         analyzed = true;
       }
       solver->factorize(jacobian);
-    } catch (const NumericalError&) {
+    } catch (const NumericalError& e) {
+      last_failure = e.what();
       return false;
     }
     return true;
@@ -154,13 +156,17 @@ struct ContinuationRun::Impl {
     for (int it = 1; it <= max_iterations; ++it) {
       try {
         if (!factorize(uu, ll, border)) return -1;
-      } catch (const ModelEvaluationError&) {
+      } catch (const ModelEvaluationError& e) {
+        last_failure = e.what();
         return -1;
       }
       rhs.head(N) = -residual;
       rhs[N] = c - border.head(N).dot(uu) - border[N] * ll;
       const Eigen::VectorXd delta = solver->solve(rhs);
-      if (!delta.allFinite()) return -1;
+      if (!delta.allFinite()) {
+        last_failure = "the Newton update is not finite";
+        return -1;
+      }
       uu += delta.head(N);
       ll += delta[N];
       const double size = delta.head(N).cwiseAbs().maxCoeff() / (1.0 + uu.cwiseAbs().maxCoeff()) +
@@ -171,16 +177,24 @@ struct ContinuationRun::Impl {
         lambda = ll;
         return it;
       }
-      if (it > 2 && size > 2.0 * previous && max_iterations <= settings.newton_max_iterations)
+      if (it > 2 && size > 2.0 * previous && max_iterations <= settings.newton_max_iterations) {
+        last_failure = "Newton diverged";
         return -1;  // diverging (the start point, far from converged, gets more latitude)
+      }
       previous = size;
     }
+    last_failure = "Newton did not converge in " + std::to_string(max_iterations) + " iterations";
     return -1;
   }
 
   // Unit tangent at a converged point, oriented along `reference` (<t, reference> > 0).
   bool tangent(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& reference, Eigen::VectorXd& t) {
-    if (!factorize(u, lambda, weighted(reference))) return false;
+    try {
+      if (!factorize(u, lambda, weighted(reference))) return false;
+    } catch (const ModelEvaluationError& e) {
+      last_failure = e.what();
+      return false;
+    }
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(N + 1);
     rhs[N] = 1.0;
     t = solver->solve(rhs);
@@ -445,8 +459,10 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       branch.stop_reason = "interrupted";
       break;
     }
-    // Predictor-corrector with step halving on failure.
+    // Predictor-corrector with step halving on failure. The norm's parameter weight follows
+    // the parameter (log scale), so the tangent is renormalised in this step's norm.
     impl.set_scale(previous.lambda);
+    tangent /= impl.norm(tangent);
     Eigen::VectorXd next_u;
     double next_lambda = 0.0;
     Eigen::VectorXd next_tangent;
@@ -461,10 +477,16 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       // A tangent that turns sharply means the corrector jumped: take a smaller step.
       if (ok && impl.weighted(tangent).dot(next_tangent) < 0.9 && ds > settings.ds_min * 4) ok = false;
       if (ok) break;
+      if (std::getenv("SC_DEBUG"))
+        fprintf(stderr, "reject ds %.3g its %d turn %.6f lambda %.8g\n", ds, its,
+                its >= 0 ? impl.weighted(tangent).dot(next_tangent) : -9.0, previous.lambda);
       ds *= 0.5;
       if (ds < settings.ds_min) {
-        branch.stop_reason = "Newton did not converge even with the minimum step ds_min = " +
-                             std::to_string(settings.ds_min) + " (parameter " + std::to_string(previous.lambda) + ")";
+        char where[128];
+        std::snprintf(where, sizeof where, "ds_min = %g at %s = %.10g", settings.ds_min, settings.parameter.c_str(),
+                      previous.lambda);
+        branch.stop_reason = std::string("Newton did not converge even with the minimum step ") + where +
+                             (impl.last_failure.empty() ? "" : " (last failure: " + impl.last_failure + ")");
         break;
       }
     }
@@ -651,6 +673,30 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
   }
 }
 
+// trace_branch, with an error it does not handle itself (a model that cannot be evaluated
+// outside the corrector: observables, multipliers) ending the branch like a numerical stop:
+// the points so far stand and the reason is stated (issue 4: never lose a branch to one error).
+static void trace_branch_or_stop(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
+                                 const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent,
+                                 int& next_label, const StepCallback& callback, const std::atomic<bool>* interrupt,
+                                 double first_step) {
+  try {
+    trace_branch(impl, settings, branch, u0, lambda0, start_tangent, next_label, callback, interrupt, first_step);
+  } catch (const Error& e) {
+    branch.stop_reason = std::string("stopped by an error: ") + e.what();
+    if (!branch.points.empty() && branch.points.back().label == 0) {
+      branch.points.back().label = next_label++;
+      branch.points.back().label_type = "end";
+    }
+    if (callback) {
+      StepReport r;
+      r.branch = branch.id;
+      r.finished = &branch;
+      callback(r);
+    }
+  }
+}
+
 Branch& ContinuationRun::trace(std::shared_ptr<const CollocationSystem> system, const Eigen::VectorXd& u0,
                                int direction) {
   Branch branch;
@@ -660,8 +706,8 @@ Branch& ContinuationRun::trace(std::shared_ptr<const CollocationSystem> system, 
   branch.symmetry = system->symmetry();
   branch.parameter = settings_.parameter;
   impl_->use(std::move(system));
-  trace_branch(*impl_, settings, branch, u0, parameters_[free_index_], nullptr, next_label_, callback_,
-               settings_.interrupt, 0.0);
+  trace_branch_or_stop(*impl_, settings, branch, u0, parameters_[free_index_], nullptr, next_label_, callback_,
+                       settings_.interrupt, 0.0);
   branches_.push_back(std::move(branch));
   return branches_.back();
 }
@@ -748,8 +794,8 @@ std::vector<int> ContinuationRun::switch_at(const SpecialPoint& pitchfork) {
     branch.parent_label = pitchfork.label;
     impl.use(full);
     const Eigen::VectorXd t = sign * x;
-    trace_branch(impl, settings_, branch, u_star, lambda, &t, next_label_, callback_, settings_.interrupt,
-                 settings_.switch_step);
+    trace_branch_or_stop(impl, settings_, branch, u_star, lambda, &t, next_label_, callback_, settings_.interrupt,
+                         settings_.switch_step);
     ids.push_back(branch.id);
     branches_.push_back(std::move(branch));
   }

@@ -40,7 +40,7 @@ struct ContinuationSettings {
   // Detection and location.
   bool detect_bifurcations = true;
   double locate_tolerance = 1e-8;      // in the parameter
-  double stability_tolerance = 1e-6;   // |mu| <= 1 + this counts as stable
+  double stability_tolerance = 1e-8;   // |mu| <= 1 + this counts as stable
   std::vector<std::string> zero_observables;      // e.g. d, delta_theta
   std::vector<std::string> extremum_observables;  // e.g. d, V_bar
   std::vector<double> user_points;                // parameter values sampled exactly

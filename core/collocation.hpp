@@ -52,7 +52,9 @@ class CollocationSystem {
   // Without border (free_parameter < 0): jacobian is size x size.
   // With border (free_parameter >= 0): jacobian is (size + 1) x (size + 1): column `size` holds
   // dr/dp[free_parameter] (at fixed s: omega enters through T and t = T s), row `size` holds
-  // border_row (length size + 1, dense); residual has length size (the caller appends its own).
+  // border_row (length size + 1, dense; zeros if border_row is null); residual has length size
+  // (the caller appends its own). Not thread safe (member workspaces); allocates nothing once
+  // the pattern exists, beyond what the model's evaluations do.
   void linearise(const Eigen::VectorXd& u, const Eigen::VectorXd& p, int free_parameter,
                  const Eigen::VectorXd* border_row, Eigen::SparseMatrix<double>& jacobian,
                  Eigen::VectorXd& residual) const;

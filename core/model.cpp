@@ -23,7 +23,9 @@ std::string ParameterInfo::range_text() const {
     s << v;
     return s.str();
   };
-  return std::string(lower_open ? "(" : "[") + num(lower) + ", " + num(upper) + (upper_open ? ")" : "]");
+  // An infinite end is never attained: show it open whatever the flag says.
+  const bool open_low = lower_open || std::isinf(lower), open_high = upper_open || std::isinf(upper);
+  return std::string(open_low ? "(" : "[") + num(lower) + ", " + num(upper) + (open_high ? ")" : "]");
 }
 
 Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table* table,

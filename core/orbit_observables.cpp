@@ -22,6 +22,15 @@ bool OrbitMeasures::has(std::string_view name) const {
   return false;
 }
 
+// mean_<observable>, or observable_mean_<observable> when a state already owns mean_<name>
+// (as periods.csv of `simulate` names it).
+static std::string observable_mean_name(const Model& model, int i) {
+  const std::string name = model.observables()[i].name;
+  for (const auto& s : model.state_names())
+    if (s == name) return "observable_mean_" + name;
+  return "mean_" + name;
+}
+
 std::vector<std::string> orbit_measure_names(const Model& model) {
   std::vector<std::string> names{"period"};
   const bool locomotion = model.body_velocity_observable() >= 0;
@@ -33,7 +42,7 @@ std::vector<std::string> orbit_measure_names(const Model& model) {
   for (int i = 0; i < model.observable_count(); ++i) {
     const int b = model.body_velocity_observable();
     if (locomotion && i >= b && i < b + 3) continue;
-    names.push_back("mean_" + model.observables()[i].name);
+    names.push_back(observable_mean_name(model, i));
   }
   return names;
 }
@@ -222,7 +231,7 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
   }
   for (int i = 0; i < ng; ++i) {
     if (locomotion && i >= b && i < b + 3) continue;
-    add("mean_" + model.observables()[i].name, obs_mean[i]);
+    add(observable_mean_name(model, i), obs_mean[i]);
   }
   return out;
 }

@@ -24,7 +24,11 @@ class SparseLinearSolver {
   virtual int determinant_sign() const { return 0; }
 };
 
-// "klu" (default: fastest refactorisation measured here), "umfpack" (iterative refinement off).
+// "klu" (default: fastest refactorisation measured here; klu_refactor reuses the pivot sequence,
+// with a fresh factorisation when its rcond estimate drops), "umfpack" (iterative refinement
+// off). Both use strict partial pivoting: the libraries' default diagonal preference loses
+// every digit on collocation Jacobians of strongly contracting orbits (sparse_linear_solver.cpp).
+// Unknown names throw Error.
 std::unique_ptr<SparseLinearSolver> make_sparse_linear_solver(const std::string& name);
 
 }  // namespace swimcont

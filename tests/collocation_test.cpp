@@ -10,12 +10,30 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <complex>
 #include <iomanip>
 #include <iostream>
 #include <numbers>
 #include <sstream>
+
+// Counts heap allocations (global operator new), to check that linearise allocates nothing
+// beyond what the model's own evaluations do. (GCC takes the replaced pair malloc/free for a
+// mismatch once std::allocator's calls are inlined; it is not one.)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> allocation_count{0};
+}  // namespace
+void* operator new(std::size_t size) {
+  ++allocation_count;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace swimcont {
 namespace {
@@ -330,6 +348,36 @@ TEST(Collocation, PatternIsBuiltOnceAndReused) {
   Eigen::SparseMatrix<double> fresh;
   system.linearise(u, p, -1, nullptr, fresh, r);
   EXPECT_EQ((Eigen::MatrixXd(fresh) - Eigen::MatrixXd(jacobian)).lpNorm<Eigen::Infinity>(), 0.0);
+}
+
+// Once the pattern exists, linearise allocates nothing itself: the allocations during a call
+// are exactly those of the model evaluations it makes (the SDK's automatic differentiation
+// allocates; an analytic plugin need not).
+TEST(Collocation, LineariseAllocatesNothingBeyondTheModel) {
+  auto model = load_model("duffing");
+  const Eigen::VectorXd p = model->default_parameters();
+  CollocationSystem system(*model, CollocationMesh(5, 3), OrbitSymmetry::none);
+  const Eigen::VectorXd u = perturbed_guess(system);
+  Eigen::SparseMatrix<double> jacobian, bordered;
+  Eigen::VectorXd residual(system.size()), border = Eigen::VectorXd::Ones(system.size() + 1);
+  system.linearise(u, p, -1, nullptr, jacobian, residual);
+  system.linearise(u, p, 0, &border, bordered, residual);
+  const int points = 5 * 3;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(2), f(2), ft(2);
+  Eigen::MatrixXd fz(2, 2), fp(2, p.size());
+  for (int bordered_call = 0; bordered_call < 2; ++bordered_call) {
+    const long before_model = allocation_count;
+    for (int q = 0; q < points; ++q)
+      model->evaluate(0.1 * q, z.data(), p.data(), f.data(), fz.data(), bordered_call ? fp.data() : nullptr,
+                      bordered_call ? ft.data() : nullptr);
+    const long model_allocations = allocation_count - before_model;
+    const long before = allocation_count;
+    if (bordered_call)
+      system.linearise(u, p, 0, &border, bordered, residual);
+    else
+      system.linearise(u, p, -1, nullptr, jacobian, residual);
+    EXPECT_EQ(allocation_count - before, model_allocations) << (bordered_call ? "bordered" : "unbordered");
+  }
 }
 
 // Duffing's orbit at default parameters is symmetric, z(s + 1/2) = -z(s): the half-period

@@ -1,0 +1,188 @@
+#include "apps/plot_command.hpp"
+
+#include "apps/command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace swimcont::app {
+
+namespace {
+
+// The data file each command's folder must hold for a figure to be possible.
+const char* data_file_of(const std::string& command) {
+  if (command == "simulate") return "trajectory.csv";
+  if (command == "continue") return "branches.csv";
+  return nullptr;
+}
+
+fs::path executable_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+std::string join(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+std::string non_empty_env(const char* name) {
+  const char* value = std::getenv(name);
+  return value ? std::string(value) : std::string();
+}
+
+}  // namespace
+
+std::string check_plot_folder(const fs::path& folder) {
+  const std::string name = folder.string();
+  std::error_code ec;
+  if (!fs::exists(folder, ec)) throw UsageError("swimcont plot: no folder '" + name + "'");
+  if (!fs::is_directory(folder, ec))
+    throw UsageError("swimcont plot: '" + name + "' is not a folder (give the output folder of a swimcont run)");
+  const fs::path manifest_path = folder / "manifest.json";
+  if (!fs::is_regular_file(manifest_path, ec))
+    throw UsageError("swimcont plot: '" + name + "' is not a swimcont output folder: it has no manifest.json");
+  nlohmann::json manifest;
+  try {
+    std::ifstream in(manifest_path);
+    manifest = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError("swimcont plot: '" + name + "' is not a swimcont output folder: manifest.json is not valid JSON (" +
+                     e.what() + ")");
+  }
+  if (!manifest.is_object() || !manifest.contains("command") || !manifest["command"].is_string())
+    throw UsageError("swimcont plot: '" + name + "' is not a swimcont output folder: manifest.json names no command");
+  const std::string command = manifest["command"];
+  const char* data = data_file_of(command);
+  if (!data)
+    throw UsageError("swimcont plot: '" + name + "' was written by `swimcont " + command +
+                     "`; swimcont plot draws the folders of `swimcont simulate` and `swimcont continue`");
+  if (!fs::is_regular_file(folder / data, ec)) {
+    const std::string status = manifest.value("status", std::string("unknown"));
+    throw UsageError("swimcont plot: '" + name + "' has no " + data + ": the " + command +
+                     " run saved no results (its manifest says status '" + status + "')");
+  }
+  return command;
+}
+
+fs::path plot_python() {
+  if (const std::string python = non_empty_env("SWIMCONT_PYTHON"); !python.empty()) return python;
+  // Debian's python3-matplotlib belongs to /usr/bin/python3; a pyenv or venv python3 found
+  // first on PATH usually lacks it.
+  if (::access("/usr/bin/python3", X_OK) == 0) return "/usr/bin/python3";
+  return "python3";
+}
+
+fs::path plot_script() {
+  if (const std::string script = non_empty_env("SWIMCONT_PLOT_SCRIPT"); !script.empty()) return script;
+  std::vector<fs::path> candidates;
+  // Relocatable install first (<prefix>/bin/swimcont, <prefix>/share/swimcont), then the source
+  // tree of a build-tree binary, then the configured install prefix.
+  if (const fs::path exe = executable_dir(); !exe.empty())
+    candidates.push_back(exe.parent_path() / "share" / "swimcont" / "swimcont_plot.py");
+#ifdef SWIMCONT_SHARE_DIR
+  candidates.push_back(fs::path(SWIMCONT_SHARE_DIR) / "scripts" / "swimcont_plot.py");
+#endif
+#ifdef SWIMCONT_INSTALL_DATA_DIR
+  candidates.push_back(fs::path(SWIMCONT_INSTALL_DATA_DIR) / "swimcont_plot.py");
+#endif
+  std::error_code ec;
+  for (const auto& c : candidates)
+    if (fs::is_regular_file(c, ec)) return c;
+  return {};
+}
+
+int run_plot(const PlotOptions& options) {
+  try {
+    check_plot_folder(options.folder);
+    const fs::path script = plot_script();
+    if (script.empty())
+      throw Error("swimcont plot: its plotting script swimcont_plot.py is missing (looked in <prefix>/share/swimcont "
+                  "and the source tree; set SWIMCONT_PLOT_SCRIPT to its path)");
+    const fs::path python = plot_python();
+
+    std::vector<std::string> args{python.string(), script.string(), options.folder.string()};
+    if (options.output) args.insert(args.end(), {"--output", options.output->string()});
+    if (!options.formats.empty()) args.insert(args.end(), {"--format", join(options.formats, ",")});
+    if (!options.y.empty()) args.insert(args.end(), {"--y", join(options.y, ",")});
+    if (options.log_x) args.emplace_back(*options.log_x ? "--logx" : "--linx");
+    if (!options.animation) args.emplace_back("--no-animation");
+    if (options.quiet) args.emplace_back("--quiet");
+
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    const bool search_path = python.string().find('/') == std::string::npos;
+    const int spawned = search_path ? ::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ)
+                                    : ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
+    if (spawned != 0)
+      throw Error("swimcont plot: cannot run Python '" + python.string() + "' (" + std::strerror(spawned) +
+                  "): install Debian's python3 and python3-matplotlib (sudo apt-get install python3-matplotlib) "
+                  "or set SWIMCONT_PYTHON to a Python that has matplotlib");
+    int raw = 0;
+    while (::waitpid(pid, &raw, 0) < 0)
+      if (errno != EINTR) throw Error(std::string("swimcont plot: waiting for Python failed: ") + std::strerror(errno));
+    if (WIFSIGNALED(raw)) return 128 + WTERMSIG(raw);
+    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : kExitFailure;
+    // posix_spawnp reports a missing interpreter as the child's exit status 127.
+    if (status == 127 && search_path)
+      throw Error("swimcont plot: cannot run Python '" + python.string() +
+                  "': install Debian's python3 and python3-matplotlib (sudo apt-get install python3-matplotlib) "
+                  "or set SWIMCONT_PYTHON to a Python that has matplotlib");
+    return status;  // the script's own: 0, 1 (failure, matplotlib missing) or 2 (usage)
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << std::endl;
+    return kExitFailure;
+  }
+}
+
+CLI::App* add_plot_subcommand(CLI::App& app, PlotOptions& options) {
+  CLI::App* sub = app.add_subcommand(
+      "plot",
+      "figures from the output folder of a simulate or continue run (matplotlib; PNG, SVG, PDF): bifurcation "
+      "diagrams, orbit profiles, time series, phase portraits, x-y trajectories, stroke animation");
+  sub->add_option_function<std::string>(
+         "folder", [&options](const std::string& folder) { options.folder = folder; },
+         "output folder of a swimcont simulate or continue run")
+      ->required();
+  sub->add_option_function<std::string>(
+      "-o,--output", [&options](const std::string& output) { options.output = output; },
+      "folder for the figures (default FOLDER/figures)");
+  sub->add_option("--format", options.formats, "figure formats, comma-separated (default png,svg)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
+  sub->add_option("--y", options.y,
+                  "continue: columns of branches.csv on the y axes, comma-separated, one panel each "
+                  "(default mean_<first state>,max_multiplier)")
+      ->delimiter(',');
+  auto* logx = sub->add_flag_callback("--logx", [&options] { options.log_x = true; },
+                                      "continue: logarithmic parameter axis (default: as the run's continue.scale)");
+  auto* linx = sub->add_flag_callback("--linx", [&options] { options.log_x = false; }, "continue: linear parameter axis");
+  logx->excludes(linx);
+  sub->add_flag_callback("--no-animation", [&options] { options.animation = false; },
+                         "simulate: skip the stroke animation (stroke.gif)");
+  sub->add_flag("-q,--quiet", options.quiet, "print errors only (not the list of figures)");
+  return sub;
+}
+
+}  // namespace swimcont::app

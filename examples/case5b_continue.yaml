@@ -1,0 +1,18 @@
+# Paper case 5 / Fig. 12 (orange): as case5a with k_1 = 0.01, omega in [0.02, 100].
+# Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
+#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
+#   Special points located to 1e-8 in the parameter.
+# Prints: above omega = 0.1 (the range the paper plots) d changes sign once; below it, two
+#   more reversals the paper's range does not show.
+model:
+  plugin: nlink
+  options: {links: 3}
+  parameters: {omega: 1, A_1: 0.5, A_2: 0.5, k_1: 0.01, k_2: 1, gamma_2: 1.5707963267948966}
+continue:
+  parameter: omega
+  range: [0.02, 100]
+  scale: log
+  start: {symmetric: "true", transient_periods: 10}
+  mesh: {ntst: 60}
+output: out/case5b_continue
