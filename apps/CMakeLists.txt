@@ -1,5 +1,17 @@
 # apps: the `swimcont` command line. swimcont_app holds everything but main(), so tests can
 # call the commands and the config validation directly.
+#
+# SWIMCONT_FUZZ (clang only): also the libFuzzer target of the configuration loader,
+# swimcont_config_fuzzer (apps/fuzz/config_fuzzer.cpp), with this folder's code instrumented
+# for coverage. Combine with SWIMCONT_SANITIZE; scripts/test.sh builds and runs it.
+option(SWIMCONT_FUZZ "Build the libFuzzer target of the configuration loader (needs clang)" OFF)
+if(SWIMCONT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SWIMCONT_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 file(GLOB SWIMCONT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SWIMCONT_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(swimcont_app STATIC ${SWIMCONT_APP_SOURCES})
@@ -13,8 +25,9 @@ install(TARGETS swimcont RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(TARGET CLI11::CLI11)
   target_link_libraries(swimcont_app PRIVATE CLI11::CLI11)
 endif()
-# `swimcont plot` runs this script (apps/plot_command.hpp finds it at <prefix>/share/swimcont
-# beside bin/, else in the source tree, else at the configured prefix).
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/swimcont_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/swimcont)
-set_property(SOURCE plot_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-  SWIMCONT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/swimcont")
+
+if(SWIMCONT_FUZZ)
+  add_executable(swimcont_config_fuzzer fuzz/config_fuzzer.cpp)
+  target_link_libraries(swimcont_config_fuzzer PRIVATE swimcont_app)
+  target_link_options(swimcont_config_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()

@@ -2,6 +2,7 @@
 // registered command, all with the same options.
 #include "apps/command.hpp"
 #include "apps/plot_command.hpp"
+#include "apps/reproduce_command.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -56,6 +57,8 @@ int swimcont_main(int argc, const char* const* argv) {
   // `plot` takes a run's output folder, not a YAML file: its own options (apps/plot_command.hpp).
   PlotOptions plot_options;
   CLI::App* plot = add_plot_subcommand(app, plot_options);
+  ReproduceOptions reproduce_options;
+  CLI::App* reproduce = add_reproduce_subcommand(app, reproduce_options);
 
   try {
     app.parse(argc, argv);
@@ -64,6 +67,17 @@ int swimcont_main(int argc, const char* const* argv) {
     return status == 0 ? kExitSuccess : kExitUsage;
   }
   if (plot->parsed()) return run_plot(plot_options);
+  if (reproduce->parsed()) {
+    try {
+      return run_reproduce(reproduce_options);
+    } catch (const UsageError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
 
   for (size_t i = 0; i < commands.size(); ++i) {
     if (!subcommands[i]->parsed()) continue;

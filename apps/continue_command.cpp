@@ -217,8 +217,9 @@ void check_memory(const ConfigSection& cont, const ConfigSection& mesh, const Mo
       (full_period_possible ? " x 2 for a full period" : "") + ") x 8 bytes = " + byte_text(branch_bytes) +
       ", and the Newton matrix with its LU factors, about " + byte_text(matrix_bytes) + "; this machine has " +
       byte_text(available);
-  if (branch_bytes >= matrix_bytes) cont.fail("max_points", estimate + ": lower max_points (or the mesh)");
-  mesh.fail("ntst", estimate + ": lower NTST");
+  // The mesh is to blame when it cannot carry even a short branch (100 points); else the point count.
+  if (matrix_bytes + 100.0 * branch_bytes / points > available) mesh.fail("ntst", estimate + ": lower NTST");
+  cont.fail("max_points", estimate + ": lower max_points (or NTST)");
 }
 
 ContinuePlan read_plan(const PreparedRun& run) {
@@ -233,11 +234,16 @@ ContinuePlan read_plan(const PreparedRun& run) {
 
   // Checks that need the model, at their key.
   settings.parameter = cont.string("parameter");
-  try {
-    plan.free = model.parameter_index(settings.parameter);
-  } catch (const Error& e) {
-    cont.fail("parameter", e.what());
+  std::vector<std::string> parameter_names;
+  for (const auto& p : model.parameters()) parameter_names.push_back(p.name);
+  const auto named = std::find(parameter_names.begin(), parameter_names.end(), settings.parameter);
+  if (named == parameter_names.end()) {
+    const std::string suggestion = closest_match(settings.parameter, parameter_names);
+    cont.fail("parameter", "model '" + model.name() + "' has no parameter '" + settings.parameter + "'" +
+                               (suggestion.empty() ? " (it has: " + join(parameter_names, ", ") + ")"
+                                                   : "; did you mean '" + suggestion + "'?"));
   }
+  plan.free = static_cast<int>(named - parameter_names.begin());
   const std::vector<double> range = cont.real_list("range");
   if (range.size() != 2) cont.fail("range", "needs two numbers, [lower, upper]");
   if (!(range[0] < range[1])) cont.fail("range", "is empty: lower must be below upper");
@@ -535,7 +541,7 @@ class RunRecord {
         rec->labels.push_back(pt.label);
         const std::string base = "profiles/label_" + std::to_string(pt.label);
         folder.write(base + ".csv", profile_csv(pt, model_));
-        folder.write(base + ".json", profile_json(pt, model_, rec->id).dump() + "\n");
+        folder.write(base + ".json", json_text(profile_json(pt, model_, rec->id), -1));
       }
       rec->rows.push_back(row_of(pt, rec->id, static_cast<int>(rec->rows.size())));
     }
@@ -864,9 +870,9 @@ class ContinueRunner {
   // Writes the tables and the manifest (the manifest last: it is what a resumed run trusts).
   void checkpoint(const std::string& status) {
     folder_.write("branches.csv", record_.branches_csv());
-    folder_.write("special_points.json", record_.specials.dump(2) + "\n");
-    folder_.write("user_points.json", record_.users.dump(2) + "\n");
-    folder_.write("summary.json", record_.summary(status).dump(2) + "\n");
+    folder_.write("special_points.json", json_text(record_.specials));
+    folder_.write("user_points.json", json_text(record_.users));
+    folder_.write("summary.json", json_text(record_.summary(status)));
     manifest_.data()["branches"] = record_.manifest_branches();
     manifest_.data()["switched_at"] = record_.switched;
     manifest_.write(folder_);
@@ -1056,9 +1062,10 @@ int run_continue(const CommandLine& line) {
   const bool resume = line.flags.count("resume") > 0;
   if (resume && line.force) throw UsageError("--resume adds to an earlier run; --force would replace it: choose one");
   const Command& command = *find_command("continue");
-  PreparedRun run = prepare_run(command, line, resume);
+  PreparedRun run = prepare_run(command, line, /*reuse_output=*/true);
   const Model& model = *run.model.model;
   const ContinuePlan plan = read_plan(run);
+  if (!resume) check_output_folder(run.output, line.force);  // after the file's own checks, before any work
 
   // Everything that can be checked is checked before the folder is touched.
   std::optional<StartOrbit> start;
@@ -1224,7 +1231,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     t->add(integer_option("max_points", "points per branch (a run that could need more memory than the machine has is refused)")
                .with_default("2000")
                .at_least(2));
-    t->add(string_option("linear_solver", "sparse LU of the Newton steps").with_default("klu").one_of({"klu", "umfpack"}));
+    t->add(string_option("linear_solver", "linear solver of the Newton steps (docs/benchmarks.md)").with_default("condensation").one_of({"condensation", "klu", "umfpack"}));
     t->add(table_option("start", start));
     t->add(table_option("mesh", mesh));
     t->add(table_option("step", step));

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -158,7 +159,7 @@ class Validator {
     std::map<std::string, int> seen;  // key -> line
     if (!is_empty(node)) {
       for (auto it = node.begin(); it != node.end(); ++it) {
-        const YAML::Node& key = it->first;
+        const YAML::Node key = it->first;  // a copy: it-> yields a temporary proxy (yaml-cpp)
         if (!key.IsScalar()) fail(key.Mark(), path, "a key must be a plain name, got " + describe_node(key));
         const std::string name = key.Scalar();
         const std::string key_path = path.empty() ? name : path + "." + name;
@@ -484,10 +485,45 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::load(const std::filesystem
   return parse(text.str(), file.string());
 }
 
+// The place of the first byte that is not part of valid UTF-8 (YAML files are Unicode; a
+// Latin-1 comment would otherwise reach the manifest as bytes no JSON reader accepts).
+static std::optional<YAML::Mark> invalid_utf8(const std::string& text) {
+  YAML::Mark mark;
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (valid && length > 1) {  // no overlong forms, surrogates or code points beyond U+10FFFF
+      uint32_t code = c & (0xFF >> (length + 1));
+      for (size_t k = 1; k < length; ++k) code = (code << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
+      static const uint32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+      valid = code >= smallest[length] && code <= 0x10FFFF && !(code >= 0xD800 && code <= 0xDFFF);
+    }
+    if (!valid) return mark;
+    if (c == '\n') {
+      ++mark.line;
+      mark.column = 0;
+    } else {
+      ++mark.column;
+    }
+    i += length;
+    mark.pos = static_cast<int>(i);
+  }
+  return std::nullopt;
+}
+
 std::shared_ptr<const ConfigDocument> ConfigDocument::parse(std::string text, std::string file_for_messages) {
   auto doc = std::make_shared<ConfigDocument>();
   doc->file = std::move(file_for_messages);
   doc->text = std::move(text);
+  if (const auto bad = invalid_utf8(doc->text)) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(doc->text[bad->pos]));
+    throw ConfigError(doc->file, *bad, "", std::string("the file is not valid UTF-8 (byte ") + byte +
+                                             "): save it as UTF-8");
+  }
   try {
     doc->root = YAML::Load(doc->text);
   } catch (const YAML::Exception& e) {

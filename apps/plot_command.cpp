@@ -181,7 +181,7 @@ CLI::App* add_plot_subcommand(CLI::App& app, PlotOptions& options) {
   logx->excludes(linx);
   sub->add_flag_callback("--no-animation", [&options] { options.animation = false; },
                          "simulate: skip the stroke animation (stroke.gif)");
-  sub->add_flag("-q,--quiet", options.quiet, "print errors only (not the list of figures)");
+  sub->add_flag("-q,--quiet", options.quiet, "print warnings and errors only (not the list of figures)");
   return sub;
 }
 

@@ -53,6 +53,10 @@ void OutputFolder::record(const std::string& name) {
   files_.push_back(name);
 }
 
+std::string json_text(const nlohmann::ordered_json& value, int indent) {
+  return value.dump(indent, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
+
 nlohmann::ordered_json this_process() {
   char host[256] = {0};
   if (gethostname(host, sizeof host - 1) != 0) host[0] = 0;
@@ -109,7 +113,7 @@ void RunManifest::set_status(const std::string& status, const std::string& messa
 void RunManifest::write(OutputFolder& folder) {
   folder.record("manifest.json");
   data_["files"] = folder.files();
-  folder.write("manifest.json", data_.dump(2) + "\n");
+  folder.write("manifest.json", json_text(data_));
 }
 
 }  // namespace swimcont::app

@@ -50,6 +50,10 @@ class OutputFolder {
 
 // Current UTC time as ISO 8601, e.g. 2024-05-01T12:00:00Z.
 std::string utc_timestamp();
+// JSON text for a file: strings that are not valid UTF-8 (a file name, a plugin's text) are
+// written with U+FFFD in place of the bad bytes instead of failing the run.
+std::string json_text(const nlohmann::ordered_json& value, int indent = 2);
+
 // {"pid": ..., "host": ...} of this process, for the manifest.
 nlohmann::ordered_json this_process();
 

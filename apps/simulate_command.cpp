@@ -193,7 +193,7 @@ int run_simulate(const CommandLine& line) {
   if (last_period) {
     const nlohmann::ordered_json summary =
         simulation_summary(model, *last_period, T, options.convergence_tolerance, stop_reason);
-    folder.write("summary.json", summary.dump(2) + "\n");
+    folder.write("summary.json", json_text(summary));
   }
 
   int status = kExitSuccess;

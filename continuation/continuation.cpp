@@ -1,5 +1,6 @@
 #include "continuation/continuation.hpp"
 
+#include "core/condensation_solver.hpp"
 #include "core/errors.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -95,6 +96,11 @@ struct ContinuationRun::Impl {
   int N = 0;
   std::string last_failure;  // why the last correction or tangent failed, for the stop reason
   double parameter_weight = 1.0;  // theta of the continuation norm for the parameter component
+  // Where `jacobian` and the solver's factors were last linearised, with which border: the
+  // tangent and the multipliers of a converged point reuse them (linearised_at).
+  bool linearised = false;
+  Eigen::VectorXd linearised_u, linearised_border;
+  double linearised_lambda = 0.0;
 
   Impl(const Model& m, const ContinuationSettings& s, int index, Eigen::VectorXd p)
       : model(m), settings(s), k(index), base(std::move(p)) {}
@@ -104,8 +110,9 @@ struct ContinuationRun::Impl {
     system = std::move(s);
     N = system->size();
     jacobian = Eigen::SparseMatrix<double>();
-    solver = make_sparse_linear_solver(settings.linear_solver);
+    solver = make_collocation_linear_solver(settings.linear_solver, *system);
     analyzed = false;
+    linearised = false;
   }
 
   Eigen::VectorXd params(double lambda) const {
@@ -130,6 +137,7 @@ struct ContinuationRun::Impl {
   double norm(const Eigen::VectorXd& x) const { return std::sqrt(weighted(x).dot(x)); }
 
   bool factorize(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& border) {
+    linearised = false;
     system->linearise(u, params(lambda), k, &border, jacobian, residual);
     try {
       if (!analyzed) {
@@ -141,7 +149,22 @@ struct ContinuationRun::Impl {
       last_failure = e.what();
       return false;
     }
+    linearised_u = u;
+    linearised_lambda = lambda;
+    linearised_border = border;
+    linearised = true;
     return true;
+  }
+
+  // True when the last factorisation is that of a point (u, lambda) to the corrector's own
+  // accuracy: a converged corrector's last linearisation is at its previous iterate, which
+  // differs from the result by the last update, below the Newton tolerance in this measure.
+  bool linearised_at(const Eigen::VectorXd& u, double lambda) const {
+    if (!linearised || linearised_u.size() != u.size()) return false;
+    const double tolerance = std::min(10.0 * settings.newton_tolerance, 1e-8);
+    return (u - linearised_u).cwiseAbs().maxCoeff() / (1.0 + u.cwiseAbs().maxCoeff()) +
+               std::abs(lambda - linearised_lambda) / (1.0 + std::abs(lambda)) <=
+           tolerance;
   }
 
   // Newton on F(u, lambda) = 0 with the linear constraint border . (u, lambda) = c.
@@ -188,9 +211,19 @@ struct ContinuationRun::Impl {
   }
 
   // Unit tangent at a converged point, oriented along `reference` (<t, reference> > 0).
-  bool tangent(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& reference, Eigen::VectorXd& t) {
+  // reuse: the last factorisation is the corrector's at this point with border W reference
+  // (its last iterate differs from u by less than the Newton tolerance), so no new LU. The
+  // same reuse happens unasked when the last factorisation is at this point with that border
+  // (a corrector with border W reference converged here, as in the location of special points).
+  bool tangent(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& reference, Eigen::VectorXd& t,
+               bool reuse = false) {
     try {
-      if (!factorize(u, lambda, weighted(reference))) return false;
+      if (!reuse) {
+        const Eigen::VectorXd border = weighted(reference);
+        const bool current = linearised_at(u, lambda) && linearised_border.size() == border.size() &&
+                             linearised_border == border;
+        if (!current && !factorize(u, lambda, border)) return false;
+      }
     } catch (const ModelEvaluationError& e) {
       last_failure = e.what();
       return false;
@@ -204,12 +237,16 @@ struct ContinuationRun::Impl {
     return true;
   }
 
-  // Multipliers, measures and stability of a converged orbit.
+  // Multipliers, measures and stability of a converged orbit. The period map's Jacobian comes
+  // from condensing the Jacobian the corrector last assembled when that was at this point
+  // (methods.md 2: no model evaluation), else from a new linearisation.
   void complete(BranchPoint& point) const {
-    const Eigen::MatrixXd map = system->period_map_jacobian(point.u, point.p);
+    const bool assembled_here = system->mesh().ntst() >= 2 && linearised_at(point.u, point.p[k]);
+    const Eigen::MatrixXd map =
+        assembled_here ? system->period_map_jacobian(jacobian) : system->period_map_jacobian(point.u, point.p);
     if (system->symmetry() == OrbitSymmetry::half_period) {
       point.multipliers = floquet_multipliers_from_half_map(map);
-      point.half_map_eigenvalues = map.eigenvalues();
+      point.half_map_eigenvalues = point.multipliers.map_eigenvalues;  // eig(DP), already computed
     } else {
       point.multipliers = floquet_multipliers(map);
       point.half_map_eigenvalues.resize(0);
@@ -261,21 +298,27 @@ struct ContinuationRun::Impl {
     }
     for (const auto& name : settings.zero_observables)
       t.zeros.push_back(point.measures.has(name) ? point.measures.get(name) : kNaN);
-    for (const auto& name : settings.extremum_observables)
-      t.extrema.push_back(point.measures.has(name) ? directional_derivative(point, name) : kNaN);
+    // d(observable)/d(arclength) along the tangent, by central differences in the tangent
+    // direction: O(eps^2) error, round-off / eps noise. The two orbits measured serve every
+    // observable at once.
+    bool any_extremum = false;
+    for (const auto& name : settings.extremum_observables) any_extremum = any_extremum || point.measures.has(name);
+    if (any_extremum) {
+      const double eps = 1e-3;
+      const OrbitMeasures ahead = measures_along_tangent(point, eps), behind = measures_along_tangent(point, -eps);
+      for (const auto& name : settings.extremum_observables)
+        t.extrema.push_back(point.measures.has(name) ? (ahead.get(name) - behind.get(name)) / (2.0 * eps) : kNaN);
+    } else {
+      t.extrema.assign(settings.extremum_observables.size(), kNaN);
+    }
     return t;
   }
 
-  // d(observable)/d(arclength) along the tangent, by central differences in the tangent direction.
-  double directional_derivative(const BranchPoint& point, const std::string& name) const {
-    const double eps = 1e-3;  // central differences: O(eps^2) error, round-off / eps noise
+  // Measures (without amplitudes) of the orbit displaced by h along the point's tangent.
+  OrbitMeasures measures_along_tangent(const BranchPoint& point, double h) const {
     const Eigen::VectorXd& t = point.tangent;
-    const double lambda = point.p[k];
-    auto at = [&](double h) {
-      const Eigen::VectorXd u = point.u + h * t.head(N);
-      return measure_orbit(*system, u, params(lambda + h * t[N]), false).get(name);
-    };
-    return (at(eps) - at(-eps)) / (2.0 * eps);
+    const Eigen::VectorXd u = point.u + h * t.head(N);
+    return measure_orbit(*system, u, params(point.p[k] + h * t[N]), false);
   }
 };
 
@@ -473,7 +516,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       const Eigen::VectorXd border = impl.weighted(tangent);
       const double c = border.head(N).dot(next_u) + border[N] * next_lambda;
       its = impl.correct(next_u, next_lambda, border, c);
-      bool ok = its >= 0 && impl.tangent(next_u, next_lambda, tangent, next_tangent);
+      bool ok = its >= 0 && impl.tangent(next_u, next_lambda, tangent, next_tangent, true);
       // A tangent that turns sharply means the corrector jumped: take a smaller step.
       if (ok && impl.weighted(tangent).dot(next_tangent) < 0.9 && ds > settings.ds_min * 4) ok = false;
       if (ok) break;
@@ -538,6 +581,11 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       for (const auto& det : checks) {
         Node located;
         if (!locate(previous, current, sigma_b, det, located)) continue;
+        // A zero or extremum found on a range end (d = 0 at psi = 0, say) is that end.
+        const double at_bound = std::min(std::abs(located.lambda - settings.lower), std::abs(located.lambda - settings.upper));
+        if ((det.type == SpecialPointType::zero || det.type == SpecialPointType::extremum) &&
+            at_bound < 10 * settings.locate_tolerance)
+          continue;
         SpecialPoint sp;
         sp.type = det.type;
         sp.observable = det.observable;

@@ -47,7 +47,7 @@ struct ContinuationSettings {
   // Mesh.
   int adapt_mesh_every = 0;  // accepted steps between mesh adaptations; 0: never
   // Linear algebra.
-  std::string linear_solver = "klu";
+  std::string linear_solver = "condensation";  // or "klu", "umfpack" (docs/benchmarks.md)
   // Branch switching: the size of the first step onto a new branch.
   double switch_step = 0.05;
   // Set by a signal handler: the run stops after the current step.

@@ -1,7 +1,7 @@
 #include "core/collocation.hpp"
 
+#include "core/condensation_solver.hpp"
 #include "core/errors.hpp"
-#include "core/sparse_linear_solver.hpp"
 
 #include <Eigen/LU>
 
@@ -85,6 +85,7 @@ CollocationSystem::CollocationSystem(const Model& model, CollocationMesh mesh, O
   wrapped_work_.resize(n_);
   fz_work_.resize(n_, n_);
   fp_work_.resize(n_, parameter_count_);
+  fp_column_work_.resize(n_);
 }
 
 const double* CollocationSystem::node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const {
@@ -128,6 +129,10 @@ bool CollocationSystem::has_pattern(bool bordered, const Eigen::SparseMatrix<dou
   const int* outer = matrix.outerIndexPtr();
   const int shift = bordered ? 1 : 0;
   return outer[1] == column_start_[1] + shift && outer[size_] == column_start_[size_] + shift * size_;
+}
+
+bool CollocationSystem::is_linearised_pattern(const Eigen::SparseMatrix<double>& matrix) const {
+  return has_pattern(matrix.rows() == size_ + 1, matrix);
 }
 
 void CollocationSystem::build_pattern(bool bordered, Eigen::SparseMatrix<double>& matrix) const {
@@ -189,9 +194,10 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
       const double s = s0 + h * gauss[c];
       const double t = period * s;
       const int row0 = n_ * (j * ncol + c);
-      // One plugin call for f, f_z and, when bordered, f_p (and f_t for omega).
-      model_->evaluate(t, z_work_.data(), p.data(), f_work_.data(), fz_work_.data(),
-                       bordered ? fp_work_.data() : nullptr,
+      // One plugin call for f, f_z and, when bordered, the free parameter's column of f_p
+      // (and f_t for omega).
+      model_->evaluate(t, z_work_.data(), p.data(), f_work_.data(), fz_work_.data(), free_parameter,
+                       bordered ? fp_column_work_.data() : nullptr,
                        bordered && free_parameter == omega_index ? ft_work_.data() : nullptr);
       residual.segment(row0, n_) = dz_work_ - scale * f_work_;
 
@@ -211,9 +217,9 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
         // dr/dp_k at fixed s. For omega: T = 2 pi / omega and t = T s move too (dT/domega = -T/omega).
         if (free_parameter == omega_index) {
           for (int i = 0; i < n_; ++i)
-            border_column[row0 + i] = scale / omega * (f_work_[i] + t * ft_work_[i]) - scale * fp_work_(i, free_parameter);
+            border_column[row0 + i] = scale / omega * (f_work_[i] + t * ft_work_[i]) - scale * fp_column_work_[i];
         } else {
-          for (int i = 0; i < n_; ++i) border_column[row0 + i] = -scale * fp_work_(i, free_parameter);
+          for (int i = 0; i < n_; ++i) border_column[row0 + i] = -scale * fp_column_work_[i];
         }
       }
     }
@@ -470,7 +476,7 @@ CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorX
 
 NewtonReport solve_collocation(const CollocationSystem& system, const Eigen::VectorXd& p, Eigen::VectorXd& u,
                                const NewtonOptions& options) {
-  auto solver = make_sparse_linear_solver(options.linear_solver);
+  auto solver = make_collocation_linear_solver(options.linear_solver, system);
   Eigen::SparseMatrix<double> jacobian;
   Eigen::VectorXd residual, update;
   NewtonReport report;

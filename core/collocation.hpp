@@ -71,6 +71,21 @@ class CollocationSystem {
   // NTST >= 2 (with one interval, two blocks share their positions in the matrix).
   Eigen::MatrixXd period_map_jacobian(const Eigen::SparseMatrix<double>& jacobian) const;
 
+  // The layout of the Jacobian linearise() assembles, for structured solvers (condensation,
+  // core/condensation_solver.hpp). True when `matrix` has this system's pattern, unbordered
+  // (size x size) or bordered ((size + 1) x (size + 1)).
+  bool is_linearised_pattern(const Eigen::SparseMatrix<double>& matrix) const;
+  // Position in the CSC value array of the entry (Gauss point 0, component 0) of interval j's
+  // block for node l (0..ncol; ncol is the interval's right end: node 0 of interval j + 1, for
+  // the last interval node 0 of interval 0, stored times B) and column component k; the block's
+  // n * ncol rows (Gauss point c, component i at + c * n + i) are consecutive. Needs NTST >= 2
+  // (with one interval, two blocks share their positions).
+  int block_value_position(int j, int l, int k, bool bordered) const {
+    const int ncol = mesh_.ncol(), ntst = mesh_.ntst();
+    const int node = (l == ncol) ? (j + 1 < ntst ? j + 1 : 0) * ncol : j * ncol + l;
+    return value_positions_[(j * (ncol + 1) + l) * n_ + k] + (bordered ? n_ * node + k : 0);
+  }
+
   // The orbit at normalised time s in [0, 1] (beyond the span, by the symmetry: z(s + 1/2) = S z(s)).
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u, double s) const;
   // Its derivative dz/ds.
@@ -116,7 +131,7 @@ class CollocationSystem {
   // consecutive rows of one column.
   std::vector<int> value_positions_;
   // Workspaces of residual / linearise (so that they allocate nothing once sized). Not thread safe.
-  mutable Eigen::VectorXd z_work_, dz_work_, f_work_, ft_work_, wrapped_work_;
+  mutable Eigen::VectorXd z_work_, dz_work_, f_work_, ft_work_, wrapped_work_, fp_column_work_;
   mutable Eigen::MatrixXd fz_work_, fp_work_;
 };
 
@@ -134,7 +149,7 @@ CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorX
 struct NewtonOptions {
   double tolerance = 1e-10;   // on the max-norm of the update and of the residual
   int max_iterations = 20;
-  std::string linear_solver = "klu";  // make_sparse_linear_solver name
+  std::string linear_solver = "condensation";  // make_collocation_linear_solver name (condensation_solver.hpp)
 };
 struct NewtonReport {
   bool converged = false;

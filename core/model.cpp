@@ -3,7 +3,10 @@
 #include "core/errors.hpp"
 #include "core/plugin_loader.hpp"
 
+#include <charconv>
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <sstream>
 
@@ -48,6 +51,8 @@ Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table*
   frequency_parameter_ = static_cast<int>(info->frequency_parameter);
   body_velocity_observable_ = static_cast<int>(info->body_velocity_observable);
   if (info->symmetry_sign) symmetry_sign_ = Eigen::Map<const Eigen::VectorXd>(info->symmetry_sign, n_);
+  if (table_->table_size >= offsetof(swimcont_model_table, evaluate_parameter) + sizeof(table_->evaluate_parameter))
+    evaluate_parameter_ = table_->evaluate_parameter;
   if (frequency_parameter_ < 0 || frequency_parameter_ >= np_)
     throw PluginError("model '" + name_ + "' names no valid frequency parameter");
 }
@@ -80,13 +85,20 @@ Eigen::VectorXd Model::default_parameters() const {
 
 double Model::period(const Eigen::VectorXd& p) const { return 2.0 * std::numbers::pi / p[frequency_parameter_]; }
 
+// The shortest text that reads back as v (0.3, not 0.29999999999999999).
+static std::string shortest(double v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
+}
+
 void Model::fail(const char* call, double t, const double* z, const double* p, const std::string& why) const {
   std::ostringstream s;
-  s.precision(17);
-  s << "model '" << name_ << "' (" << library_->path() << "): " << call << " failed at t = " << t << ", state (";
-  for (int i = 0; i < n_; ++i) s << (i ? ", " : "") << state_names_[i] << " = " << z[i];
+  s << "model '" << name_ << "' (" << library_->path() << "): " << call << " failed at t = " << shortest(t)
+    << ", state (";
+  for (int i = 0; i < n_; ++i) s << (i ? ", " : "") << state_names_[i] << " = " << shortest(z[i]);
   s << "), parameters (";
-  for (int i = 0; i < np_; ++i) s << (i ? ", " : "") << parameters_[i].name << " = " << p[i];
+  for (int i = 0; i < np_; ++i) s << (i ? ", " : "") << parameters_[i].name << " = " << shortest(p[i]);
   s << "): " << why;
   throw ModelEvaluationError(s.str());
 }
@@ -128,6 +140,27 @@ void Model::evaluate(double t, const double* z, const double* p, double* f, doub
   if (dfdp) check(status, "evaluate (jacobian_parameters)", t, z, p, dfdp, n_ * np_);
   if (dfdt) check(status, "evaluate (jacobian_time)", t, z, p, dfdt, n_);
   if (!f && !dfdz && !dfdp && !dfdt) check(status, "evaluate", t, z, p, nullptr, 0);
+}
+
+void Model::evaluate(double t, const double* z, const double* p, double* f, double* dfdz, int parameter,
+                     double* dfdp_column, double* dfdt) const {
+  if (dfdp_column && (parameter < 0 || parameter >= np_))
+    throw Error("model '" + name_ + "': parameter index " + std::to_string(parameter) + " out of range");
+  if (!evaluate_parameter_ || !dfdp_column) {
+    double* all = nullptr;
+    if (dfdp_column) {
+      parameter_jacobian_work_.resize(static_cast<size_t>(n_) * np_);
+      all = parameter_jacobian_work_.data();
+    }
+    evaluate(t, z, p, f, dfdz, all, dfdt);
+    if (all) std::copy(all + static_cast<size_t>(n_) * parameter, all + static_cast<size_t>(n_) * (parameter + 1), dfdp_column);
+    return;
+  }
+  const int status = evaluate_parameter_(instance_, t, z, p, parameter, f, dfdz, dfdp_column, dfdt);
+  if (f) check(status, "evaluate_parameter (rhs)", t, z, p, f, n_);
+  if (dfdz) check(status, "evaluate_parameter (jacobian_state)", t, z, p, dfdz, n_ * n_);
+  check(status, "evaluate_parameter (jacobian_parameters)", t, z, p, dfdp_column, n_);
+  if (dfdt) check(status, "evaluate_parameter (jacobian_time)", t, z, p, dfdt, n_);
 }
 
 void Model::observables(double t, const double* z, const double* p, double* g) const {

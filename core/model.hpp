@@ -86,6 +86,11 @@ class Model {
   // a combined evaluate, which shares the work between f and its Jacobians.
   void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, double* dfdp,
                 double* dfdt) const;
+  // The same with df/dp reduced to its column `parameter` (n entries), as continuation in that
+  // parameter needs it: one call of the plugin's evaluate_parameter when it has one (a plugin
+  // built before that entry existed gets the full evaluate, the column taken from it).
+  void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, int parameter,
+                double* dfdp_column, double* dfdt) const;
 
   // Eigen conveniences.
   Eigen::VectorXd rhs(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const;
@@ -110,6 +115,9 @@ class Model {
   int frequency_parameter_ = -1;
   int body_velocity_observable_ = -1;
   std::optional<Eigen::VectorXd> symmetry_sign_;
+  // Optional table entries added within ABI version 1 (null when the plugin's table predates them).
+  decltype(swimcont_model_table::evaluate_parameter) evaluate_parameter_ = nullptr;
+  mutable std::vector<double> parameter_jacobian_work_;  // the fallback's n x parameter_count df/dp
 };
 
 }  // namespace swimcont

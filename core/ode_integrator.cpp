@@ -14,6 +14,11 @@ using StateVector = std::vector<double>;
 void integrate(const OdeSystem& system, Eigen::VectorXd& y, const std::vector<double>& times,
                const OdeObserver& observer, const IntegratorOptions& options) {
   if (times.empty()) return;
+  if (times.front() == times.back()) {  // nothing to integrate (odeint would step anyway)
+    if (observer)
+      for (double t : times) observer(t, y);
+    return;
+  }
   StateVector x(y.data(), y.data() + y.size());
   long steps = 0;
   auto rhs = [&](const StateVector& s, StateVector& ds, double t) {

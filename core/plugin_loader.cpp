@@ -39,7 +39,7 @@ const swimcont_model_table* PluginLibrary::table() const {
   auto table_fn = reinterpret_cast<swimcont_model_table_fn>(dlsym(handle_, SWIMCONT_TABLE_SYMBOL));
   if (!table_fn) throw PluginError(path_ + " is not a swimcont plugin: it exports no " SWIMCONT_TABLE_SYMBOL "()");
   const swimcont_model_table* table = table_fn();
-  if (!table || table->abi_version != version || table->table_size < sizeof(swimcont_model_table) ||
+  if (!table || table->abi_version != version || table->table_size < SWIMCONT_MODEL_TABLE_MIN_SIZE ||
       !table->create || !table->destroy || !table->info || !table->rhs || !table->jacobian_state ||
       !table->jacobian_parameters || !table->jacobian_time || !table->observables)
     throw PluginError(path_ + ": the model table is incomplete (a required function is missing)");

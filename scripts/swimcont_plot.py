@@ -11,7 +11,7 @@ The folder's manifest.json says which command wrote it:
                dashed, special points marked), profiles (orbit at every labelled point),
                orbits (start and user points overlaid)
 Every file is written under a temporary name and renamed, so a figure is whole or absent.
-Prints the path of each figure written, one per line (nothing with --quiet).
+Prints the path of each figure written, one per line (not with --quiet).
 
 Exit status: 0 success, 1 failure (matplotlib missing, unreadable data), 2 usage (no such
 folder, not a swimcont output folder, unknown --y column).
@@ -168,9 +168,11 @@ PARAMETER_MEANING = {"omega": "actuation frequency", "psi": "phase lag", "drag_r
 PARAMETER_PREFIX_MEANING = {"A": "torque amplitude", "k": "joint stiffness", "gamma": "torque phase"}
 
 
-def parameter_label(name):
+def parameter_label(name, swimmer=True):
     if name == "drag_ratio":
         return PARAMETER_MEANING[name]
+    if name == "omega" and not swimmer:
+        return r"forcing frequency $\omega$"
     meaning = PARAMETER_MEANING.get(name) or PARAMETER_PREFIX_MEANING.get(name.partition("_")[0])
     return "%s %s" % (meaning, symbol(name)) if meaning else symbol(name)
 
@@ -242,9 +244,9 @@ class FigureWriter:
 
 
 def panel_letter(ax, index):
-    """(a), (b), ... above the panel's top left corner, clear of the data."""
-    ax.text(0.0, 1.015, "(%s)" % "abcdefghijklmnopqrstuvwxyz"[index % 26], transform=ax.transAxes,
-            ha="left", va="bottom", fontsize=10, fontweight="bold")
+    """(a), (b), ... above the panel's top right corner, clear of the data."""
+    ax.text(1.0, 1.015, "(%s)" % "abcdefghijklmnopqrstuvwxyz"[index % 26], transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=10, fontweight="bold")  # right: the axis offset text is left
 
 
 # --- The swimmer's shape ------------------------------------------------------------------------
@@ -335,7 +337,7 @@ def plot_simulate(folder, manifest, writer, options):
                 ax.plot(t[everything], z[everything, i], lw=1.0, label=symbol(name))
             ax.axvspan(t[last[0]], t[last[-1]], color=MAROON, alpha=0.08, lw=0, label=last_label)
             ax.set_ylabel("joint angles (rad)" if states[0].startswith("phi_") else "states")
-            ax.legend(ncol=min(len(states) + 1, 7), fontsize=8, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+            ax.legend(ncol=min(len(states) + 1, 7), fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 1.0),
                       frameon=False)
         else:
             i = states.index(s)
@@ -343,7 +345,7 @@ def plot_simulate(folder, manifest, writer, options):
             ax.plot(t[last], z[last, i], color=MAROON, lw=1.8, label=last_label)
             ax.set_ylabel(state_label(s))
             if k == 0:
-                ax.legend(fontsize=8, ncol=2, loc="lower right", bbox_to_anchor=(1.0, 1.0), frameon=False)
+                ax.legend(fontsize=8, ncol=2, loc="lower left", bbox_to_anchor=(0.0, 1.0), frameon=False)
         panel_letter(ax, k)
         ax.grid(alpha=0.3)
     if pose is not None:
@@ -446,22 +448,21 @@ def sketch_shapes_along(ax, orbit, swimmer, count=8):
 
 
 def animate_stroke(t, z, pose, swimmer, period, writer, title):
-    try:
-        import PIL  # noqa: F401  (PillowWriter needs it)
-    except ImportError:
+    import importlib.util
+    if importlib.util.find_spec("PIL") is None:  # PillowWriter needs it
         warn("no animation: Python's PIL is missing (sudo apt-get install python3-pil)")
         return
     links, body_link = swimmer
-    # The last (up to) two periods, at most 120 frames.
+    # The last (up to) two periods, at most 80 frames (a GIF of a few hundred kB).
     window = np.arange(len(t))
     if period:
         window = np.nonzero(t >= t[-1] - 2 * period * (1 + 1e-9))[0]
-    frames = decimated(window, 120)
+    frames = decimated(window, 80)
     shapes = [swimmer_points(z[i], *pose[i], links, body_link) for i in frames]
     every = np.vstack(shapes)
     low, high = every.min(axis=0), every.max(axis=0)
     middle, half = (low + high) / 2, max(high - low) / 2 + 0.3
-    fig, ax = plt.subplots(figsize=(4.8, 4.8), dpi=90)
+    fig, ax = plt.subplots(figsize=(4.4, 4.4), dpi=80)
     ax.set_xlim(middle[0] - half, middle[0] + half)
     ax.set_ylim(middle[1] - half, middle[1] + half)
     ax.set_aspect("equal")
@@ -513,6 +514,7 @@ class Branches:
         if parameter is None:
             raise ValueError("branches.csv names no free parameter")
         self.parameter = parameter
+        self.swimmer = model_description(manifest).get("plugin") == "nlink"
         self.scale = config.get("scale", "linear")
         self.columns = {}
         for n in names:
@@ -631,9 +633,10 @@ def plot_continue(folder, manifest, writer, options):
     if "max_multiplier" in ys:
         handles.append(Line2D([0], [0], color="black", lw=0.8, ls=":", label=r"$|\lambda| = 1$"))
     fig.legend(handles=handles, loc="lower center", ncol=min(4, len(handles)), fontsize=8, frameon=False,
-               bbox_to_anchor=(0.5, -0.01))
+               bbox_to_anchor=(0.5, 0.0))
     fig.suptitle(title + " (%d branches)" % len(branches.branch_ids), fontsize=10)
-    fig.tight_layout(rect=(0, 0.04 + 0.025 * math.ceil(len(handles) / 4), 1, 0.97))
+    legend_inches = 0.2 * math.ceil(len(handles) / 4) + 0.25
+    fig.tight_layout(rect=(0, legend_inches / fig.get_figheight(), 1, 1 - 0.3 / fig.get_figheight()))
     writer.save(fig, "bifurcation-" + "-".join(ys))
 
     plot_profiles(folder, branches, points, states, writer, title)
@@ -674,11 +677,22 @@ def bifurcation_panel(ax, branches, y, points, logx):
         notes.setdefault(key, (x_all[i], y_all[i], small, []))[3].append(label)
     for (abbr, _, _), (xv, yv, small, group) in notes.items():
         text = ", ".join(map(str, group))
-        ax.annotate(abbr + " " + text if abbr else text, (xv, yv), xytext=(4, 4), textcoords="offset points",
-                    fontsize=6.5 if small else 8, color="0.35" if small else "black", zorder=5)
+        # Bifurcations labelled above right, zeros and extrema below right, so that the two
+        # rarely overlap where an extremum lies near a bifurcation.
+        ax.annotate(abbr + " " + text if abbr else text, (xv, yv), xytext=(4, -9) if small else (4, 4),
+                    textcoords="offset points", fontsize=6.5 if small else 8, color="0.35" if small else "black",
+                    zorder=5)
     if logx:
         ax.set_xscale("log")
-    ax.set_xlabel(parameter_label(branches.parameter) + (" (log scale)" if logx else ""))
+    # A quantity that is zero to round-off (the mean of a symmetric orbit) is drawn as the flat
+    # line it is, not as noise magnified to 1e-16.
+    finite = y_all[np.isfinite(y_all)]
+    if len(finite):
+        centre, span = 0.5 * (finite.max() + finite.min()), np.ptp(finite)
+        if span < 1e-9 * max(1.0, abs(centre)):
+            half = max(0.1 * abs(centre), 0.1)
+            ax.set_ylim(centre - half, centre + half)
+    ax.set_xlabel(parameter_label(branches.parameter, branches.swimmer) + (" (log scale)" if logx else ""))
     ax.set_ylabel(observable_label(y))
     ax.grid(alpha=0.3, which="both" if not logx else "major")
     return drawn
@@ -775,14 +789,16 @@ def plot_profiles(folder, branches, points, states, writer, title):
     chosen = [(i, p) for i, p in loaded
               if points.get(int(c["label"][i]), {}).get("type", c["type"][i]) in ("user", "start")
               and not (c["type"][i] == "start" and branches.info[int(c["branch"][i])].get("parent") is not None)]
-    if two_d and len(chosen) >= 2:
-        fig, ax = plt.subplots(figsize=(6.4, 5.6))
-        seen = set()
-        for i, (t, z, names) in chosen:
-            key = (round(float(c[branches.parameter][i]), 12), round(float(z[0, 0]), 9), round(float(z[0, 1]), 9))
-            if key in seen:
-                continue  # the two root branches start from the same orbit
+    unique, seen = [], set()
+    for i, profile in chosen:
+        z = profile[1]
+        key = (round(float(c[branches.parameter][i]), 12), round(float(z[0, 0]), 9), round(float(z[0, 1]), 9))
+        if key not in seen:  # the two root branches start from the same orbit
             seen.add(key)
+            unique.append((i, profile))
+    if two_d and len(unique) >= 2:
+        fig, ax = plt.subplots(figsize=(6.4, 5.6))
+        for i, (t, z, names) in unique:
             b = int(c["branch"][i])
             stable = "stable" not in c or c["stable"][i] == 1
             _, caption = point_caption(branches, i, points)
@@ -813,7 +829,7 @@ def parse_arguments(argv):
                        help="logarithmic parameter axis")
     scale.add_argument("--linx", dest="logx", action="store_const", const=False, help="linear parameter axis")
     parser.add_argument("--no-animation", dest="animation", action="store_false", help="no stroke.gif")
-    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    parser.add_argument("--quiet", action="store_true", help="print warnings and errors only")
     options = parser.parse_args(argv)
     options.formats = [f.strip().lower() for f in options.format.split(",") if f.strip()]
     bad = [f for f in options.formats if f not in ("png", "svg", "pdf")]

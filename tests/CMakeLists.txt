@@ -15,7 +15,8 @@ foreach(source ${SWIMCONT_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 # Every model plugin must be built before tests run.
-foreach(plugin swimcont_model_nlink swimcont_model_duffing swimcont_model_linear_oscillator swimcont_model_failing_oscillator)
+foreach(plugin swimcont_model_nlink swimcont_model_duffing swimcont_model_linear_oscillator swimcont_model_failing_oscillator
+               swimcont_model_wrong_abi swimcont_model_no_table swimcont_model_nan_oscillator)
   foreach(source ${SWIMCONT_TEST_SOURCES})
     get_filename_component(name ${source} NAME_WE)
     add_dependencies(${name} ${plugin})

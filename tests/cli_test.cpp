@@ -1,95 +1,15 @@
 // The real `swimcont` binary (SWIMCONT_EXECUTABLE) end to end: bad input gives one clear message
 // with file, line and key, the documented exit status and no output folder; a good run writes
 // every file; --output, --force, --explain, --plugin-file; SIGTERM saves what exists.
-#include <nlohmann/json.hpp>
+#include "cli_helpers.hpp"
 
-#include <gtest/gtest.h>
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <chrono>
 #include <csignal>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
-#include <thread>
-#include <vector>
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status = -1;  // exit status, or 128 + signal
-  std::string out, err;
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
-
-size_t count_lines(const std::string& text) { return static_cast<size_t>(std::count(text.begin(), text.end(), '\n')); }
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-// A scratch folder per test, removed afterwards.
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("swimcont_cli_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-
-  // Starts swimcont in the scratch folder with stdout and stderr to files; returns its pid.
-  pid_t start(const std::vector<std::string>& args) const {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      if (::chdir(dir_.c_str()) != 0) ::_exit(127);
-      const int out = ::open((dir_ / ".stdout").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err = ::open((dir_ / ".stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(out, STDOUT_FILENO);
-      ::dup2(err, STDERR_FILENO);
-      std::vector<std::string> argv_storage{SWIMCONT_EXECUTABLE};
-      argv_storage.insert(argv_storage.end(), args.begin(), args.end());
-      std::vector<char*> argv;
-      for (auto& a : argv_storage) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-    return pid;
-  }
-
-  RunResult finish(pid_t pid) const {
-    int raw = 0;
-    ::waitpid(pid, &raw, 0);
-    RunResult r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-    r.out = read_file(dir_ / ".stdout");
-    r.err = read_file(dir_ / ".stderr");
-    return r;
-  }
-
-  RunResult run(const std::vector<std::string>& args) const { return finish(start(args)); }
-
-  fs::path dir_;
-};
+using namespace swimcont_test;
 
 // --- Bad input --------------------------------------------------------------------------------
 
@@ -288,12 +208,58 @@ TEST_F(CliTest, ModelFailureExitsOneAndRecordsTheReason) {
                         "output: failed\n");
   const RunResult r = run({"simulate", "failing.yaml"});
   EXPECT_EQ(r.status, 1) << r.err;
-  EXPECT_TRUE(contains(r.err, "cannot be evaluated here")) << r.err;
+  // The plugin, the call, the state and the parameters where it happened, and the model's reason.
+  for (const char* part : {"model 'failing_oscillator'", "swimcont_model_failing_oscillator.so", "rhs",
+                           "state (x = ", "parameters (omega = 2,", "fail_above = 1)", "cannot be evaluated here"})
+    EXPECT_TRUE(contains(r.err, part)) << part << "\n" << r.err;
   const auto manifest = read_json(dir_ / "failed" / "manifest.json");
   EXPECT_EQ(manifest["status"], "failed");
   EXPECT_TRUE(contains(manifest["message"].get<std::string>(), "cannot be evaluated here"));
   EXPECT_FALSE(fs::exists(dir_ / "failed" / "summary.json"));  // no period was completed
   EXPECT_TRUE(fs::exists(dir_ / "failed" / "periods.csv"));
+}
+
+// --- Broken plugins (issue 4, part 2): each refused or reported with the plugin, the call, the
+// state and the parameters -------------------------------------------------------------------
+
+TEST_F(CliTest, PluginOfAnotherInterfaceVersionIsRefusedByNameAndByFile) {
+  write("abi.yaml", "model:\n  plugin: wrong_abi\noutput: out\n");
+  const RunResult by_name = run({"simulate", "abi.yaml"}, {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}});
+  EXPECT_EQ(by_name.status, 3) << by_name.err;
+  EXPECT_TRUE(contains(by_name.err, "error: abi.yaml:2:11: key 'model.plugin': ")) << by_name.err;
+  EXPECT_TRUE(contains(by_name.err, "swimcont_model_wrong_abi.so was built for model interface version 2, this "
+                                    "swimcont speaks version 1")) << by_name.err;
+  const std::string library = (test_plugin_dir() / "swimcont_model_wrong_abi.so").string();
+  write("anonymous.yaml", "model: {}\noutput: out\n");
+  const RunResult by_file = run({"simulate", "anonymous.yaml", "--plugin-file", library});
+  EXPECT_EQ(by_file.status, 3) << by_file.err;
+  EXPECT_TRUE(contains(by_file.err, library + " was built for model interface version 2")) << by_file.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(CliTest, PluginWithoutModelTableIsRefused) {
+  write("anonymous.yaml", "model: {}\noutput: out\n");
+  const std::string library = (test_plugin_dir() / "swimcont_model_no_table.so").string();
+  const RunResult r = run({"simulate", "anonymous.yaml", "--plugin-file", library});
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, library + " is not a swimcont plugin: it exports no swimcont_model_get_table()")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  // A file that is not a shared library at all.
+  write("not_a_library.so", "text");
+  const RunResult text = run({"simulate", "anonymous.yaml", "--plugin-file", "not_a_library.so"});
+  EXPECT_EQ(text.status, 3) << text.err;
+  EXPECT_TRUE(contains(text.err, "cannot open plugin")) << text.err;
+}
+
+TEST_F(CliTest, ModelReturningNaNIsReportedWithCallStateAndParameters) {
+  write("nan.yaml", "model:\n  plugin: nan_oscillator\n  parameters: {omega: 2, nan_above: 1}\noutput: out\n");
+  const RunResult r = run({"simulate", "nan.yaml"}, {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}});
+  EXPECT_EQ(r.status, 1) << r.err;
+  for (const char* part : {"model 'nan_oscillator'", "swimcont_model_nan_oscillator.so", "rhs", "failed at t = ",
+                           "state (x = ", ", v = ", "parameters (omega = 2, c = 0.", "nan_above = 1)",
+                           "the result is not finite"})
+    EXPECT_TRUE(contains(r.err, part)) << part << "\n" << r.err;
+  EXPECT_EQ(read_json(dir_ / "out" / "manifest.json")["status"], "failed");
 }
 
 TEST_F(CliTest, SigtermStopsAfterTheCurrentPeriodAndSaves) {

@@ -175,6 +175,23 @@ TEST(ConfigValidation, DuplicateKeysAndBadDocuments) {
   }
 }
 
+TEST(ConfigValidation, FileThatIsNotUtf8IsRefusedWithThePlace) {
+  // A Latin-1 "e acute" in a comment on line 2 (found by the fuzzer: it reached the manifest).
+  try {
+    ConfigDocument::parse("model:\n  plugin: duffing # caf\xe9\n", "latin1.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.column(), 24);
+    EXPECT_TRUE(contains(e.problem(), "not valid UTF-8 (byte 0xE9)")) << e.what();
+  }
+  // Valid multi-byte text (a Greek omega) is fine; an overlong encoding or a surrogate is not.
+  EXPECT_NO_THROW(ConfigDocument::parse("# \xcf\x89 = 2\nmodel: {}\n", "utf8.yaml"));
+  EXPECT_THROW(ConfigDocument::parse("# \xc0\xaf\n", "overlong.yaml"), ConfigError);
+  EXPECT_THROW(ConfigDocument::parse("# \xed\xa0\x80\n", "surrogate.yaml"), ConfigError);
+  EXPECT_THROW(ConfigDocument::parse("# \xcf", "truncated.yaml"), ConfigError);
+}
+
 TEST(ConfigValidation, IntegersMayBeWrittenAsIntegralReals) {
   const ConfigSection root = validate_text("model:\n  plugin: duffing\nsimulate:\n  periods: 1e3\noutput: out\n");
   EXPECT_EQ(root.section("simulate").integer("periods"), 1000);
@@ -183,6 +200,64 @@ TEST(ConfigValidation, IntegersMayBeWrittenAsIntegralReals) {
 TEST(ConfigValidation, EmptySectionMeansDefaults) {
   const ConfigSection root = validate_text("model:\n  plugin: duffing\nsimulate:\noutput: out\n");
   EXPECT_EQ(root.section("simulate").integer("periods"), 200);
+}
+
+// A list of names: a YAML list or one string of names, each checked, none twice.
+std::shared_ptr<const OptionTable> names_table() {
+  static const auto table = [] {
+    auto t = std::make_shared<OptionTable>("", "");
+    t->add(string_list_option("names", "some names").with_default("[a, b]"));
+    t->add(string_list_option("colours", "restricted names").one_of({"red", "green", "blue"}).with_default("[]"));
+    return t;
+  }();
+  return table;
+}
+
+ConfigSection validate_names(const std::string& yaml) {
+  return validate_config(ConfigDocument::parse(yaml, "names.yaml"), names_table());
+}
+
+ConfigError names_error_of(const std::string& yaml) {
+  try {
+    validate_names(yaml);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << yaml;
+  return ConfigError("", YAML::Mark::null_mark(), "", "");
+}
+
+TEST(StringLists, ListAndStringFormsGiveTheSameNames) {
+  const std::vector<std::string> expected{"d", "delta_theta", "V_bar"};
+  EXPECT_EQ(validate_names("names: [d, delta_theta, V_bar]\n").string_list("names"), expected);
+  EXPECT_EQ(validate_names("names: \"d, delta_theta V_bar\"\n").string_list("names"), expected);
+  EXPECT_EQ(validate_names("names:\n  - d\n  - delta_theta\n  - V_bar\n").string_list("names"), expected);
+  EXPECT_TRUE(validate_names("names: []\n").string_list("names").empty());
+  EXPECT_EQ(validate_names("{}\n").string_list("names"), (std::vector<std::string>{"a", "b"}));  // the default
+  EXPECT_EQ(validate_names("names: [x]\n").resolved()["names"], nlohmann::ordered_json::array({"x"}));
+}
+
+TEST(StringLists, MistakesPointAtTheEntry) {
+  ConfigError e = names_error_of("names: [a, b, a]\n");
+  EXPECT_EQ(e.key_path(), "names");
+  EXPECT_TRUE(contains(e.problem(), "'a' is listed twice")) << e.what();
+  EXPECT_EQ(e.column(), 15);  // the second 'a'
+  e = names_error_of("names: [a, [b]]\n");
+  EXPECT_EQ(e.key_path(), "names[1]");
+  EXPECT_TRUE(contains(e.problem(), "expected a name, got a list")) << e.what();
+  e = names_error_of("names: [a, \"b c\"]\n");
+  EXPECT_TRUE(contains(e.problem(), "one name per entry")) << e.what();
+  e = names_error_of("names: {a: 1}\n");
+  EXPECT_TRUE(contains(e.problem(), "expected a list of names, like [d, V_bar] (or [] for none), got a map")) << e.what();
+  e = names_error_of("names:\n");
+  EXPECT_TRUE(contains(e.problem(), "got nothing")) << e.what();
+  e = names_error_of("colours: [red, gren]\n");
+  EXPECT_TRUE(contains(e.problem(), "'gren' is not one of: red, green, blue; did you mean 'green'?")) << e.what();
+  EXPECT_EQ(e.column(), 16);
+}
+
+TEST(StringLists, ExplainNamesTheType) {
+  EXPECT_TRUE(contains(explain_markdown(*names_table()), "| `names` | list of names | `[a, b]` |"));
 }
 
 // --- Model section against the plugin -------------------------------------------------------

@@ -104,7 +104,19 @@ typedef struct swimcont_model_table {
    * output pointer may be NULL, meaning "not needed". Collocation calls this at every point. */
   int (*evaluate)(const swimcont_model_instance*, double t, const double* z, const double* p, double* f,
                   double* dfdz, double* dfdp, double* dfdt);
+
+  /* Entries added later within version 1: present when table_size covers them (a plugin built
+   * before they existed has a shorter table), and each may be NULL. */
+
+  /* Optional: as evaluate, but with df/dp reduced to its single column df/dp[parameter]
+   * (state_dimension entries, at fixed t). Continuation in one parameter needs only that
+   * column at every collocation point, not the n x parameter_count matrix. */
+  int (*evaluate_parameter)(const swimcont_model_instance*, double t, const double* z, const double* p,
+                            int64_t parameter, double* f, double* dfdz, double* dfdp_column, double* dfdt);
 } swimcont_model_table;
+
+/* The smallest table a version-1 plugin may have (one built before the later entries). */
+#define SWIMCONT_MODEL_TABLE_MIN_SIZE offsetof(swimcont_model_table, evaluate_parameter)
 
 typedef uint32_t (*swimcont_model_abi_version_fn)(void);
 typedef const swimcont_model_table* (*swimcont_model_table_fn)(void);

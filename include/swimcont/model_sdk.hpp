@@ -20,6 +20,11 @@
 //     // optional: all at once, sharing work; a null output pointer means "not needed"
 //     void evaluate(double t, const double* z, const double* p, double* f, double* dfdz,
 //                   double* dfdp, double* dfdt) const;
+//     // optional: the same with only the column df/dp[parameter] (what continuation needs);
+//     // without it the SDK takes the column from jacobian_parameters, or differentiates in
+//     // that one parameter only
+//     void evaluate_parameter(double t, const double* z, const double* p, int64_t parameter,
+//                             double* f, double* dfdz, double* dfdp_column, double* dfdt) const;
 //   };
 //   SWIMCONT_EXPORT_MODEL(Duffing)
 #pragma once
@@ -29,7 +34,9 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -166,6 +173,20 @@ void autodiff_jacobian(const Instance<M>& inst, Seed seed, double t, const doubl
       out[i + j * n] = fs[i].derivatives().size() > j ? fs[i].derivatives()(j) : 0.0;
 }
 
+// df/dp[k] alone: automatic differentiation with one seed.
+template <class M>
+void autodiff_parameter_column(const Instance<M>& inst, double t, const double* z, const double* p, int64_t k,
+                               double* out) {
+  const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
+  const auto np = static_cast<Eigen::Index>(inst.info.parameter_count);
+  std::vector<ADScalar> zs(n), ps(np), fs(n);
+  ADScalar ts(t, Eigen::VectorXd::Zero(1));
+  for (Eigen::Index i = 0; i < n; ++i) zs[i] = ADScalar(z[i], Eigen::VectorXd::Zero(1));
+  for (Eigen::Index i = 0; i < np; ++i) ps[i] = ADScalar(p[i], Eigen::VectorXd::Constant(1, i == k ? 1.0 : 0.0));
+  inst.model.rhs(ts, zs.data(), ps.data(), fs.data());
+  for (Eigen::Index i = 0; i < n; ++i) out[i] = fs[i].derivatives().size() > 0 ? fs[i].derivatives()(0) : 0.0;
+}
+
 template <class M>
 struct Table {
   static std::vector<Option>& options() {
@@ -251,6 +272,35 @@ struct Table {
     }
   }
 
+  // One parameter column with the rest: the class's own `evaluate_parameter`, else `evaluate`
+  // without df/dp and the column from the analytic jacobian_parameters, or by differentiation
+  // in that parameter alone.
+  static int evaluate_parameter(const swimcont_model_instance* i, double t, const double* z, const double* p,
+                                int64_t k, double* f, double* dfdz, double* dfdp_column, double* dfdt) {
+    const auto& inst = self<M>(i);
+    if (k < 0 || k >= static_cast<int64_t>(inst.info.parameter_count)) {
+      last_error_message = "evaluate_parameter: parameter index " + std::to_string(k) + " out of range";
+      return SWIMCONT_FAILED;
+    }
+    if constexpr (requires { inst.model.evaluate_parameter(t, z, p, k, f, dfdz, dfdp_column, dfdt); }) {
+      return guarded([&] { inst.model.evaluate_parameter(t, z, p, k, f, dfdz, dfdp_column, dfdt); });
+    } else {
+      const int status = evaluate(i, t, z, p, f, dfdz, nullptr, dfdt);
+      if (status != SWIMCONT_OK || !dfdp_column) return status;
+      return guarded([&] {
+        if constexpr (requires { inst.model.jacobian_parameters(t, z, p, dfdp_column); }) {
+          const size_t n = inst.info.state_dimension;
+          std::vector<double> all(n * inst.info.parameter_count);
+          inst.model.jacobian_parameters(t, z, p, all.data());
+          std::copy(all.begin() + static_cast<std::ptrdiff_t>(n * k), all.begin() + static_cast<std::ptrdiff_t>(n * (k + 1)),
+                    dfdp_column);
+        } else {
+          autodiff_parameter_column(inst, t, z, p, k, dfdp_column);
+        }
+      });
+    }
+  }
+
   static const swimcont_model_table* table() {
     static const swimcont_model_table t = [] {
       swimcont_model_table tab{};
@@ -271,6 +321,7 @@ struct Table {
       tab.observables_jacobian_state = nullptr;
       tab.last_error = &last_error;
       tab.evaluate = &evaluate;
+      tab.evaluate_parameter = &evaluate_parameter;
       return tab;
     }();
     return &t;

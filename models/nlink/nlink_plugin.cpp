@@ -2,7 +2,8 @@
 // Structural options: links (N), body_link (reference link of the body frame).
 // State phi_1..phi_{N-1}; parameters omega, drag_ratio, psi, A_i, k_i, gamma_i;
 // observables: body velocity (v_x, v_y, thetadot) of the reference link and input power.
-// Jacobians are analytic (the SDK's automatic differentiation is not used). See docs/model.md.
+// Jacobians are analytic (the SDK's automatic differentiation is not used), and the combined
+// evaluations (evaluate, evaluate_parameter) share one velocity solve. See docs/model.md.
 #include "nlink_swimmer.hpp"
 
 #include <swimcont/model_sdk.hpp>
@@ -82,6 +83,15 @@ struct NLinkModel {
   }
   void jacobian_time(double t, const double* z, const double* p, double* out) const {
     std::visit([&](const auto& s) { s.jacobian_time(t, z, p, out); }, swimmer);
+  }
+  // The combined evaluations share one velocity solve (collocation calls them at every point).
+  void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, double* dfdp, double* dfdt) const {
+    std::visit([&](const auto& s) { s.evaluate(t, z, p, f, dfdz, -1, dfdp, dfdt); }, swimmer);
+  }
+  void evaluate_parameter(double t, const double* z, const double* p, int64_t parameter, double* f, double* dfdz,
+                          double* dfdp_column, double* dfdt) const {
+    std::visit([&](const auto& s) { s.evaluate(t, z, p, f, dfdz, static_cast<int>(parameter), dfdp_column, dfdt); },
+               swimmer);
   }
 
   int links;

@@ -120,6 +120,7 @@ class NLinkSwimmer {
     en_.resize(n_links_, n_joints_);
     drag_derivative_.resize(n_gen_, n_joints_);
     work_.resize(n_gen_);
+    unit_.resize(n_gen_);
     cached_phi_.assign(n_joints_, std::nan(""));
     // Angular rates w_i = thetadot + sum_k sigma_ik phidot_k do not depend on the shape.
     for (int i = 0; i < n_links_; ++i) {
@@ -188,6 +189,43 @@ class NLinkSwimmer {
   void jacobian_state(double t, const double* z, const double* p, double* dfdz) const {
     solve_velocity(t, z, p);
     prepare_inverse();
+    state_jacobian(p, dfdz);
+  }
+
+  // df/dp, column-major (N-1) x (3 + 3(N-1)): torque parameters through H dtau/dp,
+  // drag_ratio through -X^T (dR/dc_n) xi.
+  void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const {
+    solve_velocity(t, z, p);
+    prepare_inverse();
+    parameter_jacobian(t, z, p, dfdp);
+  }
+
+  // df/dt = H dtau/dt.
+  void jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
+    solve_velocity(t, z, p);
+    prepare_inverse();
+    time_derivative(t, p, dfdt);
+  }
+
+  // Everything Newton and continuation need at one point, sharing the velocity solve and
+  // R^-1: f, df/dz, df/dp and df/dt, each skipped when its pointer is null. df/dp is the full
+  // (N-1) x (3 + 3(N-1)) matrix for parameter < 0, else only its column `parameter`.
+  void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, int parameter, double* dfdp,
+                double* dfdt) const {
+    solve_velocity(t, z, p);
+    if (f)
+      for (int k = 0; k < n_joints_; ++k) f[k] = xi_[3 + k];
+    if (!dfdz && !dfdp && !dfdt) return;
+    prepare_inverse();
+    if (dfdz) state_jacobian(p, dfdz);
+    if (dfdp && parameter < 0) parameter_jacobian(t, z, p, dfdp);
+    if (dfdp && parameter >= 0) parameter_column(t, z, p, parameter, dfdp);
+    if (dfdt) time_derivative(t, p, dfdt);
+  }
+
+ private:
+  // The Jacobians once solve_velocity and prepare_inverse have run at the point.
+  void state_jacobian(const double* p, double* dfdz) const {
     drag_derivative_.setZero();  // holds dR_k xi, column k
     accumulate_shape_derivative(p[ParameterLayout::drag_ratio]);
     Eigen::Map<Eigen::Matrix<double, kJoints, kJoints>> out(dfdz, n_joints_, n_joints_);
@@ -196,11 +234,7 @@ class NLinkSwimmer {
     for (int k = 0; k < n_joints_; ++k) out.col(k) -= p[at.stiffness(k)] * inverse_columns_.col(k).tail(n_joints_);
   }
 
-  // df/dp, column-major (N-1) x (3 + 3(N-1)): torque parameters through H dtau/dp,
-  // drag_ratio through -X^T (dR/dc_n) xi.
-  void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
+  void parameter_jacobian(double t, const double* z, const double* p, double* dfdp) const {
     const ParameterLayout at{n_joints_};
     Eigen::Map<Eigen::MatrixXd> out(dfdp, n_joints_, at.count());
     out.setZero();
@@ -222,10 +256,32 @@ class NLinkSwimmer {
     out.col(at.drag_ratio).noalias() = -inverse_columns_.transpose() * work_;
   }
 
-  // df/dt = H dtau/dt.
-  void jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
+  // Column `parameter` of parameter_jacobian alone (the same terms, one column).
+  void parameter_column(double t, const double* z, const double* p, int parameter, double* column) const {
+    const ParameterLayout at{n_joints_};
+    Eigen::Map<Eigen::Matrix<double, kJoints, 1>> out(column, n_joints_);
+    const auto H = inverse_columns_.bottomRows(n_joints_);
+    const double omega = p[at.omega];
+    auto a_cos = [&](int j) { return p[at.amplitude(j)] * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]); };
+    if (parameter == at.drag_ratio) {
+      work_.noalias() = jn_.transpose() * un_;
+      work_.noalias() += (1.0 / 12.0) * (jw_.transpose() * w_);
+      out.noalias() = -inverse_columns_.transpose() * work_;
+      return;
+    }
+    out.setZero();
+    if (parameter == at.omega || parameter == at.psi) {
+      for (int j = 0; j < n_joints_; ++j) out += H.col(j) * (parameter == at.omega ? a_cos(j) * t : -j * a_cos(j));
+      return;
+    }
+    for (int j = 0; j < n_joints_; ++j) {
+      if (parameter == at.amplitude(j)) out = H.col(j) * std::sin(omega * t + p[at.phase(j)] - j * p[at.psi]);
+      else if (parameter == at.stiffness(j)) out = H.col(j) * (-z[j]);
+      else if (parameter == at.phase(j)) out = H.col(j) * a_cos(j);
+    }
+  }
+
+  void time_derivative(double t, const double* p, double* dfdt) const {
     const ParameterLayout at{n_joints_};
     const double omega = p[at.omega];
     Eigen::Map<Eigen::Matrix<double, kJoints, 1>> out(dfdt, n_joints_);
@@ -235,7 +291,6 @@ class NLinkSwimmer {
              (p[at.amplitude(j)] * omega * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]));
   }
 
- private:
   static double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
   // Link angles, axes, centres and joint positions in the body frame.
@@ -304,9 +359,20 @@ class NLinkSwimmer {
   // X = R^{-1} (0; I): its lower block is H (eq. 4), its upper block G H (eq. 3).
   void prepare_inverse() const {
     if (inverse_valid_) return;
-    inverse_columns_.setZero();
-    inverse_columns_.bottomRows(n_joints_).setIdentity();
-    cholesky_.solveInPlace(inverse_columns_);
+    if constexpr (kDynamic) {
+      inverse_columns_.setZero();
+      inverse_columns_.bottomRows(n_joints_).setIdentity();
+      cholesky_.solveInPlace(inverse_columns_);  // blocked: the better choice for many links
+    } else {
+      // Column by column: Eigen's matrix triangular solve has a blocking overhead that costs
+      // more than the arithmetic at these fixed small sizes (measured: ~1 us per call for N = 3).
+      for (int k = 0; k < n_joints_; ++k) {
+        unit_.setZero();
+        unit_[3 + k] = 1.0;
+        cholesky_.solveInPlace(unit_);
+        inverse_columns_.col(k) = unit_;
+      }
+    }
     inverse_valid_ = true;
   }
 
@@ -383,7 +449,7 @@ class NLinkSwimmer {
   mutable Eigen::LLT<ResistanceMatrix> cholesky_;
   mutable GeneralizedJointMatrix inverse_columns_, drag_derivative_;
   mutable JointVector torque_;
-  mutable GeneralizedVector rhs_, xi_, work_;
+  mutable GeneralizedVector rhs_, xi_, work_, unit_;
   mutable LinkVector ut_, un_, w_;
   mutable LinkJointMatrix et_, en_;
   mutable std::vector<double> cached_phi_;

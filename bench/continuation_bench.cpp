@@ -1,0 +1,360 @@
+// Whole-continuation timings for docs/benchmarks.md (issue 3, Performance): a plain timing
+// program, since what is measured is a run of many steps, not a kernel.
+//
+//   continuation_bench case4 [--repeat R] [--solvers condensation,klu,umfpack]
+//       the case-4 diagram of examples/case4_continue.yaml with the settings `swimcont
+//       continue` gives it (the app's defaults): the symmetric branch over [0.085, 10] from
+//       omega = 2 both ways, multipliers at every point, both pitchforks located, then the two
+//       asymmetric branches born at each pitchfork (the second pitchfork's are already covered).
+//       Time per branch and per step (an accepted continuation step; the location of special
+//       points, user points and mesh adaptation are included in the time of the step that
+//       triggered them).
+//   continuation_bench ntst [--repeat R] [--solvers ...] [--ntst 10,25,50,100,200,400]
+//       the symmetric case-4 branch from omega = 2 up to 10 (the upper pitchfork located) at
+//       each NTST (NCOL 4): time per step.
+//   continuation_bench links [--repeat R] [--solvers ...] [--links 3,6,12,24,48]
+//       a symmetric branch of the N-link swimmer forced on joint 1 (case-8-like: A_1 = 1,
+//       every k_i = 1, body link 1), 20 steps up from omega = 1 at NTST 50, NCOL 4: time per step.
+//   continuation_bench all   (everything above)
+//
+// Every measurement is repeated R times (default 5) and the minimum kept: the machine may be
+// shared, and the minimum is the least disturbed run. Both wall time and process CPU time are
+// printed. The start orbit (simulated transient and Newton) is not timed.
+#include "continuation/continuation.hpp"
+#include "core/plugin_loader.hpp"
+#include "core/starting_orbit.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace swimcont {
+namespace {
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Clock {
+  double wall = wall_seconds(), cpu = cpu_seconds();
+};
+struct Elapsed {
+  double wall = std::numeric_limits<double>::infinity(), cpu = std::numeric_limits<double>::infinity();
+  static Elapsed since(const Clock& c) { return {wall_seconds() - c.wall, cpu_seconds() - c.cpu}; }
+  void keep_min(const Elapsed& e) {
+    wall = std::min(wall, e.wall);
+    cpu = std::min(cpu, e.cpu);
+  }
+};
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::unique_ptr<Model> load_swimmer(int links) {
+  PluginLoader loader({SWIMCONT_BUILD_PLUGIN_DIR});
+  return PluginLoader::instantiate(loader.open("nlink"), {{"links", links}, {"body_link", links == 3 ? 0 : 1}});
+}
+
+// The settings `swimcont continue` derives for a swimmer from a config that gives only the
+// parameter, range, scale and user points (apps/continue_command.cpp defaults).
+ContinuationSettings app_defaults(double lower, double upper, bool log_scale, const std::string& solver) {
+  ContinuationSettings s;
+  s.parameter = "omega";
+  s.lower = lower;
+  s.upper = upper;
+  s.log_scale = log_scale;
+  s.ds = 0.02;
+  s.ds_min = 1e-6;
+  s.ds_max = 0.3;
+  s.max_points = 2000;
+  s.newton_tolerance = 1e-10;
+  s.newton_max_iterations = 8;
+  s.detect_bifurcations = true;
+  s.locate_tolerance = 1e-8;
+  s.zero_observables = {"d", "delta_theta"};
+  s.extremum_observables = {"d", "V_bar"};
+  s.adapt_mesh_every = 3;
+  s.linear_solver = solver;
+  return s;
+}
+
+// Per-branch bookkeeping from the progress callback.
+struct BranchCount {
+  int steps = 0;          // accepted continuation steps
+  int located = 0;        // special points announced
+  int iterations = 0;     // corrector iterations of the accepted steps
+  double finished_wall = 0.0, finished_cpu = 0.0;
+  std::string symmetry, stop_reason;
+  int points = 0;
+};
+
+class Recorder {
+ public:
+  StepCallback callback() {
+    return [this](const StepReport& r) {
+      BranchCount& b = branches_[key(r.branch)];
+      if (r.finished) {
+        b.finished_wall = wall_seconds();
+        b.finished_cpu = cpu_seconds();
+        b.stop_reason = r.finished->stop_reason;
+        b.points = static_cast<int>(r.finished->points.size());
+        b.symmetry = r.finished->symmetry == OrbitSymmetry::half_period ? "symmetric" : "full";
+        return;
+      }
+      if (r.special) {
+        ++b.located;
+        return;
+      }
+      if (r.step > 0) {
+        ++b.steps;
+        b.iterations += r.newton_iterations;
+      }
+    };
+  }
+  // Branch ids restart in each ContinuationRun: the run's tag keeps them apart.
+  void set_run(int tag) { run_ = tag; }
+  const std::map<std::pair<int, int>, BranchCount>& branches() const { return branches_; }
+  void clear() { branches_.clear(); }
+
+ private:
+  std::pair<int, int> key(int branch) const { return {run_, branch}; }
+  int run_ = 0;
+  std::map<std::pair<int, int>, BranchCount> branches_;
+};
+
+// --- Case 4 -------------------------------------------------------------------------------------
+
+Eigen::VectorXd case4_parameters(const Model& model) {
+  Eigen::VectorXd p = model.default_parameters();
+  p[model.parameter_index("A_1")] = 0.5;
+  p[model.parameter_index("A_2")] = 0.0;
+  p[model.parameter_index("k_1")] = 0.01;
+  p[model.parameter_index("k_2")] = 1.0;
+  p[model.parameter_index("omega")] = 2.0;
+  return p;
+}
+
+struct StartOrbit {
+  std::shared_ptr<const CollocationSystem> system;
+  Eigen::VectorXd u;
+};
+
+// As `swimcont continue` starts (start: {symmetric: true, transient_periods: 5}).
+StartOrbit symmetric_start(const Model& model, const Eigen::VectorXd& p, int ntst, int transient) {
+  auto system = std::make_shared<CollocationSystem>(model, CollocationMesh(ntst, 4, 0.5), OrbitSymmetry::half_period);
+  Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(model.state_dimension()), transient);
+  NewtonOptions newton;
+  newton.max_iterations = 40;
+  if (!solve_collocation(*system, p, u, newton).converged) {
+    std::fprintf(stderr, "the start orbit did not converge\n");
+    std::exit(1);
+  }
+  return {system, u};
+}
+
+struct DiagramRun {
+  Elapsed total;
+  std::vector<std::pair<std::string, Elapsed>> branch_times;  // label, time
+  std::vector<BranchCount> counts;
+  std::vector<double> pitchforks;
+};
+
+DiagramRun case4_diagram(const Model& model, const StartOrbit& start, const std::string& solver) {
+  const Eigen::VectorXd p = case4_parameters(model);
+  ContinuationSettings settings = app_defaults(0.085, 10.0, true, solver);
+  settings.user_points = {2.0};
+  DiagramRun out;
+  Recorder recorder;
+  const Clock begin;
+  std::vector<std::unique_ptr<ContinuationRun>> runs;
+  int tag = 0;
+  for (int direction : {+1, -1}) {
+    recorder.set_run(tag++);
+    runs.push_back(std::make_unique<ContinuationRun>(model, p, settings, recorder.callback()));
+    runs.back()->trace(start.system, start.u, direction);
+  }
+  for (size_t r = 0; r < runs.size(); ++r) {
+    recorder.set_run(static_cast<int>(r));
+    const std::vector<SpecialPoint> specials = runs[r]->branches().front().special_points;
+    for (const auto& sp : specials)
+      if (sp.type == SpecialPointType::pitchfork) {
+        out.pitchforks.push_back(sp.point.p[model.frequency_parameter()]);
+        runs[r]->switch_at(sp);
+      }
+  }
+  out.total = Elapsed::since(begin);
+  double previous_wall = begin.wall, previous_cpu = begin.cpu;
+  for (const auto& [key, count] : recorder.branches()) {
+    (void)key;
+    out.counts.push_back(count);
+  }
+  // Branches in the order they finished: each one's time is from the previous finish.
+  std::vector<BranchCount> by_finish = out.counts;
+  std::sort(by_finish.begin(), by_finish.end(), [](const auto& a, const auto& b) { return a.finished_wall < b.finished_wall; });
+  out.counts = by_finish;
+  for (const auto& c : by_finish) {
+    out.branch_times.push_back({c.symmetry, {c.finished_wall - previous_wall, c.finished_cpu - previous_cpu}});
+    previous_wall = c.finished_wall;
+    previous_cpu = c.finished_cpu;
+  }
+  return out;
+}
+
+void bench_case4(const std::vector<std::string>& solvers, int repeat) {
+  auto model = load_swimmer(3);
+  const StartOrbit start = symmetric_start(*model, case4_parameters(*model), 50, 5);
+  std::printf("## case 4 diagram (NTST 50 on the half period, NCOL 4; minimum of %d runs)\n\n", repeat);
+  for (const auto& solver : solvers) {
+    DiagramRun best;
+    Elapsed total;
+    std::vector<Elapsed> branch_best;
+    for (int r = 0; r < repeat; ++r) {
+      DiagramRun run = case4_diagram(*model, start, solver);
+      total.keep_min(run.total);
+      if (branch_best.size() < run.branch_times.size()) branch_best.resize(run.branch_times.size());
+      for (size_t b = 0; b < run.branch_times.size(); ++b) branch_best[b].keep_min(run.branch_times[b].second);
+      best = std::move(run);
+    }
+    std::printf("solver %s: whole diagram %.1f ms wall, %.1f ms CPU; pitchforks at omega =", solver.c_str(),
+                1e3 * total.wall, 1e3 * total.cpu);
+    for (double w : best.pitchforks) std::printf(" %.9f", w);
+    int steps = 0;
+    for (const auto& c : best.counts) steps += c.steps;
+    std::printf("; %d steps, %.3f ms CPU per step\n", steps, 1e3 * total.cpu / steps);
+    std::printf("| branch | formulation | points | steps | located | corrector its | CPU ms | CPU ms/step | stop |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    for (size_t b = 0; b < best.counts.size(); ++b) {
+      const auto& c = best.counts[b];
+      std::printf("| %zu | %s | %d | %d | %d | %d | %.1f | %.3f | %s |\n", b + 1, c.symmetry.c_str(), c.points, c.steps,
+                  c.located, c.iterations, 1e3 * branch_best[b].cpu, 1e3 * branch_best[b].cpu / std::max(1, c.steps),
+                  c.stop_reason.c_str());
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+}
+
+// --- NTST ---------------------------------------------------------------------------------------
+
+void bench_ntst(const std::vector<std::string>& solvers, const std::vector<int>& meshes, int repeat) {
+  auto model = load_swimmer(3);
+  const Eigen::VectorXd p = case4_parameters(*model);
+  std::printf("## time per step vs NTST: symmetric case-4 branch, omega 2 -> 10 (minimum of %d runs)\n\n", repeat);
+  std::printf("| NTST | unknowns |");
+  for (const auto& s : solvers) std::printf(" %s steps | %s CPU ms/step |", s.c_str(), s.c_str());
+  std::printf("\n|---|---|");
+  for (size_t i = 0; i < solvers.size(); ++i) std::printf("---|---|");
+  std::printf("\n");
+  for (int ntst : meshes) {
+    const StartOrbit start = symmetric_start(*model, p, ntst, 5);
+    std::printf("| %d | %d |", ntst, start.system->size() + 1);
+    for (const auto& solver : solvers) {
+      ContinuationSettings settings = app_defaults(0.085, 10.0, true, solver);
+      Elapsed best;
+      int steps = 0;
+      for (int r = 0; r < repeat; ++r) {
+        Recorder recorder;
+        const Clock begin;
+        ContinuationRun run(*model, p, settings, recorder.callback());
+        run.trace(start.system, start.u, +1);
+        best.keep_min(Elapsed::since(begin));
+        steps = recorder.branches().begin()->second.steps;
+      }
+      std::printf(" %d | %.3f |", steps, 1e3 * best.cpu / steps);
+      std::fflush(stdout);
+    }
+    std::printf("\n");
+  }
+  std::printf("\n");
+}
+
+// --- Number of links ----------------------------------------------------------------------------
+
+void bench_links(const std::vector<std::string>& solvers, const std::vector<int>& links, int repeat) {
+  std::printf("## time per step vs number of links: symmetric branch, A_1 = 1, k_i = 1, omega 1 -> up, "
+              "20 steps, NTST 50, NCOL 4 (minimum of %d runs)\n\n", repeat);
+  std::printf("| N | states | unknowns |");
+  for (const auto& s : solvers) std::printf(" %s CPU ms/step |", s.c_str());
+  std::printf("\n|---|---|---|");
+  for (size_t i = 0; i < solvers.size(); ++i) std::printf("---|");
+  std::printf("\n");
+  for (int n_links : links) {
+    auto model = load_swimmer(n_links);
+    Eigen::VectorXd p = model->default_parameters();
+    p[model->parameter_index("A_1")] = 1.0;
+    p[model->parameter_index("omega")] = 1.0;
+    const StartOrbit start = symmetric_start(*model, p, 50, 20);
+    std::printf("| %d | %d | %d |", n_links, model->state_dimension(), start.system->size() + 1);
+    for (const auto& solver : solvers) {
+      ContinuationSettings settings = app_defaults(0.05, 50.0, true, solver);
+      settings.max_points = 21;
+      Elapsed best;
+      int steps = 0;
+      const int runs = n_links >= 24 ? std::min(repeat, 2) : repeat;  // the big ones take seconds
+      for (int r = 0; r < runs; ++r) {
+        Recorder recorder;
+        const Clock begin;
+        ContinuationRun run(*model, p, settings, recorder.callback());
+        run.trace(start.system, start.u, +1);
+        best.keep_min(Elapsed::since(begin));
+        steps = recorder.branches().begin()->second.steps;
+      }
+      std::printf(" %.2f |", 1e3 * best.cpu / std::max(1, steps));
+      std::fflush(stdout);
+    }
+    std::printf("\n");
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+}  // namespace swimcont
+
+int main(int argc, char** argv) {
+  using namespace swimcont;
+  std::string what = argc > 1 ? argv[1] : "all";
+  int repeat = 5;
+  std::vector<std::string> solvers{"condensation", "klu", "umfpack"};
+  std::vector<int> meshes{10, 25, 50, 100, 200, 400}, links{3, 6, 12, 24, 48};
+  for (int i = 2; i + 1 < argc; i += 2) {
+    const std::string key = argv[i], value = argv[i + 1];
+    if (key == "--repeat") repeat = std::atoi(value.c_str());
+    else if (key == "--solvers") solvers = split(value);
+    else if (key == "--ntst" || key == "--links") {
+      std::vector<int> list;
+      for (const auto& v : split(value)) list.push_back(std::atoi(v.c_str()));
+      (key == "--ntst" ? meshes : links) = list;
+    } else {
+      std::fprintf(stderr, "unknown option %s\n", key.c_str());
+      return 2;
+    }
+  }
+  try {
+    if (what == "case4" || what == "all") bench_case4(solvers, repeat);
+    if (what == "ntst" || what == "all") bench_ntst(solvers, meshes, repeat);
+    if (what == "links" || what == "all") bench_links(solvers, links, repeat);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,336 @@
+#include "core/condensation_solver.hpp"
+
+#include "core/errors.hpp"
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swimcont {
+
+namespace {
+
+// Gaussian elimination with partial pivoting of the first `pivots` columns of a column-major
+// rows x cols matrix `a` (leading dimension rows): multipliers are stored below the diagonal, the trailing columns are updated. Returns the first column
+// without a nonzero pivot, or -1.
+int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
+  for (int k = 0; k < pivots; ++k) {
+    double* ak = a + static_cast<size_t>(k) * rows;
+    int p = k;
+    double best = std::abs(ak[k]);
+    for (int i = k + 1; i < rows; ++i)
+      if (std::abs(ak[i]) > best) best = std::abs(ak[i]), p = i;
+    pivot_rows[k] = p;
+    if (!(best > 0.0) || !std::isfinite(best)) return k;
+    // Columns from k on: the multipliers of earlier columns stay where their step left them,
+    // so apply_elimination can replay interchange and elimination step by step.
+    if (p != k)
+      for (int c = k; c < cols; ++c) std::swap(a[static_cast<size_t>(c) * rows + k], a[static_cast<size_t>(c) * rows + p]);
+    const double inverse = 1.0 / ak[k];
+    for (int i = k + 1; i < rows; ++i) ak[i] *= inverse;
+    for (int c = k + 1; c < cols; ++c) {
+      double* ac = a + static_cast<size_t>(c) * rows;
+      const double f = ac[k];
+      if (f == 0.0) continue;
+      for (int i = k + 1; i < rows; ++i) ac[i] -= ak[i] * f;
+    }
+  }
+  return -1;
+}
+
+// The same interchanges and multipliers applied to a vector r (length rows).
+void apply_elimination(const double* a, int rows, int pivots, const int* pivot_rows, double* r) {
+  for (int k = 0; k < pivots; ++k) {
+    if (pivot_rows[k] != k) std::swap(r[k], r[pivot_rows[k]]);
+    const double rk = r[k];
+    if (rk == 0.0) continue;
+    const double* ak = a + static_cast<size_t>(k) * rows;
+    for (int i = k + 1; i < rows; ++i) r[i] -= ak[i] * rk;
+  }
+}
+
+// y := U^-1 y with U the leading pivots x pivots upper triangle of a.
+void back_substitute(const double* a, int rows, int pivots, double* y) {
+  for (int k = pivots - 1; k >= 0; --k) {
+    const double* ak = a + static_cast<size_t>(k) * rows;
+    y[k] /= ak[k];
+    const double yk = y[k];
+    for (int i = 0; i < k; ++i) y[i] -= ak[i] * yk;
+  }
+}
+
+// y := U^-T y: the multipliers that cancel a row's entries in the pivot columns.
+void transposed_substitute(const double* a, int rows, int pivots, double* y) {
+  for (int k = 0; k < pivots; ++k) {
+    const double* ak = a + static_cast<size_t>(k) * rows;
+    double s = y[k];
+    for (int i = 0; i < k; ++i) s -= ak[i] * y[i];
+    y[k] = s / ak[k];
+  }
+}
+
+double dot(const double* x, const double* y, int count) {
+  double s = 0.0;
+  for (int i = 0; i < count; ++i) s += x[i] * y[i];
+  return s;
+}
+
+class CondensationSolver final : public SparseLinearSolver {
+ public:
+  explicit CondensationSolver(const CollocationSystem& system)
+      : system_(system), n_(system.state_dimension()), ncol_(system.mesh().ncol()), ntst_(system.mesh().ntst()),
+        m_(n_ * ncol_), q_(n_ * (ncol_ - 1)), size_(system.size()) {
+    if (ntst_ < 2) throw Error("condensation needs NTST >= 2");
+  }
+
+  std::string name() const override { return "condensation"; }
+
+  void analyze(const Eigen::SparseMatrix<double>& matrix) override {
+    if (!system_.is_linearised_pattern(matrix))
+      throw Error("condensation: the matrix is not a Jacobian assembled by its collocation system's linearise");
+    bordered_ = matrix.rows() == size_ + 1;
+    e_ = bordered_ ? 1 : 0;
+    wcols_ = q_ + 2 * n_ + e_;
+    gcols_ = 3 * n_ + e_;
+    interval_.assign(static_cast<size_t>(ntst_) * m_ * wcols_, 0.0);
+    interval_pivots_.assign(static_cast<size_t>(ntst_) * q_, 0);
+    coupling_.assign(static_cast<size_t>(ntst_) * 2 * n_ * gcols_, 0.0);
+    coupling_pivots_.assign(static_cast<size_t>(ntst_) * n_, 0);
+    interior_border_.assign(bordered_ ? static_cast<size_t>(ntst_) * q_ : 0, 0.0);
+    point_border_.assign(bordered_ ? static_cast<size_t>(ntst_) * n_ : 0, 0.0);
+    border_work_.assign(bordered_ ? static_cast<size_t>(ntst_) * n_ : 0, 0.0);
+    final_.assign(static_cast<size_t>(n_ + e_) * (n_ + e_), 0.0);
+    final_pivots_.assign(n_ + e_, 0);
+    reduced_rhs_.resize(static_cast<size_t>(ntst_) * m_);
+    coupling_rhs_.resize(static_cast<size_t>(ntst_) * 2 * n_);
+    analysed_ = true;
+    factorised_ = false;
+  }
+
+  void factorize(const Eigen::SparseMatrix<double>& matrix) override {
+    if (!analysed_ || !system_.is_linearised_pattern(matrix) || (matrix.rows() == size_ + 1) != bordered_)
+      analyze(matrix);
+    factorised_ = false;
+    const double* values = matrix.valuePtr();
+    const int* outer = matrix.outerIndexPtr();
+    const int n = n_, m = m_, q = q_;
+    const int left = q, right = q + n, parameter = q + 2 * n;  // column offsets in an interval block
+    const int cur = 0, first = n, next = 2 * n, lambda = 3 * n;  // ... and in a coupling block
+    // Border row entries on the mesh-point values, x_j = node (j, 0); accumulated as the
+    // interior and the earlier mesh points are eliminated.
+    double border_lambda = 0.0;
+    if (bordered_) {
+      for (int j = 0; j < ntst_; ++j)
+        for (int k = 0; k < n; ++k) border_work_[j * n + k] = values[outer[n * j * ncol_ + k + 1] - 1];
+      border_lambda = values[outer[size_ + 1] - 1];
+    }
+    for (int j = 0; j < ntst_; ++j) {
+      // 1. Interval j: [interior | x_j | x_{j+1} | dr/dlambda], m rows; eliminate the interior.
+      double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+      for (int l = 0; l <= ncol_; ++l) {
+        const int column0 = l == 0 ? left : (l == ncol_ ? right : (l - 1) * n);
+        for (int k = 0; k < n; ++k) {
+          const double* source = values + system_.block_value_position(j, l, k, bordered_);
+          std::copy(source, source + m, w + static_cast<size_t>(column0 + k) * m);
+        }
+      }
+      if (bordered_) {
+        const double* source = values + outer[size_] + j * m;
+        std::copy(source, source + m, w + static_cast<size_t>(parameter) * m);
+      }
+      int* pivots = interval_pivots_.data() + static_cast<size_t>(j) * q;
+      if (eliminate(w, m, wcols_, q, pivots) >= 0) singular(j);
+      const int x_next = (j + 1 < ntst_) ? j + 1 : 0;  // the last interval's right end is x_0 (times B)
+      if (bordered_) {
+        // The border row minus beta^T (pivot rows) has no interior entries left.
+        double* beta = interior_border_.data() + static_cast<size_t>(j) * q;
+        for (int l = 1; l < ncol_; ++l)
+          for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol_ + l) + k + 1] - 1];
+        transposed_substitute(w, m, q, beta);
+        for (int k = 0; k < n; ++k) {
+          border_work_[j * n + k] -= dot(beta, w + static_cast<size_t>(left + k) * m, q);
+          border_work_[x_next * n + k] -= dot(beta, w + static_cast<size_t>(right + k) * m, q);
+        }
+        border_lambda -= dot(beta, w + static_cast<size_t>(parameter) * m, q);
+      }
+      if (j == 0) continue;
+
+      // 2. Eliminate x_j from the n rows left over so far (top) and interval j's n (bottom):
+      //    columns [x_j | x_0 | x_{j+1} | lambda], 2n rows.
+      double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
+      const int rows = 2 * n;
+      auto put_top = [&](int column, const double* source) {  // the leftover rows
+        for (int i = 0; i < n; ++i) g[static_cast<size_t>(column) * rows + i] = source[i];
+      };
+      if (j == 1) {
+        const double* w0 = interval_.data();
+        for (int k = 0; k < n; ++k) {
+          put_top(cur + k, w0 + static_cast<size_t>(right + k) * m + q);
+          put_top(first + k, w0 + static_cast<size_t>(left + k) * m + q);
+        }
+        if (bordered_) put_top(lambda, w0 + static_cast<size_t>(parameter) * m + q);
+      } else {
+        const double* previous = coupling_.data() + static_cast<size_t>(j - 1) * 2 * n * gcols_;
+        for (int k = 0; k < n; ++k) {
+          put_top(cur + k, previous + static_cast<size_t>(next + k) * rows + n);
+          put_top(first + k, previous + static_cast<size_t>(first + k) * rows + n);
+        }
+        if (bordered_) put_top(lambda, previous + static_cast<size_t>(lambda) * rows + n);
+      }
+      for (int k = 0; k < n; ++k)
+        for (int i = 0; i < n; ++i) {
+          g[static_cast<size_t>(next + k) * rows + i] = 0.0;
+          g[static_cast<size_t>(cur + k) * rows + n + i] = w[static_cast<size_t>(left + k) * m + q + i];
+          g[static_cast<size_t>(first + k) * rows + n + i] = 0.0;
+          g[static_cast<size_t>(next + k) * rows + n + i] = w[static_cast<size_t>(right + k) * m + q + i];
+        }
+      if (bordered_)
+        for (int i = 0; i < n; ++i) g[static_cast<size_t>(lambda) * rows + n + i] = w[static_cast<size_t>(parameter) * m + q + i];
+      int* cpivots = coupling_pivots_.data() + static_cast<size_t>(j) * n;
+      if (eliminate(g, rows, gcols_, n, cpivots) >= 0) singular(j);
+      if (bordered_) {
+        double* gamma = point_border_.data() + static_cast<size_t>(j) * n;
+        std::copy(border_work_.begin() + j * n, border_work_.begin() + (j + 1) * n, gamma);
+        transposed_substitute(g, rows, n, gamma);
+        for (int k = 0; k < n; ++k) {
+          border_work_[k] -= dot(gamma, g + static_cast<size_t>(first + k) * rows, n);
+          border_work_[x_next * n + k] -= dot(gamma, g + static_cast<size_t>(next + k) * rows, n);
+        }
+        border_lambda -= dot(gamma, g + static_cast<size_t>(lambda) * rows, n);
+      }
+    }
+
+    // 3. The n rows left, on x_0 (their x_0 and x_NTST = x_0 columns summed) and lambda, with
+    //    the border row below.
+    const int f = n + e_;
+    const double* last = coupling_.data() + static_cast<size_t>(ntst_ - 1) * 2 * n * gcols_;
+    const int rows = 2 * n;
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < n; ++i)
+        final_[static_cast<size_t>(k) * f + i] = last[static_cast<size_t>(first + k) * rows + n + i] +
+                                                 last[static_cast<size_t>(next + k) * rows + n + i];
+    if (bordered_) {
+      for (int i = 0; i < n; ++i) final_[static_cast<size_t>(n) * f + i] = last[static_cast<size_t>(lambda) * rows + n + i];
+      for (int k = 0; k < n; ++k) final_[static_cast<size_t>(k) * f + n] = border_work_[k];
+      final_[static_cast<size_t>(n) * f + n] = border_lambda;
+    }
+    if (eliminate(final_.data(), f, f, f, final_pivots_.data()) >= 0)
+      throw NumericalError("condensation: the matrix is singular (the reduced system in x_0" +
+                           std::string(bordered_ ? " and the parameter" : "") + " has a zero pivot)");
+    factorised_ = true;
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const override {
+    if (!factorised_) throw Error("condensation solve: no factorisation");
+    const int dim = size_ + e_;
+    if (rhs.size() != dim) throw Error("condensation solve: the right-hand side has the wrong length");
+    const int n = n_, m = m_, q = q_, rows = 2 * n;
+    const int left = q, right = q + n, parameter = q + 2 * n;
+    const int first = n, next = 2 * n, lambda = 3 * n;
+    double border_rhs = bordered_ ? rhs[size_] : 0.0;
+    // Forward: the same eliminations on the right-hand side.
+    for (int j = 0; j < ntst_; ++j) {
+      const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+      double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
+      std::copy(rhs.data() + j * m, rhs.data() + (j + 1) * m, r);
+      apply_elimination(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
+      if (bordered_) border_rhs -= dot(interior_border_.data() + static_cast<size_t>(j) * q, r, q);
+      if (j == 0) continue;
+      const double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
+      double* c = coupling_rhs_.data() + static_cast<size_t>(j) * rows;
+      const double* top = (j == 1) ? reduced_rhs_.data() + q : coupling_rhs_.data() + static_cast<size_t>(j - 1) * rows + n;
+      std::copy(top, top + n, c);
+      std::copy(r + q, r + m, c + n);
+      apply_elimination(g, rows, n, coupling_pivots_.data() + static_cast<size_t>(j) * n, c);
+      if (bordered_) border_rhs -= dot(point_border_.data() + static_cast<size_t>(j) * n, c, n);
+    }
+    // The reduced system.
+    const int f = n + e_;
+    Eigen::VectorXd x(dim);
+    double* x0 = x.data();  // node (0, 0)
+    const double* top = coupling_rhs_.data() + static_cast<size_t>(ntst_ - 1) * rows + n;
+    Eigen::VectorXd reduced(f);
+    for (int i = 0; i < n; ++i) reduced[i] = top[i];
+    if (bordered_) reduced[n] = border_rhs;
+    apply_elimination(final_.data(), f, f, final_pivots_.data(), reduced.data());
+    back_substitute(final_.data(), f, f, reduced.data());
+    for (int i = 0; i < n; ++i) x0[i] = reduced[i];
+    const double dlambda = bordered_ ? reduced[n] : 0.0;
+    if (bordered_) x[size_] = dlambda;
+    // Back: mesh points x_{NTST-1}, ..., x_1 from their pivot rows, then every interior.
+    auto point = [&](int j) { return x.data() + static_cast<size_t>(n) * j * ncol_; };
+    for (int j = ntst_ - 1; j >= 1; --j) {
+      const double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
+      const double* c = coupling_rhs_.data() + static_cast<size_t>(j) * rows;
+      const double* xn = point(j + 1 < ntst_ ? j + 1 : 0);
+      double* xj = point(j);
+      for (int i = 0; i < n; ++i) {
+        double s = c[i];
+        for (int k = 0; k < n; ++k)
+          s -= g[static_cast<size_t>(first + k) * rows + i] * x0[k] + g[static_cast<size_t>(next + k) * rows + i] * xn[k];
+        if (bordered_) s -= g[static_cast<size_t>(lambda) * rows + i] * dlambda;
+        xj[i] = s;
+      }
+      back_substitute(g, rows, n, xj);
+    }
+    for (int j = 0; j < ntst_; ++j) {
+      const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+      const double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
+      const double* xj = point(j);
+      const double* xn = point(j + 1 < ntst_ ? j + 1 : 0);
+      double* y = x.data() + static_cast<size_t>(n) * (j * ncol_ + 1);  // nodes (j, 1..ncol-1)
+      for (int i = 0; i < q; ++i) y[i] = r[i];
+      for (int k = 0; k < n; ++k) {
+        const double* wl = w + static_cast<size_t>(left + k) * m;
+        const double* wr = w + static_cast<size_t>(right + k) * m;
+        const double a = xj[k], b = xn[k];
+        for (int i = 0; i < q; ++i) y[i] -= wl[i] * a + wr[i] * b;
+      }
+      if (bordered_) {
+        const double* wp = w + static_cast<size_t>(parameter) * m;
+        for (int i = 0; i < q; ++i) y[i] -= wp[i] * dlambda;
+      }
+      back_substitute(w, m, q, y);
+    }
+    return x;
+  }
+
+ private:
+  [[noreturn]] void singular(int interval) const {
+    throw NumericalError("condensation: the matrix is singular (a zero pivot in mesh interval " +
+                         std::to_string(interval) + ")");
+  }
+
+  const CollocationSystem& system_;
+  const int n_, ncol_, ntst_, m_, q_, size_;
+  bool analysed_ = false, factorised_ = false, bordered_ = false;
+  int e_ = 0;       // 1 when bordered (the parameter column and border row)
+  int wcols_ = 0;   // interval block: q interior + n left + n right + e parameter columns
+  int gcols_ = 0;   // coupling block: n (x_j) + n (x_0) + n (x_{j+1}) + e (lambda) columns
+  std::vector<double> interval_;        // NTST blocks m x wcols, eliminated
+  std::vector<int> interval_pivots_;    // NTST x q
+  std::vector<double> coupling_;        // NTST blocks 2n x gcols (block 0 unused), eliminated
+  std::vector<int> coupling_pivots_;    // NTST x n
+  std::vector<double> interior_border_; // NTST x q: U^-T (border row's interior entries)
+  std::vector<double> point_border_;    // NTST x n: the same for x_j in step 2
+  std::vector<double> border_work_;     // the border row's x_j entries during factorisation
+  std::vector<double> final_;           // (n + e) x (n + e), eliminated
+  std::vector<int> final_pivots_;
+  mutable std::vector<double> reduced_rhs_, coupling_rhs_;
+};
+
+}  // namespace
+
+std::unique_ptr<SparseLinearSolver> make_condensation_solver(const CollocationSystem& system) {
+  if (system.mesh().ntst() < 2) return make_sparse_linear_solver("klu");
+  return std::make_unique<CondensationSolver>(system);
+}
+
+std::unique_ptr<SparseLinearSolver> make_collocation_linear_solver(const std::string& name,
+                                                                   const CollocationSystem& system) {
+  if (name == "condensation") return make_condensation_solver(system);
+  return make_sparse_linear_solver(name);
+}
+
+}  // namespace swimcont

@@ -1,0 +1,42 @@
+// The structured LU of a collocation Jacobian (methods.md 2), behind SparseLinearSolver so that
+// Newton and the continuation use it like KLU or UMFPACK: "condensation".
+//
+// It solves the matrices CollocationSystem::linearise assembles, unbordered (Newton at fixed
+// parameters) or bordered (pseudo-arclength: one extra column dr/dlambda, one dense last row),
+// by Gaussian elimination with partial pivoting in an order that follows the structure:
+//  1. per mesh interval, the n (ncol - 1) interior node values, pivoting among the interval's
+//     n ncol rows (the only rows in which they appear): n rows remain, coupling the interval's
+//     two end values (and lambda);
+//  2. the mesh-point values x_1, ..., x_{NTST-1} in turn, pivoting among the 2n rows in which
+//     x_j appears (the n rows left over so far and interval j's n): the pivot search spans two
+//     neighbouring intervals, so growing and decaying modes are both eliminated stably (no
+//     transition matrix, no product of them, is ever formed);
+//  3. an (n + 1) x (n + 1) system in (x_0, lambda), or n x n unbordered, solved with partial
+//     pivoting over its rows, the border row included.
+// Every step is an ordinary elimination of one unknown by one equation of the whole matrix, so
+// the result is that of Gaussian elimination of the bordered matrix itself: at a fold, where
+// the unbordered Jacobian is singular, the bordered one is not, and neither is any pivot here.
+// The border row takes no part in the pivot search until step 3 (its updates are carried along).
+//
+// Cost: O(NTST (n ncol)^2 n ncol) flops per factorisation, no fill beyond the fixed dense
+// blocks, linear in NTST; the library overhead of a general sparse LU disappears.
+#pragma once
+
+#include "core/collocation.hpp"
+#include "core/sparse_linear_solver.hpp"
+
+#include <memory>
+#include <string>
+
+namespace swimcont {
+
+// Condensation for matrices assembled by `system` (which must outlive the solver). With
+// NTST < 2 (two blocks of the single interval share their positions in the matrix) this
+// returns KLU instead.
+std::unique_ptr<SparseLinearSolver> make_condensation_solver(const CollocationSystem& system);
+
+// "condensation" (make_condensation_solver), or any name make_sparse_linear_solver knows.
+std::unique_ptr<SparseLinearSolver> make_collocation_linear_solver(const std::string& name,
+                                                                   const CollocationSystem& system);
+
+}  // namespace swimcont

@@ -1,0 +1,184 @@
+// `swimcont plot` end to end (issue 5, part 4): the real swimcont binary (SWIMCONT_EXECUTABLE)
+// makes a small simulate and a small continue folder, then plots them headless (no DISPLAY; the
+// script uses matplotlib's Agg backend). Each figure must be a valid PNG (signature, IHDR
+// chunk, a size no blank figure has) or SVG, listed on stdout; the errors (no folder, not a
+// swimcont folder, unknown --y column, matplotlib missing) must give their exit status and a
+// message that says what to do.
+#include "cli_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using swimcont_test::contains;
+using swimcont_test::read_file;
+using swimcont_test::RunResult;
+namespace fs = std::filesystem;
+
+uint32_t big_endian_u32(const std::string& bytes, size_t at) {
+  uint32_t v = 0;
+  for (size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+// Empty matplotlib axes with their tick labels save to 13 kB (PNG, 150 dpi, 7 x 6 in) and 11 kB
+// (SVG); the figures here, with curves, markers, labels and legends, measured 80-550 kB.
+constexpr size_t kMinimumFigureBytes = 20000;
+
+// PNG signature, then the IHDR chunk first with the image size (PNG spec, section 5.2-5.3).
+void expect_valid_png(const fs::path& file, uint32_t min_width = 400, uint32_t min_height = 300) {
+  ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  const std::string bytes = read_file(file);
+  ASSERT_GE(bytes.size(), 33u) << file;
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << file << ": no PNG signature";
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR") << file;
+  EXPECT_GE(big_endian_u32(bytes, 16), min_width) << file << ": width";
+  EXPECT_GE(big_endian_u32(bytes, 20), min_height) << file << ": height";
+  EXPECT_GE(bytes.size(), kMinimumFigureBytes) << file << ": too small to hold a figure";
+  EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND") << file << ": truncated";
+}
+
+void expect_valid_svg(const fs::path& file) {
+  ASSERT_TRUE(fs::is_regular_file(file)) << file;
+  const std::string text = read_file(file);
+  EXPECT_TRUE(text.starts_with("<?xml")) << file;
+  EXPECT_TRUE(contains(text, "<svg")) << file;
+  EXPECT_TRUE(contains(text, "</svg>")) << file << ": truncated";
+  EXPECT_GE(text.size(), kMinimumFigureBytes) << file;
+}
+
+// swimcont_test::CliTest: a scratch folder per test, swimcont run in it (tests/cli_helpers.hpp).
+class PlotTest : public swimcont_test::CliTest {
+ protected:
+  // Headless: no display, whatever the environment of the test run has.
+  RunResult run(const std::vector<std::string>& args, Environment environment = {}) const {
+    environment.emplace_back("DISPLAY", "");
+    environment.emplace_back("MPLBACKEND", "Agg");
+    return CliTest::run(args, environment);
+  }
+
+  // Case 1 of the paper for three periods (the transient and the converging orbit).
+  fs::path simulate_folder() const {
+    write("simulate.yaml",
+          "model:\n  plugin: nlink\n  options: {links: 3}\n"
+          "  parameters: {omega: 1, A_1: 0.5, A_2: 0.5, k_1: 1, k_2: 1, gamma_2: 1.5707963267948966}\n"
+          "simulate:\n  initial_state: [2, 0]\n  periods: 3\n  until_converged: false\n"
+          "  samples_per_period: 60\n"
+          "output: sim\n");
+    const RunResult r = run({"simulate", "simulate.yaml", "--quiet"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return dir_ / "sim";
+  }
+
+  // Case 4 in omega on [1, 10], coarse mesh: both pitchforks, the two asymmetric branches
+  // switched onto there, a user point on each (about 3 s).
+  fs::path continue_folder() const {
+    write("continue.yaml",
+          "model:\n  plugin: nlink\n  options: {links: 3}\n"
+          "  parameters: {omega: 2, A_1: 0.5, A_2: 0, k_1: 0.01, k_2: 1}\n"
+          "continue:\n  parameter: omega\n  range: [1, 10]\n  scale: log\n  user_points: [2]\n"
+          "  start:\n    symmetric: \"true\"\n    transient_periods: 5\n"
+          "  mesh: {ntst: 20, ncol: 4}\n  step: {max: 0.5}\n"
+          "output: cont\n");
+    const RunResult r = run({"continue", "continue.yaml", "--quiet"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return dir_ / "cont";
+  }
+};
+
+TEST_F(PlotTest, SimulateFolderGivesTimeSeriesPhasePortraitTrajectoryAndAnimation) {
+  const fs::path folder = simulate_folder();
+  ASSERT_TRUE(fs::is_regular_file(folder / "trajectory.csv"));
+  const RunResult r = run({"plot", folder.string(), "--format", "png,svg"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path figures = folder / "figures";  // the default place
+  for (const char* name : {"timeseries", "phase_portrait", "trajectory"}) {
+    expect_valid_png(figures / (std::string(name) + ".png"));
+    expect_valid_svg(figures / (std::string(name) + ".svg"));
+    EXPECT_TRUE(contains(r.out, (figures / (std::string(name) + ".png")).string())) << "not listed: " << name;
+  }
+  // Debian's python3-matplotlib depends on python3-pil, so the animation is always made here.
+  const std::string gif = read_file(figures / "stroke.gif");
+  EXPECT_TRUE(gif.starts_with("GIF89a") || gif.starts_with("GIF87a")) << "stroke.gif is not a GIF";
+  EXPECT_GE(gif.size(), kMinimumFigureBytes);
+  // Nothing but the figures: no temporary files left behind.
+  for (const auto& entry : fs::directory_iterator(figures))
+    EXPECT_FALSE(entry.path().filename().string().starts_with(".")) << entry.path();
+}
+
+TEST_F(PlotTest, ContinueFolderGivesBifurcationDiagramsAndOrbitProfiles) {
+  const fs::path folder = continue_folder();
+  ASSERT_TRUE(fs::is_regular_file(folder / "branches.csv"));
+  const fs::path out = dir_ / "figs";
+  RunResult r = run({"plot", folder.string(), "--output", out.string(), "--format", "png"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // The paper's Fig. 6 (mean phi_1 and max |lambda| against omega), every labelled orbit, and
+  // the orbits at the start and user points overlaid (Fig. 4b).
+  for (const char* name : {"bifurcation-mean_phi_1-max_multiplier.png", "profiles.png", "orbits.png"}) {
+    expect_valid_png(out / name);
+    EXPECT_TRUE(contains(r.out, (out / name).string())) << "not listed: " << name;
+  }
+  EXPECT_FALSE(fs::exists(out / "bifurcation-mean_phi_1-max_multiplier.svg")) << "--format png wrote an SVG";
+
+  // Chosen observables, linear axis, PDF, --quiet prints nothing.
+  r = run({"plot", folder.string(), "--output", out.string(), "--y", "d,V_bar", "--linx", "--format", "pdf", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  const std::string pdf = read_file(out / "bifurcation-d-V_bar.pdf");
+  EXPECT_TRUE(pdf.starts_with("%PDF-")) << "not a PDF";
+  EXPECT_GE(pdf.size(), 12000u) << "empty two-panel axes are 6 kB as PDF; this figure measured 28 kB";
+}
+
+TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
+  // No such folder, and a folder that no swimcont run wrote: usage errors, before Python runs.
+  RunResult r = run({"plot", (dir_ / "absent").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "no folder")) << r.err;
+  fs::create_directories(dir_ / "not_a_run");
+  write("not_a_run/notes.txt", "hello\n");
+  r = run({"plot", (dir_ / "not_a_run").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "not a swimcont output folder")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "not_a_run" / "figures"));
+  // A manifest from a command plot does not draw, and a run that saved no results.
+  fs::create_directories(dir_ / "other");
+  write("other/manifest.json", R"({"command": "optimise", "status": "completed"})");
+  r = run({"plot", (dir_ / "other").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "swimcont optimise")) << r.err;
+  write("other/manifest.json", R"({"command": "continue", "status": "failed"})");
+  r = run({"plot", (dir_ / "other").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "no branches.csv")) << r.err;
+  // No folder argument, and a format matplotlib is not asked for.
+  EXPECT_EQ(run({"plot"}).status, 2);
+  EXPECT_EQ(run({"plot", (dir_ / "other").string(), "--format", "jpg"}).status, 2);
+
+  const fs::path folder = simulate_folder();
+  // matplotlib missing: a package named matplotlib that fails to import, first on PYTHONPATH.
+  fs::create_directories(dir_ / "no_matplotlib" / "matplotlib");
+  write("no_matplotlib/matplotlib/__init__.py", "raise ImportError('matplotlib removed for this test')\n");
+  r = run({"plot", folder.string()}, {{"PYTHONPATH", (dir_ / "no_matplotlib").string()}});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.err, "apt-get install python3-matplotlib")) << r.err;
+  EXPECT_FALSE(fs::exists(folder / "figures")) << "a failed plot created the figures folder";
+  // No Python at all.
+  r = run({"plot", folder.string()}, {{"SWIMCONT_PYTHON", (dir_ / "no_such_python").string()}});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_TRUE(contains(r.err, "cannot run Python")) << r.err;
+  EXPECT_TRUE(contains(r.err, "python3-matplotlib")) << r.err;
+
+  // A column the run does not have: the message lists the ones it has.
+  const fs::path branches = continue_folder();
+  r = run({"plot", branches.string(), "--y", "mean_phi_1,no_such_column"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "no_such_column")) << r.err;
+  EXPECT_TRUE(contains(r.err, "max_multiplier")) << r.err;
+}
+
+}  // namespace
