@@ -107,10 +107,15 @@ struct BranchCount {
   int points = 0;
 };
 
+bool verbose = false;  // --verbose: one progress line per step on stderr
+
 class Recorder {
  public:
   StepCallback callback() {
     return [this](const StepReport& r) {
+      if (verbose && !r.finished)
+        std::fprintf(stderr, "%d %d %s %.10g it %d ds %.3g\n", r.branch, r.step, r.special ? "special" : "step",
+                     r.parameter, r.newton_iterations, r.ds);
       BranchCount& b = branches_[key(r.branch)];
       if (r.finished) {
         b.finished_wall = wall_seconds();
@@ -192,13 +197,20 @@ DiagramRun case4_diagram(const Model& model, const StartOrbit& start, const std:
     runs.push_back(std::make_unique<ContinuationRun>(model, p, settings, recorder.callback()));
     runs.back()->trace(start.system, start.u, direction);
   }
+  // Branch switching at every pitchfork, as `swimcont continue` does: a run that switches
+  // knows the branches traced before (the app passes them as placeholders), so a pitchfork
+  // where earlier asymmetric branches already ended is not switched at again.
+  std::vector<Branch> traced;
   for (size_t r = 0; r < runs.size(); ++r) {
     recorder.set_run(static_cast<int>(r));
     const std::vector<SpecialPoint> specials = runs[r]->branches().front().special_points;
+    for (const auto& b : traced) runs[r]->branches().push_back(b);
     for (const auto& sp : specials)
       if (sp.type == SpecialPointType::pitchfork) {
         out.pitchforks.push_back(sp.point.p[model.frequency_parameter()]);
-        runs[r]->switch_at(sp);
+        for (int id : runs[r]->switch_at(sp))
+          for (const auto& b : runs[r]->branches())
+            if (b.id == id) traced.push_back(b);
       }
   }
   out.total = Elapsed::since(begin);
@@ -337,7 +349,8 @@ int main(int argc, char** argv) {
   std::vector<int> meshes{10, 25, 50, 100, 200, 400}, links{3, 6, 12, 24, 48};
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
-    if (key == "--repeat") repeat = std::atoi(value.c_str());
+    if (key == "--verbose") verbose = value != "0";
+    else if (key == "--repeat") repeat = std::atoi(value.c_str());
     else if (key == "--solvers") solvers = split(value);
     else if (key == "--ntst" || key == "--links") {
       std::vector<int> list;

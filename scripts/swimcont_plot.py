@@ -645,6 +645,11 @@ def plot_continue(folder, manifest, writer, options):
 def bifurcation_panel(ax, branches, y, points, logx):
     c = branches.columns
     x_all, y_all = c[branches.parameter], c[y]
+    if y == "kappa" and "d" in c:
+        # kappa = delta_theta / d has poles where d = 0 (methods.md 5): leave gaps there
+        # instead of spikes of 1e12.
+        d = np.abs(c["d"])
+        y_all = np.where(d > 1e-6 * np.nanmax(d), y_all, np.nan)
     for b in branches.branch_ids:
         idx = branches.rows(b)
         if len(idx) == 0:
