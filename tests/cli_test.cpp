@@ -256,7 +256,7 @@ TEST_F(CliTest, ModelReturningNaNIsReportedWithCallStateAndParameters) {
   const RunResult r = run({"simulate", "nan.yaml"}, {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}});
   EXPECT_EQ(r.status, 1) << r.err;
   for (const char* part : {"model 'nan_oscillator'", "swimcont_model_nan_oscillator.so", "rhs", "failed at t = ",
-                           "state (x = ", ", v = ", "parameters (omega = 2, c = 0.", "nan_above = 1)",
+                           "state (x = ", ", v = ", "parameters (omega = 2, c = 0.3,", "nan_above = 1)",
                            "the result is not finite"})
     EXPECT_TRUE(contains(r.err, part)) << part << "\n" << r.err;
   EXPECT_EQ(read_json(dir_ / "out" / "manifest.json")["status"], "failed");
