@@ -673,6 +673,32 @@ class RunRecord {
     }
     s["stop_reasons"] = stops;
     s["stopped_early"] = early;
+    // The last point of each branch, in branch order: where it ended and what the orbit is there.
+    json ends = json::array();
+    for (const auto& b : branches) {
+      if (b.rows.empty()) continue;
+      const auto& row = b.rows.back();
+      auto cell = [&](const std::string& column) -> json {
+        const auto it = std::find(columns.begin(), columns.end(), column);
+        if (it == columns.end()) return nullptr;
+        return number_or_null(std::strtod(row[static_cast<size_t>(it - columns.begin())].c_str(), nullptr));
+      };
+      json e;
+      e["branch"] = b.id;
+      e["label"] = std::atoi(row[kColumnLabel].c_str());
+      e[parameter_] = parameter_of(row);
+      e["stable"] = row[columns.size() - 4] == "1";
+      e["stop_reason"] = b.stop_reason;
+      for (const char* name : {"d", "V_bar", "delta_theta", "kappa"})
+        if (std::find(columns.begin(), columns.end(), name) != columns.end()) e[name] = cell(name);
+      json mean = json::array();
+      for (const auto& state : model_.state_names()) mean.push_back(cell("mean_" + state));
+      e["mean_phi"] = mean;
+      e["max_multiplier"] = cell("max_multiplier");
+      e["formulation"] = b.formulation;
+      ends.push_back(e);
+    }
+    s["ends"] = ends;
     return s;
   }
 
@@ -980,6 +1006,9 @@ class ContinueRunner {
       else if (targets.count(sign))
         record_.merge(b, targets.at(sign), true, origin, offset, folder_);
     }
+    if (run.branches().size() == before && !interrupted())  // covered meanwhile by a branch ending here
+      for (const auto& [sign, id] : targets)
+        record_.find(id)->stop_reason = "not continued: another branch already ends on this pitchfork";
     if (!interrupted()) record_.switched.push_back(label);
     checkpoint("running");
   }

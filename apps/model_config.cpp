@@ -147,7 +147,7 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
       section.fail_at(entry.key_mark, path, "model '" + out.plugin.name + "' has no option '" + entry.key + "'" + hint);
     }
     const auto& info = out.plugin.options[static_cast<size_t>(it - option_names.begin())];
-    const int64_t value = entry.value.as<int64_t>();
+    const int64_t value = integer_of(entry.value);
     if (value < info.min_value || value > info.max_value)
       section.fail_at(entry.value.Mark(), path,
                       std::to_string(value) + " is outside the admissible range [" + std::to_string(info.min_value) +
@@ -178,7 +178,7 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
                           (s.empty() ? " (it has: " + names_of_parameters(model) + ")" : "; did you mean '" + s + "'?"));
     }
     const int index = static_cast<int>(it - parameter_names.begin());
-    const double value = entry.value.as<double>();
+    const double value = real_of(entry.value);
     const ParameterInfo& info = model.parameters()[static_cast<size_t>(index)];
     if (!info.admits(value))
       section.fail_at(entry.value.Mark(), path,

@@ -647,6 +647,16 @@ nlohmann::ordered_json ConfigSection::resolved() const {
   return out;
 }
 
+int64_t integer_of(const YAML::Node& value) {
+  if (const auto i = parse_integer(value)) return *i;
+  throw std::logic_error("integer_of: not a validated integer");
+}
+
+double real_of(const YAML::Node& value) {
+  if (const auto r = parse_real(value)) return *r;
+  throw std::logic_error("real_of: not a validated number");
+}
+
 ConfigSection validate_config(std::shared_ptr<const ConfigDocument> document, std::shared_ptr<const OptionTable> root,
                               const ValidationContext& context) {
   Validator(*document, context).table(*root, document->root, "", first_line_mark());

@@ -201,6 +201,12 @@ class ConfigSection {
   YAML::Mark mark_;
 };
 
+// The value of a validated scalar by the table's rules: an integer may be written as an
+// integral real (3.0, 1e3), which yaml-cpp's as<int64_t>() refuses. For map entries
+// (ConfigSection::map_entries); std::logic_error for a value validation would have refused.
+int64_t integer_of(const YAML::Node& value);
+double real_of(const YAML::Node& value);
+
 // Validates a whole document against a root table; throws the first ConfigError, in file order.
 ConfigSection validate_config(std::shared_ptr<const ConfigDocument> document, std::shared_ptr<const OptionTable> root,
                               const ValidationContext& context = {});

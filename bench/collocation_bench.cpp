@@ -1,11 +1,13 @@
 // Collocation timings on the swimmer's case 4 at omega = 2 (A_1 = 0.5, A_2 = 0, k_1 = 0.01,
-// k_2 = 1), on its symmetric orbit: assembly (linearise), sparse factorisation with KLU and
-// UMFPACK, one full Newton iteration (linearise + factorise + solve), and the monodromy by
-// condensation, for NTST 10..400 at NCOL 4. Full-period formulation unless the benchmark
-// name says "half". Run:
-//   build/bench/collocation_bench --benchmark_min_time=0.2
-// Results go to docs/benchmarks.md.
+// k_2 = 1), on its symmetric orbit: assembly (linearise), factorisation with condensation, KLU
+// and UMFPACK, one full Newton iteration (linearise + factorise + solve), unbordered and
+// bordered as pseudo-arclength continuation solves it, and the monodromy by condensation, for
+// NTST 10..400 at NCOL 4. Full-period formulation unless the benchmark name says "Half".
+// Run (see docs/benchmarks.md for the results):
+//   build-coll/bench/collocation_bench --benchmark_min_time=0.2 --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
 #include "core/collocation.hpp"
+#include "core/condensation_solver.hpp"
 #include "core/floquet.hpp"
 #include "core/plugin_loader.hpp"
 #include "core/shooting.hpp"
@@ -80,50 +82,87 @@ void BM_LineariseBordered(benchmark::State& state) {
   }
 }
 
-void factorize_benchmark(benchmark::State& state, const std::string& solver_name) {
-  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+// The continuation's border: the weighted orbit direction and a parameter component, unit length.
+Eigen::VectorXd arclength_border(const Orbit& orbit) {
+  Eigen::VectorXd border(orbit.system.size() + 1);
+  border.head(orbit.system.size()) = orbit.system.inner_product_weights().cwiseProduct(orbit.u);
+  border[orbit.system.size()] = 0.3;
+  return border / border.norm();
+}
+
+// The Jacobian at the converged orbit, bordered (omega free, as continuation assembles it) or not.
+Eigen::SparseMatrix<double> jacobian_at(const Orbit& orbit, bool bordered, Eigen::VectorXd& residual) {
   Eigen::SparseMatrix<double> jacobian;
+  const Eigen::VectorXd border = arclength_border(orbit);
+  orbit.system.linearise(orbit.u, case4().p, bordered ? case4().model->frequency_parameter() : -1,
+                         bordered ? &border : nullptr, jacobian, residual);
+  if (bordered) residual.conservativeResize(residual.size() + 1), residual[residual.size() - 1] = 0.0;
+  return jacobian;
+}
+
+void factorize_benchmark(benchmark::State& state, const std::string& solver_name, bool bordered) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
   Eigen::VectorXd residual;
-  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
-  auto solver = make_sparse_linear_solver(solver_name);
+  const Eigen::SparseMatrix<double> jacobian = jacobian_at(orbit, bordered, residual);
+  auto solver = make_collocation_linear_solver(solver_name, orbit.system);
   solver->analyze(jacobian);
   solver->factorize(jacobian);
   for (auto _ : state) solver->factorize(jacobian);
 }
-void BM_FactorizeKlu(benchmark::State& state) { factorize_benchmark(state, "klu"); }
-void BM_FactorizeUmfpack(benchmark::State& state) { factorize_benchmark(state, "umfpack"); }
+void BM_FactorizeCondensation(benchmark::State& state) { factorize_benchmark(state, "condensation", false); }
+void BM_FactorizeKlu(benchmark::State& state) { factorize_benchmark(state, "klu", false); }
+void BM_FactorizeUmfpack(benchmark::State& state) { factorize_benchmark(state, "umfpack", false); }
+void BM_FactorizeBorderedCondensation(benchmark::State& state) { factorize_benchmark(state, "condensation", true); }
+void BM_FactorizeBorderedKlu(benchmark::State& state) { factorize_benchmark(state, "klu", true); }
+void BM_FactorizeBorderedUmfpack(benchmark::State& state) { factorize_benchmark(state, "umfpack", true); }
 
-void solve_benchmark(benchmark::State& state, const std::string& solver_name) {
+void solve_benchmark(benchmark::State& state, const std::string& solver_name, bool bordered) {
   const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
-  Eigen::SparseMatrix<double> jacobian;
   Eigen::VectorXd residual;
-  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
-  auto solver = make_sparse_linear_solver(solver_name);
+  const Eigen::SparseMatrix<double> jacobian = jacobian_at(orbit, bordered, residual);
+  auto solver = make_collocation_linear_solver(solver_name, orbit.system);
   solver->analyze(jacobian);
   solver->factorize(jacobian);
   for (auto _ : state) benchmark::DoNotOptimize(solver->solve(residual));
 }
-void BM_SolveKlu(benchmark::State& state) { solve_benchmark(state, "klu"); }
-void BM_SolveUmfpack(benchmark::State& state) { solve_benchmark(state, "umfpack"); }
+void BM_SolveBorderedCondensation(benchmark::State& state) { solve_benchmark(state, "condensation", true); }
+void BM_SolveBorderedKlu(benchmark::State& state) { solve_benchmark(state, "klu", true); }
+void BM_SolveBorderedUmfpack(benchmark::State& state) { solve_benchmark(state, "umfpack", true); }
 
 // One Newton iteration at the converged orbit: linearise + factorise + solve (the pattern is
-// analysed once, outside the loop, as solve_collocation and the continuation do).
-void newton_benchmark(benchmark::State& state, const std::string& solver_name, OrbitSymmetry symmetry) {
+// analysed once, outside the loop, as solve_collocation and the continuation do). Bordered:
+// the corrector's iteration of pseudo-arclength continuation in omega.
+void newton_benchmark(benchmark::State& state, const std::string& solver_name, OrbitSymmetry symmetry,
+                      bool bordered = false) {
   const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), symmetry);
-  Eigen::SparseMatrix<double> jacobian;
   Eigen::VectorXd residual;
-  orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
-  auto solver = make_sparse_linear_solver(solver_name);
+  Eigen::SparseMatrix<double> jacobian = jacobian_at(orbit, bordered, residual);
+  const Eigen::VectorXd border = arclength_border(orbit);
+  const int omega = case4().model->frequency_parameter();
+  auto solver = make_collocation_linear_solver(solver_name, orbit.system);
   solver->analyze(jacobian);
+  Eigen::VectorXd rhs;
   for (auto _ : state) {
-    orbit.system.linearise(orbit.u, case4().p, -1, nullptr, jacobian, residual);
+    orbit.system.linearise(orbit.u, case4().p, bordered ? omega : -1, bordered ? &border : nullptr, jacobian, residual);
     solver->factorize(jacobian);
-    benchmark::DoNotOptimize(solver->solve(residual));
+    rhs = residual;
+    if (bordered) rhs.conservativeResize(rhs.size() + 1), rhs[rhs.size() - 1] = 0.0;
+    benchmark::DoNotOptimize(solver->solve(rhs));
   }
+  state.counters["unknowns"] = static_cast<double>(jacobian.rows());
 }
+void BM_NewtonIterationCondensation(benchmark::State& state) { newton_benchmark(state, "condensation", OrbitSymmetry::none); }
 void BM_NewtonIterationKlu(benchmark::State& state) { newton_benchmark(state, "klu", OrbitSymmetry::none); }
 void BM_NewtonIterationUmfpack(benchmark::State& state) { newton_benchmark(state, "umfpack", OrbitSymmetry::none); }
 void BM_NewtonIterationKluHalf(benchmark::State& state) { newton_benchmark(state, "klu", OrbitSymmetry::half_period); }
+void BM_BorderedIterationCondensation(benchmark::State& state) {
+  newton_benchmark(state, "condensation", OrbitSymmetry::none, true);
+}
+void BM_BorderedIterationKlu(benchmark::State& state) { newton_benchmark(state, "klu", OrbitSymmetry::none, true); }
+void BM_BorderedIterationUmfpack(benchmark::State& state) { newton_benchmark(state, "umfpack", OrbitSymmetry::none, true); }
+void BM_BorderedIterationCondensationHalf(benchmark::State& state) {
+  newton_benchmark(state, "condensation", OrbitSymmetry::half_period, true);
+}
 
 void BM_MonodromyByCondensation(benchmark::State& state) {
   const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
@@ -142,13 +181,23 @@ void BM_MonodromyFromJacobian(benchmark::State& state) {
 #define SWIMCONT_NTST_RANGE ->Arg(10)->Arg(25)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMicrosecond)
 BENCHMARK(BM_Linearise) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_LineariseBordered) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FactorizeCondensation) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_FactorizeKlu) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_FactorizeUmfpack) SWIMCONT_NTST_RANGE;
-BENCHMARK(BM_SolveKlu) SWIMCONT_NTST_RANGE;
-BENCHMARK(BM_SolveUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FactorizeBorderedCondensation) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FactorizeBorderedKlu) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FactorizeBorderedUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_SolveBorderedCondensation) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_SolveBorderedKlu) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_SolveBorderedUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_NewtonIterationCondensation) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_NewtonIterationKlu) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_NewtonIterationUmfpack) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_NewtonIterationKluHalf) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_BorderedIterationCondensation) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_BorderedIterationKlu) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_BorderedIterationUmfpack) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_BorderedIterationCondensationHalf) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_MonodromyByCondensation) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_MonodromyFromJacobian) SWIMCONT_NTST_RANGE;
 

@@ -167,10 +167,13 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
     throw Error("collocation linearise: the border row must have length size + 1");
   if (!has_pattern(bordered, jacobian)) build_pattern(bordered, jacobian);
   double* values = jacobian.valuePtr();
-  // Zero first: with ntst = 1 two blocks share positions and are summed.
-  std::fill(values, values + jacobian.nonZeros(), 0.0);
-
   const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  // With two or more intervals every entry of the pattern belongs to exactly one block (or to
+  // the border) and is written once below; with one interval two blocks share positions and
+  // are summed, so the values are zeroed first.
+  const bool summed = ntst < 2;
+  if (summed) std::fill(values, values + jacobian.nonZeros(), 0.0);
+
   const int omega_index = model_->frequency_parameter();
   const double omega = p[omega_index];
   const double period = model_->period(p);
@@ -179,37 +182,51 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
   const Eigen::VectorXd& gauss = mesh_.gauss_points();
   residual.resize(size_);
   double* border_column = bordered ? values + jacobian.outerIndexPtr()[size_] : nullptr;
+  double* z = z_work_.data();
+  double* dz = dz_work_.data();
+  const double* f = f_work_.data();
+  const double* fz = fz_work_.data();
 
   for (int j = 0; j < ntst; ++j) {
     const double h = mesh_.width(j), s0 = mesh_.points()[j];
     const double scale = h * period;
+    const double* node[kMaxNodes];  // the interval's ncol + 1 node values
+    for (int l = 0; l <= ncol; ++l) node[l] = node_pointer(u, j, l, wrapped_work_.data());
     for (int c = 0; c < ncol; ++c) {
-      z_work_.setZero();
-      dz_work_.setZero();
+      for (int i = 0; i < n_; ++i) z[i] = dz[i] = 0.0;
       for (int l = 0; l <= ncol; ++l) {
-        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u, j, l, wrapped_work_.data()), n_);
-        z_work_.noalias() += L(c, l) * node;
-        dz_work_.noalias() += D(c, l) * node;
+        const double lc = L(c, l), dc = D(c, l);
+        const double* x = node[l];
+        for (int i = 0; i < n_; ++i) {
+          z[i] += lc * x[i];
+          dz[i] += dc * x[i];
+        }
       }
       const double s = s0 + h * gauss[c];
       const double t = period * s;
       const int row0 = n_ * (j * ncol + c);
       // One plugin call for f, f_z and, when bordered, the free parameter's column of f_p
       // (and f_t for omega).
-      model_->evaluate(t, z_work_.data(), p.data(), f_work_.data(), fz_work_.data(), free_parameter,
+      model_->evaluate(t, z, p.data(), f_work_.data(), fz_work_.data(), free_parameter,
                        bordered ? fp_column_work_.data() : nullptr,
                        bordered && free_parameter == omega_index ? ft_work_.data() : nullptr);
-      residual.segment(row0, n_) = dz_work_ - scale * f_work_;
+      for (int i = 0; i < n_; ++i) residual[row0 + i] = dz[i] - scale * f[i];
 
       // Block (c, l) = D(c, l) I - h T L(c, l) f_z, times B for the wrapped end node.
       for (int l = 0; l <= ncol; ++l) {
         const bool wraps = (l == ncol && j + 1 == ntst);
         const double d = D(c, l), b = scale * L(c, l);
+        const int* position = value_positions_.data() + (j * (ncol + 1) + l) * n_;
+        const int column0 = (l == ncol) ? n_ * ((j + 1 < ntst ? j + 1 : 0) * ncol) : n_ * (j * ncol + l);
         for (int k = 0; k < n_; ++k) {
-          const int col = (l == ncol) ? n_ * ((j + 1 < ntst ? j + 1 : 0) * ncol) + k : n_ * (j * ncol + l) + k;
-          const int base = value_positions_[(j * (ncol + 1) + l) * n_ + k] + c * n_ + (bordered ? col : 0);
+          double* v = values + position[k] + c * n_ + (bordered ? column0 + k : 0);
           const double sign = wraps ? boundary_sign_[k] : 1.0;
-          for (int i = 0; i < n_; ++i) values[base + i] += sign * ((i == k ? d : 0.0) - b * fz_work_(i, k));
+          const double* fzk = fz + static_cast<size_t>(k) * n_;
+          if (summed) {
+            for (int i = 0; i < n_; ++i) v[i] += sign * ((i == k ? d : 0.0) - b * fzk[i]);
+          } else {
+            for (int i = 0; i < n_; ++i) v[i] = sign * ((i == k ? d : 0.0) - b * fzk[i]);
+          }
         }
       }
 
@@ -225,11 +242,10 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
     }
   }
 
-  if (bordered && border_row) {
+  if (bordered) {
     const int* outer = jacobian.outerIndexPtr();
     // Row `size` is the last entry of each column.
-    for (int col = 0; col < size_; ++col) values[outer[col + 1] - 1] = (*border_row)[col];
-    values[outer[size_ + 1] - 1] = (*border_row)[size_];
+    for (int col = 0; col <= size_; ++col) values[outer[col + 1] - 1] = border_row ? (*border_row)[col] : 0.0;
   }
 }
 
@@ -346,15 +362,32 @@ double reduce_time(double s, double span, bool& image) {
 }
 }  // namespace
 
+// sum_l weight_l z_{j,l} for a node weighting (basis values or derivatives) of interval j;
+// the last interval's right end is B z(0), applied without a copy. Allocates only the result.
+Eigen::VectorXd CollocationSystem::combine_nodes(const Eigen::VectorXd& u, int j, const double* weight) const {
+  const int ncol = mesh_.ncol(), ntst = mesh_.ntst();
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(n_);
+  for (int l = 0; l <= ncol; ++l) {
+    const double w = weight[l];
+    if (l == ncol && j + 1 == ntst) {
+      for (int i = 0; i < n_; ++i) z[i] += w * boundary_sign_[i] * u[i];
+      continue;
+    }
+    const double* node = u.data() + n_ * (l == ncol ? (j + 1) * ncol : j * ncol + l);
+    for (int i = 0; i < n_; ++i) z[i] += w * node[i];
+  }
+  return z;
+}
+
 Eigen::VectorXd CollocationSystem::evaluate(const Eigen::VectorXd& u, double s) const {
   if (u.size() != size_) throw Error("collocation evaluate: u has the wrong length");
   bool image = false;
   const double r = reduce_time(s, mesh_.span(), image);
   double sigma = 0.0;
   const int j = mesh_.locate(r, sigma);
-  const Eigen::VectorXd b = mesh_.basis(sigma);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(n_), wrapped(n_);
-  for (int l = 0; l <= mesh_.ncol(); ++l) z += b[l] * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped.data()), n_);
+  double b[kMaxNodes];
+  mesh_.basis(sigma, b);
+  Eigen::VectorXd z = combine_nodes(u, j, b);
   if (image) z.array() *= boundary_sign_.array();
   return z;
 }
@@ -365,9 +398,11 @@ Eigen::VectorXd CollocationSystem::evaluate_derivative(const Eigen::VectorXd& u,
   const double r = reduce_time(s, mesh_.span(), image);
   double sigma = 0.0;
   const int j = mesh_.locate(r, sigma);
-  const Eigen::VectorXd b = mesh_.basis_derivative(sigma) / mesh_.width(j);
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(n_), wrapped(n_);
-  for (int l = 0; l <= mesh_.ncol(); ++l) z += b[l] * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped.data()), n_);
+  double b[kMaxNodes];
+  mesh_.basis_derivative(sigma, b);
+  const double h = mesh_.width(j);
+  for (int l = 0; l <= mesh_.ncol(); ++l) b[l] /= h;
+  Eigen::VectorXd z = combine_nodes(u, j, b);
   if (image) z.array() *= boundary_sign_.array();
   return z;
 }

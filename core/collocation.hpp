@@ -111,6 +111,9 @@ class CollocationSystem {
   Eigen::VectorXd weights_;
   // The node values of interval j (l = 0..ncol); the right end of the last interval is B z(0).
   const double* node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const;
+  // Node values of interval j combined with weights (ncol + 1 of them).
+  Eigen::VectorXd combine_nodes(const Eigen::VectorXd& u, int j, const double* weight) const;
+  static constexpr int kMaxNodes = 8;  // ncol + 1 for the largest NCOL (7)
   // Writes the pattern (values zero) of the unbordered or bordered Jacobian into `matrix`.
   void build_pattern(bool bordered, Eigen::SparseMatrix<double>& matrix) const;
   // True when `matrix` already has this system's (bordered or unbordered) pattern.

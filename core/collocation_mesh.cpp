@@ -92,17 +92,26 @@ void CollocationMesh::build_reference() {
 
 Eigen::VectorXd CollocationMesh::basis(double sigma) const {
   Eigen::VectorXd b(ncol_ + 1);
+  basis(sigma, b.data());
+  return b;
+}
+
+Eigen::VectorXd CollocationMesh::basis_derivative(double sigma) const {
+  Eigen::VectorXd d(ncol_ + 1);
+  basis_derivative(sigma, d.data());
+  return d;
+}
+
+void CollocationMesh::basis(double sigma, double* b) const {
   for (int l = 0; l <= ncol_; ++l) {
     double v = 1.0;
     for (int m = 0; m <= ncol_; ++m)
       if (m != l) v *= (sigma - nodes_[m]) / (nodes_[l] - nodes_[m]);
     b[l] = v;
   }
-  return b;
 }
 
-Eigen::VectorXd CollocationMesh::basis_derivative(double sigma) const {
-  Eigen::VectorXd d(ncol_ + 1);
+void CollocationMesh::basis_derivative(double sigma, double* d) const {
   for (int l = 0; l <= ncol_; ++l) {
     double sum = 0.0;
     for (int k = 0; k <= ncol_; ++k) {
@@ -114,7 +123,6 @@ Eigen::VectorXd CollocationMesh::basis_derivative(double sigma) const {
     }
     d[l] = sum;
   }
-  return d;
 }
 
 int CollocationMesh::locate(double s, double& sigma) const {

@@ -33,6 +33,9 @@ class CollocationMesh {
   // Lagrange basis values (ncol + 1) and derivatives at an arbitrary sigma in [0, 1].
   Eigen::VectorXd basis(double sigma) const;
   Eigen::VectorXd basis_derivative(double sigma) const;
+  // The same into values[0..ncol], without allocating (orbit evaluation at many points).
+  void basis(double sigma, double* values) const;
+  void basis_derivative(double sigma, double* values) const;
   // Weights of the exact quadrature of the degree-ncol interpolant over [0, 1], per node.
   const Eigen::VectorXd& node_quadrature_weights() const { return node_weights_; }
 

@@ -12,9 +12,13 @@ namespace swimcont {
 namespace {
 
 // Gaussian elimination with partial pivoting of the first `pivots` columns of a column-major
-// rows x cols matrix `a` (leading dimension rows): multipliers are stored below the diagonal, the trailing columns are updated. Returns the first column
-// without a nonzero pivot, or -1.
-int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
+// rows x cols matrix `a` (leading dimension rows): multipliers are stored below the diagonal,
+// the trailing columns are updated. Returns the first column without a nonzero pivot, or -1.
+// Rows > 0 fixes the row count at compile time (the small blocks of few-state models, where
+// loop overhead would otherwise cost more than the arithmetic); 0 takes it from `rows`.
+template <int Rows>
+int eliminate_rows(double* a, int runtime_rows, int cols, int pivots, int* pivot_rows) {
+  const int rows = Rows > 0 ? Rows : runtime_rows;
   for (int k = 0; k < pivots; ++k) {
     double* ak = a + static_cast<size_t>(k) * rows;
     int p = k;
@@ -37,6 +41,21 @@ int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
     }
   }
   return -1;
+}
+
+int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
+  switch (rows) {
+    case 2: return eliminate_rows<2>(a, rows, cols, pivots, pivot_rows);
+    case 3: return eliminate_rows<3>(a, rows, cols, pivots, pivot_rows);
+    case 4: return eliminate_rows<4>(a, rows, cols, pivots, pivot_rows);
+    case 5: return eliminate_rows<5>(a, rows, cols, pivots, pivot_rows);
+    case 6: return eliminate_rows<6>(a, rows, cols, pivots, pivot_rows);
+    case 8: return eliminate_rows<8>(a, rows, cols, pivots, pivot_rows);
+    case 10: return eliminate_rows<10>(a, rows, cols, pivots, pivot_rows);
+    case 12: return eliminate_rows<12>(a, rows, cols, pivots, pivot_rows);
+    case 16: return eliminate_rows<16>(a, rows, cols, pivots, pivot_rows);
+    default: return eliminate_rows<0>(a, rows, cols, pivots, pivot_rows);
+  }
 }
 
 // The same interchanges and multipliers applied to a vector r (length rows).

@@ -1,15 +1,72 @@
 #!/bin/sh
-# Builds everything (Release, in build/) and runs the whole test suite: unit tests, end-to-end
-# tests, the examples against their expected results and the SDK install test. Exits non-zero
-# when anything fails. Works from any current directory; SWIMCONT_BUILD_DIR overrides the
-# build folder. .ci/run calls this script.
+# The whole test suite, the single test command (.ci/run calls it). Works from any current
+# directory; exits non-zero when anything fails. Three stages, each in its own build folder:
+#   release   Release build in $build: every test (unit tests; end-to-end tests of the real
+#             binary: bad input, broken plugins, numerical failure, SIGTERM and --resume;
+#             the examples against their expected results; the SDK install test).
+#   sanitize  AddressSanitizer + UndefinedBehaviorSanitizer build (gcc, SWIMCONT_SANITIZE) in
+#             $build/sanitize: the unit and end-to-end tests, but not the examples and the SDK
+#             install test, which rerun the paper's cases end to end (minutes under the
+#             sanitizers; stage 1 runs them), to keep CI within its budget.
+#   fuzz      libFuzzer build (clang, SWIMCONT_FUZZ with the sanitizers) in $build/fuzz: the
+#             configuration loader fuzzed for $SWIMCONT_FUZZ_SECONDS (60) seconds from
+#             apps/fuzz/corpus; a crash, a sanitizer report or an unexpected exception fails it
+#             and leaves the input in $build/fuzz/crash-*.
+# Environment: SWIMCONT_BUILD_DIR (default build/), SWIMCONT_TEST_STAGES (default
+# "release sanitize fuzz"), SWIMCONT_FUZZ_SECONDS.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SWIMCONT_BUILD_DIR:-$root/build}
+stages=${SWIMCONT_TEST_STAGES:-release sanitize fuzz}
+fuzz_seconds=${SWIMCONT_FUZZ_SECONDS:-60}
 jobs=$(nproc 2>/dev/null || echo 2)
+summary=""
+
+now() { date +%s; }
+stage_done() { summary="$summary$(printf '  %-9s %5s s' "$1" "$(($(now) - $2))")
+"; }
 
 "$root/scripts/install_dependencies.sh"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build" -j "$jobs"
-cd "$build"
-ctest --output-on-failure -j "$jobs"
+
+for stage in $stages; do
+  start=$(now)
+  case $stage in
+    release)
+      echo "== stage release: build $build and run every test"
+      cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
+      cmake --build "$build" -j "$jobs"
+      (cd "$build" && ctest --output-on-failure -j "$jobs")
+      ;;
+    sanitize)
+      echo "== stage sanitize: AddressSanitizer + UndefinedBehaviorSanitizer build in $build/sanitize"
+      cmake -S "$root" -B "$build/sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWIMCONT_SANITIZE=ON \
+            -DSWIMCONT_BUILD_BENCH=OFF
+      cmake --build "$build/sanitize" -j "$jobs"
+      # Any report fails the test that triggered it (halt, non-zero exit); leaks included.
+      (cd "$build/sanitize" &&
+       ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
+       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+       ctest --output-on-failure -j "$jobs" -E '^(example\.|sdk_install$)')
+      ;;
+    fuzz)
+      echo "== stage fuzz: libFuzzer on the configuration loader, $fuzz_seconds s, in $build/fuzz"
+      cmake -S "$root" -B "$build/fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+            -DCMAKE_CXX_COMPILER=clang++ -DSWIMCONT_FUZZ=ON -DSWIMCONT_SANITIZE=ON -DSWIMCONT_BUILD_TESTS=OFF \
+            -DSWIMCONT_BUILD_BENCH=OFF
+      cmake --build "$build/fuzz" -j "$jobs" --target swimcont_config_fuzzer
+      mkdir -p "$build/fuzz/corpus"
+      (cd "$build/fuzz" &&
+       ./apps/swimcont_config_fuzzer -max_total_time="$fuzz_seconds" -max_len=4096 -timeout=10 \
+         -rss_limit_mb=2048 -print_final_stats=1 -dict="$root/apps/fuzz/config.dict" \
+         corpus "$root/apps/fuzz/corpus")
+      ;;
+    *)
+      echo "scripts/test.sh: unknown stage '$stage' (release, sanitize, fuzz)" >&2
+      exit 2
+      ;;
+  esac
+  stage_done "$stage" "$start"
+done
+
+echo "== all stages passed; time per stage:"
+printf '%s' "$summary"

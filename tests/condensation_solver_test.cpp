@@ -183,6 +183,33 @@ TEST(CondensationSolver, MatchesKluOnDuffingAtAFold) {
   expect_round_off(compare(at, jacobian), "Duffing at the fold omega = " + std::to_string(fold->point.p[0]));
 }
 
+// The whole continuation with either solver: the same folds, to the location tolerance.
+TEST(CondensationSolver, ContinuationFindsTheSameFoldsAsWithKlu) {
+  auto model = load("duffing");
+  Eigen::VectorXd p = with(*model, {{"c", 0.1}, {"b", 1.0}, {"A", 2.5}});
+  auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(40, 4, 0.5), OrbitSymmetry::half_period);
+  const Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
+  std::vector<std::vector<double>> folds;
+  for (const char* solver : {"klu", "condensation"}) {
+    ContinuationSettings s;
+    s.parameter = "omega";
+    s.lower = 0.5;
+    s.upper = 5.0;
+    s.ds = 0.05;
+    s.ds_max = 0.2;
+    s.linear_solver = solver;
+    ContinuationRun run(*model, p, s);
+    const Branch& b = run.trace(system, u);
+    folds.emplace_back();
+    for (const auto& sp : b.special_points)
+      if (sp.type == SpecialPointType::fold) folds.back().push_back(sp.point.p[model->frequency_parameter()]);
+  }
+  ASSERT_EQ(folds[0].size(), 2u);
+  ASSERT_EQ(folds[1].size(), folds[0].size());
+  // Each run locates to locate_tolerance (1e-8): the two may differ by twice that.
+  for (size_t i = 0; i < folds[0].size(); ++i) EXPECT_NEAR(folds[1][i], folds[0][i], 2e-8) << "fold " << i;
+}
+
 TEST(CondensationSolver, MatchesKluOnDuffingFullPeriod) {
   auto model = load("duffing");
   compare_at_orbit(*model, model->default_parameters(), OrbitSymmetry::none, 30, "Duffing full");

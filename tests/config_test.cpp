@@ -277,6 +277,18 @@ TEST(ModelConfig, LoadsModelWithParametersAndDefaults) {
   EXPECT_EQ(described["parameters"]["omega"], 1.5);
 }
 
+TEST(ModelConfig, OptionsAndParametersMayBeWrittenAsReals) {
+  // links: 3.0 and 2e0 pass validation as integers; the model must read them so too.
+  const ConfigSection root = validate_text("model:\n  plugin: duffing\n  parameters: {omega: 2e0, A: 1.6e1}\noutput: out\n");
+  const LoadedModel m = load_model(root.section("model"), std::nullopt, build_tree_loader());
+  EXPECT_EQ(m.parameters[m.model->parameter_index("omega")], 2.0);
+  EXPECT_EQ(m.parameters[m.model->parameter_index("A")], 16.0);
+  const ConfigSection nlink = validate_text("model:\n  plugin: nlink\n  options: {links: 4.0}\noutput: out\n");
+  EXPECT_EQ(load_model(nlink.section("model"), std::nullopt, build_tree_loader()).model->state_dimension(), 3);
+  EXPECT_EQ(integer_of(YAML::Load("3.0")), 3);
+  EXPECT_EQ(integer_of(YAML::Load("1e3")), 1000);
+}
+
 TEST(ModelConfig, UnknownParameterSuggestsTheName) {
   const ConfigError e = model_error_of("model:\n  plugin: duffing\n  parameters: {omgea: 1}\noutput: out\n");
   EXPECT_EQ(e.key_path(), "model.parameters.omgea");

@@ -253,7 +253,7 @@ TEST_F(ContinueRunTest, SigtermSavesACompleteBranchTableAndResumeFinishesTheRun)
   ASSERT_EQ(reference.status, 0) << reference.err;
 
   const fs::path out = dir_ / "interrupted";
-  const RunResult stopped = interrupt_after_first_branch(start({"continue", "case4.yaml"}), out, SIGTERM, 0.3);
+  const RunResult stopped = interrupt_after_first_branch(start({"continue", "case4.yaml"}), out, SIGTERM, 0.1);
   ASSERT_EQ(stopped.status, 128 + SIGTERM) << stopped.err;
   EXPECT_TRUE(contains(stopped.err, "--resume")) << "the message says how to go on:\n" << stopped.err;
   const auto manifest = read_json(out / "manifest.json");
@@ -312,7 +312,7 @@ TEST_F(ContinueRunTest, SigtermSavesACompleteBranchTableAndResumeFinishesTheRun)
 TEST_F(ContinueRunTest, KilledRunResumesFromItsLastSavedBranch) {
   write("case4.yaml", case4_slow("killed"));
   const fs::path out = dir_ / "killed";
-  const RunResult killed = interrupt_after_first_branch(start({"continue", "case4.yaml", "--quiet"}), out, SIGKILL, 0.2);
+  const RunResult killed = interrupt_after_first_branch(start({"continue", "case4.yaml", "--quiet"}), out, SIGKILL, 0.1);
   ASSERT_EQ(killed.status, 128 + SIGKILL);
   EXPECT_EQ(read_json(out / "manifest.json")["status"], "running");  // it had no chance to say more
   check_branch_table(out / "branches.csv");
@@ -347,6 +347,9 @@ TEST_F(ContinueRunTest, ResumeRefusesAnotherConfigurationAndForce) {
   const RunResult nothing = run({"continue", "case4.yaml", "--resume", "--output", "nowhere"});
   EXPECT_EQ(nothing.status, 2);
   EXPECT_TRUE(contains(nothing.err, "no run to resume")) << nothing.err;
+  const RunResult fresh = run({"continue", "case4.yaml"});  // without --resume: the folder is in the way
+  EXPECT_EQ(fresh.status, 2);
+  EXPECT_TRUE(contains(fresh.err, "exists and is not empty")) << fresh.err;
   EXPECT_EQ(read_json(out / "manifest.json")["status"], "interrupted");  // untouched by the refusals
 }
 

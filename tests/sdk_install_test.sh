@@ -22,6 +22,12 @@ for f in bin/swimcont lib/swimcont/plugins/swimcont_model_nlink.so lib/swimcont/
          include/swimcont/model_abi.h include/swimcont/model_sdk.hpp; do
   if [ ! -e "$prefix/$f" ]; then echo "FAIL: the install lacks $f"; exit 1; fi
 done
+# Test-only models (swimcont_add_model TEST_ONLY: failing on purpose, broken on purpose) stay out.
+for name in failing_oscillator wrong_abi no_table nan_oscillator; do
+  if [ -e "$prefix/lib/swimcont/plugins/swimcont_model_$name.so" ]; then
+    echo "FAIL: the test-only model $name was installed"; exit 1
+  fi
+done
 
 echo "== build tests/external_plugin against the installed SDK"
 cmake -S "$source/tests/external_plugin" -B "$work/external" -DCMAKE_PREFIX_PATH="$prefix" \
