@@ -19,7 +19,9 @@
 // The border row takes no part in the pivot search until step 3 (its updates are carried along).
 //
 // Cost: O(NTST (n ncol)^2 n ncol) flops per factorisation, no fill beyond the fixed dense
-// blocks, linear in NTST; the library overhead of a general sparse LU disappears.
+// blocks, linear in NTST; the library overhead of a general sparse LU disappears. Measured
+// against KLU and UMFPACK in docs/benchmarks.md. determinant_sign() is not provided (0).
+// Solves may follow one factorisation any number of times (the corrector, then the tangent).
 #pragma once
 
 #include "core/collocation.hpp"
