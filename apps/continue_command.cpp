@@ -201,9 +201,17 @@ double physical_memory_bytes() {
 // `unknowns` = states x NTST x NCOL doubles (twice that on the full period of a switched branch);
 // the Newton matrix has unknowns x (states x (NCOL + 1) + 1) nonzeros of 8 + 4 bytes, about
 // three times that with the LU factors.
+// mesh.max_ntst, by default 400 or ntst if that is larger.
+long long max_ntst_of(const ConfigSection& mesh) {
+  return mesh.given("max_ntst") ? mesh.integer("max_ntst") : std::max<long long>(400, mesh.integer("ntst"));
+}
+
 void check_memory(const ConfigSection& cont, const ConfigSection& mesh, const Model& model, bool full_period_possible) {
   const double states = model.state_dimension();
-  const double ntst = static_cast<double>(mesh.integer("ntst")), ncol = static_cast<double>(mesh.integer("ncol"));
+  // With NTST growth on, the points may come to hold the largest mesh.
+  const bool grows = mesh.real("tolerance") > 0 && mesh.integer("adapt_every") > 0 && max_ntst_of(mesh) > mesh.integer("ntst");
+  const char* mesh_key = grows ? "max_ntst" : "ntst";
+  const double ntst = static_cast<double>(grows ? max_ntst_of(mesh) : mesh.integer("ntst")), ncol = static_cast<double>(mesh.integer("ncol"));
   const double points = static_cast<double>(cont.integer("max_points"));
   const double unknowns = states * ntst * ncol * (full_period_possible ? 2.0 : 1.0);
   const double branch_bytes = points * 2.0 * (unknowns + 1.0) * 8.0;
@@ -213,12 +221,12 @@ void check_memory(const ConfigSection& cont, const ConfigSection& mesh, const Mo
   const std::string estimate =
       "this run could need about " + byte_text(needed) + " of memory: per branch " + short_number(points) +
       " points x 2 vectors (orbit, tangent) x " + short_number(unknowns) + " unknowns (" + short_number(states) +
-      " states x NTST " + short_number(ntst) + " x NCOL " + short_number(ncol) +
+      " states x " + (grows ? "max_ntst " : "NTST ") + short_number(ntst) + " x NCOL " + short_number(ncol) +
       (full_period_possible ? " x 2 for a full period" : "") + ") x 8 bytes = " + byte_text(branch_bytes) +
       ", and the Newton matrix with its LU factors, about " + byte_text(matrix_bytes) + "; this machine has " +
       byte_text(available);
   // The mesh is to blame when it cannot carry even a short branch (100 points); else the point count.
-  if (matrix_bytes + 100.0 * branch_bytes / points > available) mesh.fail("ntst", estimate + ": lower NTST");
+  if (matrix_bytes + 100.0 * branch_bytes / points > available) mesh.fail(mesh_key, estimate + (grows ? ": lower max_ntst" : ": lower NTST"));
   cont.fail("max_points", estimate + ": lower max_points (or NTST)");
 }
 
@@ -291,6 +299,10 @@ ContinuePlan read_plan(const PreparedRun& run) {
       cont.fail("user_points", short_number(v) + " is outside the range [" + short_number(settings.lower) + ", " +
                                    short_number(settings.upper) + "]: no branch can reach it");
   settings.adapt_mesh_every = static_cast<int>(mesh.integer("adapt_every"));
+  settings.mesh_tolerance = mesh.real("tolerance");
+  if (max_ntst_of(mesh) < mesh.integer("ntst"))
+    mesh.fail("max_ntst", "is " + std::to_string(max_ntst_of(mesh)) + ", below ntst = " +
+                              std::to_string(mesh.integer("ntst")) + ": it must be at least ntst");
   settings.linear_solver = cont.string("linear_solver");
   const std::string direction = cont.string("direction");
   plan.trace_up = direction != "down";
@@ -308,6 +320,8 @@ ContinuePlan read_plan(const PreparedRun& run) {
   check_memory(cont, mesh, model, plan.switch_pitchforks && model.symmetry_sign().has_value());
   if (cont.integer("max_points") > INT_MAX) cont.fail("max_points", "must be at most " + std::to_string(INT_MAX));
   if (mesh.integer("ntst") > INT_MAX) mesh.fail("ntst", "must be at most " + std::to_string(INT_MAX));
+  if (max_ntst_of(mesh) > INT_MAX / 2) mesh.fail("max_ntst", "must be at most " + std::to_string(INT_MAX / 2));
+  settings.max_ntst = static_cast<int>(max_ntst_of(mesh));
   settings.max_points = static_cast<int>(cont.integer("max_points"));
   settings.interrupt = interrupt_flag();
   return plan;
@@ -911,6 +925,20 @@ class ContinueRunner {
     return ContinuationRun(model_, parameters, settings, [this](const StepReport& r) { printer_(r); });
   }
 
+  // The pitchforks of the symmetric branches recorded so far, where asymmetric branches end.
+  void add_known_pitchforks(ContinuationRun& run) const {
+    for (int label : record_.symmetric_pitchforks()) {
+      const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
+      SpecialPoint sp;
+      sp.label = label;
+      sp.type = SpecialPointType::pitchfork;
+      sp.point.system = at.system;
+      sp.point.u = at.u;
+      sp.point.p = at.parameters;
+      run.add_known_pitchfork(sp);
+    }
+  }
+
   // The start orbit of a resumed run: the first point of a branch traced from the start.
   StartOrbit start_from_record() {
     for (const char* origin : {"up", "down"})
@@ -950,6 +978,7 @@ class ContinueRunner {
     spdlog::info("resuming branch {} from label {} ({} = {}, {})", id, label, plan_.settings.parameter,
                  short_number(from.parameters[plan_.free]), direction > 0 ? "increasing" : "decreasing");
     ContinuationRun run = make_run(from.parameters, remaining);
+    add_known_pitchforks(run);
     const int offset = record_.next_label - 2;  // the run's label 1 is the resumed point itself, dropped
     printer_.set_job({{1, id}}, offset);
     run.trace(from.system, from.u, direction);
@@ -978,6 +1007,7 @@ class ContinueRunner {
     sp.point.p = at.parameters;
 
     ContinuationRun run = make_run(run_.model.parameters);
+    add_known_pitchforks(run);
     run.branches() = record_.placeholders(run_.model.parameters, plan_.free);
     const size_t before = run.branches().size();
     const int offset = record_.next_label - 1;
@@ -1221,9 +1251,18 @@ std::shared_ptr<const OptionTable> continue_section_table() {
                   .with_default("50")
                   .at_least(2));
     mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default("4").at_least(2).at_most(7));
-    mesh->add(integer_option("adapt_every", "steps between mesh adaptations (error equidistribution); 0: never")
+    mesh->add(integer_option("adapt_every", "steps between mesh checks: NTST grows or the mesh is redistributed "
+                                            "(error equidistribution) when the error estimate asks; 0: never")
                   .with_default("3")
                   .at_least(0));
+    mesh->add(real_option("tolerance", "estimated error of the orbit, relative to max(1, max |z|), above which "
+                                       "NTST grows (AUTO-07p's estimate); 0: NTST stays fixed")
+                  .with_default("1e-7")
+                  .at_least(0));
+    mesh->add(integer_option("max_ntst", "the largest NTST the growth may reach (on the half period for "
+                                         "symmetric orbits, twice that on full-period branches)")
+                  .default_described("400, or ntst if larger")
+                  .at_least(2));
 
     auto step = std::make_shared<OptionTable>("step", "pseudo-arclength step size control");
     step->add(real_option("initial", "first step").with_default("0.02").greater_than(0));

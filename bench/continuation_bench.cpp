@@ -201,6 +201,11 @@ DiagramRun case4_diagram(const Model& model, const StartOrbit& start, const std:
   // knows the branches traced before (the app passes them as placeholders), so a pitchfork
   // where earlier asymmetric branches already ended is not switched at again.
   std::vector<Branch> traced;
+  for (auto& run : runs)
+    for (const auto& other : runs)
+      if (other != run)
+        for (const auto& sp : other->branches().front().special_points)
+          if (sp.type == SpecialPointType::pitchfork) run->add_known_pitchfork(sp);
   for (size_t r = 0; r < runs.size(); ++r) {
     recorder.set_run(static_cast<int>(r));
     const std::vector<SpecialPoint> specials = runs[r]->branches().front().special_points;

@@ -35,20 +35,37 @@ double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u) {
   return std::sqrt(w.dot(u.cwiseProduct(u)) / system.mesh().span());
 }
 
-double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u) {
-  const auto& sign = system.model().symmetry_sign();
-  if (!sign) return std::numeric_limits<double>::infinity();
-  if (system.symmetry() == OrbitSymmetry::half_period) return 0.0;
-  double scale = 0.0, gap = 0.0;
-  const int samples = 4 * system.mesh().ntst();
+namespace {
+
+// z(s + 1/2) - S z(s) at `samples` times s in [0, 1/2), stacked, and max |z| over them: zero
+// on the symmetric set; the samples change direction where a full-period branch crosses that
+// set (at a pitchfork of the symmetric branch, methods.md 4).
+struct SymmetryGap {
+  Eigen::VectorXd gap;
+  double scale = 0.0;
+};
+
+SymmetryGap symmetry_gap(const CollocationSystem& system, const Eigen::VectorXd& u, int samples) {
+  const Eigen::VectorXd& sign = *system.model().symmetry_sign();
+  const int n = system.state_dimension();
+  SymmetryGap out;
+  out.gap.resize(static_cast<Eigen::Index>(samples) * n);
   for (int k = 0; k < samples; ++k) {
     const double s = 0.5 * k / samples;
     const Eigen::VectorXd z = system.evaluate(u, s);
-    const Eigen::VectorXd z_half = system.evaluate(u, s + 0.5);
-    scale = std::max(scale, z.cwiseAbs().maxCoeff());
-    gap = std::max(gap, (z_half - sign->cwiseProduct(z)).cwiseAbs().maxCoeff());
+    out.gap.segment(k * n, n) = system.evaluate(u, s + 0.5) - sign.cwiseProduct(z);
+    out.scale = std::max(out.scale, z.cwiseAbs().maxCoeff());
   }
-  return gap / std::max(scale, 1e-300);
+  return out;
+}
+
+}  // namespace
+
+double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u) {
+  if (!system.model().symmetry_sign()) return std::numeric_limits<double>::infinity();
+  if (system.symmetry() == OrbitSymmetry::half_period) return 0.0;
+  const SymmetryGap g = symmetry_gap(system, u, 4 * system.mesh().ntst());
+  return g.gap.cwiseAbs().maxCoeff() / std::max(g.scale, 1e-300);
 }
 
 namespace {
@@ -73,12 +90,43 @@ bool sign_change(double a, double b) {
   return std::isfinite(a) && std::isfinite(b) && a != 0.0 && b != 0.0 && (a < 0) != (b < 0);
 }
 
+// What kind of special point a sign change of each test announces.
+struct Detection {
+  SpecialPointType type;
+  std::string observable;
+  int index = -1;  // into zeros / extrema
+  enum Test { fold, branch, doubling, torus, zero, extremum } test;
+};
+
+double test_value(const TestValues& t, const Detection& d) {
+  switch (d.test) {
+    case Detection::fold: return t.fold;
+    case Detection::branch: return t.branch;
+    case Detection::doubling: return t.doubling;
+    case Detection::torus: return t.pair_distance;
+    case Detection::zero: return t.zeros[d.index];
+    case Detection::extremum: return t.extrema[d.index];
+  }
+  return kNaN;
+}
+
+// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
+CollocationMesh doubled_mesh(const CollocationMesh& half) {
+  std::vector<double> points = half.points();
+  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
+  return CollocationMesh(points, half.ncol());
+}
+
 // A point on the branch in continuation coordinates, with what is needed to test and store it.
 struct Node {
   BranchPoint point;
   TestValues tests;
   double lambda = 0.0;
+  Eigen::VectorXd symmetry_gap;  // full-period branch of a symmetric model: symmetry_gap samples
 };
+
+// Samples of the symmetry gap a node keeps: enough to see the direction of the asymmetric part.
+constexpr int kGapSamples = 64;
 
 }  // namespace
 
@@ -101,6 +149,8 @@ struct ContinuationRun::Impl {
   bool linearised = false;
   Eigen::VectorXd linearised_u, linearised_border;
   double linearised_lambda = 0.0;
+  // Pitchforks located on the symmetric branches traced so far: where asymmetric branches end.
+  std::vector<SpecialPoint> symmetric_pitchforks;
 
   Impl(const Model& m, const ContinuationSettings& s, int index, Eigen::VectorXd p)
       : model(m), settings(s), k(index), base(std::move(p)) {}
@@ -237,10 +287,10 @@ struct ContinuationRun::Impl {
     return true;
   }
 
-  // Multipliers, measures and stability of a converged orbit. The period map's Jacobian comes
-  // from condensing the Jacobian the corrector last assembled when that was at this point
+  // Multipliers and stability of a converged orbit. The period map's Jacobian comes from
+  // condensing the Jacobian the corrector last assembled when that was at this point
   // (methods.md 2: no model evaluation), else from a new linearisation.
-  void complete(BranchPoint& point) const {
+  void compute_multipliers(BranchPoint& point) const {
     const bool assembled_here = system->mesh().ntst() >= 2 && linearised_at(point.u, point.p[k]);
     const Eigen::MatrixXd map =
         assembled_here ? system->period_map_jacobian(jacobian) : system->period_map_jacobian(point.u, point.p);
@@ -251,12 +301,14 @@ struct ContinuationRun::Impl {
       point.multipliers = floquet_multipliers(map);
       point.half_map_eigenvalues.resize(0);
     }
-    point.measures = measure_orbit(*system, point.u, point.p);
     point.stable = point.multipliers.stable(settings.stability_tolerance);
   }
 
+  // A point of the branch: everything about it (only == nullptr), or, for the trial points of a
+  // location, what the one test being located needs (multipliers for the bifurcation tests,
+  // measures for a zero, the two displaced orbits for an extremum).
   Node make_node(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& tangent, int iterations,
-                 double step) {
+                 double step, const Detection* only = nullptr) {
     Node node;
     node.lambda = lambda;
     node.point.system = system;
@@ -265,60 +317,152 @@ struct ContinuationRun::Impl {
     node.point.tangent = tangent;
     node.point.newton_iterations = iterations;
     node.point.step = step;
-    complete(node.point);
-    node.tests = evaluate_tests(node.point);
+    const bool bifurcation_test = only && (only->test == Detection::branch || only->test == Detection::doubling ||
+                                           only->test == Detection::torus);
+    if (!only || bifurcation_test) compute_multipliers(node.point);
+    if (!only || only->test == Detection::zero) node.point.measures = measure_orbit(*system, u, node.point.p);
+    node.tests = evaluate_tests(node.point, only);
+    if (!only && system->symmetry() == OrbitSymmetry::none && model.symmetry_sign())
+      node.symmetry_gap = symmetry_gap(*system, u, kGapSamples).gap;
     return node;
   }
 
-  TestValues evaluate_tests(const BranchPoint& point) const {
+  // Moves a converged node onto another discretisation of its orbit: interpolated onto the new
+  // mesh, re-solved at the same parameter, its tangent carried over and renewed. On failure the
+  // node and the system are left as they were.
+  bool move_node(std::shared_ptr<const CollocationSystem> target, Node& node) {
+    auto old_system = system;
+    const int n_old = N;
+    Eigen::VectorXd uu = old_system->transfer(node.point.u, *target);
+    const Eigen::VectorXd tu = old_system->transfer(node.point.tangent.head(n_old), *target);
+    use(target);
+    Eigen::VectorXd t(N + 1);
+    t << tu, node.point.tangent[n_old];
+    double ll = node.lambda;
+    Eigen::VectorXd natural = Eigen::VectorXd::Zero(N + 1);
+    natural[N] = 1.0;
+    Eigen::VectorXd renewed;
+    if (correct(uu, ll, natural, ll) >= 0 && tangent(uu, ll, t, renewed)) {
+      node = make_node(uu, ll, renewed, node.point.newton_iterations, node.point.step);
+      return true;
+    }
+    use(old_system);
+    return false;
+  }
+
+  // The NTST the mesh of orbit u should have, or 0 when the mesh is fine as it is. The error
+  // estimate (estimate_mesh_error) above the tolerance: the NTST whose equidistributed mesh
+  // meets it, the local error being O(h^(NCOL+1)), with a margin; else the same NTST when the
+  // intervals' errors are uneven (redistribution).
+  int mesh_intervals_needed(const Eigen::VectorXd& u) const {
+    const CollocationMesh& mesh = system->mesh();
+    const MeshErrorEstimate estimate = estimate_mesh_error(*system, u);
+    const int limit = settings.max_ntst * (system->symmetry() == OrbitSymmetry::half_period ? 1 : 2);
+    const double tolerance = settings.mesh_tolerance;
+    if (tolerance > 0 && estimate.relative_error > tolerance && mesh.ntst() < limit) {
+      const double factor =
+          1.2 * std::pow(estimate.relative_error / (estimate.nonuniformity * tolerance), 1.0 / (mesh.ncol() + 1));
+      if (factor > 1.0) return std::min(limit, static_cast<int>(std::ceil(factor * mesh.ntst())));
+    }
+    constexpr double kUneven = 1.5;  // the largest interval error over the equidistributed one
+    return estimate.nonuniformity > kUneven ? mesh.ntst() : 0;
+  }
+
+  // An asymmetric branch whose step a -> b crosses the symmetric set (the symmetry gap changes
+  // direction) next to a pitchfork already located on a symmetric branch ends on that
+  // pitchfork's orbit, exact on the doubled mesh of its half period (methods.md 4). Locating the
+  // crossing anew would be Newton at a singular point, where the two branches meet. On success
+  // a is moved onto that mesh (so that the step's zeros can still be located between a and the
+  // end) and `end` holds the pitchfork's orbit, its bifurcation and extremum tests blank: its
+  // tangent is not defined.
+  bool end_at_known_pitchfork(Node& a, const Node& b, Node& end) {
+    if (a.symmetry_gap.size() == 0 || b.symmetry_gap.size() != a.symmetry_gap.size()) return false;
+    const double gap_aa = a.symmetry_gap.squaredNorm(), gap_ab = a.symmetry_gap.dot(b.symmetry_gap);
+    if (!(gap_ab < 0.0)) return false;
+    // The chord's point where the gap, projected on a's, vanishes: the pitchfork to O(step^2).
+    const double f = gap_aa / (gap_aa - gap_ab);
+    Eigen::VectorXd chord(N + 1);
+    chord << b.point.u - a.point.u, b.lambda - a.lambda;
+    Eigen::VectorXd crossing(N + 1);
+    crossing << a.point.u + f * chord.head(N), a.lambda + f * chord[N];
+    for (const SpecialPoint& pitchfork : symmetric_pitchforks) {
+      const CollocationSystem& half = *pitchfork.point.system;
+      Eigen::VectorXd offset(N + 1);
+      offset << half.transfer(pitchfork.point.u, *system) - crossing.head(N), pitchfork.point.p[k] - crossing[N];
+      if (norm(offset) > 0.25 * norm(chord)) continue;
+      auto full = std::make_shared<CollocationSystem>(model, doubled_mesh(half.mesh()), OrbitSymmetry::none);
+      if (!move_node(full, a)) return false;
+      const Eigen::VectorXd u = half.transfer(pitchfork.point.u, *full);
+      const double lambda = pitchfork.point.p[k];
+      Eigen::VectorXd difference(N + 1);
+      difference << u - a.point.u, lambda - a.lambda;
+      end = make_node(u, lambda, a.point.tangent, 0, weighted(a.point.tangent).dot(difference));
+      end.tests.fold = end.tests.branch = end.tests.doubling = end.tests.pair_distance = kNaN;
+      end.tests.extrema.assign(end.tests.extrema.size(), kNaN);
+      for (double& zero : end.tests.zeros)
+        if (std::abs(zero) <= 1e-9 * (1.0 + std::abs(end.point.measures.get("period")))) zero = kNaN;
+      return true;
+    }
+    return false;
+  }
+
+  // The test functions at a point (methods.md 5); with `only`, just that one (the others NaN).
+  TestValues evaluate_tests(const BranchPoint& point, const Detection* only = nullptr) const {
+    auto wanted = [&](Detection::Test test) { return !only || only->test == test; };
     TestValues t;
     t.fold = point.tangent[N];
     const bool half = system->symmetry() == OrbitSymmetry::half_period;
-    const Eigen::VectorXcd mu = half ? point.half_map_eigenvalues : point.multipliers.values;
-    std::complex<double> plus(1.0), minus(1.0);
-    double nearest = std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < mu.size(); ++i) {
-      plus *= 1.0 + mu[i];
-      minus *= 1.0 - mu[i];
-      if (std::abs(mu[i].imag()) > 1e-9 * std::max(1.0, std::abs(mu[i])) && mu[i].imag() > 0) {
-        const double dist = std::abs(mu[i]) - 1.0;
-        if (dist > 0) ++t.unstable_pairs;
-        if (std::abs(dist) < std::abs(nearest)) {
-          nearest = dist;
-          t.pair_angle = std::arg(mu[i]);
+    if (wanted(Detection::branch) || wanted(Detection::doubling) || wanted(Detection::torus)) {
+      const Eigen::VectorXcd mu = half ? point.half_map_eigenvalues : point.multipliers.values;
+      std::complex<double> plus(1.0), minus(1.0);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (Eigen::Index i = 0; i < mu.size(); ++i) {
+        plus *= 1.0 + mu[i];
+        minus *= 1.0 - mu[i];
+        if (std::abs(mu[i].imag()) > 1e-9 * std::max(1.0, std::abs(mu[i])) && mu[i].imag() > 0) {
+          const double dist = std::abs(mu[i]) - 1.0;
+          if (dist > 0) ++t.unstable_pairs;
+          if (std::abs(dist) < std::abs(nearest)) {
+            nearest = dist;
+            t.pair_angle = std::arg(mu[i]);
+          }
         }
       }
+      t.pair_distance = std::isfinite(nearest) ? nearest : kNaN;
+      if (half) {
+        t.branch = plus.real();
+      } else {
+        t.branch = minus.real();
+        t.doubling = plus.real();
+      }
     }
-    t.pair_distance = std::isfinite(nearest) ? nearest : kNaN;
-    if (half) {
-      t.branch = plus.real();
-    } else {
-      t.branch = minus.real();
-      t.doubling = plus.real();
-    }
-    for (const auto& name : settings.zero_observables)
-      t.zeros.push_back(point.measures.has(name) ? point.measures.get(name) : kNaN);
+    t.zeros.assign(settings.zero_observables.size(), kNaN);
+    if (wanted(Detection::zero))
+      for (size_t i = 0; i < settings.zero_observables.size(); ++i)
+        if (point.measures.has(settings.zero_observables[i])) t.zeros[i] = point.measures.get(settings.zero_observables[i]);
     // d(observable)/d(arclength) along the tangent, by central differences in the tangent
     // direction: O(eps^2) error, round-off / eps noise. The two orbits measured serve every
     // observable at once.
-    bool any_extremum = false;
-    for (const auto& name : settings.extremum_observables) any_extremum = any_extremum || point.measures.has(name);
-    if (any_extremum) {
+    t.extrema.assign(settings.extremum_observables.size(), kNaN);
+    if (wanted(Detection::extremum) && !settings.extremum_observables.empty()) {
       const double eps = 1e-3;
       const OrbitMeasures ahead = measures_along_tangent(point, eps), behind = measures_along_tangent(point, -eps);
-      for (const auto& name : settings.extremum_observables)
-        t.extrema.push_back(point.measures.has(name) ? (ahead.get(name) - behind.get(name)) / (2.0 * eps) : kNaN);
-    } else {
-      t.extrema.assign(settings.extremum_observables.size(), kNaN);
+      for (size_t i = 0; i < settings.extremum_observables.size(); ++i) {
+        const std::string& name = settings.extremum_observables[i];
+        if (ahead.has(name)) t.extrema[i] = (ahead.get(name) - behind.get(name)) / (2.0 * eps);
+      }
     }
     return t;
   }
 
-  // Measures (without amplitudes) of the orbit displaced by h along the point's tangent.
+  // Measures of the orbit displaced by h along the point's tangent (amplitudes only when an
+  // extremum of one is tracked: they cost a search for the extrema of the polynomial).
   OrbitMeasures measures_along_tangent(const BranchPoint& point, double h) const {
     const Eigen::VectorXd& t = point.tangent;
     const Eigen::VectorXd u = point.u + h * t.head(N);
-    return measure_orbit(*system, u, params(point.p[k] + h * t[N]), false);
+    bool amplitudes = false;
+    for (const auto& name : settings.extremum_observables) amplitudes = amplitudes || name.starts_with("amplitude_");
+    return measure_orbit(*system, u, params(point.p[k] + h * t[N]), amplitudes);
   }
 };
 
@@ -338,26 +482,6 @@ bool ContinuationRun::interrupted() const { return settings_.interrupt && settin
 
 namespace {
 
-// What kind of special point a sign change of each test announces.
-struct Detection {
-  SpecialPointType type;
-  std::string observable;
-  int index = -1;  // into zeros / extrema
-  enum Test { fold, branch, doubling, torus, zero, extremum } test;
-};
-
-double test_value(const TestValues& t, const Detection& d) {
-  switch (d.test) {
-    case Detection::fold: return t.fold;
-    case Detection::branch: return t.branch;
-    case Detection::doubling: return t.doubling;
-    case Detection::torus: return t.pair_distance;
-    case Detection::zero: return t.zeros[d.index];
-    case Detection::extremum: return t.extrema[d.index];
-  }
-  return kNaN;
-}
-
 }  // namespace
 
 // Traces one branch. `start_tangent` set means the start is a branch point (no correction there,
@@ -366,7 +490,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
                          const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent,
                          int& next_label, const StepCallback& callback, const std::atomic<bool>* interrupt,
                          double first_step) {
-  const int N = impl.N;
+  int N = impl.N;  // unknowns of the current mesh (NTST may grow)
   Eigen::VectorXd u = u0;
   double lambda = lambda0;
   impl.set_scale(lambda);
@@ -467,7 +591,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       failures = 0;
       Eigen::VectorXd t;
       if (!impl.tangent(uu, ll, a.point.tangent, t)) break;
-      Node trial = impl.make_node(uu, ll, t, its, sigma);
+      Node trial = impl.make_node(uu, ll, t, its, sigma, &det);
       const double value = test_value(trial.tests, det);
       if (!std::isfinite(value)) break;
       if (std::abs(value) < best) {
@@ -494,6 +618,9 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       if (std::abs(lambda_hi - lambda_lo) < settings.locate_tolerance && hi - lo < 1e-2 * sigma_b) break;
       if ((hi - lo) * impl.parameter_scale(ll) < 1e-3 * settings.locate_tolerance) break;
     }
+    // The trials computed only the located test; the point kept gets everything.
+    if (found)
+      out = impl.make_node(out.point.u, out.lambda, out.point.tangent, out.point.newton_iterations, out.point.step);
     return found;
   };
 
@@ -537,9 +664,16 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
 
     Node current = impl.make_node(next_u, next_lambda, next_tangent, its, ds);
 
-    // Range end: finish exactly on the bound.
+    // The end of an asymmetric branch on a known pitchfork, or a range end, exactly.
     bool at_end = false;
-    if (!in_range(current.lambda)) {
+    Node pitchfork_end;
+    if (!skip_detection && impl.end_at_known_pitchfork(previous, current, pitchfork_end)) {
+      N = impl.N;  // the end's mesh
+      current = std::move(pitchfork_end);
+      at_end = true;
+      branch.stop_reason = "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
+                           std::to_string(current.lambda) + ")";
+    } else if (!in_range(current.lambda)) {
       const double bound = current.lambda > settings.upper ? settings.upper : settings.lower;
       Node end;
       if (solve_at(previous, current, bound, end)) current = end;
@@ -683,27 +817,19 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
     tangent = current.point.tangent;
     previous = std::move(current);
 
-    // Mesh adaptation: equidistribute the error estimate, keep NTST, re-solve the point.
+    // The mesh: NTST grows where the estimated error exceeds the tolerance, an uneven mesh is
+    // redistributed; the point is re-solved on the new mesh (else the old one is kept).
     if (settings.adapt_mesh_every > 0 && ++accepted_since_adapt >= settings.adapt_mesh_every) {
       accepted_since_adapt = 0;
-      auto old_system = impl.system;
-      auto adapted = std::make_shared<CollocationSystem>(
-          impl.model, adapt_mesh(*old_system, previous.point.u, old_system->mesh().ntst()), old_system->symmetry());
-      Eigen::VectorXd uu = old_system->transfer(previous.point.u, *adapted);
-      Eigen::VectorXd tu = old_system->transfer(tangent.head(N), *adapted);
-      impl.use(adapted);
-      const int M = impl.N;
-      Eigen::VectorXd t(M + 1);
-      t << tu, tangent[N];
-      double ll = previous.lambda;
-      Eigen::VectorXd natural = Eigen::VectorXd::Zero(M + 1);
-      natural[M] = 1.0;
-      Eigen::VectorXd new_tangent;
-      if (impl.correct(uu, ll, natural, ll) >= 0 && impl.tangent(uu, ll, t, new_tangent)) {
-        previous = impl.make_node(uu, ll, new_tangent, previous.point.newton_iterations, previous.point.step);
-        tangent = new_tangent;
-      } else {
-        impl.use(old_system);  // keep the old mesh when the new one does not converge
+      const int ntst = impl.mesh_intervals_needed(previous.point.u);
+      if (ntst > 0) {
+        auto adapted = std::make_shared<CollocationSystem>(impl.model, adapt_mesh(*impl.system, previous.point.u, ntst),
+                                                           impl.system->symmetry());
+        previous.point.tangent = tangent;
+        if (impl.move_node(adapted, previous)) {
+          tangent = previous.point.tangent;
+          N = impl.N;
+        }
       }
     }
     if (step + 1 >= settings.max_points) branch.stop_reason = "reached the maximum number of points";
@@ -756,20 +882,18 @@ Branch& ContinuationRun::trace(std::shared_ptr<const CollocationSystem> system, 
   impl_->use(std::move(system));
   trace_branch_or_stop(*impl_, settings, branch, u0, parameters_[free_index_], nullptr, next_label_, callback_,
                        settings_.interrupt, 0.0);
+  if (branch.symmetry == OrbitSymmetry::half_period)
+    for (const SpecialPoint& sp : branch.special_points)
+      if (sp.type == SpecialPointType::pitchfork) add_known_pitchfork(sp);
   branches_.push_back(std::move(branch));
   return branches_.back();
 }
 
-namespace {
-
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
-CollocationMesh doubled_mesh(const CollocationMesh& half) {
-  std::vector<double> points = half.points();
-  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
-  return CollocationMesh(points, half.ncol());
+void ContinuationRun::add_known_pitchfork(const SpecialPoint& pitchfork) {
+  if (!pitchfork.point.system || pitchfork.point.system->symmetry() != OrbitSymmetry::half_period)
+    throw Error("a known pitchfork must lie on a symmetric (half-period) branch");
+  impl_->symmetric_pitchforks.push_back(pitchfork);
 }
-
-}  // namespace
 
 std::vector<int> ContinuationRun::switch_at(const SpecialPoint& pitchfork) {
   if (pitchfork.type != SpecialPointType::pitchfork || !pitchfork.point.system ||

@@ -44,8 +44,13 @@ struct ContinuationSettings {
   std::vector<std::string> zero_observables;      // e.g. d, delta_theta
   std::vector<std::string> extremum_observables;  // e.g. d, V_bar
   std::vector<double> user_points;                // parameter values sampled exactly
-  // Mesh.
-  int adapt_mesh_every = 0;  // accepted steps between mesh adaptations; 0: never
+  // Mesh: every adapt_mesh_every accepted steps (0: never) the mesh error is estimated; above
+  // mesh_tolerance (relative to max |z|; 0: NTST fixed) NTST grows, up to max_ntst (per half
+  // period on symmetric branches, twice that on full-period ones), else an uneven mesh is
+  // redistributed (equidistribution of the estimate, as AUTO-07p does).
+  int adapt_mesh_every = 0;
+  double mesh_tolerance = 1e-7;
+  int max_ntst = 400;
   // Linear algebra.
   std::string linear_solver = "condensation";  // or "klu", "umfpack" (docs/benchmarks.md)
   // Branch switching: the size of the first step onto a new branch.
@@ -81,6 +86,10 @@ class ContinuationRun {
   // Traces the two full-period branches born at a symmetry-breaking pitchfork of a symmetric
   // branch (methods.md 4); returns their ids (none when an earlier branch already covers it).
   std::vector<int> switch_at(const SpecialPoint& pitchfork);
+  // A pitchfork of a symmetric branch traced by another run (the run learns those it traces
+  // itself): asymmetric branches that reach it end there, on its orbit, without locating it
+  // again (methods.md 4). Needs the point's system, u and parameters.
+  void add_known_pitchfork(const SpecialPoint& pitchfork);
 
   const std::vector<Branch>& branches() const { return branches_; }
   std::vector<Branch>& branches() { return branches_; }

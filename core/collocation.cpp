@@ -432,11 +432,10 @@ std::vector<double> CollocationSystem::node_times() const {
   return times;
 }
 
-CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorXd& u, int ntst) {
+MeshErrorEstimate estimate_mesh_error(const CollocationSystem& system, const Eigen::VectorXd& u) {
   const CollocationMesh& mesh = system.mesh();
   const int old_ntst = mesh.ntst(), ncol = mesh.ncol(), n = system.state_dimension();
-  if (ntst < 1) throw Error("adapt_mesh: NTST must be at least 1");
-  if (u.size() != system.size()) throw Error("adapt_mesh: u has the wrong length");
+  if (u.size() != system.size()) throw Error("estimate_mesh_error: u has the wrong length");
   // d^ncol/dsigma^ncol of the Lagrange polynomial of node l: ncol! / prod_{m != l} (x_l - x_m).
   const Eigen::VectorXd& x = mesh.nodes();
   Eigen::VectorXd coefficient(ncol + 1);
@@ -477,13 +476,40 @@ CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorX
   // is already non-uniform the raw estimate is noisy; without the smoothing, repeated
   // adaptation drifts to worse meshes (measured on strongly forced Duffing orbits: one
   // smoothing pass keeps the error after 1..8 passes at 5-10x below the uniform mesh's).
-  Eigen::VectorXd raw(old_ntst), density(old_ntst);
+  MeshErrorEstimate out;
+  Eigen::VectorXd raw(old_ntst), &density = out.density;
+  density.resize(old_ntst);
+  out.interval_error.resize(old_ntst);
   auto wrap = [&](int j) { return (j + old_ntst) % old_ntst; };
   for (int j = 0; j < old_ntst; ++j) raw[j] = 0.5 * (jump[wrap(j - 1)] + jump[j]);
   for (int j = 0; j < old_ntst; ++j) {
     const double smoothed = 0.25 * raw[wrap(j - 1)] + 0.5 * raw[j] + 0.25 * raw[wrap(j + 1)];
     density[j] = std::pow(smoothed, 1.0 / (ncol + 1));
+    out.interval_error[j] = smoothed * std::pow(mesh.width(j), ncol + 1);
   }
+  // The interpolation error constant of NCOL Gauss nodes: max |prod (sigma - c_i)| / (NCOL+1)!
+  // = NCOL!^2 / ((2 NCOL)! (NCOL+1)!) (shifted Legendre polynomial).
+  double constant = 1.0;
+  for (int k = 1; k <= ncol; ++k) constant *= static_cast<double>(k) / ((ncol + k) * (k + 1.0));
+  double scale = 0.0;
+  for (int j = 0; j < old_ntst; ++j) scale = std::max(scale, u.segment(n * j * ncol, n).cwiseAbs().maxCoeff());
+  out.error = constant * out.interval_error.maxCoeff();
+  out.relative_error = out.error / std::max(scale, 1.0);
+  // On a mesh that equidistributes the estimate every h_j density_j equals (integral of the
+  // density) / NTST: the ratio of the largest interval's error to that mesh's.
+  double integral = 0.0;
+  for (int j = 0; j < old_ntst; ++j) integral += density[j] * mesh.width(j);
+  const double equidistributed = std::pow(integral / old_ntst, ncol + 1);
+  out.nonuniformity = equidistributed > 0.0 ? out.interval_error.maxCoeff() / equidistributed : 1.0;
+  return out;
+}
+
+CollocationMesh adapt_mesh(const CollocationSystem& system, const Eigen::VectorXd& u, int ntst) {
+  if (ntst < 1) throw Error("adapt_mesh: NTST must be at least 1");
+  if (u.size() != system.size()) throw Error("adapt_mesh: u has the wrong length");
+  const CollocationMesh& mesh = system.mesh();
+  const int old_ntst = mesh.ntst(), ncol = mesh.ncol();
+  const Eigen::VectorXd density = estimate_mesh_error(system, u).density;
   const double span = mesh.span();
   double mean = 0.0;
   for (int j = 0; j < old_ntst; ++j) mean += density[j] * mesh.width(j);

@@ -138,6 +138,19 @@ class CollocationSystem {
   mutable Eigen::MatrixXd fz_work_, fp_work_;
 };
 
+// AUTO-07p's error estimate of the solution u of `system` (see adapt_mesh), per mesh interval.
+struct MeshErrorEstimate {
+  Eigen::VectorXd density;         // |z^(NCOL+1)|^(1/(NCOL+1)), smoothed, per interval
+  Eigen::VectorXd interval_error;  // h_j^(NCOL+1) |z^(NCOL+1)|: the local error's size on interval j
+  // The error of the orbit, max over s of |z(s) - z_exact(s)|, estimated as max interval_error
+  // times the interpolation constant of the Gauss nodes (NCOL!^2 / ((2 NCOL)! (NCOL+1)!)):
+  // within a factor 5 of the true error on the swimmer's orbits (tests/swimmer_orbit_test).
+  double error = 0.0;
+  double relative_error = 0.0;     // error / max(1, max |z|)
+  double nonuniformity = 1.0;      // max interval_error / that of the mesh equidistributing it (>= 1)
+};
+MeshErrorEstimate estimate_mesh_error(const CollocationSystem& system, const Eigen::VectorXd& u);
+
 // A new mesh of ntst intervals on the same span that equidistributes AUTO-07p's error
 // estimate for the solution u of `system`: the NCOL-th derivative of the piecewise polynomial
 // is constant per interval, its jumps across mesh points estimate the (NCOL + 1)-th derivative

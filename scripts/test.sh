@@ -17,7 +17,7 @@
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SWIMCONT_BUILD_DIR:-$root/build}
-stages=${SWIMCONT_TEST_STAGES:-release}
+stages=${SWIMCONT_TEST_STAGES:-release sanitize fuzz}
 fuzz_seconds=${SWIMCONT_FUZZ_SECONDS:-60}
 jobs=$(nproc 2>/dev/null || echo 2)
 summary=""

@@ -101,8 +101,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "case.yaml:8:16: key 'continue.mesh.ntst'", "this run could need about"},
         BadInput{"HugePointCount", "continue:\n  parameter: omega\n  range: [1, 3]\n  max_points: 1000000000000\n",
                  "case.yaml:8:15: key 'continue.max_points'",
-                 "per branch 1e+12 points x 2 vectors (orbit, tangent) x 800 unknowns (2 states x NTST 50 x NCOL 4 x 2 "
-                 "for a full period) x 8 bytes = 12.8 PB"}),
+                 "per branch 1e+12 points x 2 vectors (orbit, tangent) x 6400 unknowns (2 states x max_ntst 400 x NCOL "
+                 "4 x 2 for a full period) x 8 bytes = 102 PB"}),
     [](const auto& info) { return info.param.name; });
 
 TEST_F(CliTest, ResourceEstimateNamesTheMemoryOfTheMachine) {

@@ -150,5 +150,59 @@ TEST_F(SwimmerOrbit, Case1SymmetricStableOrbit) {
   EXPECT_LT(full.multipliers, kOrbitTolerance);
 }
 
+
+// The mesh error estimate (estimate_mesh_error: AUTO-07p's jumps of the NCOL-th derivative
+// times the Gauss nodes' interpolation constant) against the true error of the orbit, max
+// over s of |z_coll(s) - z_flow(s)|, on case 4's symmetric orbits at omega = 2 and 0.2 (phi_1
+// swings 4 rad), on uniform and adapted meshes, NCOL 3 and 4, from under- to well-resolved.
+// Measured ratios estimate / error: 0.3 .. 6 (NCOL 4, also at omega = 0.5 and 0.085); the
+// continuation's automatic NTST relies on it being within a factor 10.
+TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
+  Eigen::VectorXd p = case4(*model_);
+  Eigen::Vector2d z0(-1.154, 0.048);
+  for (double omega : {2.0, 0.2}) {
+    p[model_->parameter_index("omega")] = omega;
+    ShootingOptions shooting_options;
+    shooting_options.tolerance = 1e-13;
+    shooting_options.integrator = kTight;
+    const ShootingResult shot = shoot_periodic_orbit(*model_, p, z0, OrbitSymmetry::half_period, shooting_options);
+    ASSERT_TRUE(shot.converged) << "omega " << omega;
+    z0 = shot.initial_state;
+    const double period = model_->period(p);
+    auto flow_guess = [&](const CollocationSystem& system) {
+      return system.discretise([&](double s) {
+        return s == 0.0 ? Eigen::VectorXd(shot.initial_state)
+                        : integrate_flow(*model_, p, shot.initial_state, 0.0, s * period, false, kTight).state;
+      });
+    };
+    for (int ncol : {3, 4}) {
+      for (int ntst : {12, 50}) {
+        CollocationSystem system(*model_, CollocationMesh(ntst, ncol, 0.5), OrbitSymmetry::half_period);
+        for (int pass = 0; pass < 2; ++pass) {
+          if (pass == 1) system = CollocationSystem(*model_, adapt_mesh(system, flow_guess(system), ntst),
+                                                    OrbitSymmetry::half_period);
+          Eigen::VectorXd u = flow_guess(system);
+          ASSERT_TRUE(solve_collocation(system, p, u, {1e-12, 30}).converged);
+          double error = 0.0;
+          std::vector<double> times;
+          for (int q = 0; q <= 997; ++q) times.push_back(0.5 * period * q / 997.0);
+          Eigen::VectorXd y = shot.initial_state;
+          OdeSystem rhs = [&](double t, const double* z, double* f) { model_->rhs(t, z, p.data(), f); };
+          integrate(rhs, y, times, [&](double t, const Eigen::VectorXd& z) {
+            error = std::max(error, (system.evaluate(u, t / period) - z).lpNorm<Eigen::Infinity>());
+          }, kTight);
+          const MeshErrorEstimate estimate = estimate_mesh_error(system, u);
+          std::cout << "omega " << omega << " NCOL " << ncol << " NTST " << ntst << (pass ? " adapted" : " uniform")
+                    << ": error " << error << ", estimate " << estimate.error << " (ratio "
+                    << estimate.error / error << "), nonuniformity " << estimate.nonuniformity << "\n";
+          EXPECT_GT(estimate.error, 0.1 * error);
+          EXPECT_LT(estimate.error, 10.0 * error);
+          if (pass == 1) EXPECT_LT(estimate.nonuniformity, 3.0);  // adapted: nearly equidistributed
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace swimcont
