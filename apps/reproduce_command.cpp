@@ -160,6 +160,12 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
 }  // namespace
 
 int run_reproduce(const ReproduceOptions& options) {
+  for (const std::string& id : options.only)
+    if (std::none_of(paper_figures().begin(), paper_figures().end(), [&](const Figure& f) { return f.id == id; })) {
+      std::string known;
+      for (const Figure& f : paper_figures()) known += (known.empty() ? "" : ", ") + f.id;
+      throw UsageError("--only: no figure '" + id + "'; the figures are " + known);
+    }
   const fs::path out = options.output.value_or("reproduction");
   if (fs::exists(out) && !fs::is_empty(out) && !options.force)
     throw UsageError("output folder " + out.string() + " exists and is not empty (use --force to reuse it)");

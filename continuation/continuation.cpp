@@ -350,22 +350,26 @@ struct ContinuationRun::Impl {
     return false;
   }
 
-  // The NTST the mesh of orbit u should have, or 0 when the mesh is fine as it is. The error
-  // estimate (estimate_mesh_error) above the tolerance: the NTST whose equidistributed mesh
-  // meets it, the local error being O(h^(NCOL+1)), with a margin; else the same NTST when the
-  // intervals' errors are uneven (redistribution).
+  // The NTST the mesh of orbit u should have, or 0 when the mesh is fine as it is. With a
+  // tolerance: when the error estimate (estimate_mesh_error) exceeds it, the NTST whose
+  // equidistributed mesh meets it (the local error is O(h^(NCOL+1))), with a margin; when the
+  // error is within 10x of it and the intervals' errors are uneven, the same NTST redistributed;
+  // else nothing (a mesh far more accurate than asked is left alone: moving it costs a solve).
+  // Without a tolerance (NTST fixed), always the same NTST (AUTO-07p's periodic adaptation).
   int mesh_intervals_needed(const Eigen::VectorXd& u) const {
     const CollocationMesh& mesh = system->mesh();
+    const double tolerance = settings.mesh_tolerance;
+    if (!(tolerance > 0)) return mesh.ntst();
     const MeshErrorEstimate estimate = estimate_mesh_error(*system, u);
     const int limit = settings.max_ntst * (system->symmetry() == OrbitSymmetry::half_period ? 1 : 2);
-    const double tolerance = settings.mesh_tolerance;
-    if (tolerance > 0 && estimate.relative_error > tolerance && mesh.ntst() < limit) {
+    if (estimate.relative_error > tolerance && mesh.ntst() < limit) {
       const double factor =
           1.2 * std::pow(estimate.relative_error / (estimate.nonuniformity * tolerance), 1.0 / (mesh.ncol() + 1));
       if (factor > 1.0) return std::min(limit, static_cast<int>(std::ceil(factor * mesh.ntst())));
     }
-    constexpr double kUneven = 1.5;  // the largest interval error over the equidistributed one
-    return estimate.nonuniformity > kUneven ? mesh.ntst() : 0;
+    // Measured nonuniformity right after an adaptation: 1.04-2.2 (the estimate is noisy).
+    constexpr double kUneven = 2.5;
+    return estimate.relative_error > 0.1 * tolerance && estimate.nonuniformity > kUneven ? mesh.ntst() : 0;
   }
 
   // An asymmetric branch whose step a -> b crosses the symmetric set (the symmetry gap changes
@@ -441,11 +445,12 @@ struct ContinuationRun::Impl {
       for (size_t i = 0; i < settings.zero_observables.size(); ++i)
         if (point.measures.has(settings.zero_observables[i])) t.zeros[i] = point.measures.get(settings.zero_observables[i]);
     // d(observable)/d(arclength) along the tangent, by central differences in the tangent
-    // direction: O(eps^2) error, round-off / eps noise. The two orbits measured serve every
-    // observable at once.
+    // direction. The located extremum moves by f''' eps^2 / (6 f'') in arclength, round-off by
+    // ~1e-13 |f| / eps: with eps = 1e-3 that was 3e-7..6e-6 relative in the parameter (case 4,
+    // Fig. 5, case 7), with 3e-5 both are below 1e-8. The two orbits serve every observable.
     t.extrema.assign(settings.extremum_observables.size(), kNaN);
     if (wanted(Detection::extremum) && !settings.extremum_observables.empty()) {
-      const double eps = 1e-3;
+      const double eps = 3e-5;
       const OrbitMeasures ahead = measures_along_tangent(point, eps), behind = measures_along_tangent(point, -eps);
       for (size_t i = 0; i < settings.extremum_observables.size(); ++i) {
         const std::string& name = settings.extremum_observables[i];

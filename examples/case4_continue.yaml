@@ -2,7 +2,8 @@
 #   tau_1 = A_1 sin(omega t) - k_1 phi_1, tau_2 = -k_2 phi_2, A_1 = 0.5, k_1 = 0.01, k_2 = 1,
 #   omega in [0.085, 10] (log scale); every branch is sampled at omega = 2 (a user point).
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: the symmetric branch with its two supercritical pitchforks (paper: 1.16 < omega < 8.77),

@@ -1,7 +1,8 @@
 # Paper case 5 / Fig. 12 (blue): both joints active, large stiffness ratio,
 #   A_1 = A_2 = 0.5 (cos input on joint 2: gamma_2 = pi/2), k_1 = 0.1, k_2 = 1, omega in [0.02, 100].
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: d changes sign twice (direction reversals), with a maximum of |d| between them.

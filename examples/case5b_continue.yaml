@@ -1,6 +1,7 @@
 # Paper case 5 / Fig. 12 (orange): as case5a with k_1 = 0.01, omega in [0.02, 100].
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: above omega = 0.1 (the range the paper plots) d changes sign once; below it, two

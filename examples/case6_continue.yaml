@@ -2,7 +2,8 @@
 #   A_1 = 0.3, k_1 = 0.001, k_2 = 1, omega in [0.2, 55] (the paper: (0, 55]; below 0.2 phi_1
 #   swings over hundreds of radians, A_1 / k_1 = 300, and needs a much finer mesh).
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: a pitchfork pair on the symmetric branch, and zeros of delta_theta (of the net

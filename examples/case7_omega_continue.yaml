@@ -1,6 +1,7 @@
 # Paper case 7 / Fig. 11(a,b): six links, every joint active, psi = pi/5, omega in [0.05, 50].
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: d decreasing in omega (no extremum of d) and one optimal omega for V_bar.

@@ -1,6 +1,7 @@
 # Paper case 7 / Fig. 11(a,b) at a second phase lag: six links, psi = pi/2, omega in [0.05, 50].
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: as for psi = pi/5: no extremum of d, one optimal omega for V_bar.

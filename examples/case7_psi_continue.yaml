@@ -1,7 +1,8 @@
 # Paper case 7 / Fig. 11(c): six links, every joint active with phase lag psi,
 #   tau_i = sin(omega t - (i-1) psi) - phi_i, omega = 1, psi in [0, pi]; body frame at the head.
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: the maximum of d near psi = 0.385 pi and the zero of d near psi = 0.9055 pi (paper).

@@ -1,7 +1,8 @@
 # Paper case 8 / Fig. 13(b,c): six links, only the head joint active, A_1 = 1, k_i = 1,
 #   omega in [0.05, 50].
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: two different optimal frequencies, a maximum of |d| and a maximum of |V_bar|.

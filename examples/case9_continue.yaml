@@ -1,7 +1,8 @@
 # Paper case 9 / Figs. 14-15: six links, only the head joint active with a soft spring,
 #   A_1 = 1, k_1 = 0.01, k_2..k_5 = 1, omega from 0.5 to 1, from phi(0) = (1, 0, 0, 0, 0).
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: the symmetry-breaking pitchfork between omega = 0.5 (symmetric, Fig. 14) and

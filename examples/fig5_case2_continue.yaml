@@ -1,7 +1,8 @@
 # Paper Fig. 5, case 2: one active and one passive joint with equal springs,
 #   A_1 = 0.5, A_2 = 0, k_1 = k_2 = 1, omega in [0.01, 100] (log scale).
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
-#   problem (NCOL 4 Gauss points), Newton with KLU, Floquet multipliers by condensation;
+#   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
+#   condensation solver, Floquet multipliers from the same condensation;
 #   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: one stable symmetric branch, no bifurcation, and two distinct optimal frequencies:

@@ -181,4 +181,41 @@ TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
   EXPECT_TRUE(contains(r.err, "max_multiplier")) << r.err;
 }
 
+// `swimcont reproduce --only`: the chosen figures of the paper, each made from its shipped
+// example (Fig. 2: case 1 simulated; Fig. 6: the case-4 diagram with its pitchforks), listed
+// in index.md with every image it names present and a valid PNG; the others not made.
+TEST_F(PlotTest, ReproduceMakesTheChosenFiguresWithTheirIndex) {
+  const fs::path out = dir_ / "reproduction";
+  const RunResult r = run({"reproduce", "--output", out.string(), "--only", "fig2,fig6", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string index = read_file(out / "index.md");
+  EXPECT_TRUE(contains(index, "## fig2\n")) << index;
+  EXPECT_TRUE(contains(index, "## fig6\n")) << index;
+  EXPECT_FALSE(contains(index, "## fig7\n")) << "a figure not asked for was made";
+  EXPECT_TRUE(contains(index, "examples/case1_simulate.yaml")) << index;
+  EXPECT_TRUE(contains(index, "examples/case4_continue.yaml")) << index;
+  int images = 0, fig2 = 0, fig6 = 0;
+  for (size_t at = index.find("](figures/"); at != std::string::npos; at = index.find("](figures/", at + 1)) {
+    const size_t end = index.find(')', at);
+    const std::string name = index.substr(at + 10, end - at - 10);
+    expect_valid_png(out / "figures" / name);
+    ++images;
+    fig2 += name.starts_with("fig2_");
+    fig6 += name.starts_with("fig6_");
+  }
+  EXPECT_GE(fig2, 3) << "time series, phase portrait, trajectory";
+  EXPECT_GE(fig6, 1) << "the bifurcation diagram";
+  EXPECT_EQ(images, fig2 + fig6);
+  // The run behind Fig. 6 found both pitchforks.
+  const auto summary = swimcont_test::read_json(out / "case4_continue" / "summary.json");
+  EXPECT_EQ(summary["counts"]["pitchfork"], 2) << summary.dump(1);
+}
+
+TEST_F(PlotTest, ReproduceRefusesAnUnknownFigure) {
+  const RunResult r = run({"reproduce", "--output", (dir_ / "r").string(), "--only", "fig2,fig99"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "no figure 'fig99'; the figures are fig2, fig3A, fig3")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "r")) << "an output folder was made for a refused run";
+}
+
 }  // namespace
