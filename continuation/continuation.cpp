@@ -244,7 +244,6 @@ struct ContinuationRun::Impl {
       ll += delta[N];
       const double size = delta.head(N).cwiseAbs().maxCoeff() / (1.0 + uu.cwiseAbs().maxCoeff()) +
                           std::abs(delta[N]) / (1.0 + std::abs(ll));
-      if (std::getenv("SC_DEBUG")) fprintf(stderr, "  newton it %d size %.3e\n", it, size);
       if (size < settings.newton_tolerance) {
         u = uu;
         lambda = ll;
@@ -382,7 +381,10 @@ struct ContinuationRun::Impl {
   bool end_at_known_pitchfork(Node& a, const Node& b, Node& end) {
     if (a.symmetry_gap.size() == 0 || b.symmetry_gap.size() != a.symmetry_gap.size()) return false;
     const double gap_aa = a.symmetry_gap.squaredNorm(), gap_ab = a.symmetry_gap.dot(b.symmetry_gap);
-    if (!(gap_ab < 0.0)) return false;
+    // Crossed (the gap turned), or arrived (b ten times closer to the set than a: its tangent,
+    // near the singular point, can no longer be trusted to say whether the parameter turned).
+    const bool crossed = gap_ab < 0.0, arrived = b.symmetry_gap.squaredNorm() < 1e-2 * gap_aa;
+    if (!(gap_aa > 0.0) || !(crossed || arrived)) return false;
     // The chord's point where the gap, projected on a's, vanishes: the pitchfork to O(step^2).
     const double f = gap_aa / (gap_aa - gap_ab);
     Eigen::VectorXd chord(N + 1);
@@ -652,9 +654,6 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       // A tangent that turns sharply means the corrector jumped: take a smaller step.
       if (ok && impl.weighted(tangent).dot(next_tangent) < 0.9 && ds > settings.ds_min * 4) ok = false;
       if (ok) break;
-      if (std::getenv("SC_DEBUG"))
-        fprintf(stderr, "reject ds %.3g its %d turn %.6f lambda %.8g\n", ds, its,
-                its >= 0 ? impl.weighted(tangent).dot(next_tangent) : -9.0, previous.lambda);
       ds *= 0.5;
       if (ds < settings.ds_min) {
         char where[128];

@@ -71,6 +71,10 @@ class Case4Diagram : public ::testing::Test {
     down.direction = -1;
     down_run_ = new ContinuationRun(*model_, p, down);
     std::cout << "down: " << down_run_->trace(system, u).stop_reason << "\n";
+    // The down run learns the up run's pitchfork (omega = 8.77): its asymmetric branches, born at
+    // 1.17, end on it exactly; the up run's, born at 8.77, locate their end at 1.17 themselves.
+    for (const auto& sp : run_->branches().front().special_points)
+      if (sp.type == SpecialPointType::pitchfork) down_run_->add_known_pitchfork(sp);
     for (ContinuationRun* r : {run_, down_run_}) {
       const auto specials = r->branches().front().special_points;
       for (const auto& sp : specials)
@@ -167,6 +171,50 @@ TEST_F(Case4Diagram, AsymmetricBranchesAreStableNearTheirPitchforks) {
       EXPECT_TRUE(b.points[1].stable);
       EXPECT_NE(b.points[1].measures.get("delta_theta"), 0.0);  // asymmetric: it swims on an arc
     }
+}
+
+// Where the asymmetric branches meet the symmetric one. Down run (the pitchfork at 8.77 known):
+// the last point is that pitchfork's orbit, exactly symmetric, with the full-period multiplier
+// +1 (eig(DP) = -1). Up run (the pitchfork at 1.17 not known to it): the end located as the
+// fold of the asymmetric branch on the symmetric set, within 1e-6 of the pitchfork. The same
+// branches traced both ways pass through the same orbits at the user point omega = 2.
+TEST_F(Case4Diagram, AsymmetricBranchesEndOnThePitchforks) {
+  const auto found = pitchforks();
+  ASSERT_EQ(found.size(), 2u);
+  const double lower = found[0]->point.p[model_->parameter_index("omega")];
+  const double upper = found[1]->point.p[model_->parameter_index("omega")];
+  const int omega = model_->parameter_index("omega");
+  std::vector<Eigen::VectorXd> at_2[2];
+  for (int r = 0; r < 2; ++r) {
+    const ContinuationRun* run = r == 0 ? run_ : down_run_;
+    int asymmetric = 0;
+    for (const auto& b : run->branches()) {
+      if (b.symmetry != OrbitSymmetry::none) continue;
+      ++asymmetric;
+      const BranchPoint& end = b.points.back();
+      EXPECT_NE(b.stop_reason.find("reached the symmetric branch at a pitchfork"), std::string::npos) << b.stop_reason;
+      if (r == 1) {
+        EXPECT_EQ(end.p[omega], upper) << "the end is the known pitchfork itself";
+        EXPECT_LT(asymmetry(*end.system, end.u), 1e-12);
+        double nearest = std::numeric_limits<double>::infinity();
+        for (Eigen::Index i = 0; i < end.multipliers.values.size(); ++i)
+          nearest = std::min(nearest, std::abs(end.multipliers.values[i] - 1.0));
+        EXPECT_LT(nearest, 1e-6) << end.multipliers.values.transpose();
+      } else {
+        EXPECT_NEAR(end.p[omega], lower, 1e-6 * lower);
+      }
+      for (const auto& sp : b.special_points)
+        if (sp.type == SpecialPointType::user) at_2[r].push_back(sp.point.system->evaluate(sp.point.u, 0.0));
+    }
+    EXPECT_EQ(asymmetric, 2) << (r == 0 ? "up" : "down") << " run";
+  }
+  ASSERT_EQ(at_2[0].size(), 2u);
+  ASSERT_EQ(at_2[1].size(), 2u);
+  for (const auto& z : at_2[0]) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& w : at_2[1]) best = std::min(best, (z - w).lpNorm<Eigen::Infinity>());
+    EXPECT_LT(best, 1e-8) << "z(0) = " << z.transpose();
+  }
 }
 
 TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
