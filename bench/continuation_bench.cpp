@@ -93,6 +93,8 @@ ContinuationSettings app_defaults(double lower, double upper, bool log_scale, co
   s.zero_observables = {"d", "delta_theta"};
   s.extremum_observables = {"d", "V_bar"};
   s.adapt_mesh_every = 3;
+  s.mesh_tolerance = 1e-7;
+  s.max_ntst = 400;
   s.linear_solver = solver;
   return s;
 }
@@ -286,6 +288,7 @@ void bench_ntst(const std::vector<std::string>& solvers, const std::vector<int>&
     std::printf("| %d | %d |", ntst, start.system->size() + 1);
     for (const auto& solver : solvers) {
       ContinuationSettings settings = app_defaults(0.085, 10.0, true, solver);
+      settings.mesh_tolerance = 0.0;  // this NTST throughout
       Elapsed best;
       int steps = 0;
       for (int r = 0; r < repeat; ++r) {
@@ -324,6 +327,7 @@ void bench_links(const std::vector<std::string>& solvers, const std::vector<int>
     for (const auto& solver : solvers) {
       ContinuationSettings settings = app_defaults(0.05, 50.0, true, solver);
       settings.max_points = 21;
+      settings.mesh_tolerance = 0.0;  // NTST 50 throughout
       Elapsed best;
       int steps = 0;
       const int runs = n_links >= 24 ? std::min(repeat, 2) : repeat;  // the big ones take seconds

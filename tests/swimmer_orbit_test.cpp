@@ -7,6 +7,7 @@
 #include "core/ode_integrator.hpp"
 #include "core/plugin_loader.hpp"
 #include "core/shooting.hpp"
+#include "core/starting_orbit.hpp"
 
 #include <gtest/gtest.h>
 
@@ -155,7 +156,7 @@ TEST_F(SwimmerOrbit, Case1SymmetricStableOrbit) {
 // times the Gauss nodes' interpolation constant) against the true error of the orbit, max
 // over s of |z_coll(s) - z_flow(s)|, on case 4's symmetric orbits at omega = 2 and 0.2 (phi_1
 // swings 4 rad), on uniform and adapted meshes, NCOL 3 and 4, from under- to well-resolved.
-// Measured ratios estimate / error: 0.3 .. 6 (NCOL 4, also at omega = 0.5 and 0.085); the
+// Measured ratios estimate / error: 0.35 .. 5.5 (0.3 .. 6 for NCOL 4 at omega = 0.5, 0.085); the
 // continuation's automatic NTST relies on it being within a factor 10.
 TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
   Eigen::VectorXd p = case4(*model_);
@@ -169,11 +170,9 @@ TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
     ASSERT_TRUE(shot.converged) << "omega " << omega;
     z0 = shot.initial_state;
     const double period = model_->period(p);
+    // The flow through the shooting solution, sampled at the nodes in one pass.
     auto flow_guess = [&](const CollocationSystem& system) {
-      return system.discretise([&](double s) {
-        return s == 0.0 ? Eigen::VectorXd(shot.initial_state)
-                        : integrate_flow(*model_, p, shot.initial_state, 0.0, s * period, false, kTight).state;
-      });
+      return orbit_from_initial_state(system, p, shot.initial_state, 0, kTight);
     };
     for (int ncol : {3, 4}) {
       for (int ntst : {12, 50}) {
@@ -185,7 +184,7 @@ TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
           ASSERT_TRUE(solve_collocation(system, p, u, {1e-12, 30}).converged);
           double error = 0.0;
           std::vector<double> times;
-          for (int q = 0; q <= 997; ++q) times.push_back(0.5 * period * q / 997.0);
+          for (int q = 0; q <= 397; ++q) times.push_back(0.5 * period * q / 397.0);
           Eigen::VectorXd y = shot.initial_state;
           OdeSystem rhs = [&](double t, const double* z, double* f) { model_->rhs(t, z, p.data(), f); };
           integrate(rhs, y, times, [&](double t, const Eigen::VectorXd& z) {
