@@ -144,7 +144,7 @@ struct MeshErrorEstimate {
   Eigen::VectorXd interval_error;  // h_j^(NCOL+1) |z^(NCOL+1)|: the local error's size on interval j
   // The error of the orbit, max over s of |z(s) - z_exact(s)|, estimated as max interval_error
   // times the interpolation constant of the Gauss nodes (NCOL!^2 / ((2 NCOL)! (NCOL+1)!)):
-  // within a factor 5 of the true error on the swimmer's orbits (tests/swimmer_orbit_test).
+  // 0.22-5.5 times the true error on the swimmer's orbits (tests/swimmer_orbit_test).
   double error = 0.0;
   double relative_error = 0.0;     // error / max(1, max |z|)
   double nonuniformity = 1.0;      // max interval_error / that of the mesh equidistributing it (>= 1)

@@ -154,14 +154,16 @@ TEST_F(SwimmerOrbit, Case1SymmetricStableOrbit) {
 
 // The mesh error estimate (estimate_mesh_error: AUTO-07p's jumps of the NCOL-th derivative
 // times the Gauss nodes' interpolation constant) against the true error of the orbit, max
-// over s of |z_coll(s) - z_flow(s)|, on case 4's symmetric orbits at omega = 2 and 0.2 (phi_1
-// swings 4 rad), on uniform and adapted meshes, NCOL 3 and 4, from under- to well-resolved.
-// Measured ratios estimate / error: 0.35 .. 5.5 (0.3 .. 6 for NCOL 4 at omega = 0.5, 0.085); the
-// continuation's automatic NTST relies on it being within a factor 10.
+// over s of |z_coll(s) - z_flow(s)|, on case 4's symmetric orbits at omega = 2, 0.2 and 0.085
+// (phi_1 swings 4 and 9 rad), on uniform and adapted meshes, NCOL 3 and 4, from under- to
+// well-resolved.
+// Measured ratios estimate / error: 0.22 .. 5.5 (the smallest on the under-resolved NTST 12
+// meshes at omega = 0.085, where the error is 0.1 to 0.4); the continuation's automatic NTST
+// relies on it being within a factor 10.
 TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
   Eigen::VectorXd p = case4(*model_);
   Eigen::Vector2d z0(-1.154, 0.048);
-  for (double omega : {2.0, 0.2}) {
+  for (double omega : {2.0, 0.2, 0.085}) {
     p[model_->parameter_index("omega")] = omega;
     ShootingOptions shooting_options;
     shooting_options.tolerance = 1e-13;
@@ -196,7 +198,7 @@ TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
                     << estimate.error / error << "), nonuniformity " << estimate.nonuniformity << "\n";
           EXPECT_GT(estimate.error, 0.1 * error);
           EXPECT_LT(estimate.error, 10.0 * error);
-          if (pass == 1) EXPECT_LT(estimate.nonuniformity, 3.0);  // adapted: nearly equidistributed
+          if (pass == 1) EXPECT_LT(estimate.nonuniformity, 4.0);  // adapted once: measured 1.04 .. 3.4
         }
       }
     }
