@@ -110,9 +110,11 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
   const fs::path folder = out / "fig9";
   fs::create_directories(folder);
   std::string csv = "k_1,omega_pitchfork,criticality\n";
-  for (double k1 : {0.002, 0.004, 0.006, 0.008, 0.01, 0.012, 0.014, 0.016, 0.018, 0.02, 0.022}) {
+  // Denser towards the tip of the curve, where the two pitchforks meet (k_1 ~ 0.015).
+  for (double k1 : {0.001, 0.002, 0.003, 0.004, 0.006, 0.008, 0.01, 0.012, 0.013, 0.014, 0.0141, 0.0142, 0.0143,
+                    0.0144, 0.0145, 0.015, 0.016, 0.018, 0.02}) {
     char name[64];
-    std::snprintf(name, sizeof name, "k1_%.3f", k1);
+    std::snprintf(name, sizeof name, "k1_%.4f", k1);
     const fs::path config = folder / (std::string(name) + ".yaml");
     std::ofstream(config) << "model:\n  plugin: nlink\n  options: {links: 3}\n"
                           << "  parameters: {omega: 3, A_1: 0.5, A_2: 0, k_1: " << k1 << ", k_2: 1}\n"
@@ -132,23 +134,38 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
     } catch (...) {
       continue;
     }
-    if (s.contains("pitchfork"))
+    if (!s.contains("pitchfork") || s["pitchfork"].empty())
+      csv += std::to_string(k1) + ",none,\n";  // a k_1 beyond the tip
+    else
       for (const auto& p : s["pitchfork"])
         csv += std::to_string(k1) + "," + std::to_string(p["omega"].get<double>()) + "," +
                p.value("criticality", std::string("unknown")) + "\n";
   }
   std::ofstream(folder / "stability_limit.csv") << csv;
-  // The curve: omega of the pitchforks against k_1 (the paper's axes), log omega.
+  // The curve in the paper's axes: omega (log) across, k_1 up; the symmetric orbit is unstable
+  // below it (the paper: stable above). Each k_1 with two pitchforks gives a point on either
+  // side of the curve's maximum (its tip), which lies between the last k_1 with pitchforks and
+  // the first without.
   const std::string script =
-      "import csv, sys, matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
+      "import csv, sys, collections, matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
       "rows = list(csv.DictReader(open(sys.argv[1])))\n"
-      "k = [float(r['k_1']) for r in rows]; w = [float(r['omega_pitchfork']) for r in rows]\n"
-      "fig, ax = plt.subplots(figsize=(6, 4.5))\n"
-      "ax.plot(k, w, 'o', color='tab:blue', label='pitchforks (swimcont continue in omega, one run per k_1)')\n"
-      "ax.set_yscale('log'); ax.set_xlabel('k_1'); ax.set_ylabel('omega')\n"
-      "ax.set_title('Stability limit of the symmetric orbit (A_1 = 0.5, A_2 = 0, k_2 = 1)')\n"
-      "ax.text(0.03, 0.05, 'symmetric orbit unstable between the two pitchforks of each k_1', transform=ax.transAxes)\n"
-      "ax.legend(loc='upper right', fontsize=8); fig.tight_layout()\n"
+      "by_k = collections.defaultdict(list)\n"
+      "for r in rows:\n"
+      "    by_k[float(r['k_1'])]  # every k_1 run, with or without pitchforks\n"
+      "    if r['omega_pitchfork'] != 'none': by_k[float(r['k_1'])].append(float(r['omega_pitchfork']))\n"
+      "pairs = sorted((k, min(w), max(w)) for k, w in by_k.items() if len(w) >= 2)\n"
+      "fig, ax = plt.subplots(figsize=(6.4, 4.6))\n"
+      "if pairs:\n"
+      "    k = [p[0] for p in pairs]; lo = [p[1] for p in pairs]; hi = [p[2] for p in pairs]\n"
+      "    ax.fill_betweenx(k, lo, hi, color='tab:red', alpha=0.12, lw=0, label='symmetric orbit unstable')\n"
+      "    ax.plot(lo + hi[::-1], k + k[::-1], '-', color='tab:blue', lw=1.5)\n"
+      "    ax.plot(lo + hi, k + k, 'o', color='tab:blue', ms=4, label='pitchforks (one continuation in omega per k_1)')\n"
+      "    beyond = [x for x in sorted(by_k) if x > k[-1] and len(by_k[x]) < 2]\n"
+      "    if beyond:\n"
+      "        ax.axhspan(k[-1], beyond[0], color='0.8', lw=0, label='the tip: k_1 in [%g, %g]' % (k[-1], beyond[0]))\n"
+      "ax.set_xscale('log'); ax.set_xlabel('$\\omega$'); ax.set_ylabel('$k_1$')\n"
+      "ax.set_title('Fig. 9: stability limit of the symmetric orbit\\n($A_1$ = 0.5, $A_2$ = 0, $k_2$ = 1)', fontsize=10)\n"
+      "ax.set_ylim(0, 0.0175); ax.legend(loc='upper right', fontsize=8); ax.grid(alpha=0.3); fig.tight_layout()\n"
       "for ext in ('png', 'svg'): fig.savefig(sys.argv[2] + '.' + ext, dpi=150)\n";
   const fs::path script_file = folder / "plot_fig9.py";
   std::ofstream(script_file) << script;
