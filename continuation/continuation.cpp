@@ -487,10 +487,6 @@ ContinuationRun::~ContinuationRun() = default;
 
 bool ContinuationRun::interrupted() const { return settings_.interrupt && settings_.interrupt->load(); }
 
-namespace {
-
-}  // namespace
-
 // Traces one branch. `start_tangent` set means the start is a branch point (no correction there,
 // no detection on the first step) and the first step follows that tangent.
 static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
