@@ -4,6 +4,7 @@
 #include "apps/model_config.hpp"
 #include "apps/run_output.hpp"
 #include "continuation/continuation.hpp"
+#include "continuation/pitchfork_curve.hpp"
 #include "core/errors.hpp"
 #include "core/starting_orbit.hpp"
 
@@ -181,6 +182,7 @@ struct ContinuePlan {
   int free = -1;                  // index of the free parameter
   bool trace_up = true, trace_down = true;
   bool switch_pitchforks = true;
+  std::optional<PitchforkCurveSettings> follow;  // follow the pitchforks in a second parameter
 };
 
 // A branch ended where it was meant to (a bound of the range, or meeting the symmetric branch);
@@ -308,6 +310,39 @@ ContinuePlan read_plan(const PreparedRun& run) {
   plan.trace_up = direction != "down";
   plan.trace_down = direction != "up";
   plan.switch_pitchforks = cont.string("switch") == "pitchforks";
+
+  // The pitchfork curves in (parameter, follow.parameter).
+  const ConfigSection follow = cont.section("follow");
+  if (follow.given("parameter")) {
+    PitchforkCurveSettings f;
+    f.first = settings.parameter;
+    f.second = follow.string("parameter");
+    const auto second = std::find(parameter_names.begin(), parameter_names.end(), f.second);
+    if (second == parameter_names.end()) {
+      const std::string suggestion = closest_match(f.second, parameter_names);
+      follow.fail("parameter", "model '" + model.name() + "' has no parameter '" + f.second + "'" +
+                                   (suggestion.empty() ? " (it has: " + join(parameter_names, ", ") + ")"
+                                                       : "; did you mean '" + suggestion + "'?"));
+    }
+    if (f.second == f.first) follow.fail("parameter", "is the continuation parameter itself: name a second one");
+    if (!follow.given("range")) follow.fail("parameter", "needs 'range' beside it, [lower, upper] of " + f.second);
+    const std::vector<double> second_range = follow.real_list("range");
+    if (second_range.size() != 2) follow.fail("range", "needs two numbers, [lower, upper]");
+    if (!(second_range[0] < second_range[1])) follow.fail("range", "is empty: lower must be below upper");
+    f.first_lower = range[0];
+    f.first_upper = range[1];
+    f.first_log = settings.log_scale;
+    f.second_lower = second_range[0];
+    f.second_upper = second_range[1];
+    f.second_log = follow.string("scale") == "log";
+    if (f.second_log && !(f.second_lower > 0)) follow.fail("range", "must be positive with scale: log");
+    f.max_points = static_cast<int>(std::min<long long>(follow.integer("max_points"), 100000));
+    f.linear_solver = settings.linear_solver;
+    plan.follow = f;
+  } else if (follow.given("range") || follow.given("scale") || follow.given("max_points")) {
+    follow.fail(follow.given("range") ? "range" : follow.given("scale") ? "scale" : "max_points",
+                "needs 'parameter', the second parameter to follow the pitchforks in");
+  }
 
   // Start keys that exclude each other.
   if (start.given("run") && start.given("initial_state"))
@@ -506,6 +541,7 @@ class RunRecord {
   std::vector<std::string> columns;
   std::vector<BranchRecord> branches;
   json specials = json::array(), users = json::array();
+  json curves = json::array();  // the pitchfork curves (continue.follow), as the summary gives them
   std::vector<int> switched;  // pitchforks whose branch switching is done
   int next_label = 1;
 
@@ -687,6 +723,7 @@ class RunRecord {
     }
     s["stop_reasons"] = stops;
     s["stopped_early"] = early;
+    if (!curves.empty()) s["pitchfork_curves"] = curves;
     // The last point of each branch, in branch order: where it ended and what the orbit is there.
     json ends = json::array();
     for (const auto& b : branches) {
@@ -905,6 +942,79 @@ class ContinueRunner {
       if (std::count(record_.switched.begin(), record_.switched.end(), label) || record_.has_children(label)) continue;
       switch_at(label, {});
     }
+  }
+
+  // The pitchfork curves (plan.follow): every pitchfork of the symmetric branches, followed both
+  // ways in the second parameter, unless it lies on a curve already traced (the two pitchforks
+  // of a run in omega usually lie on one curve). Written to pitchfork_curves.csv; the summary
+  // gets each curve's extent.
+  void follow_pitchforks() {
+    if (!plan_.follow) return;
+    const PitchforkCurveSettings& f = *plan_.follow;
+    const int first = model_.parameter_index(f.first), second = model_.parameter_index(f.second);
+    std::vector<PitchforkCurve> curves;
+    std::vector<std::pair<int, int>> origins;  // (label, direction)
+    auto on_a_curve = [&](const Eigen::VectorXd& p) {
+      for (const auto& c : curves)
+        for (size_t i = 1; i < c.points.size(); ++i) {
+          const auto &a = c.points[i - 1].p, &b = c.points[i].p;
+          if ((a[second] - p[second]) * (b[second] - p[second]) > 0) continue;
+          const double t = a[second] == b[second] ? 0.0 : (p[second] - a[second]) / (b[second] - a[second]);
+          // Within 1 % of the chord between two curve points (their spacing makes the chord that
+          // far from the curve; two different curves that close are not to be expected).
+          if (std::abs(a[first] + t * (b[first] - a[first]) - p[first]) < 1e-2 * std::abs(p[first])) return true;
+        }
+      return false;
+    };
+    for (int label : record_.symmetric_pitchforks()) {
+      if (interrupted()) break;
+      const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
+      if (on_a_curve(at.parameters)) continue;
+      SpecialPoint sp;
+      sp.label = label;
+      sp.type = SpecialPointType::pitchfork;
+      sp.point.system = at.system;
+      sp.point.u = at.u;
+      sp.point.p = at.parameters;
+      for (int direction : {+1, -1}) {
+        spdlog::info("following pitchfork {} in {} and {} ({} {})", label, f.first, f.second, f.second,
+                     direction > 0 ? "increasing" : "decreasing");
+        curves.push_back(follow_pitchfork(model_, sp, f, direction));
+        origins.emplace_back(label, direction);
+        spdlog::info("  {} points: {}", curves.back().points.size(), curves.back().stop_reason);
+      }
+    }
+    std::string csv = "curve,from_label,direction,point," + f.first + "," + f.second + ",test\n";
+    json described = json::array();
+    for (size_t c = 0; c < curves.size(); ++c) {
+      const auto& points = curves[c].points;
+      for (size_t i = 0; i < points.size(); ++i)
+        csv += std::to_string(c + 1) + "," + std::to_string(origins[c].first) + "," + std::to_string(origins[c].second) +
+               "," + std::to_string(i) + "," + number_text(points[i].p[first]) + "," +
+               number_text(points[i].p[second]) + "," + number_text(points[i].test) + "\n";
+      json d;
+      d["curve"] = c + 1;
+      d["from_label"] = origins[c].first;
+      d["direction"] = origins[c].second;
+      d["points"] = points.size();
+      d["stop_reason"] = curves[c].stop_reason;
+      if (!points.empty()) {
+        auto extreme = [&](bool largest) {
+          const auto it = std::max_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
+            return largest ? a.p[second] < b.p[second] : a.p[second] > b.p[second];
+          });
+          return json{{f.second, it->p[second]}, {f.first, it->p[first]}};
+        };
+        d["largest_" + f.second] = extreme(true);
+        d["smallest_" + f.second] = extreme(false);
+      }
+      json turns = json::array();  // the tip: where the two pitchforks of a run in `first` meet
+      for (const auto& p : curves[c].turning_points) turns.push_back({{f.second, p[second]}, {f.first, p[first]}});
+      d["turning_points"] = turns;
+      described.push_back(d);
+    }
+    folder_.write("pitchfork_curves.csv", csv);
+    record_.curves = described;
   }
 
   // Writes the tables and the manifest (the manifest last: it is what a resumed run trusts).
@@ -1160,6 +1270,7 @@ int run_continue(const CommandLine& line) {
   std::string failure;
   try {
     runner.run_all(start);
+    if (!runner.interrupted()) runner.follow_pitchforks();
   } catch (const std::exception& e) {
     failure = e.what();
   }
@@ -1283,6 +1394,16 @@ std::shared_ptr<const OptionTable> continue_section_table() {
                     .default_described("[d, V_bar] for swimmers, [] otherwise"));
     detect->add(real_option("tolerance", "location tolerance in the parameter").with_default("1e-8").greater_than(0));
 
+    auto follow = std::make_shared<OptionTable>(
+        "follow", "follow every pitchfork of the symmetric branches in a second parameter (the stability limit "
+                  "curve, as the paper's Fig. 9): pitchfork_curves.csv");
+    follow->add(string_option("parameter", "the second parameter").default_described("none: no curves"));
+    follow->add(real_list_option("range", "[lower, upper] of the second parameter").default_described("none"));
+    follow->add(string_option("scale", "the second parameter (linear) or its logarithm (log) as the curve's coordinate")
+                    .with_default("linear")
+                    .one_of({"linear", "log"}));
+    follow->add(integer_option("max_points", "points per curve").with_default("400").at_least(2));
+
     auto t = std::make_shared<OptionTable>(
         "continue", "pseudo-arclength continuation of periodic orbits in one parameter, with branch switching");
     t->add(string_option("parameter", "the free parameter (a model parameter)").is_required());
@@ -1305,6 +1426,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     t->add(table_option("step", step));
     t->add(table_option("newton", newton));
     t->add(table_option("detect", detect));
+    t->add(table_option("follow", follow));
     return t;
   }();
   return table;

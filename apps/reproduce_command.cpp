@@ -104,11 +104,17 @@ int run_program(const std::vector<std::string>& argv, const fs::path& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-// Fig. 9 from repeated one-parameter runs: for each k_1, the pitchforks of the symmetric orbit
-// in omega (A_1 = 0.5, A_2 = 0, k_2 = 1) bound the region where it is unstable.
+// Fig. 9 (A_1 = 0.5, A_2 = 0, k_2 = 1): the pitchfork curve of examples/fig9_continue.yaml (the case-4 pitchforks followed in
+// k_1), with, as an independent check drawn over it, the pitchforks of one-parameter runs in
+// omega at fixed k_1 (which also show where the curve's tip lies: the last k_1 with two).
 bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log, bool quiet) {
   const fs::path folder = out / "fig9";
   fs::create_directories(folder);
+  const fs::path curve_run = out / "fig9_continue";
+  if (run_program({self_executable().string(), "continue", (examples_folder() / "fig9_continue.yaml").string(),
+                   "--output", curve_run.string(), "--force", "--quiet"},
+                  log) != 0)
+    return false;
   std::string csv = "k_1,omega_pitchfork,criticality\n";
   // Denser towards the tip of the curve, where the two pitchforks meet (k_1 ~ 0.015).
   for (double k1 : {0.001, 0.002, 0.003, 0.004, 0.006, 0.008, 0.01, 0.012, 0.013, 0.014, 0.0141, 0.0142, 0.0143,
@@ -142,35 +148,37 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
                p.value("criticality", std::string("unknown")) + "\n";
   }
   std::ofstream(folder / "stability_limit.csv") << csv;
-  // The curve in the paper's axes: omega (log) across, k_1 up; the symmetric orbit is unstable
-  // below it (the paper: stable above). Each k_1 with two pitchforks gives a point on either
-  // side of the curve's maximum (its tip), which lies between the last k_1 with pitchforks and
-  // the first without.
+  // The paper's axes: omega (log) across, k_1 up; the symmetric orbit is unstable below the
+  // curve (the paper: stable above). The curve from pitchfork_curves.csv (its pieces joined in
+  // order of omega: one curve, followed both ways from a pitchfork), its tip from summary.json.
   const std::string script =
-      "import csv, sys, collections, matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
+      "import csv, sys, json, collections, matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
       "rows = list(csv.DictReader(open(sys.argv[1])))\n"
       "by_k = collections.defaultdict(list)\n"
       "for r in rows:\n"
       "    by_k[float(r['k_1'])]  # every k_1 run, with or without pitchforks\n"
       "    if r['omega_pitchfork'] != 'none': by_k[float(r['k_1'])].append(float(r['omega_pitchfork']))\n"
-      "pairs = sorted((k, min(w), max(w)) for k, w in by_k.items() if len(w) >= 2)\n"
+      "curve = sorted((float(r['omega']), float(r['k_1'])) for r in csv.DictReader(open(sys.argv[3])))\n"
+      "summary = json.load(open(sys.argv[4]))\n"
+      "tips = [t for c in summary.get('pitchfork_curves', []) for t in c['turning_points']]\n"
       "fig, ax = plt.subplots(figsize=(6.4, 4.6))\n"
-      "if pairs:\n"
-      "    k = [p[0] for p in pairs]; lo = [p[1] for p in pairs]; hi = [p[2] for p in pairs]\n"
-      "    ax.fill_betweenx(k, lo, hi, color='tab:red', alpha=0.12, lw=0, label='symmetric orbit unstable')\n"
-      "    ax.plot(lo + hi[::-1], k + k[::-1], '-', color='tab:blue', lw=1.5)\n"
-      "    ax.plot(lo + hi, k + k, 'o', color='tab:blue', ms=4, label='pitchforks (one continuation in omega per k_1)')\n"
-      "    beyond = [x for x in sorted(by_k) if x > k[-1] and len(by_k[x]) < 2]\n"
-      "    if beyond:\n"
-      "        ax.axhspan(k[-1], beyond[0], color='0.8', lw=0, label='the tip: k_1 in [%g, %g]' % (k[-1], beyond[0]))\n"
+      "if curve:\n"
+      "    w = [c[0] for c in curve]; k = [c[1] for c in curve]\n"
+      "    ax.fill_between(w, 0, k, color='tab:red', alpha=0.12, lw=0, label='symmetric orbit unstable')\n"
+      "    ax.plot(w, k, '-', color='tab:blue', lw=1.8, label='pitchfork curve (continue ... follow: k_1)')\n"
+      "pts = [(x, kk) for kk, ws in by_k.items() for x in ws]\n"
+      "if pts: ax.plot([p[0] for p in pts], [p[1] for p in pts], 'o', mfc='none', color='k', ms=5,\n"
+      "                label='pitchforks of runs in omega at fixed k_1')\n"
+      "for t in tips: ax.plot(t['omega'], t['k_1'], '^', color='tab:red', ms=8, label='tip: k_1 = %.7f at omega = %.4f' % (t['k_1'], t['omega']))\n"
       "ax.set_xscale('log'); ax.set_xlabel('$\\omega$'); ax.set_ylabel('$k_1$')\n"
       "ax.set_title('Fig. 9: stability limit of the symmetric orbit\\n($A_1$ = 0.5, $A_2$ = 0, $k_2$ = 1)', fontsize=10)\n"
-      "ax.set_ylim(0, 0.0175); ax.legend(loc='upper right', fontsize=8); ax.grid(alpha=0.3); fig.tight_layout()\n"
+      "ax.set_ylim(0, 0.0175); ax.legend(loc='upper right', fontsize=7); ax.grid(alpha=0.3); fig.tight_layout()\n"
       "for ext in ('png', 'svg'): fig.savefig(sys.argv[2] + '.' + ext, dpi=150)\n";
   const fs::path script_file = folder / "plot_fig9.py";
   std::ofstream(script_file) << script;
   return run_program({plot_python().string(), script_file.string(), (folder / "stability_limit.csv").string(),
-                      (figures / "fig9_stability_limit").string()},
+                      (figures / "fig9_stability_limit").string(), (curve_run / "pitchfork_curves.csv").string(),
+                      (curve_run / "summary.json").string()},
                      log) == 0;
 }
 

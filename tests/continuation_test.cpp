@@ -2,6 +2,7 @@
 // against an independent computation (shooting with the variational equations) or against
 // the paper's numbers with the tolerance they plausibly have.
 #include "continuation/continuation.hpp"
+#include "continuation/pitchfork_curve.hpp"
 #include "core/errors.hpp"
 #include "core/plugin_loader.hpp"
 #include "core/shooting.hpp"
@@ -215,6 +216,78 @@ TEST_F(Case4Diagram, AsymmetricBranchesEndOnThePitchforks) {
     for (const auto& w : at_2[1]) best = std::min(best, (z - w).lpNorm<Eigen::Infinity>());
     EXPECT_LT(best, 1e-8) << "z(0) = " << z.transpose();
   }
+}
+
+// The pitchfork curve in (omega, k_1) (Fig. 9), from the lower case-4 pitchfork (k_1 = 0.01,
+// omega = 1.1715) towards larger k_1: it passes through the tip (its largest k_1, where the
+// two pitchforks of a run in omega meet) and comes back down through the upper pitchfork. The
+// independent check: one-parameter continuations in omega at k_1 = 0.006 and 0.013 locate their
+// pitchforks where the curve crosses those k_1 (interpolated between its points).
+TEST_F(Case4Diagram, PitchforkCurveInKOneMatchesOneParameterRuns) {
+  const auto found = pitchforks();
+  ASSERT_EQ(found.size(), 2u);
+  PitchforkCurveSettings s;
+  s.first = "omega";
+  s.second = "k_1";
+  s.first_log = true;
+  s.first_lower = 0.2;
+  s.first_upper = 50.0;
+  s.second_lower = 0.005;
+  s.second_upper = 0.02;
+  // Both ways from the start: up in k_1 to the tip and down the other side, and down in k_1.
+  const PitchforkCurve up = follow_pitchfork(*model_, *found[0], s, +1);
+  const PitchforkCurve down = follow_pitchfork(*model_, *found[0], s, -1);
+  std::cout << "up: " << up.points.size() << " points, " << up.stop_reason << "; down: " << down.points.size()
+            << " points, " << down.stop_reason << "\n";
+  ASSERT_GT(up.points.size(), 10u);
+  ASSERT_GT(down.points.size(), 3u);
+  EXPECT_EQ(up.stop_reason, "left the parameter range");
+  EXPECT_EQ(down.stop_reason, "left the parameter range");
+  PitchforkCurve curve;  // the whole curve, from the low end of `down` to the end of `up`
+  curve.points.assign(down.points.rbegin(), down.points.rend());
+  curve.points.insert(curve.points.end(), up.points.begin() + 1, up.points.end());
+  for (const auto& pt : curve.points) EXPECT_LT(std::abs(pt.test), 1e-8) << "det(I + DP) at a curve point";
+  const int omega = model_->parameter_index("omega"), k1 = model_->parameter_index("k_1");
+  ASSERT_EQ(up.turning_points.size(), 1u) << "the tip";
+  ASSERT_TRUE(down.turning_points.empty());
+  const double tip_k = up.turning_points[0][k1], tip_omega = up.turning_points[0][omega];
+  double largest = 0.0;
+  for (const auto& pt : curve.points) largest = std::max(largest, pt.p[k1]);
+  std::cout << "tip: k_1 = " << tip_k << " at omega = " << tip_omega << " (largest k_1 of a point " << largest << ")\n";
+  EXPECT_GE(tip_k, largest);
+  EXPECT_GT(tip_k, 0.0140);  // a run in omega at k_1 = 0.0140 has two pitchforks,
+  EXPECT_LT(tip_k, 0.0141);  // at 0.0141 none (docs/paper-reproduction.md)
+  // The independent check: at the exact k_1 of curve points near k_1 = 0.006 and 0.013, on
+  // either side of the tip, a one-parameter continuation in omega locates a pitchfork at the
+  // point's omega.
+  for (double value : {0.006, 0.013})
+    for (int side : {-1, +1}) {
+      const PitchforkCurvePoint* nearest = nullptr;
+      for (const auto& pt : curve.points)
+        if ((pt.p[omega] - tip_omega) * side > 0 &&
+            (!nearest || std::abs(pt.p[k1] - value) < std::abs(nearest->p[k1] - value)))
+          nearest = &pt;
+      ASSERT_NE(nearest, nullptr);
+      Eigen::VectorXd p = case4_parameters(*model_, 2.0);
+      p[k1] = nearest->p[k1];
+      ContinuationSettings c;
+      c.parameter = "omega";
+      c.lower = 0.3;
+      c.upper = 30.0;
+      c.log_scale = true;
+      auto system = std::make_shared<CollocationSystem>(*model_, CollocationMesh(50, 4, 0.5), OrbitSymmetry::half_period);
+      const Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 5);
+      double best = std::numeric_limits<double>::infinity();
+      for (int direction : {+1, -1}) {
+        c.direction = direction;
+        ContinuationRun run(*model_, p, c);
+        for (const auto* sp : of_type(run.trace(system, u), SpecialPointType::pitchfork))
+          best = std::min(best, std::abs(sp->point.p[omega] - nearest->p[omega]) / nearest->p[omega]);
+      }
+      std::cout << "curve point k_1 = " << nearest->p[k1] << ", omega = " << nearest->p[omega]
+                << ": one-parameter pitchfork within " << best << " (relative)\n";
+      EXPECT_LT(best, 1e-6);
+    }
 }
 
 TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
