@@ -359,6 +359,7 @@ ContinuePlan read_plan(const PreparedRun& run) {
   settings.max_ntst = static_cast<int>(max_ntst_of(mesh));
   settings.max_points = static_cast<int>(cont.integer("max_points"));
   settings.interrupt = interrupt_flag();
+  if (plan.follow) plan.follow->interrupt = settings.interrupt;
   return plan;
 }
 

@@ -127,6 +127,10 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
   double ds = settings.ds;
   const Eigen::Vector2d start = x;
   for (int n = 1; n < settings.max_points; ++n) {
+    if (settings.interrupt && settings.interrupt->load()) {
+      curve.stop_reason = "interrupted";
+      return;
+    }
     bool accepted = false;
     Eigen::Vector2d next;
     Evaluation at;

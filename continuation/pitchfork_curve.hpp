@@ -16,6 +16,7 @@
 
 #include "continuation/branch.hpp"
 
+#include <atomic>
 #include <limits>
 #include <memory>
 #include <string>
@@ -37,6 +38,8 @@ struct PitchforkCurveSettings {
   double tolerance = 1e-10;  // on the corrector's position along its line (scaled units)
   int adapt_mesh_every = 5;  // points between mesh redistributions (same NTST); 0: never
   std::string linear_solver = "condensation";
+  // Set by a signal handler: the curve stops after the current point.
+  const std::atomic<bool>* interrupt = nullptr;
 };
 
 struct PitchforkCurvePoint {
