@@ -232,6 +232,30 @@ void check_memory(const ConfigSection& cont, const ConfigSection& mesh, const Mo
   cont.fail("max_points", estimate + ": lower max_points (or NTST)");
 }
 
+// The index of the model parameter named at `key` of `section`; an unknown name fails there,
+// with a did-you-mean or the list of the model's parameters.
+int parameter_named_at(const ConfigSection& section, const std::string& key, const Model& model) {
+  const std::string name = section.string(key);
+  std::vector<std::string> names;
+  for (const auto& p : model.parameters()) names.push_back(p.name);
+  const auto named = std::find(names.begin(), names.end(), name);
+  if (named == names.end()) {
+    const std::string suggestion = closest_match(name, names);
+    section.fail(key, "model '" + model.name() + "' has no parameter '" + name + "'" +
+                          (suggestion.empty() ? " (it has: " + join(names, ", ") + ")"
+                                              : "; did you mean '" + suggestion + "'?"));
+  }
+  return static_cast<int>(named - names.begin());
+}
+
+// The [lower, upper] list at `key`: two numbers, lower below upper.
+std::vector<double> range_at(const ConfigSection& section, const std::string& key) {
+  const std::vector<double> range = section.real_list(key);
+  if (range.size() != 2) section.fail(key, "needs two numbers, [lower, upper]");
+  if (!(range[0] < range[1])) section.fail(key, "is empty: lower must be below upper");
+  return range;
+}
+
 ContinuePlan read_plan(const PreparedRun& run) {
   const Model& model = *run.model.model;
   const ConfigSection cont = run.root.section("continue");
@@ -244,19 +268,8 @@ ContinuePlan read_plan(const PreparedRun& run) {
 
   // Checks that need the model, at their key.
   settings.parameter = cont.string("parameter");
-  std::vector<std::string> parameter_names;
-  for (const auto& p : model.parameters()) parameter_names.push_back(p.name);
-  const auto named = std::find(parameter_names.begin(), parameter_names.end(), settings.parameter);
-  if (named == parameter_names.end()) {
-    const std::string suggestion = closest_match(settings.parameter, parameter_names);
-    cont.fail("parameter", "model '" + model.name() + "' has no parameter '" + settings.parameter + "'" +
-                               (suggestion.empty() ? " (it has: " + join(parameter_names, ", ") + ")"
-                                                   : "; did you mean '" + suggestion + "'?"));
-  }
-  plan.free = static_cast<int>(named - parameter_names.begin());
-  const std::vector<double> range = cont.real_list("range");
-  if (range.size() != 2) cont.fail("range", "needs two numbers, [lower, upper]");
-  if (!(range[0] < range[1])) cont.fail("range", "is empty: lower must be below upper");
+  plan.free = parameter_named_at(cont, "parameter", model);
+  const std::vector<double> range = range_at(cont, "range");
   const ParameterInfo& info = model.parameters()[plan.free];
   for (double v : range)
     if (!info.admits(v) && !(v == info.lower || v == info.upper))
@@ -317,18 +330,10 @@ ContinuePlan read_plan(const PreparedRun& run) {
     PitchforkCurveSettings f;
     f.first = settings.parameter;
     f.second = follow.string("parameter");
-    const auto second = std::find(parameter_names.begin(), parameter_names.end(), f.second);
-    if (second == parameter_names.end()) {
-      const std::string suggestion = closest_match(f.second, parameter_names);
-      follow.fail("parameter", "model '" + model.name() + "' has no parameter '" + f.second + "'" +
-                                   (suggestion.empty() ? " (it has: " + join(parameter_names, ", ") + ")"
-                                                       : "; did you mean '" + suggestion + "'?"));
-    }
+    parameter_named_at(follow, "parameter", model);
     if (f.second == f.first) follow.fail("parameter", "is the continuation parameter itself: name a second one");
     if (!follow.given("range")) follow.fail("parameter", "needs 'range' beside it, [lower, upper] of " + f.second);
-    const std::vector<double> second_range = follow.real_list("range");
-    if (second_range.size() != 2) follow.fail("range", "needs two numbers, [lower, upper]");
-    if (!(second_range[0] < second_range[1])) follow.fail("range", "is empty: lower must be below upper");
+    const std::vector<double> second_range = range_at(follow, "range");
     f.first_lower = range[0];
     f.first_upper = range[1];
     f.first_log = settings.log_scale;

@@ -274,6 +274,21 @@ void bench_case4(const std::vector<std::string>& solvers, int repeat) {
 
 // --- NTST ---------------------------------------------------------------------------------------
 
+// The fastest of `repeat` traces of one branch up from `start`; `steps` its accepted steps.
+Elapsed time_one_branch(const Model& model, const Eigen::VectorXd& p, const ContinuationSettings& settings,
+                        const StartOrbit& start, int repeat, int& steps) {
+  Elapsed best;
+  for (int r = 0; r < repeat; ++r) {
+    Recorder recorder;
+    const Clock begin;
+    ContinuationRun run(model, p, settings, recorder.callback());
+    run.trace(start.system, start.u, +1);
+    best.keep_min(Elapsed::since(begin));
+    steps = recorder.branches().begin()->second.steps;
+  }
+  return best;
+}
+
 void bench_ntst(const std::vector<std::string>& solvers, const std::vector<int>& meshes, int repeat) {
   auto model = load_swimmer(3);
   const Eigen::VectorXd p = case4_parameters(*model);
@@ -289,16 +304,8 @@ void bench_ntst(const std::vector<std::string>& solvers, const std::vector<int>&
     for (const auto& solver : solvers) {
       ContinuationSettings settings = app_defaults(0.085, 10.0, true, solver);
       settings.mesh_tolerance = 0.0;  // this NTST throughout
-      Elapsed best;
       int steps = 0;
-      for (int r = 0; r < repeat; ++r) {
-        Recorder recorder;
-        const Clock begin;
-        ContinuationRun run(*model, p, settings, recorder.callback());
-        run.trace(start.system, start.u, +1);
-        best.keep_min(Elapsed::since(begin));
-        steps = recorder.branches().begin()->second.steps;
-      }
+      const Elapsed best = time_one_branch(*model, p, settings, start, repeat, steps);
       std::printf(" %d | %.3f |", steps, 1e3 * best.cpu / steps);
       std::fflush(stdout);
     }
@@ -328,17 +335,9 @@ void bench_links(const std::vector<std::string>& solvers, const std::vector<int>
       ContinuationSettings settings = app_defaults(0.05, 50.0, true, solver);
       settings.max_points = 21;
       settings.mesh_tolerance = 0.0;  // NTST 50 throughout
-      Elapsed best;
       int steps = 0;
       const int runs = n_links >= 24 ? std::min(repeat, 2) : repeat;  // the big ones take seconds
-      for (int r = 0; r < runs; ++r) {
-        Recorder recorder;
-        const Clock begin;
-        ContinuationRun run(*model, p, settings, recorder.callback());
-        run.trace(start.system, start.u, +1);
-        best.keep_min(Elapsed::since(begin));
-        steps = recorder.branches().begin()->second.steps;
-      }
+      const Elapsed best = time_one_branch(*model, p, settings, start, runs, steps);
       std::printf(" %.2f |", 1e3 * best.cpu / std::max(1, steps));
       std::fflush(stdout);
     }

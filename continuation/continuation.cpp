@@ -487,6 +487,21 @@ ContinuationRun::~ContinuationRun() = default;
 
 bool ContinuationRun::interrupted() const { return settings_.interrupt && settings_.interrupt->load(); }
 
+// A branch that has ended, whatever the reason: its last point labelled "end" (unless it is a
+// labelled point already), and the callback told once.
+static void finish_branch(Branch& branch, int& next_label, const StepCallback& callback) {
+  if (!branch.points.empty() && branch.points.back().label == 0) {
+    branch.points.back().label = next_label++;
+    branch.points.back().label_type = "end";
+  }
+  if (callback) {
+    StepReport r;
+    r.branch = branch.id;
+    r.finished = &branch;
+    callback(r);
+  }
+}
+
 // Traces one branch. `start_tangent` set means the start is a branch point (no correction there,
 // no detection on the first step) and the first step follows that tangent.
 static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
@@ -835,16 +850,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
     if (step + 1 >= settings.max_points) branch.stop_reason = "reached the maximum number of points";
   }
   if (branch.stop_reason.empty()) branch.stop_reason = "reached the maximum number of points";
-  if (!branch.points.empty() && branch.points.back().label == 0) {
-    branch.points.back().label = next_label++;
-    branch.points.back().label_type = "end";
-  }
-  if (callback) {
-    StepReport r;
-    r.branch = branch.id;
-    r.finished = &branch;
-    callback(r);
-  }
+  finish_branch(branch, next_label, callback);
 }
 
 // trace_branch, with an error it does not handle itself (a model that cannot be evaluated
@@ -858,16 +864,7 @@ static void trace_branch_or_stop(ContinuationRun::Impl& impl, const Continuation
     trace_branch(impl, settings, branch, u0, lambda0, start_tangent, next_label, callback, interrupt, first_step);
   } catch (const Error& e) {
     branch.stop_reason = std::string("stopped by an error: ") + e.what();
-    if (!branch.points.empty() && branch.points.back().label == 0) {
-      branch.points.back().label = next_label++;
-      branch.points.back().label_type = "end";
-    }
-    if (callback) {
-      StepReport r;
-      r.branch = branch.id;
-      r.finished = &branch;
-      callback(r);
-    }
+    finish_branch(branch, next_label, callback);
   }
 }
 
