@@ -2,6 +2,7 @@
 
 #include "apps/run_output.hpp"
 #include "apps/continue_command.hpp"
+#include "apps/optimise_command.hpp"
 #include "apps/simulate_command.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -16,7 +17,7 @@ namespace swimcont::app {
 const std::vector<Command>& registered_commands() {
   // An explicit list rather than self-registering statics: the commands live in a static
   // library, whose unreferenced objects the linker would drop.
-  static const std::vector<Command> commands = {simulate_command(), continue_command()};
+  static const std::vector<Command> commands = {simulate_command(), continue_command(), optimise_command()};
   return commands;
 }
 

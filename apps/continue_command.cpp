@@ -3,6 +3,7 @@
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
 #include "apps/run_output.hpp"
+#include "apps/start_orbit_config.hpp"
 #include "continuation/continuation.hpp"
 #include "continuation/pitchfork_curve.hpp"
 #include "core/errors.hpp"
@@ -36,20 +37,6 @@ using json = nlohmann::ordered_json;
 
 // --- Formatting -------------------------------------------------------------------------------
 
-std::string number_text(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
-  return std::string(buf, end);
-}
-
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 // "16 GB", "6.4 PB": a byte count for people (powers of 1000).
 std::string byte_text(double bytes) {
   static const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB", "EB"};
@@ -61,22 +48,6 @@ std::string byte_text(double bytes) {
   char buf[48];
   std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.3g %s", bytes, units[u]);
   return buf;
-}
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-const char* symmetry_name(OrbitSymmetry s) { return s == OrbitSymmetry::half_period ? "symmetric" : "full"; }
-
-// A CSV line from cells (appending piecewise: no temporaries, and none of GCC 12's -Wrestrict
-// false positives on `"," + std::string`).
-std::string csv_line(const std::vector<std::string>& cells) {
-  std::string line;
-  for (size_t i = 0; i < cells.size(); ++i) {
-    if (i) line += ',';
-    line += cells[i];
-  }
-  line += '\n';
-  return line;
 }
 
 std::vector<std::string> split_csv(const std::string& line) {
@@ -140,41 +111,6 @@ json describe_special(const SpecialPoint& sp, const Model& model, const std::str
   return j;
 }
 
-// The orbit at a labelled point: a table of z(s) for people and plots...
-std::string profile_csv(const BranchPoint& pt, const Model& model) {
-  const CollocationSystem& sys = *pt.system;
-  const double T = model.period(pt.p);
-  std::vector<std::string> cells{"s", "t"};
-  for (const auto& s : model.state_names()) cells.push_back(s);
-  std::string out = csv_line(cells);
-  const int samples = std::max(200, 4 * sys.mesh().ntst() * sys.mesh().ncol());
-  for (int k = 0; k <= samples; ++k) {
-    const double s = static_cast<double>(k) / samples;
-    const Eigen::VectorXd z = sys.evaluate(pt.u, s);
-    cells.assign({number_text(s), number_text(T * s)});
-    for (int i = 0; i < z.size(); ++i) cells.push_back(number_text(z[i]));
-    out += csv_line(cells);
-  }
-  return out;
-}
-
-// ...and its exact discretisation, to start a later run from it (or to resume this one).
-json profile_json(const BranchPoint& pt, const Model& model, int branch) {
-  json j;
-  j["label"] = pt.label;
-  j["type"] = pt.label_type;
-  j["branch"] = branch;
-  j["model"] = model.name();
-  j["formulation"] = symmetry_name(pt.system->symmetry());
-  j["ncol"] = pt.system->mesh().ncol();
-  j["mesh"] = pt.system->mesh().points();
-  j["unknowns"] = std::vector<double>(pt.u.data(), pt.u.data() + pt.u.size());
-  json params = json::object();
-  for (int i = 0; i < model.parameter_count(); ++i) params[model.parameters()[i].name] = pt.p[i];
-  j["parameters"] = params;
-  return j;
-}
-
 // --- Settings -----------------------------------------------------------------------------------
 
 struct ContinuePlan {
@@ -203,10 +139,6 @@ double physical_memory_bytes() {
 // `unknowns` = states x NTST x NCOL doubles (twice that on the full period of a switched branch);
 // the Newton matrix has unknowns x (states x (NCOL + 1) + 1) nonzeros of 8 + 4 bytes, about
 // three times that with the LU factors.
-// mesh.max_ntst, by default 400 or ntst if that is larger.
-long long max_ntst_of(const ConfigSection& mesh) {
-  return mesh.given("max_ntst") ? mesh.integer("max_ntst") : std::max<long long>(400, mesh.integer("ntst"));
-}
 
 void check_memory(const ConfigSection& cont, const ConfigSection& mesh, const Model& model, bool full_period_possible) {
   const double states = model.state_dimension();
@@ -370,149 +302,20 @@ ContinuePlan read_plan(const PreparedRun& run) {
 
 // --- Start orbits -------------------------------------------------------------------------------
 
-struct StartOrbit {
-  std::shared_ptr<CollocationSystem> system;
-  Eigen::VectorXd u;
-  Eigen::VectorXd parameters;
-};
-
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
-CollocationMesh doubled_mesh(const CollocationMesh& half) {
-  std::vector<double> points = half.points();
-  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
-  return CollocationMesh(points, half.ncol());
-}
-
-// A labelled point of a `continue` output folder (profiles/label_<k>.json). Its parameters
-// replace those of `parameters` except the ones named in `keep`. Throws Error saying why not.
-StartOrbit load_labelled_orbit(const fs::path& folder, int64_t label, const Model& model, Eigen::VectorXd parameters,
-                               const std::set<std::string>& keep = {}) {
-  const fs::path file = folder / "profiles" / ("label_" + std::to_string(label) + ".json");
-  std::ifstream in(file);
-  if (!in) throw Error("no labelled point " + std::to_string(label) + " in " + folder.string() + " (no " + file.string() + ")");
-  StartOrbit s;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.contains("model") && j.at("model").get<std::string>() != model.name())
-      throw Error(file.string() + " is an orbit of model '" + j.at("model").get<std::string>() + "', not of '" +
-                  model.name() + "'");
-    const std::vector<double> mesh = j.at("mesh").get<std::vector<double>>();
-    const int ncol = j.at("ncol").get<int>();
-    const bool half = j.at("formulation").get<std::string>() == "symmetric";
-    const std::vector<double> u = j.at("unknowns").get<std::vector<double>>();
-    for (auto it = j.at("parameters").begin(); it != j.at("parameters").end(); ++it) {
-      const int i = model.parameter_index(it.key());
-      if (!keep.count(it.key())) parameters[i] = it.value().get<double>();
-    }
-    s.system = std::make_shared<CollocationSystem>(model, CollocationMesh(mesh, ncol),
-                                                   half ? OrbitSymmetry::half_period : OrbitSymmetry::none);
-    if (half && !model.symmetry_sign()) throw Error(file.string() + " is a symmetric orbit, but the model has no symmetry");
-    if (static_cast<int>(u.size()) != s.system->size())
-      throw Error(file.string() + " holds " + std::to_string(u.size()) + " unknowns, its mesh needs " +
-                  std::to_string(s.system->size()));
-    s.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
-    if (!s.u.allFinite()) throw Error(file.string() + " holds unknowns that are not finite");
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(file.string() + " is not a labelled point of `swimcont continue`: " + e.what());
-  }
-  s.parameters = parameters;
-  return s;
-}
-
-// Start from a labelled point of an earlier run's output folder (start.run, start.label).
-StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& model_section, const Model& model,
-                            const Eigen::VectorXd& parameters, const ContinuePlan& plan) {
-  const fs::path folder = start.string("run");
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec)) start.fail("run", "no such folder: " + folder.string());
-  // This file's explicit parameters win over the label's; the free parameter comes from the label.
-  std::set<std::string> keep;
-  for (const auto& e : model_section.map_entries("parameters"))
-    if (e.key != plan.settings.parameter) keep.insert(e.key);
-  StartOrbit s;
-  try {
-    s = load_labelled_orbit(folder, start.integer("label"), model, parameters, keep);
-  } catch (const Error& e) {
-    start.fail("label", e.what());
-  }
-  const std::string symmetric = start.string("symmetric");
-  if (start.given("symmetric") && symmetric == "true" && s.system->symmetry() != OrbitSymmetry::half_period)
-    start.fail("symmetric", "label " + std::to_string(start.integer("label")) +
-                                " is a full-period orbit: it cannot be followed on half a period");
-  if (symmetric == "false" && s.system->symmetry() == OrbitSymmetry::half_period) {
-    // Followed on the full period (methods.md 3: a symmetric orbit extended by its symmetry).
-    auto full = std::make_shared<CollocationSystem>(model, doubled_mesh(s.system->mesh()), OrbitSymmetry::none);
-    s.u = s.system->transfer(s.u, *full);
-    s.system = full;
-  }
-  const double value = s.parameters[plan.free];
-  if (!(value >= plan.settings.lower && value <= plan.settings.upper))
-    start.fail("label", "its " + plan.settings.parameter + " = " + short_number(value) + " is outside continue.range [" +
-                            short_number(plan.settings.lower) + ", " + short_number(plan.settings.upper) + "]");
-  return s;
-}
-
-// Start from a simulated transient, refined by Newton on the collocation equations.
-StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection& mesh_section, const Model& model,
-                                 const Eigen::VectorXd& parameters, const IntegratorOptions& integrator) {
-  const int n = model.state_dimension();
-  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(n);
-  if (start.given("initial_state")) {
-    const auto v = start.real_list("initial_state");
-    if (static_cast<int>(v.size()) != n)
-      start.fail("initial_state", "has " + std::to_string(v.size()) + " entries, but model '" + model.name() +
-                                      "' has " + std::to_string(n) + " states");
-    z0 = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
-  }
-  const std::string symmetric = start.string("symmetric");
-  if (symmetric == "true" && !model.symmetry_sign())
-    start.fail("symmetric", "model '" + model.name() + "' declares no symmetry");
-  const int ntst = static_cast<int>(mesh_section.integer("ntst"));
-  const int ncol = static_cast<int>(mesh_section.integer("ncol"));
-  const int transient = static_cast<int>(start.integer("transient_periods"));
-  NewtonOptions newton;
-  newton.max_iterations = 40;
-
-  auto attempt = [&](OrbitSymmetry symmetry) -> std::optional<StartOrbit> {
-    StartOrbit s;
-    s.parameters = parameters;
-    s.system = std::make_shared<CollocationSystem>(
-        model, CollocationMesh(ntst, ncol, symmetry == OrbitSymmetry::half_period ? 0.5 : 1.0), symmetry);
-    s.u = orbit_from_initial_state(*s.system, parameters, z0, transient, integrator);
-    const NewtonReport report = solve_collocation(*s.system, parameters, s.u, newton);
-    spdlog::debug("start: Newton on the {} formulation: {} in {} iterations (residual {})", symmetry_name(symmetry),
-                  report.converged ? "converged" : "failed", report.iterations, short_number(report.residual_norm));
-    if (!report.converged) return std::nullopt;
-    return s;
-  };
-
-  std::optional<StartOrbit> s;
-  if (symmetric == "true") {
-    s = attempt(OrbitSymmetry::half_period);
-  } else {
-    s = attempt(OrbitSymmetry::none);
-    // auto: a symmetric orbit is followed on half a period (methods.md 3).
-    if (s && symmetric == "auto" && model.symmetry_sign() && asymmetry(*s->system, s->u) < 1e-6) {
-      auto half = std::make_shared<CollocationSystem>(model, CollocationMesh(ntst, ncol, 0.5), OrbitSymmetry::half_period);
-      Eigen::VectorXd u = s->system->transfer(s->u, *half);
-      if (solve_collocation(*half, parameters, u, newton).converged) {
-        s->system = half;
-        s->u = u;
-      }
-    }
-  }
-  if (!s)
-    start.fail(start.given("initial_state") ? "initial_state" : "transient_periods",
-               "Newton on the collocation equations did not converge from the simulated start (try more "
-               "transient_periods, another initial_state, or a finer mesh)");
-  return *s;
-}
-
 StartOrbit start_orbit_of(const PreparedRun& run, const ContinuePlan& plan) {
   const ConfigSection cont = run.root.section("continue");
   const ConfigSection start = cont.section("start");
   const Model& model = *run.model.model;
-  if (start.given("run")) return start_from_label(start, run.root.section("model"), model, run.model.parameters, plan);
+  if (start.given("run")) {
+    // The free parameter comes from the label (it is where the label is on its branch).
+    StartOrbit s =
+        start_from_label(start, run.root.section("model"), model, run.model.parameters, {plan.settings.parameter});
+    const double value = s.parameters[plan.free];
+    if (!(value >= plan.settings.lower && value <= plan.settings.upper))
+      start.fail("label", "its " + plan.settings.parameter + " = " + short_number(value) + " is outside continue.range [" +
+                              short_number(plan.settings.lower) + ", " + short_number(plan.settings.upper) + "]");
+    return s;
+  }
   const double value = run.model.parameters[plan.free];
   if (!(value >= plan.settings.lower && value <= plan.settings.upper))
     cont.fail("range", "does not contain the start value " + plan.settings.parameter + " = " + short_number(value) +
@@ -1345,41 +1148,8 @@ int run_continue(const CommandLine& line) {
 
 std::shared_ptr<const OptionTable> continue_section_table() {
   static const auto table = [] {
-    auto start = std::make_shared<OptionTable>(
-        "start", "the first orbit: simulated from initial_state, or a labelled point of an earlier run (run, label)");
-    start->add(real_list_option("initial_state", "z(0) of the simulated transient, one number per state")
-                   .default_described("zeros"));
-    start->add(integer_option("transient_periods", "periods simulated before the orbit is sampled for Newton")
-                   .with_default("50")
-                   .at_least(0)
-                   .at_most(1e6));
-    start->add(string_option("symmetric",
-                             "follow a symmetric orbit on half a period: true, false, or auto (if the start is symmetric)")
-                   .with_default("auto")
-                   .one_of({"auto", "true", "false"}));
-    start->add(string_option("run", "output folder of an earlier `continue` run to start from").default_described("none"));
-    start->add(integer_option("label", "labelled point of that run (see its special_points.json)")
-                   .default_described("none")
-                   .at_least(1));
-    start->add(table_option("integrator", integrator_table()));
-
-    auto mesh = std::make_shared<OptionTable>("mesh", "the collocation mesh");
-    mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)")
-                  .with_default("50")
-                  .at_least(2));
-    mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default("4").at_least(2).at_most(7));
-    mesh->add(integer_option("adapt_every", "steps between mesh checks: NTST grows or the mesh is redistributed "
-                                            "(error equidistribution) when the error estimate asks; 0: never")
-                  .with_default("3")
-                  .at_least(0));
-    mesh->add(real_option("tolerance", "estimated error of the orbit, relative to max(1, max |z|), above which "
-                                       "NTST grows (AUTO-07p's estimate); 0: NTST stays fixed")
-                  .with_default("1e-7")
-                  .at_least(0));
-    mesh->add(integer_option("max_ntst", "the largest NTST the growth may reach (on the half period for "
-                                         "symmetric orbits, twice that on full-period branches)")
-                  .default_described("400, or ntst if larger")
-                  .at_least(2));
+    const auto start = start_section_table();
+    const auto mesh = mesh_section_table(/*continuation=*/true);
 
     auto step = std::make_shared<OptionTable>("step", "pseudo-arclength step size control");
     step->add(real_option("initial", "first step").with_default("0.02").greater_than(0));

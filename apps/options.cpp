@@ -97,6 +97,7 @@ std::string article_type(OptionType type, OptionType element) {
     case OptionType::real_list: return "a list of numbers, like [1, 0.5]";
     case OptionType::string_list: return "a list of names, like [d, V_bar] (or [] for none)";
     case OptionType::map:
+      if (element == OptionType::real_list) return "a map of name: list of numbers, like {name: [0, 1]}";
       return std::string("a map of name: ") + (element == OptionType::integer ? "integer" : "number") +
              ", like {name: 1}";
     case OptionType::table: return "a section (a map of keys)";
@@ -276,7 +277,16 @@ class Validator {
           if (auto s = seen.find(it->first.Scalar()); s != seen.end())
             fail(it->first.Mark(), entry, "duplicate key (first given at line " + std::to_string(s->second) + ")");
           seen[it->first.Scalar()] = it->first.Mark().line + 1;
-          number(spec, spec.element_type, it->second, it->first.Mark(), entry);
+          if (spec.element_type == OptionType::real_list) {
+            const YAML::Node& list = it->second;
+            if (!list.IsSequence())
+              fail(is_empty(list) ? it->first.Mark() : list.Mark(), entry,
+                   "expected a list of numbers, like [0, 1], got " + describe_node(list));
+            for (size_t i = 0; i < list.size(); ++i)
+              number(spec, OptionType::real, list[i], list.Mark(), entry + "[" + std::to_string(i) + "]");
+          } else {
+            number(spec, spec.element_type, it->second, it->first.Mark(), entry);
+          }
         }
         return;
       }
@@ -304,6 +314,7 @@ OptionSpec& OptionSpec::default_described(std::string words) {
 }
 OptionSpec& OptionSpec::is_required() {
   required = true;
+  if (type == OptionType::map) default_yaml.reset();  // a map's implicit default {} is no default
   return *this;
 }
 OptionSpec& OptionSpec::at_least(double value) {
@@ -339,7 +350,9 @@ std::string OptionSpec::type_name() const {
     case OptionType::string: return "string";
     case OptionType::real_list: return "list of numbers";
     case OptionType::string_list: return "list of names";
-    case OptionType::map: return element_type == OptionType::integer ? "map of integers" : "map of numbers";
+    case OptionType::map:
+      if (element_type == OptionType::real_list) return "map of lists of numbers";
+      return element_type == OptionType::integer ? "map of integers" : "map of numbers";
     case OptionType::table: return "section";
   }
   return "?";
@@ -384,8 +397,8 @@ OptionSpec string_list_option(std::string name, std::string doc) {
   return make_option(std::move(name), OptionType::string_list, std::move(doc));
 }
 OptionSpec map_option(std::string name, OptionType value_type, std::string doc) {
-  if (value_type != OptionType::integer && value_type != OptionType::real)
-    throw std::logic_error("map_option: values must be integers or numbers");
+  if (value_type != OptionType::integer && value_type != OptionType::real && value_type != OptionType::real_list)
+    throw std::logic_error("map_option: values must be integers, numbers or lists of numbers");
   OptionSpec s = make_option(std::move(name), OptionType::map, std::move(doc));
   s.element_type = value_type;
   s.default_yaml = "{}";
@@ -635,8 +648,15 @@ nlohmann::ordered_json ConfigSection::resolved() const {
       case OptionType::map: {
         nlohmann::ordered_json m = nlohmann::ordered_json::object();
         for (const auto& e : map_entries(s.name)) {
-          if (s.element_type == OptionType::integer) m[e.key] = parse_integer(e.value).value();
-          else m[e.key] = parse_real(e.value).value();
+          if (s.element_type == OptionType::integer) {
+            m[e.key] = parse_integer(e.value).value();
+          } else if (s.element_type == OptionType::real_list) {
+            nlohmann::ordered_json list = nlohmann::ordered_json::array();
+            for (const auto& x : e.value) list.push_back(parse_real(x).value());
+            m[e.key] = list;
+          } else {
+            m[e.key] = parse_real(e.value).value();
+          }
         }
         out[s.name] = m;
         break;

@@ -87,7 +87,8 @@ OptionSpec real_list_option(std::string name, std::string doc);
 // A list of names: a YAML list [d, delta_theta], or one string "d, delta_theta" (commas or
 // spaces between names); [] is the empty list. Each name is a plain word; no name twice.
 OptionSpec string_list_option(std::string name, std::string doc);
-// A map of free names (checked later, e.g. against a plugin) to values of value_type.
+// A map of free names (checked later, e.g. against a plugin) to values of value_type: integer,
+// real, or real_list (a list of numbers each, like {omega: [0.5, 20]}).
 OptionSpec map_option(std::string name, OptionType value_type, std::string doc);
 OptionSpec table_option(std::string name, std::shared_ptr<const OptionTable> table);
 

@@ -5,11 +5,44 @@
 
 #include <unistd.h>
 
+#include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <ctime>
 
 namespace fs = std::filesystem;
 
 namespace swimcont::app {
+
+std::string number_text(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
+  return std::string(buf, end);
+}
+
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+nlohmann::ordered_json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+// Appending piecewise: no temporaries, and none of GCC 12's -Wrestrict false positives on
+// `"," + std::string`.
+std::string csv_line(const std::vector<std::string>& cells) {
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    if (i) line += ',';
+    line += cells[i];
+  }
+  line += '\n';
+  return line;
+}
 
 void check_output_folder(const fs::path& folder, bool force) {
   std::error_code ec;

@@ -54,6 +54,13 @@ std::string utc_timestamp();
 // written with U+FFFD in place of the bad bytes instead of failing the run.
 std::string json_text(const nlohmann::ordered_json& value, int indent = 2);
 
+// Numbers in files: the shortest text that reads back exactly ("nan", "inf", "-inf" too), six
+// significant digits for messages, JSON null for a value that is not finite, one CSV line.
+std::string number_text(double v);
+std::string short_number(double v);
+nlohmann::ordered_json number_or_null(double v);
+std::string csv_line(const std::vector<std::string>& cells);
+
 // {"pid": ..., "host": ...} of this process, for the manifest.
 nlohmann::ordered_json this_process();
 

@@ -31,15 +31,6 @@ void append_number(std::string& line, double v) {
   line.append(buf, end);
 }
 
-std::string short_number(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
-
-nlohmann::ordered_json number_or_null(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); }
-
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 // periods.csv columns: mean_<observable> is renamed observable_mean_<observable> when a state

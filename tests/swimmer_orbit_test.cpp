@@ -198,7 +198,9 @@ TEST_F(SwimmerOrbit, MeshErrorEstimateTracksTheTrueError) {
                     << estimate.error / error << "), nonuniformity " << estimate.nonuniformity << "\n";
           EXPECT_GT(estimate.error, 0.1 * error);
           EXPECT_LT(estimate.error, 10.0 * error);
-          if (pass == 1) EXPECT_LT(estimate.nonuniformity, 4.0);  // adapted once: measured 1.04 .. 3.4
+          if (pass == 1) {
+            EXPECT_LT(estimate.nonuniformity, 4.0);  // adapted once: measured 1.04 .. 3.4
+          }
         }
       }
     }

@@ -32,9 +32,13 @@ void read_everything(const ConfigSection& section) {
       case OptionType::real_list: (void)section.real_list(spec.name); break;
       case OptionType::string_list: (void)section.string_list(spec.name); break;
       case OptionType::map:
-        for (const auto& entry : section.map_entries(spec.name))
-          (void)(spec.element_type == OptionType::integer ? static_cast<double>(integer_of(entry.value))
-                                                          : real_of(entry.value));
+        for (const auto& entry : section.map_entries(spec.name)) {
+          if (spec.element_type == OptionType::real_list)
+            for (const auto& x : entry.value) (void)real_of(x);
+          else
+            (void)(spec.element_type == OptionType::integer ? static_cast<double>(integer_of(entry.value))
+                                                            : real_of(entry.value));
+        }
         break;
       case OptionType::table: break;
     }

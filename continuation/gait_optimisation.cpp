@@ -1,0 +1,513 @@
+#include "continuation/gait_optimisation.hpp"
+
+#include "core/condensation_solver.hpp"
+#include "core/errors.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace swimcont {
+
+double gait_measure(const OrbitMeasures& measures, const std::string& name) {
+  if (name == kEfficiency) {
+    const double power = measures.get("mean_input_power");
+    const double speed = measures.get("V_bar");
+    return speed * speed / power;
+  }
+  return measures.get(name);
+}
+
+bool has_gait_measure(const Model& model, const std::string& name) {
+  const std::vector<std::string> names = orbit_measure_names(model);
+  auto known = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  if (name == kEfficiency) return known("V_bar") && known("mean_input_power");
+  return known(name);
+}
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Ipopt takes bounds beyond +-1e19 (nlp_lower/upper_bound_inf) as absent.
+constexpr double kIpoptInfinity = 2e19;
+
+// Multipliers of a converged orbit from its period map (methods.md 2-3).
+FloquetMultipliers multipliers_of(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p) {
+  const Eigen::MatrixXd map = system.period_map_jacobian(u, p);
+  return system.symmetry() == OrbitSymmetry::half_period ? floquet_multipliers_from_half_map(map)
+                                                         : floquet_multipliers(map);
+}
+
+// The orbit at one point x of the reduced problem, with the measures' values and, once
+// differentiate() ran, their gradients in x.
+struct OrbitAt {
+  Eigen::VectorXd x, p, u;
+  Eigen::VectorXd values;  // one per measure
+  bool differentiated = false;
+  Eigen::MatrixXd sensitivities;  // du/dx: size x variables
+  Eigen::MatrixXd gradients;      // d value / dx: measures x variables
+};
+
+// J(x) = M(u(x), x) for a list of measures, sharing the orbit solves between them.
+class ReducedProblem {
+ public:
+  ReducedProblem(const CollocationSystem& system, Eigen::VectorXd parameters, std::vector<int> variables,
+                 std::vector<std::string> measures, std::vector<double> widths, NewtonOptions newton)
+      : system_(system), variables_(std::move(variables)), measures_(std::move(measures)), widths_(std::move(widths)),
+        newton_(std::move(newton)), solver_(make_collocation_linear_solver(newton_.linear_solver, system_)) {
+    for (const auto& m : measures_) amplitudes_ = amplitudes_ || m.starts_with("amplitude_");
+    anchor_.p = std::move(parameters);
+  }
+
+  int variable_count() const { return static_cast<int>(variables_.size()); }
+  int orbits_solved() const { return orbits_solved_; }
+  const OrbitAt& anchor() const { return anchor_; }
+
+  // Takes a converged orbit as the anchor (the start).
+  void set_start(const Eigen::VectorXd& u) {
+    anchor_.u = u;
+    anchor_.x = variables_of(anchor_.p);
+    evaluate(anchor_);
+    differentiate(anchor_);
+    current_ = anchor_;
+  }
+
+  // The orbit at x: Newton from the anchor's first-order prediction u + V (x - x_a), then from
+  // the anchor itself. Null when both fail (an evaluation error for Ipopt).
+  const OrbitAt* at(const Eigen::VectorXd& x) {
+    if (current_ && current_->x == x) return &*current_;
+    OrbitAt o;
+    o.x = x;
+    o.p = anchor_.p;
+    for (int k = 0; k < variable_count(); ++k) o.p[variables_[k]] = x[k];
+    std::vector<Eigen::VectorXd> guesses{anchor_.u + anchor_.sensitivities * (x - anchor_.x), anchor_.u};
+    for (const auto& guess : guesses) {
+      o.u = guess;
+      ++orbits_solved_;
+      try {
+        if (!solve_collocation(system_, o.p, o.u, newton_).converged) continue;
+        evaluate(o);
+      } catch (const NumericalError&) {
+        continue;  // a singular Jacobian on the way
+      } catch (const ModelEvaluationError&) {
+        continue;  // the model cannot be evaluated there: an evaluation error for Ipopt
+      }
+      current_ = std::move(o);
+      return &*current_;
+    }
+    return nullptr;
+  }
+
+  // The gradients at x; the orbit there becomes the anchor of later trial points.
+  const OrbitAt* differentiated_at(const Eigen::VectorXd& x) {
+    if (!at(x)) return nullptr;
+    if (!current_->differentiated) {
+      try {
+        differentiate(*current_);
+      } catch (const NumericalError&) {
+        return nullptr;
+      }
+    }
+    anchor_ = *current_;
+    return &*current_;
+  }
+
+  Eigen::VectorXd variables_of(const Eigen::VectorXd& p) const {
+    Eigen::VectorXd x(variable_count());
+    for (int k = 0; k < variable_count(); ++k) x[k] = p[variables_[k]];
+    return x;
+  }
+
+  Eigen::VectorXd measure_values(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const {
+    const OrbitMeasures m = measure_orbit(system_, u, p, amplitudes_);
+    Eigen::VectorXd v(measures_.size());
+    for (size_t i = 0; i < measures_.size(); ++i) v[static_cast<Eigen::Index>(i)] = gait_measure(m, measures_[i]);
+    return v;
+  }
+
+ private:
+  void evaluate(OrbitAt& o) const {
+    o.values = measure_values(o.u, o.p);
+    o.differentiated = false;
+  }
+
+  // Sensitivities V = -r_u^{-1} r_x from one factorisation of the collocation Jacobian, then
+  // dM/dx_k = d/dh M(u + h V_k, x + h e_k) at h = 0 by the fourth-order central difference
+  // [8 (M(h) - M(-h)) - (M(2h) - M(-2h))] / (12 h), h = 1e-3 of the variable's own scale: the
+  // truncation error (h^4 M^(5) / 30) and the round-off (1e-16 |M| / h, times the cancellation
+  // inside the measures' quadratures) both stay near 1e-12 relative. (With the second-order
+  // difference and h = 1e-5 the round-off left the gradient 1e-9 noisy, and Ipopt stalled there.)
+  void differentiate(OrbitAt& o) {
+    const int nv = variable_count();
+    system_.linearise(o.u, o.p, -1, nullptr, jacobian_, residual_);
+    if (!analysed_) {
+      solver_->analyze(jacobian_);
+      analysed_ = true;
+    }
+    solver_->factorize(jacobian_);
+    const Eigen::MatrixXd rp = system_.parameter_derivatives(o.u, o.p);
+    o.sensitivities.resize(system_.size(), nv);
+    for (int k = 0; k < nv; ++k) o.sensitivities.col(k) = solver_->solve(-rp.col(variables_[k]));
+    o.gradients.resize(static_cast<Eigen::Index>(measures_.size()), nv);
+    for (int k = 0; k < nv; ++k) {
+      const double scale = std::isfinite(widths_[k]) ? std::max(std::abs(o.x[k]), 0.01 * widths_[k])
+                                                     : std::max(std::abs(o.x[k]), 1.0);
+      const double h = 1e-3 * std::max(scale, 1e-12);
+      auto displaced = [&](double step) {
+        Eigen::VectorXd p = o.p;
+        p[variables_[k]] += step;
+        return measure_values(o.u + step * o.sensitivities.col(k), p);
+      };
+      o.gradients.col(k) = (8.0 * (displaced(h) - displaced(-h)) - (displaced(2 * h) - displaced(-2 * h))) / (12.0 * h);
+    }
+    o.differentiated = true;
+  }
+
+  const CollocationSystem& system_;
+  std::vector<int> variables_;
+  std::vector<std::string> measures_;
+  std::vector<double> widths_;
+  NewtonOptions newton_;
+  bool amplitudes_ = false;
+  std::unique_ptr<SparseLinearSolver> solver_;
+  bool analysed_ = false;
+  Eigen::SparseMatrix<double> jacobian_;
+  Eigen::VectorXd residual_;
+  OrbitAt anchor_;
+  std::optional<OrbitAt> current_;
+  int orbits_solved_ = 0;
+};
+
+// The reduced problem as Ipopt's TNLP: minimise sign * M_0(x), bounds on x and on M_1..M_m,
+// with the objective and each constraint scaled by its size at the start (user scaling), so
+// that Ipopt's tolerance is relative whatever the measures' units.
+class GaitNlp : public Ipopt::TNLP {
+ public:
+  GaitNlp(ReducedProblem& reduced, const GaitOptimisationProblem& problem, double sign, const GaitOptimisationOptions& options,
+          const OptimisationCallback& callback, int ntst, int first_iteration, std::vector<OptimisationIterate>& history)
+      : reduced_(reduced), problem_(problem), sign_(sign), options_(options), callback_(callback), ntst_(ntst),
+        first_iteration_(first_iteration), history_(history) {
+    const OrbitAt& start = reduced_.anchor();
+    const int nv = reduced_.variable_count();
+    // The objective's scale: its value, or its change over 1 % of each variable's range.
+    double size = std::abs(start.values[0]);
+    for (int k = 0; k < nv; ++k) {
+      const double width = problem_.variables[k].upper - problem_.variables[k].lower;
+      if (std::isfinite(width)) size = std::max(size, 0.01 * width * std::abs(start.gradients(0, k)));
+    }
+    objective_scale_ = size > 0 ? 1.0 / size : 1.0;
+    for (size_t i = 0; i < problem_.constraints.size(); ++i) {
+      const MeasureConstraint& c = problem_.constraints[i];
+      double s = std::abs(start.values[static_cast<Eigen::Index>(i + 1)]);
+      if (std::isfinite(c.lower)) s = std::max(s, std::abs(c.lower));
+      if (std::isfinite(c.upper)) s = std::max(s, std::abs(c.upper));
+      constraint_scales_.push_back(s > 0 ? 1.0 / s : 1.0);
+    }
+  }
+
+  Ipopt::SolverReturn solver_return = Ipopt::UNASSIGNED;
+  Eigen::VectorXd final_x;
+  int iterations = 0;
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = reduced_.variable_count();
+    m = static_cast<Ipopt::Index>(problem_.constraints.size());
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;  // limited-memory quasi-Newton
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
+                       Ipopt::Number* g_u) override {
+    auto bound = [](double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInfinity : -kIpoptInfinity); };
+    for (Ipopt::Index k = 0; k < n; ++k) {
+      x_l[k] = bound(problem_.variables[k].lower);
+      x_u[k] = bound(problem_.variables[k].upper);
+    }
+    for (Ipopt::Index i = 0; i < m; ++i) {
+      g_l[i] = bound(problem_.constraints[i].lower);
+      g_u[i] = bound(problem_.constraints[i].upper);
+    }
+    return true;
+  }
+
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index n, Ipopt::Number* x_scaling,
+                              bool& use_g_scaling, Ipopt::Index m, Ipopt::Number* g_scaling) override {
+    obj_scaling = objective_scale_;
+    use_x_scaling = false;
+    use_g_scaling = m > 0;
+    for (Ipopt::Index i = 0; i < m; ++i) g_scaling[i] = constraint_scales_[i];
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                          Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
+    if (!init_x || init_z || init_lambda) return false;
+    Eigen::Map<Eigen::VectorXd>(x, n) = reduced_.anchor().x;
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) override {
+    const OrbitAt* o = reduced_.at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    if (!o) return false;
+    obj_value = sign_ * o->values[0];
+    return true;
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad_f) override {
+    const OrbitAt* o = reduced_.differentiated_at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    if (!o) return false;
+    for (Ipopt::Index k = 0; k < n; ++k) grad_f[k] = sign_ * o->gradients(0, k);
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Number* g) override {
+    const OrbitAt* o = reduced_.at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    if (!o) return false;
+    for (Ipopt::Index i = 0; i < m; ++i) g[i] = o->values[i + 1];
+    return true;
+  }
+
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Index nele_jac,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (!values) {  // the dense structure, row by row
+      for (Ipopt::Index i = 0, e = 0; i < m; ++i)
+        for (Ipopt::Index k = 0; k < n; ++k, ++e) {
+          iRow[e] = i;
+          jCol[e] = k;
+        }
+      return true;
+    }
+    const OrbitAt* o = reduced_.differentiated_at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    if (!o) return false;
+    for (Ipopt::Index i = 0, e = 0; i < m; ++i)
+      for (Ipopt::Index k = 0; k < n; ++k, ++e) values[e] = o->gradients(i + 1, k);
+    return true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value, Ipopt::Number inf_pr,
+                             Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du, Ipopt::Number alpha_pr,
+                             Ipopt::Index ls_trials, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override {
+    // Ipopt 3.11 does not pass the iterate; it is the last point whose gradient was evaluated
+    // (the convergence check at an iterate needs it before this call).
+    const OrbitAt& o = reduced_.anchor();
+    OptimisationIterate it;
+    it.iteration = first_iteration_ + iter;
+    it.ntst = ntst_;
+    it.variables = o.x;
+    it.objective = o.values[0];
+    it.constraints = o.values.tail(o.values.size() - 1);
+    it.dual_infeasibility = inf_du;
+    it.primal_infeasibility = inf_pr;
+    it.orbits_solved = reduced_.orbits_solved();
+    history_.push_back(it);
+    iterations = iter;
+    if (callback_) callback_(it);
+    return !(options_.interrupt && options_.interrupt->load());
+  }
+
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g, const Ipopt::Number* lambda,
+                         Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override {
+    solver_return = status;
+    final_x = Eigen::Map<const Eigen::VectorXd>(x, n);
+  }
+
+
+ private:
+  ReducedProblem& reduced_;
+  const GaitOptimisationProblem& problem_;
+  double sign_;
+  const GaitOptimisationOptions& options_;
+  const OptimisationCallback& callback_;
+  int ntst_;
+  int first_iteration_;
+  std::vector<OptimisationIterate>& history_;
+  double objective_scale_ = 1.0;
+  std::vector<double> constraint_scales_;
+};
+
+const char* solver_return_name(Ipopt::SolverReturn status) {
+  switch (status) {
+    case Ipopt::SUCCESS: return "SUCCESS";
+    case Ipopt::MAXITER_EXCEEDED: return "MAXITER_EXCEEDED";
+    case Ipopt::CPUTIME_EXCEEDED: return "CPUTIME_EXCEEDED";
+    case Ipopt::STOP_AT_TINY_STEP: return "STOP_AT_TINY_STEP";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "STOP_AT_ACCEPTABLE_POINT";
+    case Ipopt::LOCAL_INFEASIBILITY: return "LOCAL_INFEASIBILITY";
+    case Ipopt::USER_REQUESTED_STOP: return "USER_REQUESTED_STOP";
+    case Ipopt::FEASIBLE_POINT_FOUND: return "FEASIBLE_POINT_FOUND";
+    case Ipopt::DIVERGING_ITERATES: return "DIVERGING_ITERATES";
+    case Ipopt::RESTORATION_FAILURE: return "RESTORATION_FAILURE";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "ERROR_IN_STEP_COMPUTATION";
+    case Ipopt::INVALID_NUMBER_DETECTED: return "INVALID_NUMBER_DETECTED";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "TOO_FEW_DEGREES_OF_FREEDOM";
+    case Ipopt::INVALID_OPTION: return "INVALID_OPTION";
+    case Ipopt::OUT_OF_MEMORY: return "OUT_OF_MEMORY";
+    case Ipopt::INTERNAL_ERROR: return "INTERNAL_ERROR";
+    case Ipopt::UNASSIGNED: return "UNASSIGNED";
+  }
+  return "UNKNOWN";
+}
+
+// NTST for which the estimated error meets the tolerance: the error scales as h^(NCOL+1).
+int refined_ntst(const CollocationSystem& system, double relative_error, double tolerance, int max_ntst) {
+  const int ntst = system.mesh().ntst();
+  const double factor = std::pow(relative_error / tolerance, 1.0 / (system.mesh().ncol() + 1));
+  const int wanted = static_cast<int>(std::ceil(1.2 * factor * ntst));
+  return std::min(max_ntst, std::max(wanted, ntst + 1));
+}
+
+struct Checked {
+  std::vector<int> variables;
+  std::vector<std::string> measures;  // objective first, then the constraints'
+  std::vector<double> widths;
+};
+
+Checked check_problem(const Model& model, const Eigen::VectorXd& p, const GaitOptimisationProblem& problem) {
+  Checked c;
+  if (problem.variables.empty()) throw Error("the optimisation has no variables");
+  for (const auto& v : problem.variables) {
+    const int i = model.parameter_index(v.parameter);
+    if (std::find(c.variables.begin(), c.variables.end(), i) != c.variables.end())
+      throw Error("parameter '" + v.parameter + "' is a variable twice");
+    if (!(v.lower < v.upper)) throw Error("the bounds of '" + v.parameter + "' are empty");
+    if (!(p[i] >= v.lower && p[i] <= v.upper))
+      throw Error("the start " + v.parameter + " = " + std::to_string(p[i]) + " is outside its bounds");
+    c.variables.push_back(i);
+    c.widths.push_back(v.upper - v.lower);
+  }
+  c.measures.push_back(problem.objective);
+  for (const auto& k : problem.constraints) c.measures.push_back(k.measure);
+  for (const auto& m : c.measures)
+    if (!has_gait_measure(model, m)) throw Error("model '" + model.name() + "' has no orbit measure '" + m + "'");
+  return c;
+}
+
+}  // namespace
+
+ReducedObjective reduced_objective(const CollocationSystem& system, Eigen::VectorXd& u, const Eigen::VectorXd& parameters,
+                                   const std::vector<int>& variables, const std::string& measure,
+                                   const NewtonOptions& newton) {
+  if (!solve_collocation(system, parameters, u, newton).converged)
+    throw NumericalError("Newton on the collocation equations did not converge");
+  std::vector<double> widths(variables.size(), kInfinity);
+  ReducedProblem reduced(system, parameters, variables, {measure}, widths, newton);
+  reduced.set_start(u);
+  ReducedObjective r;
+  r.value = reduced.anchor().values[0];
+  r.gradient = reduced.anchor().gradients.row(0).transpose();
+  r.sensitivities = reduced.anchor().sensitivities;
+  return r;
+}
+
+GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen::VectorXd u, Eigen::VectorXd parameters,
+                          const GaitOptimisationProblem& problem, const GaitOptimisationOptions& options,
+                          const OptimisationCallback& callback) {
+  const Model& model = system->model();
+  const Checked checked = check_problem(model, parameters, problem);
+  GaitOptimum best;
+  if (!solve_collocation(*system, parameters, u, options.newton).converged)
+    throw Error("the start orbit does not solve the collocation equations at the start parameters");
+
+  // A start mesh too coarse for the tolerance is refined before the first solve.
+  auto refine = [&](std::shared_ptr<const CollocationSystem>& sys, Eigen::VectorXd& orbit, const Eigen::VectorXd& p) {
+    if (options.mesh_tolerance <= 0) return false;
+    const MeshErrorEstimate e = estimate_mesh_error(*sys, orbit);
+    if (e.relative_error <= options.mesh_tolerance || sys->mesh().ntst() >= options.max_ntst) return false;
+    const int ntst = refined_ntst(*sys, e.relative_error, options.mesh_tolerance, options.max_ntst);
+    auto finer = std::make_shared<CollocationSystem>(model, adapt_mesh(*sys, orbit, ntst), sys->symmetry());
+    Eigen::VectorXd moved = sys->transfer(orbit, *finer);
+    if (!solve_collocation(*finer, p, moved, options.newton).converged) return false;
+    sys = finer;
+    orbit = moved;
+    return true;
+  };
+  while (refine(system, u, parameters)) {
+  }
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("nlp_scaling_method", "user-scaling");
+  app->Options()->SetNumericValue("tol", options.tolerance);
+  // Near the optimum the objective's decrease falls to its round-off (~1e-14 relative) before
+  // the gradient reaches a tight tolerance, and the line search stalls: ten times the tolerance
+  // over five iterations is accepted then (Ipopt's "acceptable" level, default 1e-6 over 15).
+  app->Options()->SetNumericValue("acceptable_tol", 10 * options.tolerance);
+  app->Options()->SetIntegerValue("acceptable_iter", 5);
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  // The variables' bounds are the model's admissible range or the user's: never evaluate
+  // outside them (Ipopt relaxes bounds by 1e-8 relative by default).
+  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
+  app->Options()->SetStringValue("honor_original_bounds", "yes");
+  if (app->Initialize("") != Ipopt::Solve_Succeeded)  // "": no ipopt.opt from the working folder
+    throw Error("Ipopt could not be initialised");
+
+  double sign = problem.maximise ? -1.0 : 1.0;
+  int iterations = 0;
+  std::string status;
+  Eigen::VectorXd x;
+  for (int round = 0;; ++round) {
+    ReducedProblem reduced(*system, parameters, checked.variables, checked.measures, checked.widths, options.newton);
+    reduced.set_start(u);
+    if (round == 0 && problem.absolute && reduced.anchor().values[0] < 0) sign = -sign;
+    auto* nlp_raw =
+        new GaitNlp(reduced, problem, sign, options, callback, system->mesh().ntst(), iterations, best.history);
+    Ipopt::SmartPtr<Ipopt::TNLP> nlp = nlp_raw;
+    const Ipopt::ApplicationReturnStatus result = app->OptimizeTNLP(nlp);
+    best.ipopt_status = solver_return_name(nlp_raw->solver_return);
+    iterations += nlp_raw->iterations + 1;
+    best.orbits_solved += reduced.orbits_solved();
+    // The orbit at Ipopt's answer (or, without one, at the last iterate).
+    const Eigen::VectorXd answer = nlp_raw->final_x.size() ? nlp_raw->final_x : reduced.anchor().x;
+    const OrbitAt* o = reduced.differentiated_at(answer);
+    if (!o) o = &reduced.anchor();
+    parameters = o->p;
+    u = o->u;
+    x = o->x;
+    switch (result) {
+      case Ipopt::Solve_Succeeded:
+      case Ipopt::Solved_To_Acceptable_Level: status = "optimal"; break;
+      case Ipopt::Maximum_Iterations_Exceeded: status = "max_iterations"; break;
+      case Ipopt::User_Requested_Stop: status = "interrupted"; break;
+      case Ipopt::Infeasible_Problem_Detected: status = "the constraints cannot be met (Ipopt: locally infeasible)"; break;
+      default: status = std::string("Ipopt stopped: ") + best.ipopt_status; break;
+    }
+    best.gradient = o->gradients.row(0).transpose();
+    best.constraint_values = o->values.tail(o->values.size() - 1);
+    best.objective = o->values[0];
+    if (status != "optimal" || !refine(system, u, parameters)) break;
+  }
+
+  best.status = status;
+  best.converged = status == "optimal";
+  best.iterations = iterations;
+  best.parameters = parameters;
+  best.variables = x;
+  best.system = system;
+  best.u = u;
+  best.measures = measure_orbit(*system, u, parameters, true);
+  best.multipliers = multipliers_of(*system, u, parameters);
+  best.stable = best.multipliers.stable(options.stability_tolerance);
+  best.mesh_error = estimate_mesh_error(*system, u).relative_error;
+  for (size_t k = 0; k < problem.variables.size(); ++k) {
+    const auto& v = problem.variables[k];
+    const double tol = 1e-7 * std::max(1.0, v.upper - v.lower);
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    best.variables_at_bound.push_back(x[i] <= v.lower + tol ? -1 : (x[i] >= v.upper - tol ? 1 : 0));
+  }
+  return best;
+}
+
+}  // namespace swimcont

@@ -1,0 +1,136 @@
+// Optimising a gait: the parameters (frequency, phase lag, amplitudes, stiffnesses, ...) that
+// maximise or minimise a measure of the periodic orbit (mean speed V_bar, displacement per
+// cycle d, efficiency), within bounds and under bounds on other measures, with Ipopt.
+//
+// Reduced-space formulation (methods.md 6 gives the measures): the unknowns are the chosen
+// parameters x alone; at each x the periodic orbit u(x) solves the collocation equations
+// r(u, x) = 0 (Newton, warm-started from the last iterate with the first-order predictor
+// u + V dx), and the objective is J(x) = M(u(x), x). Its gradient follows from the orbit's
+// sensitivities V = du/dx = -r_u^{-1} r_x (one factorisation, one solve per parameter, the same
+// linear solver as Newton), as the derivative of M along (V e_k, e_k) by central differences
+// of the measures (as the continuation's extremum test does). The Hessian is Ipopt's
+// limited-memory quasi-Newton approximation, which suits a handful of unknowns.
+//
+// Continuity: the optimiser follows the branch of orbits it starts on (every trial point is
+// a Newton solve from the current orbit); on half a period (symmetric orbits) it cannot leave
+// the symmetric set. A trial point where Newton fails counts as an evaluation error: Ipopt
+// shortens its step. The mesh is fixed during one Ipopt solve; at its end the mesh error is
+// estimated and, above the tolerance, NTST grows and the solve restarts from the optimum.
+//
+//   GaitOptimisationProblem problem;
+//   problem.objective = "V_bar";  problem.variables = {{"omega", 0.1, 20}};
+//   GaitOptimum best = optimise_gait(start_system, u, p, problem, {});
+#pragma once
+
+#include "core/collocation.hpp"
+#include "core/floquet.hpp"
+#include "core/orbit_observables.hpp"
+
+#include <Eigen/Core>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swimcont {
+
+// The derived measure "efficiency": V_bar^2 / mean_input_power, Lighthill's efficiency divided
+// by the towing drag coefficient of the straight swimmer (a constant of the model, so both have
+// the same optimum). Needs a swimmer (V_bar) with an input_power observable.
+inline constexpr const char* kEfficiency = "efficiency";
+// The value of a measure by name, "efficiency" included; Error for an unknown name.
+double gait_measure(const OrbitMeasures& measures, const std::string& name);
+// True when gait_measure knows `name` for this model's orbits.
+bool has_gait_measure(const Model& model, const std::string& name);
+
+struct OptimisationVariable {
+  std::string parameter;
+  double lower = 0.0, upper = 0.0;
+};
+
+// lower <= measure <= upper at the optimum (either may be infinite).
+struct MeasureConstraint {
+  std::string measure;
+  double lower = 0.0, upper = 0.0;
+};
+
+struct GaitOptimisationProblem {
+  std::string objective = "V_bar";  // a measure (orbit_measure_names) or "efficiency"
+  bool maximise = true;
+  // Optimise the measure's magnitude: its sign at the start is kept (the optimiser does not
+  // cross zero, where |M| is not differentiable).
+  bool absolute = false;
+  std::vector<OptimisationVariable> variables;
+  std::vector<MeasureConstraint> constraints;
+};
+
+struct GaitOptimisationOptions {
+  double tolerance = 1e-8;   // Ipopt's tol: KKT error of the objective scaled to 1 at the start
+  int max_iterations = 200;  // Ipopt iterations per mesh
+  NewtonOptions newton;      // the orbit at each trial point
+  // Estimated relative mesh error (estimate_mesh_error) above which NTST grows after a solve
+  // and the solve is repeated on the finer mesh; 0: the mesh stays.
+  double mesh_tolerance = 1e-7;
+  int max_ntst = 400;
+  double stability_tolerance = 1e-9;  // |mu| <= 1 + this is stable
+  const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler: stop after this iteration
+};
+
+// One Ipopt iteration, for progress lines and the history table.
+struct OptimisationIterate {
+  int iteration = 0;          // counted over every mesh
+  int ntst = 0;
+  Eigen::VectorXd variables;  // the iterate
+  double objective = 0.0;     // the measure's value (signed, as gait_measure gives it)
+  Eigen::VectorXd constraints;
+  double dual_infeasibility = 0.0;    // Ipopt's inf_du (scaled)
+  double primal_infeasibility = 0.0;  // inf_pr: the constraint violation
+  int orbits_solved = 0;              // Newton solves so far
+};
+using OptimisationCallback = std::function<void(const OptimisationIterate&)>;
+
+struct GaitOptimum {
+  // "optimal" (Ipopt: Solve_Succeeded or Solved_To_Acceptable_Level), "max_iterations",
+  // "interrupted", or the reason it failed.
+  std::string status;
+  bool converged = false;
+  std::string ipopt_status;  // Ipopt's ApplicationReturnStatus / SolverReturn, for the record
+  Eigen::VectorXd parameters;  // every parameter at the optimum
+  Eigen::VectorXd variables;
+  std::shared_ptr<const CollocationSystem> system;
+  Eigen::VectorXd u;
+  double objective = 0.0;
+  Eigen::VectorXd gradient;      // d objective / d variables at the optimum
+  Eigen::VectorXd constraint_values;
+  std::vector<int> variables_at_bound;  // -1 at the lower bound, +1 at the upper, 0 free
+  OrbitMeasures measures;
+  FloquetMultipliers multipliers;
+  bool stable = false;
+  double mesh_error = 0.0;       // estimate_mesh_error(...).relative_error at the optimum
+  int iterations = 0;
+  int orbits_solved = 0;
+  std::vector<OptimisationIterate> history;
+};
+
+// Optimises from the converged orbit u of `system` at `parameters` (every parameter; the
+// variables' entries are the start). Throws Error for a problem that does not fit the model
+// (unknown parameter or measure, a start outside the bounds, a start orbit that does not solve).
+GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen::VectorXd u, Eigen::VectorXd parameters,
+                          const GaitOptimisationProblem& problem, const GaitOptimisationOptions& options,
+                          const OptimisationCallback& callback = {});
+
+// The objective J(x) and its gradient at the orbit of `system` near u (re-solved by Newton at
+// x), as the optimiser computes them: for checks of the gradient against finite differences
+// of J. Throws NumericalError if Newton fails.
+struct ReducedObjective {
+  double value = 0.0;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd sensitivities;  // du/dx, one column per variable
+};
+ReducedObjective reduced_objective(const CollocationSystem& system, Eigen::VectorXd& u, const Eigen::VectorXd& parameters,
+                                   const std::vector<int>& variables, const std::string& measure,
+                                   const NewtonOptions& newton = {});
+
+}  // namespace swimcont

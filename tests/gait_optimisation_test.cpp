@@ -1,0 +1,260 @@
+// Gait optimisation (continuation/gait_optimisation.hpp), each result checked against an
+// independent number: the exact resonance of the forced linear oscillator, finite differences
+// of the reduced objective (every evaluation a new Newton solve), the extremum the continuation
+// locates by its test function on the paper's case 2, and perturbations around a 2-D optimum.
+#include "continuation/continuation.hpp"
+#include "continuation/gait_optimisation.hpp"
+#include "core/errors.hpp"
+#include "core/plugin_loader.hpp"
+#include "core/starting_orbit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <complex>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+
+namespace swimcont {
+namespace {
+
+std::unique_ptr<Model> load(const std::string& name, std::vector<std::pair<std::string, int64_t>> options = {}) {
+  return PluginLoader::instantiate(PluginLoader({SWIMCONT_BUILD_PLUGIN_DIR}).open(name), options);
+}
+
+struct Start {
+  std::shared_ptr<CollocationSystem> system;
+  Eigen::VectorXd u;
+};
+
+// A symmetric orbit on half a period from a simulated transient.
+Start symmetric_start(const Model& model, const Eigen::VectorXd& p, int ntst, int periods = 40) {
+  Start s;
+  s.system = std::make_shared<CollocationSystem>(model, CollocationMesh(ntst, 4, 0.5), OrbitSymmetry::half_period);
+  s.u = orbit_from_initial_state(*s.system, p, Eigen::VectorXd::Zero(model.state_dimension()), periods);
+  EXPECT_TRUE(solve_collocation(*s.system, p, s.u).converged);
+  return s;
+}
+
+// Paper case 2 (Fig. 5): A_1 = 0.5, A_2 = 0, k_1 = k_2 = 1.
+Eigen::VectorXd case2_parameters(const Model& m, double omega) {
+  Eigen::VectorXd p = m.default_parameters();
+  p[m.parameter_index("A_1")] = 0.5;
+  p[m.parameter_index("A_2")] = 0.0;
+  p[m.parameter_index("k_1")] = 1.0;
+  p[m.parameter_index("k_2")] = 1.0;
+  p[m.parameter_index("omega")] = omega;
+  return p;
+}
+
+TEST(GaitOptimisation, LinearOscillatorResonanceIsExact) {
+  // x'' + c x' + k x = A cos(omega t): the amplitude A / |k - omega^2 + i c omega| is largest
+  // at omega = sqrt(k - c^2 / 2).
+  auto model = load("linear_oscillator");
+  Eigen::VectorXd p = model->default_parameters();
+  p[model->parameter_index("omega")] = 0.8;
+  const Start s = symmetric_start(*model, p, 20);
+  GaitOptimisationProblem problem;
+  problem.objective = "amplitude_x";
+  problem.variables = {{"omega", 0.5, 3.0}};
+  const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
+  ASSERT_TRUE(best.converged) << best.status;
+  const double c = p[model->parameter_index("c")], k = p[model->parameter_index("k")];
+  const double exact = std::sqrt(k - c * c / 2);
+  std::cout << std::setprecision(10) << "resonance: omega = " << best.variables[0] << " (exact " << exact << "), " << best.iterations
+            << " iterations, " << best.orbits_solved << " orbits\n";
+  EXPECT_NEAR(best.variables[0], exact, 1e-7);
+  const double amplitude = p[model->parameter_index("A")] / std::abs(std::complex<double>(k - exact * exact, c * exact));
+  EXPECT_NEAR(best.objective, amplitude, 1e-8 * amplitude);
+  EXPECT_EQ(best.variables_at_bound, std::vector<int>{0});
+  EXPECT_TRUE(best.stable);
+}
+
+TEST(GaitOptimisation, GradientMatchesFiniteDifferencesOfTheReducedObjective) {
+  // Case 7's six-link swimmer, the gradient of V_bar in (omega, psi, A_1): sensitivities and
+  // measure differences against central differences of J(x), each J a new Newton solve.
+  auto model = load("nlink", {{"links", 6}, {"body_link", 1}});
+  Eigen::VectorXd p = model->default_parameters();
+  for (const char* a : {"A_1", "A_2", "A_3", "A_4", "A_5"}) p[model->parameter_index(a)] = 1.0;
+  p[model->parameter_index("omega")] = 1.3;
+  p[model->parameter_index("psi")] = 0.9;
+  const Start s = symmetric_start(*model, p, 30, 30);
+  const std::vector<int> variables{model->parameter_index("omega"), model->parameter_index("psi"),
+                                   model->parameter_index("A_1")};
+  for (const std::string measure : {"V_bar", "d", "efficiency", "amplitude_phi_1"}) {
+    Eigen::VectorXd u = s.u;
+    const ReducedObjective r = reduced_objective(*s.system, u, p, variables, measure);
+    for (size_t k = 0; k < variables.size(); ++k) {
+      const double h = 1e-4;
+      auto value_at = [&](double shift) {
+        Eigen::VectorXd q = p, v = u;
+        q[variables[k]] += shift;
+        return reduced_objective(*s.system, v, q, variables, measure).value;
+      };
+      // Richardson-extrapolated central difference: O(h^4).
+      const double d1 = (value_at(h) - value_at(-h)) / (2 * h), d2 = (value_at(2 * h) - value_at(-2 * h)) / (4 * h);
+      const double fd = (4 * d1 - d2) / 3;
+      EXPECT_NEAR(r.gradient[static_cast<Eigen::Index>(k)], fd, 1e-7 * std::max(1.0, std::abs(fd)))
+          << measure << " along parameter " << model->parameters()[variables[k]].name;
+      EXPECT_NEAR(r.gradient[static_cast<Eigen::Index>(k)], fd, 1e-6 * std::abs(fd) + 1e-12) << measure;
+    }
+  }
+}
+
+TEST(GaitOptimisation, Case2OptimaMatchTheContinuationExtrema) {
+  // Two independent methods for the same number: the continuation locates the extremum of
+  // |d| and of |V_bar| along omega by the zero of d(measure)/ds (its extremum test), the
+  // optimiser by Ipopt on the reduced objective.
+  auto model = load("nlink", {{"links", 3}});
+  const Eigen::VectorXd p = case2_parameters(*model, 4.0);
+  const Start s = symmetric_start(*model, p, 40);
+  ContinuationSettings settings;
+  settings.parameter = "omega";
+  settings.lower = 1.0;
+  settings.upper = 12.0;
+  settings.zero_observables = {};
+  settings.extremum_observables = {"d", "V_bar"};
+  ContinuationRun run(*model, p, settings);
+  std::map<std::string, double> located;
+  for (int direction : {-1, 1}) {
+    const Branch& b = run.trace(s.system, s.u, direction);
+    for (const auto& sp : b.special_points)
+      if (sp.type == SpecialPointType::extremum) located[sp.observable] = sp.point.p[model->parameter_index("omega")];
+  }
+  ASSERT_EQ(located.size(), 2u);
+  for (const auto& [measure, omega] : located) {
+    GaitOptimisationProblem problem;
+    problem.objective = measure;
+    problem.absolute = true;
+    problem.variables = {{"omega", 1.0, 12.0}};
+    const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
+    ASSERT_TRUE(best.converged) << measure << ": " << best.status;
+    std::cout << std::setprecision(10) << "case 2, max |" << measure << "|: optimiser omega = " << best.variables[0]
+              << ", continuation extremum " << omega << "\n";
+    EXPECT_NEAR(best.variables[0], omega, 1e-6) << measure;
+  }
+}
+
+TEST(GaitOptimisation, TwoParameterOptimumIsALocalMaximum) {
+  // Case 7's swimmer: the fastest (omega, psi). Every perturbation of the optimum by 1e-3 in
+  // either variable (a new Newton solve) is slower, and the gradient vanishes there.
+  auto model = load("nlink", {{"links", 6}, {"body_link", 1}});
+  Eigen::VectorXd p = model->default_parameters();
+  for (const char* a : {"A_1", "A_2", "A_3", "A_4", "A_5"}) p[model->parameter_index(a)] = 1.0;
+  p[model->parameter_index("omega")] = 1.0;
+  p[model->parameter_index("psi")] = 1.2;
+  const Start s = symmetric_start(*model, p, 30, 30);
+  GaitOptimisationProblem problem;
+  problem.objective = "V_bar";
+  problem.absolute = true;
+  problem.variables = {{"omega", 0.2, 40.0}, {"psi", 0.0, 3.141592653589793}};
+  const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
+  ASSERT_TRUE(best.converged) << best.status;
+  std::cout << std::setprecision(10) << "case 7, max |V_bar|: omega = " << best.variables[0] << ", psi = " << best.variables[1]
+            << ", V_bar = " << best.objective << ", " << best.iterations << " iterations, " << best.orbits_solved
+            << " orbits\n";
+  EXPECT_LT(best.gradient.norm(), 1e-6 * std::abs(best.objective));
+  for (int k = 0; k < 2; ++k)
+    for (double shift : {-1e-3, 1e-3}) {
+      Eigen::VectorXd q = best.parameters, u = best.u;
+      q[model->parameter_index(problem.variables[k].parameter)] += shift;
+      ASSERT_TRUE(solve_collocation(*best.system, q, u).converged);
+      EXPECT_LT(std::abs(measure_orbit(*best.system, u, q, false).get("V_bar")), std::abs(best.objective));
+    }
+}
+
+TEST(GaitOptimisation, PowerConstraintIsActiveAtTheConstrainedOptimum) {
+  // Case 2: the fastest omega under a cap on the mean input power below the unconstrained
+  // optimum's: the cap binds (power = cap) and the speed is the best the cap allows.
+  auto model = load("nlink", {{"links", 3}});
+  const Eigen::VectorXd p = case2_parameters(*model, 3.0);
+  const Start s = symmetric_start(*model, p, 40);
+  GaitOptimisationProblem free_problem;
+  free_problem.objective = "V_bar";
+  free_problem.absolute = true;
+  free_problem.variables = {{"omega", 1.0, 12.0}};
+  const GaitOptimum unconstrained = optimise_gait(s.system, s.u, p, free_problem, {});
+  ASSERT_TRUE(unconstrained.converged);
+  const double power = unconstrained.measures.get("mean_input_power");
+  GaitOptimisationProblem capped = free_problem;
+  const double cap = 0.8 * power;
+  capped.constraints = {{"mean_input_power", -std::numeric_limits<double>::infinity(), cap}};
+  const GaitOptimum best = optimise_gait(s.system, s.u, p, capped, {});
+  ASSERT_TRUE(best.converged) << best.status;
+  EXPECT_NEAR(best.measures.get("mean_input_power"), cap, 1e-8 * cap);
+  EXPECT_LT(std::abs(best.objective), std::abs(unconstrained.objective));
+  EXPECT_LT(best.variables[0], unconstrained.variables[0]);  // power grows with omega here
+}
+
+TEST(GaitOptimisation, MonotoneObjectiveEndsOnItsBounds) {
+  // Case 1 (Fig. 5): |d| falls monotonically with omega (checked here by solving the orbit at
+  // omega = 1, 2, ..., 5), so over [1, 5] its maximum is the lower bound, its minimum the upper.
+  auto model = load("nlink", {{"links", 3}});
+  Eigen::VectorXd p = model->default_parameters();
+  p[model->parameter_index("A_1")] = 0.5;
+  p[model->parameter_index("A_2")] = 0.5;
+  p[model->parameter_index("gamma_2")] = 1.5707963267948966;
+  p[model->parameter_index("omega")] = 2.0;
+  const Start s = symmetric_start(*model, p, 40);
+  double previous = std::numeric_limits<double>::infinity();
+  for (double omega = 1; omega <= 5; omega += 1) {
+    Eigen::VectorXd q = p, u = s.u;
+    q[model->parameter_index("omega")] = omega;
+    ASSERT_TRUE(solve_collocation(*s.system, q, u).converged);
+    const double d = std::abs(measure_orbit(*s.system, u, q, false).get("d"));
+    EXPECT_LT(d, previous) << "omega = " << omega;
+    previous = d;
+  }
+  GaitOptimisationProblem problem;
+  problem.objective = "d";
+  problem.absolute = true;
+  problem.variables = {{"omega", 1.0, 5.0}};
+  for (bool maximise : {true, false}) {
+    problem.maximise = maximise;
+    const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
+    ASSERT_TRUE(best.converged) << best.status;
+    EXPECT_NEAR(best.variables[0], maximise ? 1.0 : 5.0, 1e-7);
+    EXPECT_EQ(best.variables_at_bound, std::vector<int>{maximise ? -1 : 1});
+  }
+}
+
+TEST(GaitOptimisation, AnInterruptStopsAfterTheCurrentIterationWithTheIterate) {
+  auto model = load("linear_oscillator");
+  Eigen::VectorXd p = model->default_parameters();
+  p[model->parameter_index("omega")] = 0.8;
+  const Start s = symmetric_start(*model, p, 20);
+  GaitOptimisationProblem problem;
+  problem.objective = "amplitude_x";
+  problem.variables = {{"omega", 0.5, 3.0}};
+  std::atomic<bool> stop{true};  // as a signal handler sets it
+  GaitOptimisationOptions options;
+  options.interrupt = &stop;
+  const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, options);
+  EXPECT_EQ(best.status, "interrupted");
+  EXPECT_FALSE(best.converged);
+  EXPECT_LE(best.iterations, 1);
+  ASSERT_EQ(best.variables.size(), 1);
+  EXPECT_NEAR(best.variables[0], 0.8, 1e-12);  // the iterate it stopped at, with its orbit
+  EXPECT_EQ(best.u.size(), best.system->size());
+}
+
+TEST(GaitOptimisation, ProblemsThatDoNotFitTheModelAreRefused) {
+  auto model = load("linear_oscillator");
+  Eigen::VectorXd p = model->default_parameters();
+  const Start s = symmetric_start(*model, p, 10);
+  GaitOptimisationProblem problem;
+  problem.objective = "V_bar";  // not a swimmer
+  problem.variables = {{"omega", 0.5, 3.0}};
+  EXPECT_THROW(optimise_gait(s.system, s.u, p, problem, {}), Error);
+  problem.objective = "amplitude_x";
+  problem.variables = {{"omega", 2.0, 3.0}};  // the start omega = 1 is outside
+  EXPECT_THROW(optimise_gait(s.system, s.u, p, problem, {}), Error);
+  problem.variables = {{"stiffness", 0.5, 3.0}};
+  EXPECT_THROW(optimise_gait(s.system, s.u, p, problem, {}), Error);
+}
+
+}  // namespace
+}  // namespace swimcont

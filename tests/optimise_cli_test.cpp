@@ -1,0 +1,106 @@
+// `swimcont optimise` through the real binary: bad input gives one message with file, line and
+// key and no output folder; a run writes its summary, iteration table and the optimal orbit,
+// from which `continue` starts (simulate -> optimise -> continue, the user guide's worked example).
+#include "cli_helpers.hpp"
+
+#include <cmath>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using namespace swimcont_test;
+
+// Case 2 of the paper: A_1 = 0.5, A_2 = 0, k_1 = k_2 = 1 (lines 1-4).
+const std::string kCase2Model =
+    "model:\n  plugin: nlink\n  options: {links: 3}\n  parameters: {omega: 3, A_1: 0.5, A_2: 0, k_1: 1, k_2: 1}\n";
+
+struct BadInput {
+  std::string name;
+  std::string optimise_section;  // the file is kCase2Model + this + "output: out"
+  std::string location;          // "case.yaml:LINE:COLUMN: key 'a.b'"
+  std::string problem;
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
+
+class OptimiseBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(OptimiseBadInputTest, OneClearMessageExitStatusTwoAndNoOutputFolder) {
+  const BadInput& c = GetParam();
+  write("case.yaml", kCase2Model + c.optimise_section + "output: out\n");
+  const RunResult r = run({"optimise", "case.yaml"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "error: " + c.location + ": ")) << r.err;
+  EXPECT_TRUE(contains(r.err, c.problem)) << r.err;
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;  // one message
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was created";
+}
+
+// Line 5 is "optimise:", its keys start on line 6.
+INSTANTIATE_TEST_SUITE_P(
+    Optimise, OptimiseBadInputTest,
+    ::testing::Values(
+        BadInput{"UnknownKey", "optimise:\n  objectve: V_bar\n", "case.yaml:6:3: key 'optimise.objectve'",
+                 "did you mean 'optimise.objective'?"},
+        BadInput{"MissingVariables", "optimise:\n  objective: V_bar\n", "case.yaml:6:3: key 'optimise.variables'",
+                 "required key is missing"},
+        BadInput{"UnknownMeasure", "optimise:\n  objective: V_bra\n  variables: {omega: [1, 5]}\n",
+                 "case.yaml:6:14: key 'optimise.objective'", "did you mean 'V_bar'?"},
+        BadInput{"UnknownVariable", "optimise:\n  objective: V_bar\n  variables: {omgea: [1, 5]}\n",
+                 "case.yaml:7:15: key 'optimise.variables.omgea'", "did you mean 'omega'?"},
+        BadInput{"BoundsNotAPair", "optimise:\n  objective: V_bar\n  variables: {omega: [1]}\n",
+                 "case.yaml:7:22: key 'optimise.variables.omega'", "expected [lower, upper] with lower < upper"},
+        BadInput{"BoundsNotNumbers", "optimise:\n  objective: V_bar\n  variables: {omega: [1, fast]}\n",
+                 "case.yaml:7:26: key 'optimise.variables.omega[1]'", "expected a number"},
+        BadInput{"BoundOutsideTheParameterRange", "optimise:\n  objective: V_bar\n  variables: {omega: [-1, 5]}\n",
+                 "case.yaml:7:22: key 'optimise.variables.omega'", "outside the admissible range"},
+        BadInput{"StartOutsideTheBounds", "optimise:\n  objective: V_bar\n  variables: {omega: [4, 5]}\n",
+                 "case.yaml:7:22: key 'optimise.variables.omega'", "the start omega = 3 (model.parameters) is outside"},
+        BadInput{"UnknownConstraintMeasure",
+                 "optimise:\n  objective: V_bar\n  variables: {omega: [1, 5]}\n  at_most: {power: 1}\n",
+                 "case.yaml:8:13: key 'optimise.at_most.power'", "has no orbit measure 'power'"},
+        BadInput{"EmptyConstraint",
+                 "optimise:\n  objective: V_bar\n  variables: {omega: [1, 5]}\n  at_least: {d: 1}\n  at_most: {d: 0}\n",
+                 "case.yaml:9:13: key 'optimise.at_most.d'", "at_least 1 is above at_most 0"},
+        BadInput{"WrongGoal", "optimise:\n  objective: V_bar\n  goal: maximize\n  variables: {omega: [1, 5]}\n",
+                 "case.yaml:7:9: key 'optimise.goal'", "did you mean 'maximise'?"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+
+TEST_F(CliTest, SimulateOptimiseContinueChain) {
+  // The fastest omega of case 2 under a cap on the mean input power; then a continuation in
+  // omega from the optimum, which passes through it with the power equal to the cap.
+  write("optimise.yaml", kCase2Model +
+                             "optimise:\n  objective: V_bar\n  absolute: true\n  variables: {omega: [0.5, 20]}\n"
+                             "  at_most: {mean_input_power: 0.01}\n  mesh: {ntst: 40}\noutput: best\n");
+  const RunResult r = run({"optimise", "optimise.yaml"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "the optimal gait is stable")) << r.err;
+  const auto summary = read_json(dir_ / "best" / "summary.json");
+  EXPECT_EQ(summary["status"], "optimal");
+  EXPECT_EQ(summary["constraints"][0]["active"], true);
+  EXPECT_NEAR(summary["constraints"][0]["value"].get<double>(), 0.01, 1e-9);
+  const double omega = summary["variables"]["omega"].get<double>();
+  EXPECT_EQ(summary["parameters"]["omega"].get<double>(), omega);
+  EXPECT_GT(count_lines(read_file(dir_ / "best" / "iterations.csv")), 2u);
+  EXPECT_EQ(read_json(dir_ / "best" / "manifest.json")["status"], "completed");
+
+  write("continue.yaml", kCase2Model +
+                             "continue:\n  parameter: omega\n  range: [0.5, 20]\n  user_points: [" +
+                             std::to_string(omega) + "]\n  start: {run: best, label: 1}\n  mesh: {ntst: 40}\n"
+                             "  detect: {zeros: [], extrema: []}\noutput: branch\n");
+  const RunResult c = run({"continue", "continue.yaml"});
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto start = read_json(dir_ / "branch" / "manifest.json")["start_parameters"];
+  EXPECT_DOUBLE_EQ(start["omega"].get<double>(), omega);  // the branch starts at the optimum
+}
+
+TEST_F(CliTest, OptimiseExplainListsItsKeys) {
+  const RunResult r = run({"optimise", "--explain"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"optimise.objective", "optimise.variables", "optimise.at_most", "optimise.start.run",
+                          "optimise.mesh.max_ntst"})
+    EXPECT_TRUE(contains(r.out, key)) << key << "\n" << r.out;
+}
+
+}  // namespace
