@@ -32,6 +32,7 @@ void check_measure(const ConfigSection& section, YAML::Mark mark, const std::str
   if (has_gait_measure(model, name)) return;
   std::vector<std::string> names = orbit_measure_names(model);
   if (has_gait_measure(model, kEfficiency)) names.push_back(kEfficiency);
+  names.push_back(kMaxMultiplier);
   const std::string suggestion = closest_match(name, names);
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
@@ -242,7 +243,7 @@ int run_optimise(const CommandLine& line) {
   manifest.data().update(describe_input(run));
   manifest.write(folder);
 
-  const double start_objective = gait_measure(measure_orbit(*start.system, start.u, start.parameters), plan.problem.objective);
+  const double start_objective = gait_measures(*start.system, start.u, start.parameters, {plan.problem.objective})[0];
   spdlog::info("optimise: model '{}', {} {}{} over {} variable(s) from {} = {}, {} formulation, NTST {} NCOL {}",
                model.name(), plan.problem.maximise ? "maximise" : "minimise", plan.problem.absolute ? "|" : "",
                plan.problem.objective + (plan.problem.absolute ? "|" : ""), plan.problem.variables.size(),
@@ -336,7 +337,7 @@ std::shared_ptr<const OptionTable> optimise_section_table() {
     auto t = std::make_shared<OptionTable>(
         "optimise", "the gait parameters that maximise or minimise a measure of the periodic orbit (Ipopt)");
     t->add(string_option("objective", "the measure to optimise: V_bar, d, efficiency (V_bar^2 / mean_input_power), "
-                                      "or any column of the branch table")
+                                      "max_multiplier, or any column of the branch table")
                .is_required());
     t->add(string_option("goal", "maximise or minimise the objective").with_default("maximise").one_of({"maximise", "minimise"}));
     t->add(boolean_option("absolute", "optimise the objective's magnitude (its sign at the start is kept)")
@@ -345,7 +346,8 @@ std::shared_ptr<const OptionTable> optimise_section_table() {
                       "the parameters to vary, each with its [lower, upper] bounds, like {omega: [0.5, 20], psi: [0, 3.1416]}")
                .is_required());
     t->add(map_option("at_least", OptionType::real, "lower bounds on measures at the optimum, like {d: 0.01}"));
-    t->add(map_option("at_most", OptionType::real, "upper bounds on measures at the optimum, like {mean_input_power: 0.05}"));
+    t->add(map_option("at_most", OptionType::real, "upper bounds on measures at the optimum, like {mean_input_power: 0.05} "
+                                       "({max_multiplier: 1}: a stable gait)"));
     t->add(real_option("tolerance", "Ipopt's tolerance on the optimality conditions, relative to the start's objective")
                .with_default("1e-8")
                .greater_than(0));

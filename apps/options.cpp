@@ -278,7 +278,7 @@ class Validator {
             fail(it->first.Mark(), entry, "duplicate key (first given at line " + std::to_string(s->second) + ")");
           seen[it->first.Scalar()] = it->first.Mark().line + 1;
           if (spec.element_type == OptionType::real_list) {
-            const YAML::Node& list = it->second;
+            const YAML::Node list = it->second;  // a copy: it->second belongs to a temporary proxy
             if (!list.IsSequence())
               fail(is_empty(list) ? it->first.Mark() : list.Mark(), entry,
                    "expected a list of numbers, like [0, 1], got " + describe_node(list));

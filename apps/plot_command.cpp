@@ -27,6 +27,7 @@ namespace {
 const char* data_file_of(const std::string& command) {
   if (command == "simulate") return "trajectory.csv";
   if (command == "continue") return "branches.csv";
+  if (command == "optimise") return "iterations.csv";
   return nullptr;
 }
 
@@ -72,7 +73,7 @@ std::string check_plot_folder(const fs::path& folder) {
   const char* data = data_file_of(command);
   if (!data)
     throw UsageError("swimcont plot: '" + name + "' was written by `swimcont " + command +
-                     "`; swimcont plot draws the folders of `swimcont simulate` and `swimcont continue`");
+                     "`; swimcont plot draws the folders of `swimcont simulate`, `swimcont continue` and `swimcont optimise`");
   if (!fs::is_regular_file(folder / data, ec)) {
     const std::string status = manifest.value("status", std::string("unknown"));
     throw UsageError("swimcont plot: '" + name + "' has no " + data + ": the " + command +
@@ -159,11 +160,11 @@ int run_plot(const PlotOptions& options) {
 CLI::App* add_plot_subcommand(CLI::App& app, PlotOptions& options) {
   CLI::App* sub = app.add_subcommand(
       "plot",
-      "figures from the output folder of a simulate or continue run (matplotlib; PNG, SVG, PDF): bifurcation "
-      "diagrams, orbit profiles, time series, phase portraits, x-y trajectories, stroke animation");
+      "figures from the output folder of a simulate, continue or optimise run (matplotlib; PNG, SVG, PDF): bifurcation "
+      "diagrams, orbit profiles, time series, phase portraits, x-y trajectories, stroke animation, optimisation history and optimal orbit");
   sub->add_option_function<std::string>(
          "folder", [&options](const std::string& folder) { options.folder = folder; },
-         "output folder of a swimcont simulate or continue run")
+         "output folder of a swimcont simulate, continue or optimise run")
       ->required();
   sub->add_option_function<std::string>(
       "-o,--output", [&options](const std::string& output) { options.output = output; },

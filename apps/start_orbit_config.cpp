@@ -1,8 +1,9 @@
 #include "apps/start_orbit_config.hpp"
 
 #include "apps/run_output.hpp"
+#include "continuation/continuation.hpp"  // asymmetry
+#include "core/errors.hpp"
 #include "core/starting_orbit.hpp"
-#include "continuation/continuation.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -17,7 +18,6 @@ using json = nlohmann::ordered_json;
 
 const char* symmetry_name(OrbitSymmetry s) { return s == OrbitSymmetry::half_period ? "symmetric" : "full"; }
 
-// The orbit at a labelled point: a table of z(s) for people and plots...
 std::string profile_csv(const BranchPoint& pt, const Model& model) {
   const CollocationSystem& sys = *pt.system;
   const double T = model.period(pt.p);
@@ -35,7 +35,6 @@ std::string profile_csv(const BranchPoint& pt, const Model& model) {
   return out;
 }
 
-// ...and its exact discretisation, to start a later run from it (or to resume this one).
 json profile_json(const BranchPoint& pt, const Model& model, int branch) {
   json j;
   j["label"] = pt.label;
@@ -52,16 +51,12 @@ json profile_json(const BranchPoint& pt, const Model& model, int branch) {
   return j;
 }
 
-
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
 CollocationMesh doubled_mesh(const CollocationMesh& half) {
   std::vector<double> points = half.points();
   for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
   return CollocationMesh(points, half.ncol());
 }
 
-// A labelled point of a `continue` output folder (profiles/label_<k>.json). Its parameters
-// replace those of `parameters` except the ones named in `keep`. Throws Error saying why not.
 StartOrbit load_labelled_orbit(const fs::path& folder, int64_t label, const Model& model, Eigen::VectorXd parameters,
                                const std::set<std::string>& keep) {
   const fs::path file = folder / "profiles" / ("label_" + std::to_string(label) + ".json");
@@ -96,7 +91,6 @@ StartOrbit load_labelled_orbit(const fs::path& folder, int64_t label, const Mode
   return s;
 }
 
-// Start from a labelled point of an earlier run's output folder (start.run, start.label).
 StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& model_section, const Model& model,
                             const Eigen::VectorXd& parameters, const std::set<std::string>& from_label) {
   const fs::path folder = start.string("run");
@@ -125,7 +119,6 @@ StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& mod
   return s;
 }
 
-// Start from a simulated transient, refined by Newton on the collocation equations.
 StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection& mesh_section, const Model& model,
                                  const Eigen::VectorXd& parameters, const IntegratorOptions& integrator) {
   const int n = model.state_dimension();

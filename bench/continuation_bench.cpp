@@ -15,12 +15,20 @@
 //   continuation_bench links [--repeat R] [--solvers ...] [--links 3,6,12,24,48]
 //       a symmetric branch of the N-link swimmer forced on joint 1 (case-8-like: A_1 = 1,
 //       every k_i = 1, body link 1), 20 steps up from omega = 1 at NTST 50, NCOL 4: time per step.
+//   continuation_bench optimise [--repeat R] [--ntst ...] [--links ...]
+//       gait optimisation (continuation/gait_optimisation.hpp): the whole of
+//       examples/case7_optimise.yaml (the fastest omega and psi of the six-link swimmer), time
+//       per Ipopt iteration and per orbit solved; then one evaluation of the reduced objective
+//       (the orbit re-solved by Newton plus the gradient from its sensitivities) against NTST,
+//       the number of variables (1 to 4) and the number of links.
 //   continuation_bench all   (everything above)
 //
 // Every measurement is repeated R times (default 5) and the minimum kept: the machine may be
 // shared, and the minimum is the least disturbed run. Both wall time and process CPU time are
 // printed. The start orbit (simulated transient and Newton) is not timed.
 #include "continuation/continuation.hpp"
+#include "continuation/gait_optimisation.hpp"
+#include "core/errors.hpp"
 #include "core/plugin_loader.hpp"
 #include "core/starting_orbit.hpp"
 
@@ -346,6 +354,86 @@ void bench_links(const std::vector<std::string>& solvers, const std::vector<int>
   std::printf("\n");
 }
 
+
+// Case 7's six-link swimmer (all joints forced, phase lag psi) at omega = 1, psi = 1.2 on half
+// a period, as examples/case7_optimise.yaml starts.
+struct Case7Start {
+  std::unique_ptr<Model> model;
+  Eigen::VectorXd p;
+  std::shared_ptr<CollocationSystem> system;
+  Eigen::VectorXd u;
+};
+Case7Start case7_start(int links, int ntst) {
+  Case7Start c;
+  c.model = load_swimmer(links);
+  c.p = c.model->default_parameters();
+  for (int j = 1; j < links; ++j) c.p[c.model->parameter_index("A_" + std::to_string(j))] = 1.0;
+  c.p[c.model->parameter_index("omega")] = 1.0;
+  c.p[c.model->parameter_index("psi")] = 1.2;
+  c.system = std::make_shared<CollocationSystem>(*c.model, CollocationMesh(ntst, 4, 0.5), OrbitSymmetry::half_period);
+  c.u = orbit_from_initial_state(*c.system, c.p, Eigen::VectorXd::Zero(c.model->state_dimension()), 30);
+  if (!solve_collocation(*c.system, c.p, c.u).converged) throw Error("case 7: no start orbit");
+  return c;
+}
+
+// One reduced-objective evaluation at a point next to the converged start (so that Newton
+// does real work, as at an Ipopt trial point): min over `repeat` of the CPU time.
+double time_reduced_objective(const Case7Start& c, const std::vector<int>& variables, int repeat) {
+  Elapsed best;
+  for (int r = 0; r < repeat; ++r) {
+    Eigen::VectorXd q = c.p, u = c.u;
+    q[c.model->parameter_index("omega")] += 1e-3;
+    const Clock clock;
+    (void)reduced_objective(*c.system, u, q, variables, "V_bar");
+    best.keep_min(Elapsed::since(clock));
+  }
+  return best.cpu;
+}
+
+void bench_optimise(const std::vector<int>& meshes, const std::vector<int>& links, int repeat) {
+  std::printf("\n== gait optimisation: examples/case7_optimise.yaml (max |V_bar| over omega in [0.2, 40], psi in [0, pi])\n");
+  {
+    const Case7Start c = case7_start(6, 30);
+    GaitOptimisationProblem problem;
+    problem.objective = "V_bar";
+    problem.absolute = true;
+    problem.variables = {{"omega", 0.2, 40.0}, {"psi", 0.0, 3.141592653589793}};
+    Elapsed best;
+    GaitOptimum result;
+    for (int r = 0; r < repeat; ++r) {
+      const Clock clock;
+      result = optimise_gait(c.system, c.u, c.p, problem, {});
+      best.keep_min(Elapsed::since(clock));
+    }
+    std::printf("%s: omega = %.8g, psi = %.8g, V_bar = %.10g; %d iterations, %d orbits solved, final NTST %d\n",
+                result.status.c_str(), result.variables[0], result.variables[1], result.objective, result.iterations,
+                result.orbits_solved, result.system->mesh().ntst());
+    std::printf("whole run %.3f s CPU (%.3f s wall); %.2f ms per iteration, %.2f ms per orbit solved\n", best.cpu,
+                best.wall, 1e3 * best.cpu / result.iterations, 1e3 * best.cpu / result.orbits_solved);
+  }
+  std::printf("\n-- one reduced-objective evaluation (Newton re-solve + sensitivities + gradient), 2 variables, 6 links\n");
+  std::printf("%6s %12s %14s\n", "NTST", "ms", "us / interval");
+  for (int ntst : meshes) {
+    const Case7Start c = case7_start(6, ntst);
+    const double t = time_reduced_objective(c, {c.model->parameter_index("omega"), c.model->parameter_index("psi")}, repeat);
+    std::printf("%6d %12.3f %14.2f\n", ntst, 1e3 * t, 1e6 * t / ntst);
+  }
+  std::printf("\n-- the same against the number of variables (NTST 30, 6 links)\n%10s %12s\n", "variables", "ms");
+  {
+    const Case7Start c = case7_start(6, 30);
+    std::vector<int> variables;
+    for (const char* name : {"omega", "psi", "A_1", "k_1"}) {
+      variables.push_back(c.model->parameter_index(name));
+      std::printf("%10zu %12.3f\n", variables.size(), 1e3 * time_reduced_objective(c, variables, repeat));
+    }
+  }
+  std::printf("\n-- the same against the number of links (NTST 30, 2 variables)\n%6s %8s %12s\n", "links", "states", "ms");
+  for (int n : links) {
+    const Case7Start c = case7_start(n, 30);
+    const double t = time_reduced_objective(c, {c.model->parameter_index("omega"), c.model->parameter_index("psi")}, repeat);
+    std::printf("%6d %8d %12.3f\n", n, n - 1, 1e3 * t);
+  }
+}
 }  // namespace
 }  // namespace swimcont
 
@@ -355,6 +443,7 @@ int main(int argc, char** argv) {
   int repeat = 5;
   std::vector<std::string> solvers{"condensation", "klu", "umfpack"};
   std::vector<int> meshes{10, 25, 50, 100, 200, 400}, links{3, 6, 12, 24, 48};
+  bool meshes_given = false, links_given = false;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--verbose") verbose = value != "0";
@@ -364,6 +453,7 @@ int main(int argc, char** argv) {
       std::vector<int> list;
       for (const auto& v : split(value)) list.push_back(std::atoi(v.c_str()));
       (key == "--ntst" ? meshes : links) = list;
+      (key == "--ntst" ? meshes_given : links_given) = true;
     } else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
@@ -373,6 +463,9 @@ int main(int argc, char** argv) {
     if (what == "case4" || what == "all") bench_case4(solvers, repeat);
     if (what == "ntst" || what == "all") bench_ntst(solvers, meshes, repeat);
     if (what == "links" || what == "all") bench_links(solvers, links, repeat);
+    if (what == "optimise" || what == "all")
+      bench_optimise(meshes_given ? meshes : std::vector<int>{25, 50, 100, 200},
+                     links_given ? links : std::vector<int>{3, 6, 12, 24}, repeat);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

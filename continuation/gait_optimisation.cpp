@@ -26,14 +26,10 @@ bool has_gait_measure(const Model& model, const std::string& name) {
   const std::vector<std::string> names = orbit_measure_names(model);
   auto known = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
   if (name == kEfficiency) return known("V_bar") && known("mean_input_power");
-  return known(name);
+  return name == kMaxMultiplier || known(name);
 }
 
 namespace {
-
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// Ipopt takes bounds beyond +-1e19 (nlp_lower/upper_bound_inf) as absent.
-constexpr double kIpoptInfinity = 2e19;
 
 // Multipliers of a converged orbit from its period map (methods.md 2-3).
 FloquetMultipliers multipliers_of(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p) {
@@ -41,6 +37,31 @@ FloquetMultipliers multipliers_of(const CollocationSystem& system, const Eigen::
   return system.symmetry() == OrbitSymmetry::half_period ? floquet_multipliers_from_half_map(map)
                                                          : floquet_multipliers(map);
 }
+
+}  // namespace
+
+Eigen::VectorXd gait_measures(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p,
+                              const std::vector<std::string>& names) {
+  bool amplitudes = false, multipliers = false, others = false;
+  for (const auto& n : names) {
+    amplitudes = amplitudes || n.starts_with("amplitude_");
+    multipliers = multipliers || n == kMaxMultiplier;
+    others = others || n != kMaxMultiplier;
+  }
+  OrbitMeasures m;
+  if (others) m = measure_orbit(system, u, p, amplitudes);
+  const double largest = multipliers ? multipliers_of(system, u, p).largest_modulus() : 0.0;
+  Eigen::VectorXd v(static_cast<Eigen::Index>(names.size()));
+  for (size_t i = 0; i < names.size(); ++i)
+    v[static_cast<Eigen::Index>(i)] = names[i] == kMaxMultiplier ? largest : gait_measure(m, names[i]);
+  return v;
+}
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Ipopt takes bounds beyond +-1e19 (nlp_lower/upper_bound_inf) as absent.
+constexpr double kIpoptInfinity = 2e19;
 
 // The orbit at one point x of the reduced problem, with the measures' values and, once
 // differentiate() ran, their gradients in x.
@@ -59,7 +80,6 @@ class ReducedProblem {
                  std::vector<std::string> measures, std::vector<double> widths, NewtonOptions newton)
       : system_(system), variables_(std::move(variables)), measures_(std::move(measures)), widths_(std::move(widths)),
         newton_(std::move(newton)), solver_(make_collocation_linear_solver(newton_.linear_solver, system_)) {
-    for (const auto& m : measures_) amplitudes_ = amplitudes_ || m.starts_with("amplitude_");
     anchor_.p = std::move(parameters);
   }
 
@@ -123,10 +143,7 @@ class ReducedProblem {
   }
 
   Eigen::VectorXd measure_values(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const {
-    const OrbitMeasures m = measure_orbit(system_, u, p, amplitudes_);
-    Eigen::VectorXd v(measures_.size());
-    for (size_t i = 0; i < measures_.size(); ++i) v[static_cast<Eigen::Index>(i)] = gait_measure(m, measures_[i]);
-    return v;
+    return gait_measures(system_, u, p, measures_);
   }
 
  private:
@@ -172,7 +189,6 @@ class ReducedProblem {
   std::vector<std::string> measures_;
   std::vector<double> widths_;
   NewtonOptions newton_;
-  bool amplitudes_ = false;
   std::unique_ptr<SparseLinearSolver> solver_;
   bool analysed_ = false;
   Eigen::SparseMatrix<double> jacobian_;

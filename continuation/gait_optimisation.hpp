@@ -40,9 +40,18 @@ namespace swimcont {
 // by the towing drag coefficient of the straight swimmer (a constant of the model, so both have
 // the same optimum). Needs a swimmer (V_bar) with an input_power observable.
 inline constexpr const char* kEfficiency = "efficiency";
-// The value of a measure by name, "efficiency" included; Error for an unknown name.
+// The derived measure "max_multiplier": the largest Floquet multiplier modulus (the branch
+// table's column). at_most {max_multiplier: 1} asks for a stable gait; minimised, it gives the
+// most strongly attracting one. Smooth while the largest multiplier is simple (a real one or a
+// complex pair); where two cross in modulus it has a kink.
+inline constexpr const char* kMaxMultiplier = "max_multiplier";
+// The value of a measure of OrbitMeasures by name, "efficiency" included; Error for an unknown name.
 double gait_measure(const OrbitMeasures& measures, const std::string& name);
-// True when gait_measure knows `name` for this model's orbits.
+// The values of named measures of the orbit u of `system` at p, "efficiency" and
+// "max_multiplier" included (the multipliers and the amplitudes computed only when asked for).
+Eigen::VectorXd gait_measures(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p,
+                              const std::vector<std::string>& names);
+// True when gait_measures knows `name` for this model's orbits.
 bool has_gait_measure(const Model& model, const std::string& name);
 
 struct OptimisationVariable {
@@ -57,7 +66,7 @@ struct MeasureConstraint {
 };
 
 struct GaitOptimisationProblem {
-  std::string objective = "V_bar";  // a measure (orbit_measure_names) or "efficiency"
+  std::string objective = "V_bar";  // a measure (orbit_measure_names), "efficiency" or "max_multiplier"
   bool maximise = true;
   // Optimise the measure's magnitude: its sign at the start is kept (the optimiser does not
   // cross zero, where |M| is not differentiable).

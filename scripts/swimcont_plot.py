@@ -10,6 +10,9 @@ The folder's manifest.json says which command wrote it:
   continue  -> bifurcation-<y...> (free parameter against observables, stable solid, unstable
                dashed, special points marked), profiles (orbit at every labelled point),
                orbits (start and user points overlaid)
+  optimise  -> optimisation (objective, variables and Ipopt's dual infeasibility by iteration,
+               the path of the iterates within the bounds), optimum (the optimal orbit: states
+               over one period and the phase portrait)
 Every file is written under a temporary name and renamed, so a figure is whole or absent.
 Prints the path of each figure written, one per line (not with --quiet).
 
@@ -820,6 +823,110 @@ def plot_profiles(folder, branches, points, states, writer, title):
         writer.save(fig, "orbits")
 
 
+# --- optimise -----------------------------------------------------------------------------------
+
+def plot_optimise(folder, manifest, writer, options):
+    names, columns = read_csv(os.path.join(folder, "iterations.csv"))
+    summary_path = os.path.join(folder, "summary.json")
+    summary = read_json(summary_path) if os.path.isfile(summary_path) else {}
+    objective = (summary.get("objective") or {}).get("measure")
+    if objective is None:
+        config = (manifest.get("resolved_config") or manifest.get("config") or {}).get("optimise") or {}
+        objective = config.get("objective")
+    if objective not in columns:
+        raise UsageError("'%s': iterations.csv has no column for the objective '%s'" % (folder, objective))
+    bounds = summary.get("bounds") or {}
+    first_metric = names.index(objective)
+    variables = names[2:first_metric]
+    swimmer = model_description(manifest).get("plugin") == "nlink"
+    it = numbers(columns["iteration"])
+    title = run_title(folder, manifest)
+    if len(it) == 0:
+        raise UsageError("'%s': iterations.csv has no iteration (the run stopped before the first)" % folder)
+
+    two = len(variables) == 2
+    fig, axes = plt.subplots(1, 4 if two else 3, figsize=(16 if two else 12.5, 3.9))
+    value = numbers(columns[objective])
+    axes[0].plot(it, value, "o-", color="C0", ms=3)
+    axes[0].set_xlabel("Ipopt iteration")
+    axes[0].set_ylabel(observable_label(objective))
+    axes[0].set_title("objective", fontsize=10)
+    for k, name in enumerate(variables):
+        x = numbers(columns[name])
+        low, high = (bounds.get(name) or [None, None])[:2]
+        if low is not None and high is not None and high > low:
+            axes[1].plot(it, (x - low) / (high - low), "o-", ms=3, color="C%d" % (k + 1),
+                         label="%s in [%.4g, %.4g]" % (parameter_label(name, swimmer), low, high))
+        else:
+            axes[1].plot(it, x, "o-", ms=3, color="C%d" % (k + 1), label=parameter_label(name, swimmer))
+    axes[1].set_xlabel("Ipopt iteration")
+    axes[1].set_ylabel("variable, scaled to its bounds")
+    axes[1].set_ylim(-0.05, 1.05)
+    axes[1].legend(fontsize=8)
+    axes[1].set_title("variables", fontsize=10)
+    inf_du = numbers(columns["dual_infeasibility"])
+    positive = inf_du > 0
+    axes[2].semilogy(it[positive], inf_du[positive], "o-", ms=3, color="C3", label="dual (optimality)")
+    if "primal_infeasibility" in columns and len(names) > first_metric + 4:
+        inf_pr = numbers(columns["primal_infeasibility"])
+        if np.any(inf_pr > 0):
+            axes[2].semilogy(it[inf_pr > 0], inf_pr[inf_pr > 0], "s-", ms=3, color="C4", label="primal (constraints)")
+    axes[2].set_xlabel("Ipopt iteration")
+    axes[2].set_ylabel("infeasibility (Ipopt, scaled)")
+    axes[2].legend(fontsize=8)
+    axes[2].set_title("convergence", fontsize=10)
+    if two:
+        a, b = variables
+        xa, xb = numbers(columns[a]), numbers(columns[b])
+        ax = axes[3]
+        ax.plot(xa, xb, "o-", ms=3, color="0.3")
+        ax.plot(xa[0], xb[0], "s", color="C2", ms=8, label="start")
+        ax.plot(xa[-1], xb[-1], "*", color="C3", ms=14, label="last iterate")
+        if a in bounds and b in bounds:
+            (la, ha), (lb, hb) = bounds[a][:2], bounds[b][:2]
+            ax.add_patch(plt.Rectangle((la, lb), ha - la, hb - lb, fill=False, ls=":", color="0.5"))
+        ax.set_xlabel(parameter_label(a, swimmer))
+        ax.set_ylabel(parameter_label(b, swimmer))
+        ax.legend(fontsize=8)
+        ax.set_title("path of the iterates (dotted: bounds)", fontsize=10)
+    for k, ax in enumerate(axes):
+        ax.grid(alpha=0.3, which="both")
+        panel_letter(ax, k)
+    status = summary.get("status", manifest.get("status", "?"))
+    fig.suptitle("%s: %s %s%s, %s" % (title, (summary.get("objective") or {}).get("goal", "optimise"),
+                                    "|%s|" % objective if (summary.get("objective") or {}).get("absolute") else objective,
+                                    "", status), fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    writer.save(fig, "optimisation")
+
+    profile = read_profile(folder, 1, summary.get("period"))
+    if profile is None:
+        return
+    t, z, states = profile
+    two_d = len(states) >= 2
+    fig, axes = plt.subplots(1, 2 if two_d else 1, figsize=(11 if two_d else 6, 4), squeeze=False)
+    ax = axes[0][0]
+    for k, name in enumerate(states):
+        ax.plot(t, z[:, k], color="C%d" % k, label=state_label(name))
+    ax.set_xlabel("$t$")
+    ax.set_ylabel("joint angles" if swimmer else "state")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    if two_d:
+        ax = axes[0][1]
+        ax.plot(z[:, 0], z[:, 1], "-", color="C0" if summary.get("stable", True) else "C3")
+        ax.plot(z[0, 0], z[0, 1], "o", color="black", ms=4)
+        ax.set_xlabel(state_label(states[0]))
+        ax.set_ylabel(state_label(states[1]))
+        ax.grid(alpha=0.3)
+    chosen = ", ".join("%s = %.6g" % (symbol(n), v) for n, v in (summary.get("variables") or {}).items())
+    fig.suptitle("%s: the optimal orbit (%s; %s = %.6g, %s)" % (
+        title, chosen, symbol(objective), (summary.get("objective") or {}).get("value", float("nan")),
+        "stable" if summary.get("stable") else "unstable"), fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.92))
+    writer.save(fig, "optimum")
+
+
 # --- main ---------------------------------------------------------------------------------------
 
 def parse_arguments(argv):
@@ -849,10 +956,11 @@ def main(argv):
     try:
         manifest = manifest_of(options.folder)
         command = manifest["command"]
-        plotters = {"simulate": (plot_simulate, "trajectory.csv"), "continue": (plot_continue, "branches.csv")}
+        plotters = {"simulate": (plot_simulate, "trajectory.csv"), "continue": (plot_continue, "branches.csv"),
+                    "optimise": (plot_optimise, "iterations.csv")}
         if command not in plotters:
             raise UsageError("'%s' was written by `swimcont %s`, which swimcont plot does not draw (it draws "
-                             "simulate and continue folders)" % (options.folder, command))
+                             "simulate, continue and optimise folders)" % (options.folder, command))
         plotter, data = plotters[command]
         if not os.path.isfile(os.path.join(options.folder, data)):
             raise UsageError("'%s' has no %s (the %s run wrote no results; its manifest status is '%s')" % (

@@ -6,9 +6,13 @@
 #include "continuation/gait_optimisation.hpp"
 #include "core/errors.hpp"
 #include "core/plugin_loader.hpp"
+#include "core/shooting.hpp"
+#include "core/simulation.hpp"
 #include "core/starting_orbit.hpp"
 
 #include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <atomic>
 #include <cmath>
@@ -39,15 +43,16 @@ Start symmetric_start(const Model& model, const Eigen::VectorXd& p, int ntst, in
   return s;
 }
 
+// The model's defaults with some parameters set by name.
+Eigen::VectorXd parameters_of(const Model& m, std::initializer_list<std::pair<const char*, double>> values) {
+  Eigen::VectorXd p = m.default_parameters();
+  for (const auto& [name, value] : values) p[m.parameter_index(name)] = value;
+  return p;
+}
+
 // Paper case 2 (Fig. 5): A_1 = 0.5, A_2 = 0, k_1 = k_2 = 1.
 Eigen::VectorXd case2_parameters(const Model& m, double omega) {
-  Eigen::VectorXd p = m.default_parameters();
-  p[m.parameter_index("A_1")] = 0.5;
-  p[m.parameter_index("A_2")] = 0.0;
-  p[m.parameter_index("k_1")] = 1.0;
-  p[m.parameter_index("k_2")] = 1.0;
-  p[m.parameter_index("omega")] = omega;
-  return p;
+  return parameters_of(m, {{"A_1", 0.5}, {"A_2", 0.0}, {"k_1", 1.0}, {"k_2", 1.0}, {"omega", omega}});
 }
 
 TEST(GaitOptimisation, LinearOscillatorResonanceIsExact) {
@@ -139,8 +144,8 @@ TEST(GaitOptimisation, Case2OptimaMatchTheContinuationExtrema) {
 }
 
 TEST(GaitOptimisation, TwoParameterOptimumIsALocalMaximum) {
-  // Case 7's swimmer: the fastest (omega, psi). Every perturbation of the optimum by 1e-3 in
-  // either variable (a new Newton solve) is slower, and the gradient vanishes there.
+  // Case 7's swimmer: the fastest (omega, psi). The gradient vanishes there, and shooting with
+  // simulation confirms both the speed and that it is a maximum.
   auto model = load("nlink", {{"links", 6}, {"body_link", 1}});
   Eigen::VectorXd p = model->default_parameters();
   for (const char* a : {"A_1", "A_2", "A_3", "A_4", "A_5"}) p[model->parameter_index(a)] = 1.0;
@@ -157,12 +162,27 @@ TEST(GaitOptimisation, TwoParameterOptimumIsALocalMaximum) {
             << ", V_bar = " << best.objective << ", " << best.iterations << " iterations, " << best.orbits_solved
             << " orbits\n";
   EXPECT_LT(best.gradient.norm(), 1e-6 * std::abs(best.objective));
+  // An independent method: shooting (period map + Newton, variational equations) for the orbit,
+  // then a simulated period for its V_bar, with no collocation involved. At the optimum it
+  // agrees with the collocation's V_bar; every perturbation by 1e-3 is slower (by ~1e-7
+  // relative, far above the simulation's error).
+  auto shot_speed = [&](const Eigen::VectorXd& q) {
+    const ShootingResult shot =
+        shoot_periodic_orbit(*model, q, best.system->evaluate(best.u, 0.0), OrbitSymmetry::half_period);
+    EXPECT_TRUE(shot.converged);
+    SimulationOptions one;
+    one.max_periods = 1;
+    one.until_converged = false;
+    one.integrator = {1e-12, 1e-13, 1e-4};
+    return std::abs(simulate(*model, q, shot.initial_state, one).periods.back().V_bar);
+  };
+  const double at_optimum = shot_speed(best.parameters);
+  EXPECT_NEAR(at_optimum, std::abs(best.objective), 1e-9 * at_optimum);
   for (int k = 0; k < 2; ++k)
     for (double shift : {-1e-3, 1e-3}) {
-      Eigen::VectorXd q = best.parameters, u = best.u;
+      Eigen::VectorXd q = best.parameters;
       q[model->parameter_index(problem.variables[k].parameter)] += shift;
-      ASSERT_TRUE(solve_collocation(*best.system, q, u).converged);
-      EXPECT_LT(std::abs(measure_orbit(*best.system, u, q, false).get("V_bar")), std::abs(best.objective));
+      EXPECT_LT(shot_speed(q), at_optimum) << problem.variables[k].parameter << " + " << shift;
     }
 }
 
@@ -189,15 +209,41 @@ TEST(GaitOptimisation, PowerConstraintIsActiveAtTheConstrainedOptimum) {
   EXPECT_LT(best.variables[0], unconstrained.variables[0]);  // power grows with omega here
 }
 
+TEST(GaitOptimisation, StabilityConstraintStopsTheOptimumAtThePitchfork) {
+  // Case 4's symmetric gait is fastest at omega = 3.40, where it is unstable (between the
+  // pitchforks at 1.1715 and 8.7688). Asked for the fastest stable symmetric gait from
+  // omega = 10, the optimiser stops where stability is lost: on the upper pitchfork, which
+  // shooting confirms (the half-period map has the eigenvalue -1 there, methods.md 3).
+  auto model = load("nlink", {{"links", 3}});
+  const Eigen::VectorXd p =
+      parameters_of(*model, {{"A_1", 0.5}, {"A_2", 0.0}, {"k_1", 0.01}, {"k_2", 1.0}, {"omega", 10.0}});
+  const Start s = symmetric_start(*model, p, 50);
+  GaitOptimisationProblem problem;
+  problem.objective = "V_bar";
+  problem.absolute = true;
+  problem.variables = {{"omega", 2.0, 12.0}};
+  problem.constraints = {{kMaxMultiplier, -std::numeric_limits<double>::infinity(), 1.0}};
+  const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
+  ASSERT_TRUE(best.converged) << best.status;
+  std::cout << std::setprecision(10) << "case 4, fastest stable symmetric gait: omega = " << best.variables[0]
+            << ", max |mu| = " << best.constraint_values[0] << "\n";
+  EXPECT_NEAR(best.constraint_values[0], 1.0, 1e-7);
+  EXPECT_NEAR(best.variables[0], 8.768794167, 1e-5);  // the pitchfork the continuation locates
+  const ShootingResult shot =
+      shoot_periodic_orbit(*model, best.parameters, best.system->evaluate(best.u, 0.0), OrbitSymmetry::half_period);
+  ASSERT_TRUE(shot.converged);
+  const Eigen::VectorXcd eig = shot.map_jacobian.eigenvalues();
+  double closest = 1e300;
+  for (Eigen::Index i = 0; i < eig.size(); ++i) closest = std::min(closest, std::abs(eig[i] + 1.0));
+  EXPECT_LT(closest, 1e-6);
+}
+
 TEST(GaitOptimisation, MonotoneObjectiveEndsOnItsBounds) {
   // Case 1 (Fig. 5): |d| falls monotonically with omega (checked here by solving the orbit at
   // omega = 1, 2, ..., 5), so over [1, 5] its maximum is the lower bound, its minimum the upper.
   auto model = load("nlink", {{"links", 3}});
-  Eigen::VectorXd p = model->default_parameters();
-  p[model->parameter_index("A_1")] = 0.5;
-  p[model->parameter_index("A_2")] = 0.5;
-  p[model->parameter_index("gamma_2")] = 1.5707963267948966;
-  p[model->parameter_index("omega")] = 2.0;
+  const Eigen::VectorXd p =
+      parameters_of(*model, {{"A_1", 0.5}, {"A_2", 0.5}, {"gamma_2", 1.5707963267948966}, {"omega", 2.0}});
   const Start s = symmetric_start(*model, p, 40);
   double previous = std::numeric_limits<double>::infinity();
   for (double omega = 1; omega <= 5; omega += 1) {

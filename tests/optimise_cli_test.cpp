@@ -95,6 +95,19 @@ TEST_F(CliTest, SimulateOptimiseContinueChain) {
   EXPECT_DOUBLE_EQ(start["omega"].get<double>(), omega);  // the branch starts at the optimum
 }
 
+TEST_F(CliTest, OptimiseKeepsAnEarlierOutputFolderWithoutForce) {
+  write("optimise.yaml", kCase2Model +
+                             "optimise:\n  objective: d\n  absolute: true\n  variables: {omega: [1, 5]}\n"
+                             "  mesh: {ntst: 20}\noutput: best\n");
+  ASSERT_EQ(run({"optimise", "optimise.yaml", "--quiet"}).status, 0);
+  const std::string summary = read_file(dir_ / "best" / "summary.json");
+  const RunResult again = run({"optimise", "optimise.yaml"});
+  EXPECT_EQ(again.status, 2) << again.err;
+  EXPECT_TRUE(contains(again.err, "--force")) << again.err;
+  EXPECT_EQ(read_file(dir_ / "best" / "summary.json"), summary);  // untouched
+  EXPECT_EQ(run({"optimise", "optimise.yaml", "--force", "--quiet"}).status, 0);
+}
+
 TEST_F(CliTest, OptimiseExplainListsItsKeys) {
   const RunResult r = run({"optimise", "--explain"});
   ASSERT_EQ(r.status, 0) << r.err;

@@ -134,6 +134,24 @@ TEST_F(PlotTest, ContinueFolderGivesBifurcationDiagramsAndOrbitProfiles) {
   EXPECT_GE(pdf.size(), 12000u) << "empty two-panel axes are 6 kB as PDF; this figure measured 28 kB";
 }
 
+TEST_F(PlotTest, OptimiseFolderGivesTheOptimisationHistoryAndTheOptimalOrbit) {
+  // Case 2, the fastest (omega, k_2): two variables, so the history has the path panel too.
+  write("optimise.yaml",
+        "model:\n  plugin: nlink\n  options: {links: 3}\n  parameters: {omega: 3, A_1: 0.5, A_2: 0, k_1: 1, k_2: 1}\n"
+        "optimise:\n  objective: V_bar\n  absolute: true\n  variables: {omega: [0.5, 20], k_2: [0.1, 10]}\n"
+        "  mesh: {ntst: 30}\noutput: opt\n");
+  RunResult r = run({"optimise", "optimise.yaml", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run({"plot", (dir_ / "opt").string(), "--format", "png,svg"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const fs::path figures = dir_ / "opt" / "figures";
+  for (const char* name : {"optimisation", "optimum"}) {
+    expect_valid_png(figures / (std::string(name) + ".png"));
+    expect_valid_svg(figures / (std::string(name) + ".svg"));
+    EXPECT_TRUE(contains(r.out, (figures / (std::string(name) + ".png")).string())) << "not listed: " << name;
+  }
+}
+
 TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
   // No such folder, and a folder that no swimcont run wrote: usage errors, before Python runs.
   RunResult r = run({"plot", (dir_ / "absent").string()});
