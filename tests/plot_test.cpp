@@ -165,10 +165,14 @@ TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
   EXPECT_FALSE(fs::exists(dir_ / "not_a_run" / "figures"));
   // A manifest from a command plot does not draw, and a run that saved no results.
   fs::create_directories(dir_ / "other");
-  write("other/manifest.json", R"({"command": "optimise", "status": "completed"})");
+  write("other/manifest.json", R"({"command": "frobnicate", "status": "completed"})");
   r = run({"plot", (dir_ / "other").string()});
   EXPECT_EQ(r.status, 2);
-  EXPECT_TRUE(contains(r.err, "swimcont optimise")) << r.err;
+  EXPECT_TRUE(contains(r.err, "swimcont frobnicate")) << r.err;
+  write("other/manifest.json", R"({"command": "optimise", "status": "failed"})");
+  r = run({"plot", (dir_ / "other").string()});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "no iterations.csv")) << r.err;
   write("other/manifest.json", R"({"command": "continue", "status": "failed"})");
   r = run({"plot", (dir_ / "other").string()});
   EXPECT_EQ(r.status, 2);
