@@ -336,8 +336,8 @@ struct BranchRecord {
   std::vector<int> labels;
 };
 
-// Column positions in branches.csv.
-constexpr size_t kColumnBranch = 0, kColumnPoint = 1, kColumnLabel = 2, kColumnType = 3, kColumnParameter = 4;
+// Column positions in branches.csv (column 1 is the point index).
+constexpr size_t kColumnBranch = 0, kColumnLabel = 2, kColumnType = 3, kColumnParameter = 4;
 
 class RunRecord {
  public:

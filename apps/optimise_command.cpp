@@ -261,6 +261,7 @@ int run_optimise(const CommandLine& line) {
   }
   auto progress = [&](const OptimisationIterate& it) {
     history += iteration_row(it);
+    folder.write("iterations.csv", history);  // atomically, each iteration: a killed run keeps its history
     if (!verbose) return;
     std::fprintf(stderr, "%5d %5d", it.iteration, it.ntst);
     for (double v : it.variables) std::fprintf(stderr, " %14.8g", v);

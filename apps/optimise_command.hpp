@@ -7,7 +7,8 @@
 //                         are active, every orbit measure, the Floquet multipliers and stability,
 //                         the start for comparison, iterations and orbits solved
 //   iterations.csv        one row per Ipopt iteration: NTST, the variables, the objective, the
-//                         constrained measures, Ipopt's dual and primal infeasibility
+//                         constrained measures, Ipopt's dual and primal infeasibility (rewritten
+//                         atomically after every iteration)
 //   profiles/label_1.csv  the optimal orbit z(s); label_1.json its exact discretisation, from
 //                         which `continue` can start (start: {run: FOLDER, label: 1})
 //   manifest.json         config, versions, plugin, status

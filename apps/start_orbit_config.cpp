@@ -212,8 +212,9 @@ std::shared_ptr<const OptionTable> mesh_section_table(bool continuation) {
                                      "NTST grows (AUTO-07p's estimate); 0: NTST stays fixed")
                 .with_default("1e-7")
                 .at_least(0));
-  mesh->add(integer_option("max_ntst", "the largest NTST the growth may reach (on the half period for "
-                                       "symmetric orbits, twice that on full-period branches)")
+  mesh->add(integer_option("max_ntst", continuation ? "the largest NTST the growth may reach (on the half period for "
+                                                      "symmetric orbits, twice that on full-period branches)"
+                                                    : "the largest NTST the growth may reach")
                 .default_described("400, or ntst if larger")
                 .at_least(2));
   return mesh;

@@ -3,6 +3,7 @@
 // from which `continue` starts (simulate -> optimise -> continue, the user guide's worked example).
 #include "cli_helpers.hpp"
 
+#include <csignal>
 #include <cmath>
 
 namespace fs = std::filesystem;
@@ -106,6 +107,40 @@ TEST_F(CliTest, OptimiseKeepsAnEarlierOutputFolderWithoutForce) {
   EXPECT_TRUE(contains(again.err, "--force")) << again.err;
   EXPECT_EQ(read_file(dir_ / "best" / "summary.json"), summary);  // untouched
   EXPECT_EQ(run({"optimise", "optimise.yaml", "--force", "--quiet"}).status, 0);
+}
+
+TEST_F(CliTest, SigtermStopsAfterTheIterationWithTheIterateSaved) {
+  // A slow optimisation (case 7's six links on a fine fixed mesh, ~40 ms per orbit): SIGTERM
+  // once two iterations are on disk; the run finishes that iteration and saves it whole.
+  write("slow.yaml",
+        "model:\n  plugin: nlink\n  options: {links: 6, body_link: 1}\n"
+        "  parameters: {omega: 1, psi: 1.2, A_1: 1, A_2: 1, A_3: 1, A_4: 1, A_5: 1}\n"
+        "optimise:\n  objective: V_bar\n  absolute: true\n  variables: {omega: [0.2, 40], psi: [0, 3.14159]}\n"
+        "  start: {transient_periods: 30}\n  mesh: {ntst: 400, tolerance: 0}\noutput: stopped\n");
+  const pid_t pid = start({"optimise", "slow.yaml"});
+  const fs::path history = dir_ / "stopped" / "iterations.csv";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
+  while (!(fs::exists(history) && count_lines(read_file(history)) >= 3) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(::kill(pid, SIGTERM), 0);
+  const RunResult r = finish(pid);
+  ASSERT_EQ(r.status, 128 + SIGTERM) << r.err;
+  const fs::path out = dir_ / "stopped";
+  EXPECT_EQ(read_json(out / "manifest.json")["status"], "interrupted");
+  const auto summary = read_json(out / "summary.json");
+  EXPECT_EQ(summary["status"], "interrupted");
+  EXPECT_FALSE(summary["converged"].get<bool>());
+  // The saved iterate is a whole orbit, from which a later run can start.
+  const auto orbit = read_json(out / "profiles" / "label_1.json");
+  EXPECT_EQ(orbit["parameters"]["omega"].get<double>(), summary["variables"]["omega"].get<double>());
+  // Every row of the history is complete: as many cells as its header.
+  const std::string text = read_file(history);
+  const size_t columns = static_cast<size_t>(std::count(text.begin(), text.begin() + text.find('\n'), ',')) + 1;
+  std::stringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_EQ(static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1, columns) << line;
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp")) << entry.path();
 }
 
 TEST_F(CliTest, OptimiseExplainListsItsKeys) {
