@@ -60,6 +60,28 @@ inline bool wait_for_file(const fs::path& p, double seconds) {
 }
 
 // A scratch folder per test, removed afterwards.
+// A mistake in one command section of a config file, and where its one message must point
+// (the parameterised bad-input tests of continue and optimise).
+struct BadSection {
+  std::string name;
+  std::string section;   // the command's section, appended to a valid model section
+  std::string location;  // "case.yaml:LINE:COLUMN: key 'a.b'"
+  std::string problem;
+};
+inline void PrintTo(const BadSection& b, std::ostream* os) { *os << b.name; }
+
+// What every configuration mistake gives: the exit status, one message "error: LOCATION: ..."
+// naming the problem with nothing logged before it, and no output folder.
+inline void expect_one_config_error(const RunResult& r, int status, const std::string& location,
+                                    const std::string& problem, const fs::path& output) {
+  EXPECT_EQ(r.status, status) << r.err;
+  EXPECT_TRUE(contains(r.err, "error: " + location + ": ")) << r.err;
+  EXPECT_TRUE(contains(r.err, problem)) << r.err;
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;  // one message
+  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;                  // and nothing before it
+  EXPECT_FALSE(fs::exists(output)) << "an output folder was created";
+}
+
 class CliTest : public ::testing::Test {
  protected:
   using Environment = std::vector<std::pair<std::string, std::string>>;

@@ -28,14 +28,7 @@ class BadInputTest : public CliTest, public ::testing::WithParamInterface<BadInp
 TEST_P(BadInputTest, OneClearMessageExitStatusAndNoOutputFolder) {
   const BadInput& c = GetParam();
   write("case.yaml", c.yaml);
-  const RunResult r = run({"simulate", "case.yaml"});
-  EXPECT_EQ(r.status, c.status) << r.err;
-  EXPECT_TRUE(contains(r.err, "error: " + c.location + ": ")) << r.err;
-  EXPECT_TRUE(contains(r.err, c.problem)) << r.err;
-  // One message: a single "error:" and nothing logged besides it.
-  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;
-  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;
-  EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was created";
+  expect_one_config_error(run({"simulate", "case.yaml"}), c.status, c.location, c.problem, dir_ / "out");
 }
 
 const std::string kModel = "model:\n  plugin: nlink\n  options: {links: 3}\n  parameters: {omega: 1, A_1: 0.5}\n";

@@ -32,85 +32,70 @@ std::string case4_slow(const std::string& output) {
 
 // --- Bad input ----------------------------------------------------------------------------------
 
-struct BadInput {
-  std::string name;
-  std::string continue_section;  // the file is kCase4Model + this + "output: out"
-  std::string location;          // "case.yaml:LINE:COLUMN: key 'a.b'"
-  std::string problem;
-};
-
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
-
-class ContinueBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+class ContinueBadInputTest : public CliTest, public ::testing::WithParamInterface<BadSection> {};
 
 TEST_P(ContinueBadInputTest, OneClearMessageExitStatusTwoAndNoOutputFolder) {
-  const BadInput& c = GetParam();
+  const BadSection& c = GetParam();
   fs::create_directories(dir_ / "earlier");  // an output folder without labelled points
-  write("case.yaml", kCase4Model + c.continue_section + "output: out\n");
-  const RunResult r = run({"continue", "case.yaml"});
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "error: " + c.location + ": ")) << r.err;
-  EXPECT_TRUE(contains(r.err, c.problem)) << r.err;
-  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;  // one message
-  EXPECT_EQ(r.err.rfind("error:", 0), 0u) << r.err;                  // and nothing before it
-  EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was created";
+  write("case.yaml", kCase4Model + c.section + "output: out\n");
+  expect_one_config_error(run({"continue", "case.yaml"}), 2, c.location, c.problem, dir_ / "out");
 }
 
 // Line 5 is "continue:", the continue section's keys start on line 6.
 INSTANTIATE_TEST_SUITE_P(
     Continue, ContinueBadInputTest,
     ::testing::Values(
-        BadInput{"UnknownKey", "continue:\n  paramter: omega\n", "case.yaml:6:3: key 'continue.paramter'",
+        BadSection{"UnknownKey", "continue:\n  paramter: omega\n", "case.yaml:6:3: key 'continue.paramter'",
                  "did you mean 'continue.parameter'?"},
-        BadInput{"MissingParameter", "continue:\n  range: [1, 3]\n", "case.yaml:6:3: key 'continue.parameter'",
+        BadSection{"MissingParameter", "continue:\n  range: [1, 3]\n", "case.yaml:6:3: key 'continue.parameter'",
                  "required key is missing"},
-        BadInput{"UnknownModelParameter", "continue:\n  parameter: omgea\n  range: [1, 3]\n",
+        BadSection{"UnknownModelParameter", "continue:\n  parameter: omgea\n  range: [1, 3]\n",
                  "case.yaml:6:14: key 'continue.parameter'", "did you mean 'omega'?"},
-        BadInput{"EmptyRange", "continue:\n  parameter: omega\n  range: [3, 1]\n",
+        BadSection{"EmptyRange", "continue:\n  parameter: omega\n  range: [3, 1]\n",
                  "case.yaml:7:10: key 'continue.range'", "is empty"},
-        BadInput{"RangeOfOneNumber", "continue:\n  parameter: omega\n  range: [3]\n",
+        BadSection{"RangeOfOneNumber", "continue:\n  parameter: omega\n  range: [3]\n",
                  "case.yaml:7:10: key 'continue.range'", "needs two numbers"},
-        BadInput{"RangeOutsideTheParameterBounds", "continue:\n  parameter: omega\n  range: [-1, 3]\n",
+        BadSection{"RangeOutsideTheParameterBounds", "continue:\n  parameter: omega\n  range: [-1, 3]\n",
                  "case.yaml:7:10: key 'continue.range'", "outside the admissible range"},
-        BadInput{"StartOutsideTheRange", "continue:\n  parameter: omega\n  range: [3, 5]\n",
+        BadSection{"StartOutsideTheRange", "continue:\n  parameter: omega\n  range: [3, 5]\n",
                  "case.yaml:7:10: key 'continue.range'", "does not contain the start value omega = 2"},
-        BadInput{"NtstBelowTwo", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ntst: 1}\n",
+        BadSection{"NtstBelowTwo", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ntst: 1}\n",
                  "case.yaml:8:16: key 'continue.mesh.ntst'", "must be at least 2, got 1"},
-        BadInput{"NcolOutsideTwoToSeven", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ncol: 8}\n",
+        BadSection{"NcolOutsideTwoToSeven", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ncol: 8}\n",
                  "case.yaml:8:16: key 'continue.mesh.ncol'", "must be between 2 and 7, got 8"},
-        BadInput{"StepsOutOfOrder", "continue:\n  parameter: omega\n  range: [1, 3]\n  step: {initial: 1, max: 0.5}\n",
+        BadSection{"StepsOutOfOrder", "continue:\n  parameter: omega\n  range: [1, 3]\n  step: {initial: 1, max: 0.5}\n",
                  "case.yaml:8:19: key 'continue.step.initial'", "needs min <= initial <= max"},
-        BadInput{"ZeroOfAnUnknownMeasure",
+        BadSection{"ZeroOfAnUnknownMeasure",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  detect: {zeros: [d, dleta_theta]}\n",
                  "case.yaml:8:19: key 'continue.detect.zeros'", "did you mean 'delta_theta'?"},
-        BadInput{"ZerosListedTwice", "continue:\n  parameter: omega\n  range: [1, 3]\n  detect: {zeros: \"d, d\"}\n",
+        BadSection{"ZerosListedTwice", "continue:\n  parameter: omega\n  range: [1, 3]\n  detect: {zeros: \"d, d\"}\n",
                  "case.yaml:8:19: key 'continue.detect.zeros'", "'d' is listed twice"},
-        BadInput{"ZerosNotAList", "continue:\n  parameter: omega\n  range: [1, 3]\n  detect: {zeros: {d: 1}}\n",
+        BadSection{"ZerosNotAList", "continue:\n  parameter: omega\n  range: [1, 3]\n  detect: {zeros: {d: 1}}\n",
                  "case.yaml:8:19: key 'continue.detect.zeros'", "expected a list of names"},
-        BadInput{"UserPointOutsideTheRange", "continue:\n  parameter: omega\n  range: [1, 3]\n  user_points: [20]\n",
+        BadSection{"UserPointOutsideTheRange", "continue:\n  parameter: omega\n  range: [1, 3]\n  user_points: [20]\n",
                  "case.yaml:8:16: key 'continue.user_points'", "20 is outside the range [1, 3]"},
-        BadInput{"RunAndInitialState",
+        BadSection{"RunAndInitialState",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  start: {run: earlier, label: 1, initial_state: [0, 0]}\n",
                  "case.yaml:8:50: key 'continue.start.initial_state'", "not both"},
-        BadInput{"NoSuchLabel", "continue:\n  parameter: omega\n  range: [1, 3]\n  start: {run: earlier, label: 7}\n",
+        BadSection{"NoSuchLabel", "continue:\n  parameter: omega\n  range: [1, 3]\n  start: {run: earlier, label: 7}\n",
                  "case.yaml:8:32: key 'continue.start.label'", "no labelled point 7 in earlier"},
-        BadInput{"NoSuchRun", "continue:\n  parameter: omega\n  range: [1, 3]\n  start: {run: nowhere, label: 7}\n",
+        BadSection{"NoSuchRun", "continue:\n  parameter: omega\n  range: [1, 3]\n  start: {run: nowhere, label: 7}\n",
                  "case.yaml:8:16: key 'continue.start.run'", "no such folder: nowhere"},
-        BadInput{"FollowUnknownParameter",
+        BadSection{"FollowUnknownParameter",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {parameter: k_11, range: [0, 1]}\n",
                  "case.yaml:8:23: key 'continue.follow.parameter'", "has no parameter 'k_11'; did you mean 'k_1'?"},
-        BadInput{"FollowTheContinuationParameter",
+        BadSection{"FollowTheContinuationParameter",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {parameter: omega, range: [1, 2]}\n",
                  "case.yaml:8:23: key 'continue.follow.parameter'", "is the continuation parameter itself"},
-        BadInput{"FollowWithoutParameter", "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {range: [0, 1]}\n",
+        BadSection{"FollowWithoutParameter", "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {range: [0, 1]}\n",
                  "case.yaml:8:19: key 'continue.follow.range'", "needs 'parameter'"},
-        BadInput{"FollowEmptyRange",
+        BadSection{"FollowEmptyRange",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {parameter: k_1, range: [0.2, 0.1]}\n",
                  "case.yaml:8:35: key 'continue.follow.range'", "is empty"},
         // Resource limits (issue 4, part 5): refused up front with the estimate.
-        BadInput{"HugeMesh", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ntst: 1000000000}\n",
+        BadSection{"HugeMesh", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ntst: 1000000000}\n",
                  "case.yaml:8:16: key 'continue.mesh.ntst'", "this run could need about"},
-        BadInput{"HugePointCount", "continue:\n  parameter: omega\n  range: [1, 3]\n  max_points: 1000000000000\n",
+        BadSection{"HugePointCount", "continue:\n  parameter: omega\n  range: [1, 3]\n  max_points: 1000000000000\n",
                  "case.yaml:8:15: key 'continue.max_points'",
                  "per branch 1e+12 points x 2 vectors (orbit, tangent) x 6400 unknowns (2 states x max_ntst 400 x NCOL "
                  "4 x 2 for a full period) x 8 bytes = 102 PB"}),

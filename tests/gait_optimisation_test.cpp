@@ -55,16 +55,24 @@ Eigen::VectorXd case2_parameters(const Model& m, double omega) {
   return parameters_of(m, {{"A_1", 0.5}, {"A_2", 0.0}, {"k_1", 1.0}, {"k_2", 1.0}, {"omega", omega}});
 }
 
+// The forced linear oscillator from omega = 0.8, and its largest amplitude over omega in [0.5, 3].
+struct Resonance {
+  std::unique_ptr<Model> model = load("linear_oscillator");
+  Eigen::VectorXd p = parameters_of(*model, {{"omega", 0.8}});
+  Start s = symmetric_start(*model, p, 20);
+  GaitOptimisationProblem problem = [] {
+    GaitOptimisationProblem r;
+    r.objective = "amplitude_x";
+    r.variables = {{"omega", 0.5, 3.0}};
+    return r;
+  }();
+};
+
 TEST(GaitOptimisation, LinearOscillatorResonanceIsExact) {
   // x'' + c x' + k x = A cos(omega t): the amplitude A / |k - omega^2 + i c omega| is largest
   // at omega = sqrt(k - c^2 / 2).
-  auto model = load("linear_oscillator");
-  Eigen::VectorXd p = model->default_parameters();
-  p[model->parameter_index("omega")] = 0.8;
-  const Start s = symmetric_start(*model, p, 20);
-  GaitOptimisationProblem problem;
-  problem.objective = "amplitude_x";
-  problem.variables = {{"omega", 0.5, 3.0}};
+  const Resonance r;
+  const auto& [model, p, s, problem] = r;
   const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
   ASSERT_TRUE(best.converged) << best.status;
   const double c = p[model->parameter_index("c")], k = p[model->parameter_index("k")];
@@ -268,13 +276,8 @@ TEST(GaitOptimisation, MonotoneObjectiveEndsOnItsBounds) {
 }
 
 TEST(GaitOptimisation, AnInterruptStopsAfterTheCurrentIterationWithTheIterate) {
-  auto model = load("linear_oscillator");
-  Eigen::VectorXd p = model->default_parameters();
-  p[model->parameter_index("omega")] = 0.8;
-  const Start s = symmetric_start(*model, p, 20);
-  GaitOptimisationProblem problem;
-  problem.objective = "amplitude_x";
-  problem.variables = {{"omega", 0.5, 3.0}};
+  const Resonance r;
+  const auto& [model, p, s, problem] = r;
   std::atomic<bool> stop{true};  // as a signal handler sets it
   GaitOptimisationOptions options;
   options.interrupt = &stop;

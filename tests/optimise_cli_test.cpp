@@ -16,57 +16,43 @@ using namespace swimcont_test;
 const std::string kCase2Model =
     "model:\n  plugin: nlink\n  options: {links: 3}\n  parameters: {omega: 3, A_1: 0.5, A_2: 0, k_1: 1, k_2: 1}\n";
 
-struct BadInput {
-  std::string name;
-  std::string optimise_section;  // the file is kCase2Model + this + "output: out"
-  std::string location;          // "case.yaml:LINE:COLUMN: key 'a.b'"
-  std::string problem;
-};
-
-void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
-
-class OptimiseBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+class OptimiseBadInputTest : public CliTest, public ::testing::WithParamInterface<BadSection> {};
 
 TEST_P(OptimiseBadInputTest, OneClearMessageExitStatusTwoAndNoOutputFolder) {
-  const BadInput& c = GetParam();
-  write("case.yaml", kCase2Model + c.optimise_section + "output: out\n");
-  const RunResult r = run({"optimise", "case.yaml"});
-  EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "error: " + c.location + ": ")) << r.err;
-  EXPECT_TRUE(contains(r.err, c.problem)) << r.err;
-  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << r.err;  // one message
-  EXPECT_FALSE(fs::exists(dir_ / "out")) << "an output folder was created";
+  const BadSection& c = GetParam();
+  write("case.yaml", kCase2Model + c.section + "output: out\n");
+  expect_one_config_error(run({"optimise", "case.yaml"}), 2, c.location, c.problem, dir_ / "out");
 }
 
 // Line 5 is "optimise:", its keys start on line 6.
 INSTANTIATE_TEST_SUITE_P(
     Optimise, OptimiseBadInputTest,
     ::testing::Values(
-        BadInput{"UnknownKey", "optimise:\n  objectve: V_bar\n", "case.yaml:6:3: key 'optimise.objectve'",
+        BadSection{"UnknownKey", "optimise:\n  objectve: V_bar\n", "case.yaml:6:3: key 'optimise.objectve'",
                  "did you mean 'optimise.objective'?"},
-        BadInput{"MissingVariables", "optimise:\n  objective: V_bar\n", "case.yaml:6:3: key 'optimise.variables'",
+        BadSection{"MissingVariables", "optimise:\n  objective: V_bar\n", "case.yaml:6:3: key 'optimise.variables'",
                  "required key is missing"},
-        BadInput{"UnknownMeasure", "optimise:\n  objective: V_bra\n  variables: {omega: [1, 5]}\n",
+        BadSection{"UnknownMeasure", "optimise:\n  objective: V_bra\n  variables: {omega: [1, 5]}\n",
                  "case.yaml:6:14: key 'optimise.objective'", "did you mean 'V_bar'?"},
-        BadInput{"UnknownVariable", "optimise:\n  objective: V_bar\n  variables: {omgea: [1, 5]}\n",
+        BadSection{"UnknownVariable", "optimise:\n  objective: V_bar\n  variables: {omgea: [1, 5]}\n",
                  "case.yaml:7:15: key 'optimise.variables.omgea'", "did you mean 'omega'?"},
-        BadInput{"BoundsNotAPair", "optimise:\n  objective: V_bar\n  variables: {omega: [1]}\n",
+        BadSection{"BoundsNotAPair", "optimise:\n  objective: V_bar\n  variables: {omega: [1]}\n",
                  "case.yaml:7:22: key 'optimise.variables.omega'", "expected [lower, upper] with lower < upper"},
-        BadInput{"BoundsNotNumbers", "optimise:\n  objective: V_bar\n  variables: {omega: [1, fast]}\n",
+        BadSection{"BoundsNotNumbers", "optimise:\n  objective: V_bar\n  variables: {omega: [1, fast]}\n",
                  "case.yaml:7:26: key 'optimise.variables.omega[1]'", "expected a number"},
-        BadInput{"BoundOutsideTheParameterRange", "optimise:\n  objective: V_bar\n  variables: {omega: [-1, 5]}\n",
+        BadSection{"BoundOutsideTheParameterRange", "optimise:\n  objective: V_bar\n  variables: {omega: [-1, 5]}\n",
                  "case.yaml:7:22: key 'optimise.variables.omega'", "outside the admissible range"},
-        BadInput{"StartOutsideTheBounds", "optimise:\n  objective: V_bar\n  variables: {omega: [4, 5]}\n",
+        BadSection{"StartOutsideTheBounds", "optimise:\n  objective: V_bar\n  variables: {omega: [4, 5]}\n",
                  "case.yaml:7:22: key 'optimise.variables.omega'", "the start omega = 3 (model.parameters) is outside"},
-        BadInput{"UnknownConstraintMeasure",
+        BadSection{"UnknownConstraintMeasure",
                  "optimise:\n  objective: V_bar\n  variables: {omega: [1, 5]}\n  at_most: {power: 1}\n",
                  "case.yaml:8:13: key 'optimise.at_most.power'", "has no orbit measure 'power'"},
-        BadInput{"EmptyConstraint",
+        BadSection{"EmptyConstraint",
                  "optimise:\n  objective: V_bar\n  variables: {omega: [1, 5]}\n  at_least: {d: 1}\n  at_most: {d: 0}\n",
                  "case.yaml:9:13: key 'optimise.at_most.d'", "at_least 1 is above at_most 0"},
-        BadInput{"WrongGoal", "optimise:\n  objective: V_bar\n  goal: maximize\n  variables: {omega: [1, 5]}\n",
+        BadSection{"WrongGoal", "optimise:\n  objective: V_bar\n  goal: maximize\n  variables: {omega: [1, 5]}\n",
                  "case.yaml:7:9: key 'optimise.goal'", "did you mean 'maximise'?"}),
-    [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
+    [](const ::testing::TestParamInfo<BadSection>& info) { return info.param.name; });
 
 TEST_F(CliTest, SimulateOptimiseContinueChain) {
   // The fastest omega of case 2 under a cap on the mean input power; then a continuation in
