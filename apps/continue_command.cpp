@@ -88,25 +88,7 @@ json describe_special(const SpecialPoint& sp, const Model& model, const std::str
   if (sp.stable_after) j["stable_after"] = *sp.stable_after;
   j["stable"] = sp.point.stable;
   if (!sp.criticality.empty()) j["criticality"] = sp.criticality;
-  const OrbitMeasures& m = sp.point.measures;
-  for (const char* name : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"})
-    if (m.has(name)) j[name] = number_or_null(m.get(name));
-  j["mean_phi"] = std::vector<double>(m.mean_state.data(), m.mean_state.data() + m.mean_state.size());
-  j["amplitude_phi"] =
-      std::vector<double>(m.amplitude_state.data(), m.amplitude_state.data() + m.amplitude_state.size());
-  j["period"] = m.get("period");
-  if (m.has("phase_difference")) j["phase_difference"] = m.get("phase_difference");
-  json others = json::object();
-  for (size_t i = 0; i < m.names.size(); ++i) others[m.names[i]] = number_or_null(m.values[i]);
-  j["measures"] = others;
-  j["max_multiplier"] = sp.point.multipliers.largest_modulus();
-  json mult = json::array();
-  for (Eigen::Index i = 0; i < sp.point.multipliers.values.size(); ++i)
-    mult.push_back({sp.point.multipliers.values[i].real(), sp.point.multipliers.values[i].imag()});
-  j["multipliers"] = mult;
-  j["formulation"] = symmetry_name(sp.point.system->symmetry());
-  const Eigen::VectorXd z = sp.point.system->evaluate(sp.point.u, 0.0);
-  j["initial_state"] = std::vector<double>(z.data(), z.data() + z.size());
+  describe_orbit(j, sp.point.measures, sp.point.multipliers, *sp.point.system, sp.point.u);
   if (!sp.note.empty()) j["note"] = sp.note;
   return j;
 }

@@ -24,8 +24,6 @@ using json = nlohmann::ordered_json;
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
 // A measure named in the file, known for this model's orbits, or the list of those there are.
 void check_measure(const ConfigSection& section, YAML::Mark mark, const std::string& key_path, const std::string& name,
                    const Model& model) {
@@ -200,28 +198,12 @@ json describe_optimum(const GaitOptimum& best, const OptimisePlan& plan, const M
   json parameters = json::object();
   for (int i = 0; i < model.parameter_count(); ++i) parameters[model.parameters()[i].name] = best.parameters[i];
   j["parameters"] = parameters;
-  const OrbitMeasures& m = best.measures;
-  for (const char* name : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"})
-    if (m.has(name)) j[name] = number_or_null(m.get(name));
-  if (has_gait_measure(model, kEfficiency)) j[kEfficiency] = number_or_null(gait_measure(m, kEfficiency));
-  j["mean_phi"] = to_vector(m.mean_state);
-  j["amplitude_phi"] = to_vector(m.amplitude_state);
-  j["period"] = m.get("period");
-  json measures = json::object();
-  for (size_t i = 0; i < m.names.size(); ++i) measures[m.names[i]] = number_or_null(m.values[i]);
-  j["measures"] = measures;
+  if (has_gait_measure(model, kEfficiency)) j[kEfficiency] = number_or_null(gait_measure(best.measures, kEfficiency));
   j["stable"] = best.stable;
-  j["max_multiplier"] = best.multipliers.largest_modulus();
-  json multipliers = json::array();
-  for (Eigen::Index i = 0; i < best.multipliers.values.size(); ++i)
-    multipliers.push_back({best.multipliers.values[i].real(), best.multipliers.values[i].imag()});
-  j["multipliers"] = multipliers;
-  j["formulation"] = symmetry_name(best.system->symmetry());
+  describe_orbit(j, best.measures, best.multipliers, *best.system, best.u);
   j["ntst"] = best.system->mesh().ntst();
   j["ncol"] = best.system->mesh().ncol();
   j["mesh_error"] = best.mesh_error;
-  const Eigen::VectorXd z0 = best.system->evaluate(best.u, 0.0);
-  j["initial_state"] = to_vector(z0);
   j["iterations"] = best.iterations;
   j["orbits_solved"] = best.orbits_solved;
   j["ipopt_status"] = best.ipopt_status;

@@ -32,6 +32,8 @@ nlohmann::ordered_json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
+std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
 // Appending piecewise: no temporaries, and none of GCC 12's -Wrestrict false positives on
 // `"," + std::string`.
 std::string csv_line(const std::vector<std::string>& cells) {

@@ -12,6 +12,7 @@
 
 #include "apps/atomic_file.hpp"
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -60,6 +61,8 @@ std::string number_text(double v);
 std::string short_number(double v);
 nlohmann::ordered_json number_or_null(double v);
 std::string csv_line(const std::vector<std::string>& cells);
+// A vector as a JSON list.
+std::vector<double> to_vector(const Eigen::VectorXd& v);
 
 // {"pid": ..., "host": ...} of this process, for the manifest.
 nlohmann::ordered_json this_process();

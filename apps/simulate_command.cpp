@@ -31,8 +31,6 @@ void append_number(std::string& line, double v) {
   line.append(buf, end);
 }
 
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
 // periods.csv columns: mean_<observable> is renamed observable_mean_<observable> when a state
 // already owns mean_<name> (e.g. an observable named like a state).
 std::vector<std::string> period_columns(const Model& model, bool locomotion) {

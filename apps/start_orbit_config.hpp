@@ -38,6 +38,13 @@ std::string profile_csv(const BranchPoint& point, const Model& model);
 // ...and its exact discretisation, to start a later run from it (or to resume this one).
 nlohmann::ordered_json profile_json(const BranchPoint& point, const Model& model, int branch);
 
+// The orbit's measures (d, V_bar, theta_bar, delta_theta, kappa, mean_phi, amplitude_phi, period,
+// phase_difference, every measure by name), its multipliers (max_multiplier, multipliers as
+// [re, im]), formulation and initial_state, added to `out`: the keys special_points.json,
+// user_points.json and optimise's summary.json share.
+void describe_orbit(nlohmann::ordered_json& out, const OrbitMeasures& measures, const FloquetMultipliers& multipliers,
+                    const CollocationSystem& system, const Eigen::VectorXd& u);
+
 // The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
 CollocationMesh doubled_mesh(const CollocationMesh& half);
 

@@ -293,13 +293,10 @@ struct ContinuationRun::Impl {
     const bool assembled_here = system->mesh().ntst() >= 2 && linearised_at(point.u, point.p[k]);
     const Eigen::MatrixXd map =
         assembled_here ? system->period_map_jacobian(jacobian) : system->period_map_jacobian(point.u, point.p);
-    if (system->symmetry() == OrbitSymmetry::half_period) {
-      point.multipliers = floquet_multipliers_from_half_map(map);
-      point.half_map_eigenvalues = point.multipliers.map_eigenvalues;  // eig(DP), already computed
-    } else {
-      point.multipliers = floquet_multipliers(map);
-      point.half_map_eigenvalues.resize(0);
-    }
+    const bool half = system->symmetry() == OrbitSymmetry::half_period;
+    point.multipliers = floquet_multipliers_of_map(map, half);
+    if (half) point.half_map_eigenvalues = point.multipliers.map_eigenvalues;  // eig(DP), already computed
+    else point.half_map_eigenvalues.resize(0);
     point.stable = point.multipliers.stable(settings.stability_tolerance);
   }
 

@@ -33,9 +33,7 @@ namespace {
 
 // Multipliers of a converged orbit from its period map (methods.md 2-3).
 FloquetMultipliers multipliers_of(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p) {
-  const Eigen::MatrixXd map = system.period_map_jacobian(u, p);
-  return system.symmetry() == OrbitSymmetry::half_period ? floquet_multipliers_from_half_map(map)
-                                                         : floquet_multipliers(map);
+  return floquet_multipliers_of_map(system.period_map_jacobian(u, p), system.symmetry() == OrbitSymmetry::half_period);
 }
 
 }  // namespace

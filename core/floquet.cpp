@@ -61,6 +61,10 @@ bool FloquetMultipliers::stable(double tolerance) const {
 
 FloquetMultipliers floquet_multipliers(const Eigen::MatrixXd& monodromy) { return decompose(monodromy, 1); }
 
+FloquetMultipliers floquet_multipliers_of_map(const Eigen::MatrixXd& map, bool half_map) {
+  return half_map ? floquet_multipliers_from_half_map(map) : floquet_multipliers(map);
+}
+
 FloquetMultipliers floquet_multipliers_from_half_map(const Eigen::MatrixXd& half_map_jacobian) {
   return decompose(half_map_jacobian, 2);
 }

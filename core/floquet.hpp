@@ -27,5 +27,8 @@ FloquetMultipliers floquet_multipliers(const Eigen::MatrixXd& monodromy);
 // From the half-period map Jacobian DP of a symmetric orbit: multipliers are eig(DP)^2,
 // eigenvectors those of DP.
 FloquetMultipliers floquet_multipliers_from_half_map(const Eigen::MatrixXd& half_map_jacobian);
+// Either, as CollocationSystem::period_map_jacobian gives the map: the half map DP for a
+// symmetric orbit on half a period (half_map), else the monodromy.
+FloquetMultipliers floquet_multipliers_of_map(const Eigen::MatrixXd& map, bool half_map);
 
 }  // namespace swimcont
