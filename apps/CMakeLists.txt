@@ -1,9 +1,9 @@
 # apps: the `swimcont` command line. swimcont_app holds everything but main(), so tests can
 # call the commands and the config validation directly.
 #
-# SWIMCONT_FUZZ (clang only): also the libFuzzer target of the configuration loader,
-# swimcont_config_fuzzer (apps/fuzz/config_fuzzer.cpp), with this folder's code instrumented
-# for coverage. Combine with SWIMCONT_SANITIZE; scripts/test.sh builds and runs it.
+# SWIMCONT_FUZZ (clang only): also the libFuzzer targets of the configuration loader,
+# swimcont_config_fuzzer (apps/fuzz/config_fuzzer.cpp), and of whole runs, swimcont_run_fuzzer
+# (apps/fuzz/run_fuzzer.cpp), with this folder's code instrumented for coverage. Combine with SWIMCONT_SANITIZE; scripts/test.sh builds and runs it.
 option(SWIMCONT_FUZZ "Build the libFuzzer target of the configuration loader (needs clang)" OFF)
 if(SWIMCONT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -35,4 +35,10 @@ if(SWIMCONT_FUZZ)
   add_executable(swimcont_config_fuzzer fuzz/config_fuzzer.cpp)
   target_link_libraries(swimcont_config_fuzzer PRIVATE swimcont_app)
   target_link_options(swimcont_config_fuzzer PRIVATE -fsanitize=fuzzer)
+  # Whole runs from fuzzed configurations (apps/fuzz/run_fuzzer.cpp), on the cheap test models.
+  add_executable(swimcont_run_fuzzer fuzz/run_fuzzer.cpp)
+  target_link_libraries(swimcont_run_fuzzer PRIVATE swimcont_app)
+  target_link_options(swimcont_run_fuzzer PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(swimcont_run_fuzzer PRIVATE SWIMCONT_FUZZ_PLUGIN_DIR="${SWIMCONT_BUILD_PLUGIN_DIR}")
+  add_dependencies(swimcont_run_fuzzer swimcont_model_duffing swimcont_model_linear_oscillator)
 endif()

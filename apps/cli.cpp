@@ -28,6 +28,9 @@ int swimcont_main(int argc, const char* const* argv) {
   app.set_version_flag("--version", std::string("swimcont ") + version());
   app.require_subcommand(0, 1);
 
+  // An empty path given on purpose is a mistake, not "use the default" (`--plugin-file ''`).
+  const CLI::Validator non_empty([](std::string& value) { return value.empty() ? std::string("must not be empty") : ""; },
+                                 "NOT EMPTY");
   const auto& commands = registered_commands();
   std::vector<ParsedOptions> parsed(commands.size());
   std::vector<CLI::App*> subcommands;
@@ -35,8 +38,8 @@ int swimcont_main(int argc, const char* const* argv) {
     const Command& c = commands[i];
     ParsedOptions& p = parsed[i];
     CLI::App* sub = app.add_subcommand(c.name, c.summary);
-    sub->add_option("config", p.config, "YAML configuration file of the run");
-    sub->add_option("-o,--output", p.output, "output folder (overrides the file's 'output')");
+    sub->add_option("config", p.config, "YAML configuration file of the run")->check(non_empty);
+    sub->add_option("-o,--output", p.output, "output folder (overrides the file's 'output')")->check(non_empty);
     sub->add_flag("--force", p.force, "reuse a non-empty output folder, replacing the files this run writes");
     auto* verbose = sub->add_flag("-v,--verbose", p.verbose, "log every step (debug level)");
     auto* quiet = sub->add_flag("-q,--quiet", p.quiet, "log warnings and errors only");
@@ -46,7 +49,8 @@ int swimcont_main(int argc, const char* const* argv) {
     sub->add_option("--format", p.format, "format of --explain")->check(CLI::IsMember({"text", "markdown"}));
     sub->add_option("--plugin-file", p.plugin_file,
                     "load the model from this shared library instead of by name (a plugin is code: "
-                    "only this flag loads one from an explicit path)");
+                    "only this flag loads one from an explicit path)")
+        ->check(non_empty);
     p.flags.reserve(c.flags.size());
     for (const auto& f : c.flags) {
       p.flags.emplace_back(f.name, false);
@@ -71,10 +75,10 @@ int swimcont_main(int argc, const char* const* argv) {
     try {
       return run_reproduce(reproduce_options);
     } catch (const UsageError& e) {
-      std::cerr << "error: " << e.what() << "\n";
+      print_error(e.what());
       return kExitUsage;
     } catch (const std::exception& e) {
-      std::cerr << "error: " << e.what() << "\n";
+      print_error(e.what());
       return kExitFailure;
     }
   }

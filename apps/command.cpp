@@ -8,6 +8,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <iostream>
 
 namespace fs = std::filesystem;
@@ -36,7 +37,23 @@ void configure_logging(Verbosity verbosity) {
   spdlog::set_default_logger(logger);
 }
 
-static void print_error(const std::string& message) { std::cerr << "error: " << message << std::endl; }
+std::string terminal_safe(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7F) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\x%02X", u);
+      out += code;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void print_error(std::string_view message) { std::cerr << "error: " << terminal_safe(message) << std::endl; }
 
 static int explain(const Command& command, const CommandLine& line) {
   const auto table = command.config_table();
@@ -108,7 +125,7 @@ PreparedRun prepare_run(const Command& command, const CommandLine& line, bool re
     output = root.string("output");
     if (output.empty()) root.fail("output", "the output folder must not be empty");
   }
-  if (!reuse_output) check_output_folder(output, line.force);
+  if (!reuse_output) check_output_folder(output, line.force, line.config);
   return PreparedRun{document, root, std::move(model), output};
 }
 

@@ -79,6 +79,12 @@ struct Command {
 const std::vector<Command>& registered_commands();
 const Command* find_command(std::string_view name);
 
+// Text for a terminal: control characters (a key or plugin name with an escape sequence in it)
+// shown as \xNN instead of reaching the terminal; newlines and tabs kept.
+std::string terminal_safe(std::string_view text);
+// "error: <message>" on stderr, terminal_safe.
+void print_error(std::string_view message);
+
 // Sets up spdlog (stderr; --quiet: warnings and errors only; --verbose: debug).
 void configure_logging(Verbosity verbosity);
 

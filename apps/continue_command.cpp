@@ -3,6 +3,7 @@
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
 #include "apps/run_output.hpp"
+#include "apps/run_session.hpp"
 #include "apps/start_orbit_config.hpp"
 #include "continuation/continuation.hpp"
 #include "continuation/pitchfork_curve.hpp"
@@ -808,14 +809,18 @@ class ContinueRunner {
     record_.curves = described;
   }
 
-  // Writes the tables and the manifest (the manifest last: it is what a resumed run trusts).
-  void checkpoint(const std::string& status) {
+  // Writes the tables and puts the branches into the manifest, which is written after them
+  // (last: it is what a resumed run trusts): here while running, by the session at the end.
+  void save_tables(RunStatus status) {
     folder_.write("branches.csv", record_.branches_csv());
     folder_.write("special_points.json", json_text(record_.specials));
     folder_.write("user_points.json", json_text(record_.users));
-    folder_.write("summary.json", json_text(record_.summary(status)));
+    folder_.write("summary.json", json_text(record_.summary(to_string(status))));
     manifest_.data()["branches"] = record_.manifest_branches();
     manifest_.data()["switched_at"] = record_.switched;
+  }
+  void checkpoint() {
+    save_tables(RunStatus::running);
     manifest_.write(folder_);
   }
 
@@ -856,7 +861,7 @@ class ContinueRunner {
     spdlog::debug("job: trace {} from {} = {}", origin, plan_.settings.parameter, short_number(start.parameters[plan_.free]));
     run.trace(start.system, start.u, direction);
     record_.merge(run.branches().back(), 0, false, origin, offset, folder_);
-    checkpoint("running");
+    checkpoint();
   }
 
   // Continues an interrupted branch from its last point (labelled "end"; its profile holds the
@@ -884,7 +889,7 @@ class ContinueRunner {
     printer_.set_job({{1, id}}, offset);
     run.trace(from.system, from.u, direction);
     record_.merge(run.branches().back(), id, true, rec.origin, offset, folder_);
-    checkpoint("running");
+    checkpoint();
   }
 
   // Branch switching at pitchfork `label`; `targets` (resume): sign -> an interrupted branch that
@@ -941,7 +946,7 @@ class ContinueRunner {
       for (const auto& [sign, id] : targets)
         record_.find(id)->stop_reason = "not continued: another branch already ends on this pitchfork";
     if (!interrupted()) record_.switched.push_back(label);
-    checkpoint("running");
+    checkpoint();
   }
 
   const PreparedRun& run_;
@@ -984,22 +989,19 @@ json resumable_manifest(const PreparedRun& run) {
   if (manifest.value("command", "") != "continue")
     throw UsageError("--resume: " + run.output.string() + " holds a run of `swimcont " + manifest.value("command", "?") +
                      "`, not of `swimcont continue`");
-  const std::string status = manifest.value("status", "");
-  if (status == "completed")
+  const std::string status_text = manifest.value("status", "");
+  const std::optional<RunStatus> status = parse_run_status(status_text);
+  if (!status)
+    throw UsageError("--resume: the manifest of " + run.output.string() + " has status '" + status_text +
+                     "', which no swimcont writes (running, completed, interrupted, failed): not resumed");
+  if (*status == RunStatus::completed)
     throw UsageError("--resume: the run in " + run.output.string() +
                      " is already completed: nothing to resume (start a new run with another --output, or --force)");
-  if (status == "running") {
-    // Running, or killed without the chance to say so: the process tells.
-    const json process = manifest.value("process", json::object());
-    char host[256] = {0};
-    gethostname(host, sizeof host - 1);
-    const long pid = process.value("pid", 0L);
-    if (process.value("host", "") == std::string(host) && pid > 0 && ::kill(static_cast<pid_t>(pid), 0) == 0)
-      throw UsageError("--resume: the run in " + run.output.string() + " is still running (process " +
-                       std::to_string(pid) + ")");
+  // "running" with the folder's lock free (OutputFolder::reopen took it): killed without the
+  // chance to say so.
+  if (*status == RunStatus::running)
     spdlog::warn("the run in {} ended without saying so (killed?): resuming from its last saved branch",
                  run.output.string());
-  }
   // The same configuration, or the branches would not fit together.
   json before = manifest.value("resolved_config", json::object()), now = run.root.resolved();
   before.erase("output");
@@ -1018,86 +1020,9 @@ json resumable_manifest(const PreparedRun& run) {
 
 // --- The command --------------------------------------------------------------------------------
 
-int run_continue(const CommandLine& line) {
-  const bool resume = line.flags.count("resume") > 0;
-  if (resume && line.force) throw UsageError("--resume adds to an earlier run; --force would replace it: choose one");
-  const Command& command = *find_command("continue");
-  PreparedRun run = prepare_run(command, line, /*reuse_output=*/true);
-  const Model& model = *run.model.model;
-  const ContinuePlan plan = read_plan(run);
-  if (!resume) check_output_folder(run.output, line.force);  // after the file's own checks, before any work
-
-  // Everything that can be checked is checked before the folder is touched.
-  std::optional<StartOrbit> start;
-  std::optional<json> earlier;
-  if (resume) earlier = resumable_manifest(run);
-  else start = start_orbit_of(run, plan);
-  RunRecord record = earlier ? RunRecord::load(run.output, *earlier, model, plan.settings.parameter)
-                             : RunRecord(model, plan.settings.parameter);
-
-  OutputFolder folder = earlier ? OutputFolder::existing(run.output, earlier->value("files", std::vector<std::string>{}))
-                                : OutputFolder(run.output, line.force);
-  RunManifest manifest = earlier ? RunManifest::resume(*earlier, line.arguments) : RunManifest("continue", line.arguments);
-  if (!earlier) {
-    manifest.data().update(describe_input(run));
-    json start_parameters = json::object();
-    for (int i = 0; i < model.parameter_count(); ++i) start_parameters[model.parameters()[i].name] = start->parameters[i];
-    manifest.data()["start_parameters"] = start_parameters;
-  }
-  manifest.write(folder);
-
-  InterruptGuard interrupt_guard;
-  clear_interrupt();
-  ProgressPrinter printer(line.verbosity != Verbosity::quiet, plan.settings.parameter);
-  ContinueRunner runner(run, plan, record, folder, manifest, printer);
-  if (start)
-    spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
-                 plan.settings.parameter, short_number(plan.settings.lower), short_number(plan.settings.upper),
-                 plan.settings.parameter, short_number(start->parameters[plan.free]),
-                 symmetry_name(start->system->symmetry()), start->system->mesh().ntst(), start->system->mesh().ncol());
-  else
-    spdlog::info("continue --resume: {} branches saved in {}", record.branches.size(), run.output.string());
-
-  std::string failure;
-  try {
-    runner.run_all(start);
-    if (!runner.interrupted()) runner.follow_pitchforks();
-  } catch (const std::exception& e) {
-    failure = e.what();
-  }
-
-  // The status, then everything written with it.
-  const bool interrupted = interrupt_requested() || runner.interrupted();
-  int status = kExitSuccess;
-  std::string state = "completed";
-  if (!failure.empty()) {
-    state = "failed";
-    status = kExitFailure;
-  } else if (interrupted) {
-    state = "interrupted";
-    status = interrupted_exit_status();
-  } else if (!record.anything_computed()) {
-    std::vector<std::string> reasons;
-    for (const auto& b : record.branches) reasons.push_back("branch " + std::to_string(b.id) + ": " + b.stop_reason);
-    failure = "no branch got beyond its start (" + join(reasons, "; ") + ")";
-    state = "failed";
-    status = kExitFailure;
-  }
-  if (state == "failed") manifest.set_status(state, failure);
-  else if (state == "interrupted")
-    manifest.set_status(state, "stopped by signal " + std::to_string(interrupt_signal()) +
-                                   "; `swimcont continue CONFIG --resume` continues it");
-  else manifest.set_status(state);
-  try {
-    runner.checkpoint(state);
-  } catch (const std::exception& e) {
-    spdlog::error("cannot write the results: {}", e.what());
-    return kExitFailure;
-  }
-
-  // The printed summary: special points, then how each branch ended.
-  const std::string& parameter = plan.settings.parameter;
-  if (line.verbosity != Verbosity::quiet) {
+// The printed summary: special points, then how each branch ended.
+void print_run_summary(const RunRecord& record, const std::string& parameter, Verbosity verbosity) {
+  if (verbosity != Verbosity::quiet) {
     std::vector<json> all;
     for (const auto& list : {&record.specials, &record.users})
       for (const auto& s : *list) all.push_back(s);
@@ -1117,13 +1042,86 @@ int run_continue(const CommandLine& line) {
   for (const auto& b : record.branches)
     if (!regular_stop(b.stop_reason) && b.stop_reason != "interrupted")
       spdlog::warn("branch {} stopped early: {}", b.id, b.stop_reason);
-  if (state == "failed") spdlog::error("continuation failed: {} (the branches so far are saved)", failure);
-  else if (state == "interrupted")
-    spdlog::warn("interrupted; the branches so far are saved; `swimcont continue {} --resume{}` continues the run",
-                 line.config ? line.config->string() : "CONFIG",
-                 line.output ? " --output " + line.output->string() : "");
-  spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
-  return status;
+}
+
+int run_continue(const CommandLine& line) {
+  const bool resume = line.flags.count("resume") > 0;
+  if (resume && line.force) throw UsageError("--resume adds to an earlier run; --force would replace it: choose one");
+  const Command& command = *find_command("continue");
+  PreparedRun run = prepare_run(command, line, /*reuse_output=*/true);
+  const Model& model = *run.model.model;
+  const ContinuePlan plan = read_plan(run);
+  if (!resume) check_output_folder(run.output, line.force, line.config);  // after the file's own checks, before any work
+
+  // Everything that can be checked is checked before the folder is touched; a resumed folder is
+  // locked before its manifest is read, so that two resumes cannot both run.
+  std::optional<StartOrbit> start;
+  std::optional<OutputFolder> reopened;
+  std::optional<json> earlier;
+  if (resume) {
+    reopened.emplace(OutputFolder::reopen(run.output));
+    earlier = resumable_manifest(run);
+  } else {
+    start = start_orbit_of(run, plan);
+  }
+  RunRecord record = earlier ? RunRecord::load(run.output, *earlier, model, plan.settings.parameter)
+                             : RunRecord(model, plan.settings.parameter);
+
+  std::optional<RunSession> session;
+  if (earlier) {
+    reopened->adopt(earlier->value("files", std::vector<std::string>{}));
+    session.emplace(std::move(*reopened), RunManifest::resume(*earlier, line.arguments));
+  } else {
+    session.emplace("continue", run, line);
+    json start_parameters = json::object();
+    for (int i = 0; i < model.parameter_count(); ++i) start_parameters[model.parameters()[i].name] = start->parameters[i];
+    session->manifest().data()["start_parameters"] = start_parameters;
+    session->checkpoint();
+  }
+  OutputFolder& folder = session->folder();
+
+  ProgressPrinter printer(line.verbosity != Verbosity::quiet, plan.settings.parameter);
+  ContinueRunner runner(run, plan, record, folder, session->manifest(), printer);
+  if (start)
+    spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
+                 plan.settings.parameter, short_number(plan.settings.lower), short_number(plan.settings.upper),
+                 plan.settings.parameter, short_number(start->parameters[plan.free]),
+                 symmetry_name(start->system->symmetry()), start->system->mesh().ntst(), start->system->mesh().ncol());
+  else
+    spdlog::info("continue --resume: {} branches saved in {}", record.branches.size(), run.output.string());
+
+  return session->run([&]() -> RunOutcome {
+    std::string failure;
+    try {
+      runner.run_all(start);
+      if (!runner.interrupted()) runner.follow_pitchforks();
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+
+    // The status, then everything written with it.
+    RunOutcome outcome;
+    if (!failure.empty()) {
+      outcome = {RunStatus::failed, failure};
+    } else if (interrupt_requested() || runner.interrupted()) {
+      outcome = {RunStatus::interrupted, "stopped by signal " + std::to_string(interrupt_signal()) +
+                                             "; `swimcont continue CONFIG --resume` continues it"};
+    } else if (!record.anything_computed()) {
+      std::vector<std::string> reasons;
+      for (const auto& b : record.branches) reasons.push_back("branch " + std::to_string(b.id) + ": " + b.stop_reason);
+      outcome = {RunStatus::failed, "no branch got beyond its start (" + join(reasons, "; ") + ")"};
+    }
+    runner.save_tables(outcome.status);
+    print_run_summary(record, plan.settings.parameter, line.verbosity);
+    if (outcome.status == RunStatus::failed)
+      spdlog::error("continuation failed: {} (the branches so far are saved)", outcome.message);
+    else if (outcome.status == RunStatus::interrupted)
+      spdlog::warn("interrupted; the branches so far are saved; `swimcont continue {} --resume{}` continues the run",
+                   line.config ? line.config->string() : "CONFIG",
+                   line.output ? " --output " + line.output->string() : "");
+    spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
+    return outcome;
+  });
 }
 
 }  // namespace

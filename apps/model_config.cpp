@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -119,6 +120,14 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
                                  "', not '" + section.string("plugin") + "'");
   } else {
     const std::string name = section.string("plugin");
+    // A name, never a path (a plugin is code: only --plugin-file loads one from a path). The
+    // loader refuses the same names; here the refusal is an input error at its key (exit 2).
+    const bool valid = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    });
+    if (!valid)
+      section.fail("plugin", "invalid plugin name '" + name +
+                                 "': a plugin is named by letters, digits, '_' and '-' (to load a file, use --plugin-file)");
     try {
       out.library = loader.open(name);
     } catch (const PluginError& e) {

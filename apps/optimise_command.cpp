@@ -3,6 +3,7 @@
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
 #include "apps/run_output.hpp"
+#include "apps/run_session.hpp"
 #include "apps/start_orbit_config.hpp"
 #include "continuation/gait_optimisation.hpp"
 #include "core/errors.hpp"
@@ -216,14 +217,12 @@ int run_optimise(const CommandLine& line) {
   PreparedRun run = prepare_run(command, line);
   const Model& model = *run.model.model;
   const OptimisePlan plan = read_plan(run);
-  check_output_folder(run.output, line.force);
+  check_output_folder(run.output, line.force, line.config);
   const StartOrbit start = start_orbit_of(run, plan);
 
   // Everything is valid: only now does the output folder come into existence.
-  OutputFolder folder(run.output, line.force);
-  RunManifest manifest("optimise", line.arguments);
-  manifest.data().update(describe_input(run));
-  manifest.write(folder);
+  RunSession session("optimise", run, line);
+  OutputFolder& folder = session.folder();
 
   const double start_objective = gait_measures(*start.system, start.u, start.parameters, {plan.problem.objective})[0];
   spdlog::info("optimise: model '{}', {} {}{} over {} variable(s) from {} = {}, {} formulation, NTST {} NCOL {}",
@@ -232,8 +231,6 @@ int run_optimise(const CommandLine& line) {
                plan.problem.objective, short_number(start_objective), symmetry_name(start.system->symmetry()),
                start.system->mesh().ntst(), start.system->mesh().ncol());
 
-  clear_interrupt();
-  InterruptGuard interrupt_guard;
   const bool verbose = line.verbosity != Verbosity::quiet;
   std::string history = iteration_header(plan);
   if (verbose) {
@@ -250,67 +247,64 @@ int run_optimise(const CommandLine& line) {
     std::fprintf(stderr, " %16.10g %10.2e %7d\n", it.objective, it.dual_infeasibility, it.orbits_solved);
   };
 
-  std::string failure;
-  std::optional<GaitOptimum> best;
-  try {
-    best = optimise_gait(start.system, start.u, start.parameters, plan.problem, plan.options, progress);
-  } catch (const std::exception& e) {
-    failure = e.what();
-  }
-  folder.write("iterations.csv", history);
-
-  int status = kExitSuccess;
-  if (best) {
-    folder.write("summary.json", json_text(describe_optimum(*best, plan, model, start, start_objective)));
-    BranchPoint optimum;
-    optimum.system = best->system;
-    optimum.u = best->u;
-    optimum.p = best->parameters;
-    optimum.label = 1;
-    optimum.label_type = "optimum";
-    std::filesystem::create_directories(folder.path() / "profiles");
-    folder.write("profiles/label_1.csv", profile_csv(optimum, model));
-    folder.write("profiles/label_1.json", json_text(profile_json(optimum, model, 0), -1));
-  }
-  if (!failure.empty()) {
-    manifest.set_status("failed", failure);
-    spdlog::error("optimisation failed: {}", failure);
-    status = kExitFailure;
-  } else if (best->status == "interrupted") {
-    manifest.set_status("interrupted", "stopped by signal " + std::to_string(interrupt_signal()) + " after iteration " +
-                                           std::to_string(best->iterations) + "; the last iterate is saved");
-    spdlog::warn("interrupted; the last iterate is saved");
-    status = interrupted_exit_status();
-  } else if (!best->converged) {
-    manifest.set_status("failed", "not converged: " + best->status + "; the last iterate is saved");
-    spdlog::error("the optimisation did not converge ({}); the last iterate is saved", best->status);
-    status = kExitFailure;
-  } else {
-    manifest.set_status("completed");
-  }
-  manifest.write(folder);
-
-  if (best && verbose) {
-    std::fprintf(stderr, "\n%-16s %-16s %-16s %s\n", "variable", "optimum", "start", "bound");
-    for (size_t k = 0; k < plan.problem.variables.size(); ++k) {
-      const auto& v = plan.problem.variables[k];
-      const int at = best->variables_at_bound[k];
-      std::fprintf(stderr, "%-16s %-16.10g %-16.10g %s\n", v.parameter.c_str(), best->variables[static_cast<Eigen::Index>(k)],
-                   start.parameters[model.parameter_index(v.parameter)], at < 0 ? "lower" : at > 0 ? "upper" : "");
+  return session.run([&]() -> RunOutcome {
+    std::string failure;
+    std::optional<GaitOptimum> best;
+    try {
+      best = optimise_gait(start.system, start.u, start.parameters, plan.problem, plan.options, progress);
+    } catch (const std::exception& e) {
+      failure = e.what();
     }
-    std::fprintf(stderr, "%-16s %-16.10g %-16.10g\n", plan.problem.objective.c_str(), best->objective, start_objective);
-    for (size_t c = 0; c < plan.problem.constraints.size(); ++c)
-      std::fprintf(stderr, "%-16s %-16.10g\n", plan.problem.constraints[c].measure.c_str(),
-                   best->constraint_values[static_cast<Eigen::Index>(c)]);
-    std::fprintf(stderr, "\n%s after %d iterations (%d orbits solved), NTST %d; the optimal gait is %s (max |mu| = %.6g)\n",
-                 best->status.c_str(), best->iterations, best->orbits_solved, best->system->mesh().ntst(),
-                 best->stable ? "stable" : "UNSTABLE", best->multipliers.largest_modulus());
-  }
-  if (best && !best->stable)
-    spdlog::warn("the optimal gait is unstable (max |mu| = {}): a simulation would leave it",
-                 short_number(best->multipliers.largest_modulus()));
-  spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
-  return status;
+    folder.write("iterations.csv", history);
+
+    RunOutcome outcome;
+    if (best) {
+      folder.write("summary.json", json_text(describe_optimum(*best, plan, model, start, start_objective)));
+      BranchPoint optimum;
+      optimum.system = best->system;
+      optimum.u = best->u;
+      optimum.p = best->parameters;
+      optimum.label = 1;
+      optimum.label_type = "optimum";
+      std::filesystem::create_directories(folder.path() / "profiles");
+      folder.write("profiles/label_1.csv", profile_csv(optimum, model));
+      folder.write("profiles/label_1.json", json_text(profile_json(optimum, model, 0), -1));
+    }
+    if (!failure.empty()) {
+      outcome = {RunStatus::failed, failure};
+      spdlog::error("optimisation failed: {}", failure);
+    } else if (best->status == "interrupted") {
+      outcome = {RunStatus::interrupted, "stopped by signal " + std::to_string(interrupt_signal()) +
+                                             " after iteration " + std::to_string(best->iterations) +
+                                             "; the last iterate is saved"};
+      spdlog::warn("interrupted; the last iterate is saved");
+    } else if (!best->converged) {
+      outcome = {RunStatus::failed, "not converged: " + best->status + "; the last iterate is saved"};
+      spdlog::error("the optimisation did not converge ({}); the last iterate is saved", best->status);
+    }
+
+    if (best && verbose) {
+      std::fprintf(stderr, "\n%-16s %-16s %-16s %s\n", "variable", "optimum", "start", "bound");
+      for (size_t k = 0; k < plan.problem.variables.size(); ++k) {
+        const auto& v = plan.problem.variables[k];
+        const int at = best->variables_at_bound[k];
+        std::fprintf(stderr, "%-16s %-16.10g %-16.10g %s\n", v.parameter.c_str(), best->variables[static_cast<Eigen::Index>(k)],
+                     start.parameters[model.parameter_index(v.parameter)], at < 0 ? "lower" : at > 0 ? "upper" : "");
+      }
+      std::fprintf(stderr, "%-16s %-16.10g %-16.10g\n", plan.problem.objective.c_str(), best->objective, start_objective);
+      for (size_t c = 0; c < plan.problem.constraints.size(); ++c)
+        std::fprintf(stderr, "%-16s %-16.10g\n", plan.problem.constraints[c].measure.c_str(),
+                     best->constraint_values[static_cast<Eigen::Index>(c)]);
+      std::fprintf(stderr, "\n%s after %d iterations (%d orbits solved), NTST %d; the optimal gait is %s (max |mu| = %.6g)\n",
+                   best->status.c_str(), best->iterations, best->orbits_solved, best->system->mesh().ntst(),
+                   best->stable ? "stable" : "UNSTABLE", best->multipliers.largest_modulus());
+    }
+    if (best && !best->stable)
+      spdlog::warn("the optimal gait is unstable (max |mu| = {}): a simulation would leave it",
+                   short_number(best->multipliers.largest_modulus()));
+    spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
+    return outcome;
+  });
 }
 
 }  // namespace

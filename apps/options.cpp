@@ -24,7 +24,14 @@ std::string format_number(double v) {
   return std::string(buf, end);
 }
 
-bool is_plain_scalar(const YAML::Node& n) { return n.IsScalar() && n.Tag() != "!"; }
+// A scalar that may be read as a number or a boolean: untagged and unquoted ("?"), or tagged
+// as one of YAML's own numeric or boolean types. Quoted ("!") and `!!str` scalars are strings.
+bool is_plain_scalar(const YAML::Node& n) {
+  if (!n.IsScalar()) return false;
+  const std::string& tag = n.Tag();
+  return tag == "?" || tag.empty() || tag == "tag:yaml.org,2002:int" || tag == "tag:yaml.org,2002:float" ||
+         tag == "tag:yaml.org,2002:bool";
+}
 
 std::optional<double> parse_real(const YAML::Node& n) {
   if (!is_plain_scalar(n)) return std::nullopt;
@@ -84,7 +91,7 @@ std::string describe_node(const YAML::Node& n) {
   if (is_empty(n)) return "nothing (the key has no value)";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a map";
-  if (n.Tag() == "!") return "the quoted string \"" + n.Scalar() + "\"";
+  if (n.IsScalar() && !is_plain_scalar(n)) return "the string \"" + n.Scalar() + "\"";
   return "'" + n.Scalar() + "'";
 }
 
@@ -491,6 +498,14 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::load(const std::filesystem
   if (!std::filesystem::is_regular_file(file, ec))
     throw ConfigError(file.string(), YAML::Mark::null_mark(), "",
                       std::filesystem::exists(file, ec) ? "not a regular file" : "no such configuration file");
+  // The YAML parser needs about a hundred times a file's size in memory: a file far beyond any
+  // configuration (a 25 MB initial_state list) is refused before it is parsed.
+  const auto size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxConfigBytes)
+    throw ConfigError(file.string(), YAML::Mark::null_mark(), "",
+                      "is " + std::to_string(size) + " bytes, more than the " + std::to_string(kMaxConfigBytes) +
+                          " a configuration file may have (put large data, e.g. a start orbit, in a run folder "
+                          "and use start: {run, label})");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file.string(), YAML::Mark::null_mark(), "", "cannot be read");
   std::ostringstream text;
@@ -537,11 +552,22 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::parse(std::string text, st
     throw ConfigError(doc->file, *bad, "", std::string("the file is not valid UTF-8 (byte ") + byte +
                                              "): save it as UTF-8");
   }
+  if (doc->text.size() > kMaxConfigBytes)
+    throw ConfigError(doc->file, YAML::Mark::null_mark(), "",
+                      "is " + std::to_string(doc->text.size()) + " bytes, more than the " +
+                          std::to_string(kMaxConfigBytes) + " a configuration file may have");
+  std::vector<YAML::Node> documents;
   try {
-    doc->root = YAML::Load(doc->text);
+    documents = YAML::LoadAll(doc->text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(doc->file, e.mark, "", "YAML syntax error: " + e.msg);
   }
+  // One run per file: a second document (after "---") would be ignored silently otherwise.
+  if (documents.size() > 1)
+    throw ConfigError(doc->file, documents[1].Mark(), "",
+                      "the file holds " + std::to_string(documents.size()) +
+                          " YAML documents (separated by ---); a configuration is one document: one run per file");
+  doc->root = documents.empty() ? YAML::Node() : documents.front();
   return doc;
 }
 
@@ -698,7 +724,7 @@ nlohmann::ordered_json yaml_to_json(const YAML::Node& node) {
       o[it->first.IsScalar() ? it->first.Scalar() : "?"] = yaml_to_json(it->second);
     return o;
   }
-  if (node.Tag() == "!") return node.Scalar();
+  if (!is_plain_scalar(node)) return node.Scalar();
   long long i = 0;
   if (YAML::convert<long long>::decode(node, i)) return i;
   if (const auto r = parse_real(node)) return *r;

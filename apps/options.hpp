@@ -36,6 +36,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -46,6 +47,10 @@
 #include <vector>
 
 namespace swimcont::app {
+
+// The largest configuration file read (bytes): far above any real one, far below what would
+// exhaust memory in the YAML parser.
+inline constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
 
 enum class OptionType { boolean, integer, real, string, real_list, string_list, map, table };
 

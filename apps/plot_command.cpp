@@ -149,10 +149,10 @@ int run_plot(const PlotOptions& options) {
                   "or set SWIMCONT_PYTHON to a Python that has matplotlib");
     return status;  // the script's own: 0, 1 (failure, matplotlib missing) or 2 (usage)
   } catch (const UsageError& e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    print_error(e.what());
     return kExitUsage;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    print_error(e.what());
     return kExitFailure;
   }
 }

@@ -1,14 +1,19 @@
 #include "apps/run_output.hpp"
 
 #include "apps/command.hpp"
+#include "apps/interrupt.hpp"
 #include "core/errors.hpp"
+
+#include <spdlog/spdlog.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 
 namespace fs = std::filesystem;
 
@@ -46,15 +51,53 @@ std::string csv_line(const std::vector<std::string>& cells) {
   return line;
 }
 
-void check_output_folder(const fs::path& folder, bool force) {
+void check_output_folder(const fs::path& folder, bool force, const std::optional<fs::path>& config) {
   std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(folder, ec), ec);
+  if (!resolved.empty() && resolved == resolved.root_path())
+    throw UsageError("output folder " + folder.string() + " is the root of a file system: choose a folder of its own");
   const auto status = fs::status(folder, ec);
   if (!fs::exists(status)) return;
   if (!fs::is_directory(status))
     throw UsageError("output folder " + folder.string() + " exists and is not a folder");
+  if (force && config) {
+    const fs::path file = fs::weakly_canonical(fs::absolute(*config, ec), ec);
+    const auto [end, ignored] = std::mismatch(resolved.begin(), resolved.end(), file.begin(), file.end());
+    if (end == resolved.end())
+      throw UsageError("output folder " + folder.string() + " holds the configuration file " + config->string() +
+                       ": --force could replace it; keep the file outside the output folder");
+  }
   if (fs::is_empty(folder, ec) || force) return;
   throw UsageError("output folder " + folder.string() +
                    " exists and is not empty: choose another with --output, or pass --force to replace its files");
+}
+
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::running: return "running";
+    case RunStatus::completed: return "completed";
+    case RunStatus::interrupted: return "interrupted";
+    case RunStatus::failed: return "failed";
+  }
+  return "?";
+}
+
+std::optional<RunStatus> parse_run_status(std::string_view text) {
+  for (RunStatus s : {RunStatus::running, RunStatus::completed, RunStatus::interrupted, RunStatus::failed})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
+}
+
+void remove_stale_temporaries(const fs::path& folder) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(folder, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp-") != std::string::npos && it->is_regular_file(ec))
+      stale.push_back(it->path());
+  }
+  for (const auto& p : stale) fs::remove(p, ec);
 }
 
 OutputFolder::OutputFolder(fs::path folder, bool force) : folder_(std::move(folder)) {
@@ -62,15 +105,22 @@ OutputFolder::OutputFolder(fs::path folder, bool force) : folder_(std::move(fold
   std::error_code ec;
   fs::create_directories(folder_, ec);
   if (ec) throw Error("cannot create output folder " + folder_.string() + ": " + ec.message());
+  lock_ = FolderLock::acquire(folder_);
+  if (force) remove_stale_temporaries(folder_);
 }
 
-OutputFolder OutputFolder::existing(fs::path folder, const std::vector<std::string>& files) {
+OutputFolder OutputFolder::reopen(fs::path folder) {
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) throw UsageError("output folder " + folder.string() + " does not exist");
   OutputFolder out;
   out.folder_ = std::move(folder);
-  for (const auto& f : files) out.record(f);
+  out.lock_ = FolderLock::acquire(out.folder_);
+  remove_stale_temporaries(out.folder_);
   return out;
+}
+
+void OutputFolder::adopt(const std::vector<std::string>& files) {
+  for (const auto& f : files) record(f);
 }
 
 void OutputFolder::write(const std::string& name, std::string_view content) {
@@ -115,7 +165,7 @@ RunManifest::RunManifest(std::string command, std::vector<std::string> arguments
   data_["working_directory"] = fs::current_path(ec).string();
   data_["start_time"] = utc_timestamp();
   data_["end_time"] = nullptr;
-  data_["status"] = "running";
+  data_["status"] = to_string(RunStatus::running);
   data_["interrupted"] = false;
   data_["process"] = this_process();
   data_["files"] = nlohmann::ordered_json::array();
@@ -134,21 +184,51 @@ RunManifest RunManifest::resume(nlohmann::ordered_json earlier, std::vector<std:
   m.data_["process"] = this_process();
   m.data_["end_time"] = nullptr;
   m.data_.erase("message");
-  m.set_status("running");
+  m.set_status(RunStatus::running);
   return m;
 }
 
-void RunManifest::set_status(const std::string& status, const std::string& message) {
-  data_["status"] = status;
-  data_["interrupted"] = status == "interrupted";
+void RunManifest::set_status(RunStatus status, const std::string& message) {
+  status_ = status;
+  data_["status"] = to_string(status);
+  data_["interrupted"] = status == RunStatus::interrupted;
   if (!message.empty()) data_["message"] = message;
-  if (status != "running") data_["end_time"] = utc_timestamp();
+  if (status != RunStatus::running) data_["end_time"] = utc_timestamp();
 }
 
 void RunManifest::write(OutputFolder& folder) {
   folder.record("manifest.json");
   data_["files"] = folder.files();
   folder.write("manifest.json", json_text(data_));
+  if (status_ == RunStatus::running) {
+    nlohmann::ordered_json aborted = data_;
+    aborted["status"] = to_string(RunStatus::interrupted);
+    aborted["interrupted"] = true;
+    aborted["message"] = "aborted by a second signal; the files listed were complete at that moment";
+    aborted["end_time"] = utc_timestamp();
+    set_abort_record(folder.file("manifest.json"), json_text(aborted));
+  } else {
+    clear_abort_record();
+  }
+}
+
+bool RunManifest::write_final(OutputFolder& folder) noexcept {
+  try {
+    write(folder);
+    return true;
+  } catch (const std::exception& e) {
+    spdlog::error("cannot write {}: {}", folder.file("manifest.json").string(), e.what());
+  }
+  // No room for a temporary: truncating the old manifest frees its blocks for the new text.
+  try {
+    const std::string text = json_text(data_);
+    std::ofstream out(folder.file("manifest.json"), std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (out) return true;
+  } catch (...) {
+  }
+  return false;
 }
 
 }  // namespace swimcont::app

@@ -11,28 +11,43 @@
 #pragma once
 
 #include "apps/atomic_file.hpp"
+#include "apps/folder_lock.hpp"
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace swimcont::app {
 
-// Throws UsageError (exit 2) when folder exists and is not an empty folder, unless force.
-void check_output_folder(const std::filesystem::path& folder, bool force);
+// Throws UsageError (exit 2) when folder exists and is not an empty folder, unless force; and,
+// force or not, for a folder that is a file-system root (`--output /`), or, with force, one that
+// holds the configuration file (config: the CONFIG of the run, if any) that --force would put at risk.
+void check_output_folder(const std::filesystem::path& folder, bool force,
+                         const std::optional<std::filesystem::path>& config = std::nullopt);
 
+// How a run stands, as its manifest says ("status"). A run whose manifest says "running" but
+// whose process is gone was killed without the chance to say so.
+enum class RunStatus { running, completed, interrupted, failed };
+const char* to_string(RunStatus status);
+std::optional<RunStatus> parse_run_status(std::string_view text);
+
+// An output folder, locked for this run (apps/folder_lock.hpp) while the object lives.
 class OutputFolder {
  public:
-  // check_output_folder, then creates the folder and its parents.
+  // check_output_folder, then creates the folder and its parents and takes its lock; with force
+  // the hidden temporaries of an earlier, killed run are removed.
   OutputFolder(std::filesystem::path folder, bool force);
-  // The folder of an earlier run, to add to it (`continue --resume`): it must exist; the files
-  // already there (the earlier manifest's list) are kept in the list.
-  static OutputFolder existing(std::filesystem::path folder, const std::vector<std::string>& files);
+  // The folder of an earlier run, to add to it (`continue --resume`): it must exist; its lock is
+  // taken (a live run's folder is refused) and the temporaries of a killed run are removed.
+  // adopt() then records the files already there (the earlier manifest's list).
+  static OutputFolder reopen(std::filesystem::path folder);
+  void adopt(const std::vector<std::string>& files);
 
   const std::filesystem::path& path() const { return folder_; }
   std::filesystem::path file(const std::string& name) const { return folder_ / name; }
@@ -46,8 +61,13 @@ class OutputFolder {
  private:
   OutputFolder() = default;
   std::filesystem::path folder_;
+  FolderLock lock_;
   std::vector<std::string> files_;
 };
+
+// Removes the hidden temporaries ".<name>.tmp-*" (apps/atomic_file.hpp) that a killed run left
+// in folder and its subfolders; only for a folder whose lock this process holds.
+void remove_stale_temporaries(const std::filesystem::path& folder);
 
 // Current UTC time as ISO 8601, e.g. 2024-05-01T12:00:00Z.
 std::string utc_timestamp();
@@ -75,14 +95,21 @@ class RunManifest {
   // command line is appended to "resumed" and the status goes back to "running".
   static RunManifest resume(nlohmann::ordered_json earlier, std::vector<std::string> arguments);
   nlohmann::ordered_json& data() { return data_; }
-  // status: "running", "completed", "interrupted" or "failed"; message: why, for the last two.
-  void set_status(const std::string& status, const std::string& message = "");
-  // Writes manifest.json (atomically) with the folder's files and the end time when not running.
+  // message: why, for interrupted and failed.
+  void set_status(RunStatus status, const std::string& message = "");
+  RunStatus status() const { return status_; }
+  // Writes manifest.json (atomically) with the folder's files and the end time when not running,
+  // and prepares the record a second signal leaves (apps/interrupt.hpp).
   void write(OutputFolder& folder);
+  // The last write of a run: as write(), and when that fails (a full disk has no room for the
+  // temporary) the manifest is overwritten in place, so that it never keeps saying "running".
+  // Returns false when neither worked.
+  bool write_final(OutputFolder& folder) noexcept;
 
  private:
   RunManifest() = default;
   nlohmann::ordered_json data_;
+  RunStatus status_ = RunStatus::running;
 };
 
 }  // namespace swimcont::app

@@ -4,11 +4,13 @@
 #include "apps/model_config.hpp"
 #include "apps/progress_bar.hpp"
 #include "apps/run_output.hpp"
+#include "apps/run_session.hpp"
 #include "core/errors.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <charconv>
+#include <functional>
 #include <cmath>
 #include <optional>
 #include <set>
@@ -102,101 +104,111 @@ int run_simulate(const CommandLine& line) {
                             ": lower periods or samples_per_period");
 
   // Everything is valid: only now does the output folder come into existence.
-  OutputFolder folder(run.output, line.force);
-  RunManifest manifest("simulate", line.arguments);
-  manifest.data().update(describe_input(run));
-  manifest.write(folder);
+  RunSession session("simulate", run, line);
+  OutputFolder& folder = session.folder();
 
   const double T = model.period(run.model.parameters);
   spdlog::info("simulate: model '{}' ({}), period T = {}, up to {} periods{}, output {}", model.name(),
                run.model.plugin.path, short_number(T), options.max_periods,
                options.until_converged ? " or until converged" : "", run.output.string());
 
-  clear_interrupt();
-  InterruptGuard interrupt_guard;
-
-  // The trajectory is streamed into its temporary file and renamed into place at the end.
-  auto trajectory = folder.open("trajectory.csv");
-  {
-    std::vector<std::string> header{"t"};
-    for (const auto& s : model.state_names()) header.push_back(s);
-    if (locomotion)
-      for (const char* p : {"x", "y", "theta"}) header.emplace_back(p);
-    trajectory->stream() << join_csv(header);
-  }
-  // So is the per-period table; only the last period is kept in memory.
-  auto periods_table = folder.open("periods.csv");
-  periods_table->stream() << join_csv(period_columns(model, locomotion));
-  std::string row;
-  std::optional<PeriodRecord> last_period;
-  long periods_done = 0;
-  ProgressBar progress("simulate", options.max_periods,
-                       ProgressBar::stderr_is_terminal() && line.verbosity == Verbosity::normal);
-  SimulationObserver observer;
-  observer.on_sample = [&](double t, const Eigen::VectorXd& z, const Eigen::Vector3d& pose) {
-    row.clear();
-    append_number(row, t);
-    for (int i = 0; i < n; ++i) {
-      row += ',';
-      append_number(row, z[i]);
+  return session.run([&]() -> RunOutcome {
+    // The trajectory is streamed into its temporary file and renamed into place at the end.
+    auto trajectory = folder.open("trajectory.csv");
+    {
+      std::vector<std::string> header{"t"};
+      for (const auto& s : model.state_names()) header.push_back(s);
+      if (locomotion)
+        for (const char* p : {"x", "y", "theta"}) header.emplace_back(p);
+      trajectory->stream() << join_csv(header);
     }
-    if (locomotion)
-      for (int i = 0; i < 3; ++i) {
+    // So is the per-period table; only the last period is kept in memory.
+    auto periods_table = folder.open("periods.csv");
+    periods_table->stream() << join_csv(period_columns(model, locomotion));
+    std::string row;
+    std::optional<PeriodRecord> last_period;
+    long periods_done = 0;
+    ProgressBar progress("simulate", options.max_periods,
+                         ProgressBar::stderr_is_terminal() && line.verbosity == Verbosity::normal);
+    SimulationObserver observer;
+    observer.on_sample = [&](double t, const Eigen::VectorXd& z, const Eigen::Vector3d& pose) {
+      row.clear();
+      append_number(row, t);
+      for (int i = 0; i < n; ++i) {
         row += ',';
-        append_number(row, pose[i]);
+        append_number(row, z[i]);
       }
-    row += '\n';
-    trajectory->stream() << row;
-  };
-  observer.on_period = [&](const PeriodRecord& r) {
-    last_period = r;
-    periods_done = r.index;
-    periods_table->stream() << period_row(r);
-    progress.update(r.index, "periods  max|dz| " + short_number(r.map_change) + " (tolerance " +
-                                 short_number(options.convergence_tolerance) + ")");
-    if (locomotion)
-      spdlog::debug("period {}: max |dz| = {}, d = {}, delta_theta = {}", r.index, short_number(r.map_change),
-                    short_number(r.d), short_number(r.delta_theta));
-    else
-      spdlog::debug("period {}: max |dz| = {}", r.index, short_number(r.map_change));
-    return !interrupt_requested();
-  };
+      if (locomotion)
+        for (int i = 0; i < 3; ++i) {
+          row += ',';
+          append_number(row, pose[i]);
+        }
+      row += '\n';
+      trajectory->stream() << row;
+    };
+    observer.on_period = [&](const PeriodRecord& r) {
+      last_period = r;
+      periods_done = r.index;
+      periods_table->stream() << period_row(r);
+      progress.update(r.index, "periods  max|dz| " + short_number(r.map_change) + " (tolerance " +
+                                   short_number(options.convergence_tolerance) + ")");
+      if (locomotion)
+        spdlog::debug("period {}: max |dz| = {}, d = {}, delta_theta = {}", r.index, short_number(r.map_change),
+                      short_number(r.d), short_number(r.delta_theta));
+      else
+        spdlog::debug("period {}: max |dz| = {}", r.index, short_number(r.map_change));
+      // A stream that can no longer write (a full disk) ends the run now, not after its periods.
+      return !interrupt_requested() && trajectory->stream().good() && periods_table->stream().good();
+    };
 
-  options.keep_all_periods = false;
-  std::string failure;
-  SimulationResult result;
-  try {
-    result = simulate(model, run.model.parameters, z0, options, observer);
-  } catch (const std::exception& e) {
-    failure = e.what();
-  }
-  progress.finish();
+    options.keep_all_periods = false;
+    std::string failure;
+    SimulationResult result;
+    try {
+      result = simulate(model, run.model.parameters, z0, options, observer);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    progress.finish();
 
-  // Write what exists, whatever happened.
-  const bool interrupted = failure.empty() && result.stop == SimulationStop::stopped_by_observer;
-  trajectory->commit();
-  folder.record("trajectory.csv");
-  periods_table->commit();
-  folder.record("periods.csv");
-  const std::string stop_reason = !failure.empty() ? "failed" : interrupted ? "interrupted" : to_string(result.stop);
-  if (last_period) {
-    const nlohmann::ordered_json summary =
-        simulation_summary(model, *last_period, T, options.convergence_tolerance, stop_reason);
-    folder.write("summary.json", json_text(summary));
-  }
+    // Write what exists, whatever happened: each file on its own, so that one that cannot be
+    // written (a full disk) does not cost the others.
+    std::string write_error;
+    auto save = [&](const std::function<void()>& write_one) {
+      try {
+        write_one();
+      } catch (const std::exception& e) {
+        if (write_error.empty()) write_error = e.what();
+      }
+    };
+    save([&] {
+      periods_table->commit();
+      folder.record("periods.csv");
+    });
+    save([&] {
+      trajectory->commit();
+      folder.record("trajectory.csv");
+    });
+    if (!write_error.empty() && failure.empty()) failure = write_error;
+    const bool interrupted = failure.empty() && result.stop == SimulationStop::stopped_by_observer;
+    const std::string stop_reason = !failure.empty() ? "failed" : interrupted ? "interrupted" : to_string(result.stop);
+    if (last_period)
+      save([&] {
+        folder.write("summary.json",
+                     json_text(simulation_summary(model, *last_period, T, options.convergence_tolerance, stop_reason)));
+      });
+    if (!write_error.empty() && failure.empty()) failure = write_error;
+    spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
 
-  int status = kExitSuccess;
-  if (!failure.empty()) {
-    manifest.set_status("failed", failure);
-    spdlog::error("simulation failed after {} periods: {}", periods_done, failure);
-    status = kExitFailure;
-  } else if (interrupted) {
-    manifest.set_status("interrupted", "stopped by signal " + std::to_string(interrupt_signal()) + " after period " +
-                                           std::to_string(periods_done));
-    spdlog::warn("interrupted after {} periods; the results so far are saved", periods_done);
-    status = interrupted_exit_status();
-  } else {
-    manifest.set_status("completed");
+    if (!failure.empty()) {
+      spdlog::error("simulation failed after {} periods: {}", periods_done, failure);
+      return {RunStatus::failed, failure};
+    }
+    if (interrupted) {
+      spdlog::warn("interrupted after {} periods; the results so far are saved", periods_done);
+      return {RunStatus::interrupted,
+              "stopped by signal " + std::to_string(interrupt_signal()) + " after period " + std::to_string(periods_done)};
+    }
     const PeriodRecord& last = *last_period;
     if (result.converged)
       spdlog::info("converged after {} periods (max |z(kT) - z((k-1)T)| = {} < {})", last.index,
@@ -207,10 +219,8 @@ int run_simulate(const CommandLine& line) {
     if (locomotion)
       spdlog::info("last period: d = {}, V_bar = {}, theta_bar = {}, delta_theta = {}", short_number(last.d),
                    short_number(last.V_bar), short_number(last.theta_bar), short_number(last.delta_theta));
-  }
-  manifest.write(folder);
-  spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
-  return status;
+    return {RunStatus::completed, ""};
+  });
 }
 
 }  // namespace

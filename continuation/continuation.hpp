@@ -94,7 +94,6 @@ class ContinuationRun {
   const std::vector<Branch>& branches() const { return branches_; }
   std::vector<Branch>& branches() { return branches_; }
   const ContinuationSettings& settings() const { return settings_; }
-  int free_parameter() const { return free_index_; }
   bool interrupted() const;
 
   struct Impl;  // linear-algebra workspace and the corrector (continuation.cpp)

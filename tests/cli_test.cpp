@@ -188,7 +188,7 @@ TEST_F(CliTest, PluginFileFlagLoadsAnExplicitLibrary) {
   EXPECT_EQ(run({"simulate", "anonymous.yaml", "--output", "o2"}).status, 2);
   write("path.yaml", "model:\n  plugin: " + library + "\noutput: o3\n");
   const RunResult path = run({"simulate", "path.yaml"});
-  EXPECT_EQ(path.status, 3);
+  EXPECT_EQ(path.status, 2);  // an input error at model.plugin (docs/user-guide.md, exit statuses)
   EXPECT_TRUE(contains(path.err, "not a path")) << path.err;
   const RunResult missing = run({"simulate", "anonymous.yaml", "--plugin-file", "no_such.so", "--output", "o4"});
   EXPECT_EQ(missing.status, 3);

@@ -339,7 +339,10 @@ TEST(ModelConfig, PluginNamesArePlainNames) {
     load_model(root.section("model"), std::nullopt, build_tree_loader());
     FAIL();
   } catch (const PluginConfigError& e) {
+    FAIL() << "an invalid name is an input error (exit 2), not an unusable plugin (exit 3): " << e.what();
+  } catch (const ConfigError& e) {
     EXPECT_TRUE(contains(e.problem(), "not a path")) << e.what();
+    EXPECT_EQ(e.key_path(), "model.plugin");
   }
 }
 

@@ -97,11 +97,8 @@ OrbitComparison compare_with_shooting(const Model& model, const Eigen::VectorXd&
 class SwimmerOrbit : public ::testing::Test {
  protected:
   void SetUp() override {
-    try {
-      model_ = load_swimmer();
-    } catch (const std::exception& e) {
-      GTEST_SKIP() << "the nlink plugin is not available: " << e.what();
-    }
+    // The nlink plugin is built with the tests: failing to load it is a failure, not a skip.
+    ASSERT_NO_THROW(model_ = load_swimmer());
   }
   std::unique_ptr<Model> model_;
 };
