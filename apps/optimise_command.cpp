@@ -160,8 +160,9 @@ json describe_optimum(const GaitOptimum& best, const OptimisePlan& plan, const M
                       double start_objective) {
   const GaitOptimisationProblem& problem = plan.problem;
   json j;
-  j["status"] = best.status;
+  j["status"] = to_string(best.termination);
   j["converged"] = best.converged;
+  j["message"] = best.message;
   j["objective"] = {{"measure", problem.objective},
                     {"goal", problem.maximise ? "maximise" : "minimise"},
                     {"absolute", problem.absolute},
@@ -182,6 +183,18 @@ json describe_optimum(const GaitOptimum& best, const OptimisePlan& plan, const M
   j["bounds"] = bounds;
   j["at_bound"] = at_bound;
   j["gradient"] = gradient;
+  // The optimality check behind the verdict (docs/theory.md 11, "Verdict").
+  json projected = json::object();
+  for (size_t k = 0; k < problem.variables.size(); ++k)
+    projected[problem.variables[k].parameter] =
+        number_or_null(best.optimality.projected_gradient.size() ? best.optimality.projected_gradient[static_cast<Eigen::Index>(k)]
+                                                                 : std::numeric_limits<double>::quiet_NaN());
+  j["optimality"] = {{"passed", best.optimality.passed},
+                     {"tolerance", best.optimality.tolerance},
+                     {"stationarity", number_or_null(best.optimality.stationarity)},
+                     {"feasibility", number_or_null(best.optimality.feasibility)},
+                     {"complementarity", number_or_null(best.optimality.complementarity)},
+                     {"projected_gradient", projected}};
   json constraints = json::array();
   for (size_t c = 0; c < problem.constraints.size(); ++c) {
     const auto& k = problem.constraints[c];
@@ -276,14 +289,16 @@ int run_optimise(const CommandLine& line) {
     manifest.set_status("failed", failure);
     spdlog::error("optimisation failed: {}", failure);
     status = kExitFailure;
-  } else if (best->status == "interrupted") {
+  } else if (best->termination == OptimisationTermination::interrupted) {
     manifest.set_status("interrupted", "stopped by signal " + std::to_string(interrupt_signal()) + " after iteration " +
                                            std::to_string(best->iterations) + "; the last iterate is saved");
     spdlog::warn("interrupted; the last iterate is saved");
     status = interrupted_exit_status();
   } else if (!best->converged) {
-    manifest.set_status("failed", "not converged: " + best->status + "; the last iterate is saved");
-    spdlog::error("the optimisation did not converge ({}); the last iterate is saved", best->status);
+    manifest.set_status("failed", std::string("not converged: ") + to_string(best->termination) + ": " + best->message +
+                                      "; the last iterate is saved");
+    spdlog::error("the optimisation did not reach a checked optimum ({}: {}); the last iterate is saved",
+                  to_string(best->termination), best->message);
     status = kExitFailure;
   } else {
     manifest.set_status("completed");
@@ -302,11 +317,12 @@ int run_optimise(const CommandLine& line) {
     for (size_t c = 0; c < plan.problem.constraints.size(); ++c)
       std::fprintf(stderr, "%-16s %-16.10g\n", plan.problem.constraints[c].measure.c_str(),
                    best->constraint_values[static_cast<Eigen::Index>(c)]);
-    std::fprintf(stderr, "\n%s after %d iterations (%d orbits solved), NTST %d; the optimal gait is %s (max |mu| = %.6g)\n",
-                 best->status.c_str(), best->iterations, best->orbits_solved, best->system->mesh().ntst(),
-                 best->stable ? "stable" : "UNSTABLE", best->multipliers.largest_modulus());
+    std::fprintf(stderr, "\n%s after %d iterations (%d orbits solved), NTST %d; the %s is %s (max |mu| = %.6g)\n",
+                 to_string(best->termination), best->iterations, best->orbits_solved, best->system->mesh().ntst(),
+                 best->converged ? "optimal gait" : "last iterate", best->stable ? "stable" : "UNSTABLE",
+                 best->multipliers.largest_modulus());
   }
-  if (best && !best->stable)
+  if (best && best->converged && !best->stable)
     spdlog::warn("the optimal gait is unstable (max |mu| = {}): a simulation would leave it",
                  short_number(best->multipliers.largest_modulus()));
   spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -61,6 +62,47 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Ipopt takes bounds beyond +-1e19 (nlp_lower/upper_bound_inf) as absent.
 constexpr double kIpoptInfinity = 2e19;
 
+// How a variable is scaled and bounded (docs/theory.md 11, "Scaling"). Bounds whose width
+// exceeds 1e3 times the start's size (or one) count, for the scales, as that wide: a huge bound
+// is a "no limit" and says nothing about the size of the variable's changes. A positive variable
+// whose bounds span more than three decades is seen by Ipopt as ln x.
+struct VariableScale {
+  double lower = -kInfinity, upper = kInfinity;  // the user's bounds within the model's range
+  const ParameterInfo* info = nullptr;           // the model's own admissible range
+  double width = kInfinity;                      // the effective width (infinite: none given)
+  bool log = false;
+  double step_limit = kInfinity;  // largest change from the current iterate per trial point, in Ipopt's coordinate
+
+  static VariableScale of(const ParameterInfo& info, double lower, double upper, double start) {
+    VariableScale v;
+    v.info = &info;
+    v.lower = std::max(lower, info.lower);
+    v.upper = std::min(upper, info.upper);
+    const double size = 1e3 * std::max(1.0, std::abs(start));
+    v.width = std::isfinite(upper - lower) ? std::min(upper - lower, size) : kInfinity;
+    v.log = v.lower > 0 && !(v.upper <= 1e3 * v.lower);
+    // A trust region per trial point (refused points are evaluation errors: Ipopt shortens its
+    // step): a factor of 10 in a log-scaled variable, half the effective width otherwise.
+    v.step_limit = v.log ? std::log(10.0) : 0.5 * std::min(v.width, size);
+    return v;
+  }
+  bool admits(double x) const { return x >= lower && x <= upper && (!info || info->admits(x)); }
+  double to_ipopt(double x) const { return log ? std::log(x) : x; }
+  // Clipped into the bounds: exp(ln x) may differ from x in the last bit.
+  double from_ipopt(double y) const { return std::clamp(log ? std::exp(y) : y, lower, upper); }
+  double dx_dy(double x) const { return log ? x : 1.0; }
+  double ipopt_lower() const { return log ? std::log(lower) : lower; }
+  double ipopt_upper() const { return log ? (std::isfinite(upper) ? std::log(upper) : kInfinity) : upper; }
+  // The variable's typical size at x: the scale of its difference quotients and of the
+  // optimality check.
+  double typical(double x) const {
+    if (log) return std::abs(x);
+    return std::isfinite(width) ? std::max(std::abs(x), 0.01 * width) : std::max(std::abs(x), 1.0);
+  }
+  // The range Ipopt sees, for the objective's scale (infinite without bounds).
+  double ipopt_range() const { return log ? ipopt_upper() - ipopt_lower() : width; }
+};
+
 // The orbit at one point x of the reduced problem, with the measures' values and, once
 // differentiate() ran, their gradients in x.
 struct OrbitAt {
@@ -75,14 +117,18 @@ struct OrbitAt {
 class ReducedProblem {
  public:
   ReducedProblem(const CollocationSystem& system, Eigen::VectorXd parameters, std::vector<int> variables,
-                 std::vector<std::string> measures, std::vector<double> widths, NewtonOptions newton)
-      : system_(system), variables_(std::move(variables)), measures_(std::move(measures)), widths_(std::move(widths)),
-        newton_(std::move(newton)), solver_(make_collocation_linear_solver(newton_.linear_solver, system_)) {
+                 std::vector<std::string> measures, std::vector<VariableScale> scales, NewtonOptions newton,
+                 std::function<void(const Eigen::VectorXd&)> observer = {})
+      : system_(system), variables_(std::move(variables)), measures_(std::move(measures)), scales_(std::move(scales)),
+        newton_(std::move(newton)), observer_(std::move(observer)),
+        solver_(make_collocation_linear_solver(newton_.linear_solver, system_)) {
     anchor_.p = std::move(parameters);
   }
 
   int variable_count() const { return static_cast<int>(variables_.size()); }
   int orbits_solved() const { return orbits_solved_; }
+  int refused() const { return refused_; }
+  const std::vector<VariableScale>& scales() const { return scales_; }
   const OrbitAt& anchor() const { return anchor_; }
 
   // Takes a converged orbit as the anchor (the start).
@@ -102,10 +148,15 @@ class ReducedProblem {
     o.x = x;
     o.p = anchor_.p;
     for (int k = 0; k < variable_count(); ++k) o.p[variables_[k]] = x[k];
+    if (!admissible(o.p)) {  // never evaluate the model outside the bounds (docs/theory.md 11)
+      ++refused_;
+      return nullptr;
+    }
     std::vector<Eigen::VectorXd> guesses{anchor_.u + anchor_.sensitivities * (x - anchor_.x), anchor_.u};
     for (const auto& guess : guesses) {
       o.u = guess;
       ++orbits_solved_;
+      if (observer_) observer_(o.p);
       try {
         if (!solve_collocation(system_, o.p, o.u, newton_).converged) continue;
         evaluate(o);
@@ -141,7 +192,15 @@ class ReducedProblem {
   }
 
   Eigen::VectorXd measure_values(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const {
+    if (!admissible(p)) throw NumericalError("a measure asked for outside the variables' bounds");
+    if (observer_) observer_(p);
     return gait_measures(system_, u, p, measures_);
+  }
+
+  bool admissible(const Eigen::VectorXd& p) const {
+    for (int k = 0; k < variable_count(); ++k)
+      if (!scales_[k].admits(p[variables_[k]])) return false;
+    return true;
   }
 
  private:
@@ -156,6 +215,8 @@ class ReducedProblem {
   // truncation error (h^4 M^(5) / 30) and the round-off (1e-16 |M| / h, times the cancellation
   // inside the measures' quadratures) both stay near 1e-12 relative. (With the second-order
   // difference and h = 1e-5 the round-off left the gradient 1e-9 noisy, and Ipopt stalled there.)
+  // Every point of the stencil lies within the bounds: near a bound the one-sided fourth-order
+  // difference [-25 M(0) + 48 M(h) - 36 M(2h) + 16 M(3h) - 3 M(4h)] / (12 h) points inwards.
   void differentiate(OrbitAt& o) {
     const int nv = variable_count();
     system_.linearise(o.u, o.p, -1, nullptr, jacobian_, residual_);
@@ -169,15 +230,31 @@ class ReducedProblem {
     for (int k = 0; k < nv; ++k) o.sensitivities.col(k) = solver_->solve(-rp.col(variables_[k]));
     o.gradients.resize(static_cast<Eigen::Index>(measures_.size()), nv);
     for (int k = 0; k < nv; ++k) {
-      const double scale = std::isfinite(widths_[k]) ? std::max(std::abs(o.x[k]), 0.01 * widths_[k])
-                                                     : std::max(std::abs(o.x[k]), 1.0);
-      const double h = 1e-3 * std::max(scale, 1e-12);
+      const VariableScale& v = scales_[k];
+      double h = 1e-3 * std::max(v.typical(o.x[k]), 1e-12);
+      if (std::isfinite(v.upper - v.lower)) h = std::min(h, (v.upper - v.lower) / 8);
       auto displaced = [&](double step) {
         Eigen::VectorXd p = o.p;
         p[variables_[k]] += step;
         return measure_values(o.u + step * o.sensitivities.col(k), p);
       };
-      o.gradients.col(k) = (8.0 * (displaced(h) - displaced(-h)) - (displaced(2 * h) - displaced(-2 * h))) / (12.0 * h);
+      auto inside = [&](double step) { return v.admits(o.x[k] + step); };
+      for (int tries = 0;; ++tries, h /= 4) {
+        if (inside(-2 * h) && inside(2 * h)) {
+          o.gradients.col(k) =
+              (8.0 * (displaced(h) - displaced(-h)) - (displaced(2 * h) - displaced(-2 * h))) / (12.0 * h);
+          break;
+        }
+        const double d = inside(4 * h) ? 1.0 : (inside(-4 * h) ? -1.0 : 0.0);
+        if (d != 0.0) {
+          o.gradients.col(k) = d *
+                               (-25.0 * o.values + 48.0 * displaced(d * h) - 36.0 * displaced(2 * d * h) +
+                                16.0 * displaced(3 * d * h) - 3.0 * displaced(4 * d * h)) /
+                               (12.0 * h);
+          break;
+        }
+        if (tries > 30) throw NumericalError("no difference stencil fits within the bounds");
+      }
     }
     o.differentiated = true;
   }
@@ -185,8 +262,9 @@ class ReducedProblem {
   const CollocationSystem& system_;
   std::vector<int> variables_;
   std::vector<std::string> measures_;
-  std::vector<double> widths_;
+  std::vector<VariableScale> scales_;
   NewtonOptions newton_;
+  std::function<void(const Eigen::VectorXd&)> observer_;
   std::unique_ptr<SparseLinearSolver> solver_;
   bool analysed_ = false;
   Eigen::SparseMatrix<double> jacobian_;
@@ -194,11 +272,13 @@ class ReducedProblem {
   OrbitAt anchor_;
   std::optional<OrbitAt> current_;
   int orbits_solved_ = 0;
+  int refused_ = 0;
 };
 
 // The reduced problem as Ipopt's TNLP: minimise sign * M_0(x), bounds on x and on M_1..M_m,
 // with the objective and each constraint scaled by its size at the start (user scaling), so
-// that Ipopt's tolerance is relative whatever the measures' units.
+// that Ipopt's tolerance is relative whatever the measures' units. Ipopt's variables are
+// y_k = x_k, or ln x_k for a log-scaled variable (VariableScale).
 class GaitNlp : public Ipopt::TNLP {
  public:
   GaitNlp(ReducedProblem& reduced, const GaitOptimisationProblem& problem, double sign, const GaitOptimisationOptions& options,
@@ -207,11 +287,13 @@ class GaitNlp : public Ipopt::TNLP {
         first_iteration_(first_iteration), history_(history) {
     const OrbitAt& start = reduced_.anchor();
     const int nv = reduced_.variable_count();
-    // The objective's scale: its value, or its change over 1 % of each variable's range.
+    // The objective's scale: its value, or its change over 1 % of each variable's range (the
+    // effective range: a huge bound would make every gradient look small).
     double size = std::abs(start.values[0]);
     for (int k = 0; k < nv; ++k) {
-      const double width = problem_.variables[k].upper - problem_.variables[k].lower;
-      if (std::isfinite(width)) size = std::max(size, 0.01 * width * std::abs(start.gradients(0, k)));
+      const VariableScale& v = reduced_.scales()[k];
+      if (std::isfinite(v.ipopt_range()))
+        size = std::max(size, 0.01 * v.ipopt_range() * std::abs(start.gradients(0, k) * v.dx_dy(start.x[k])));
     }
     objective_scale_ = size > 0 ? 1.0 / size : 1.0;
     for (size_t i = 0; i < problem_.constraints.size(); ++i) {
@@ -225,7 +307,11 @@ class GaitNlp : public Ipopt::TNLP {
 
   Ipopt::SolverReturn solver_return = Ipopt::UNASSIGNED;
   Eigen::VectorXd final_x;
+  Eigen::VectorXd final_multipliers;  // lambda of the constraints (unscaled)
   int iterations = 0;
+
+  double objective_size() const { return 1.0 / objective_scale_; }
+  double constraint_size(size_t i) const { return 1.0 / constraint_scales_[i]; }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -241,8 +327,8 @@ class GaitNlp : public Ipopt::TNLP {
                        Ipopt::Number* g_u) override {
     auto bound = [](double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInfinity : -kIpoptInfinity); };
     for (Ipopt::Index k = 0; k < n; ++k) {
-      x_l[k] = bound(problem_.variables[k].lower);
-      x_u[k] = bound(problem_.variables[k].upper);
+      x_l[k] = bound(reduced_.scales()[k].ipopt_lower());
+      x_u[k] = bound(reduced_.scales()[k].ipopt_upper());
     }
     for (Ipopt::Index i = 0; i < m; ++i) {
       g_l[i] = bound(problem_.constraints[i].lower);
@@ -263,26 +349,41 @@ class GaitNlp : public Ipopt::TNLP {
   bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
                           Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
     if (!init_x || init_z || init_lambda) return false;
-    Eigen::Map<Eigen::VectorXd>(x, n) = reduced_.anchor().x;
+    for (Ipopt::Index k = 0; k < n; ++k) x[k] = reduced_.scales()[k].to_ipopt(reduced_.anchor().x[k]);
     return true;
   }
 
+  // The point x of Ipopt's y, or none beyond the step limit from the current iterate.
+  std::optional<Eigen::VectorXd> point_of(Ipopt::Index n, const Ipopt::Number* y) const {
+    Eigen::VectorXd x(n);
+    const Eigen::VectorXd& anchor = reduced_.anchor().x;
+    for (Ipopt::Index k = 0; k < n; ++k) {
+      const VariableScale& v = reduced_.scales()[k];
+      if (!(std::abs(y[k] - v.to_ipopt(anchor[k])) <= v.step_limit)) return std::nullopt;
+      x[k] = v.from_ipopt(y[k]);
+    }
+    return x;
+  }
+
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) override {
-    const OrbitAt* o = reduced_.at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    const auto point = point_of(n, x);
+    const OrbitAt* o = point ? reduced_.at(*point) : nullptr;
     if (!o) return false;
     obj_value = sign_ * o->values[0];
     return true;
   }
 
   bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad_f) override {
-    const OrbitAt* o = reduced_.differentiated_at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    const auto point = point_of(n, x);
+    const OrbitAt* o = point ? reduced_.differentiated_at(*point) : nullptr;
     if (!o) return false;
-    for (Ipopt::Index k = 0; k < n; ++k) grad_f[k] = sign_ * o->gradients(0, k);
+    for (Ipopt::Index k = 0; k < n; ++k) grad_f[k] = sign_ * o->gradients(0, k) * reduced_.scales()[k].dx_dy(o->x[k]);
     return true;
   }
 
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Number* g) override {
-    const OrbitAt* o = reduced_.at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    const auto point = point_of(n, x);
+    const OrbitAt* o = point ? reduced_.at(*point) : nullptr;
     if (!o) return false;
     for (Ipopt::Index i = 0; i < m; ++i) g[i] = o->values[i + 1];
     return true;
@@ -298,10 +399,11 @@ class GaitNlp : public Ipopt::TNLP {
         }
       return true;
     }
-    const OrbitAt* o = reduced_.differentiated_at(Eigen::Map<const Eigen::VectorXd>(x, n));
+    const auto point = point_of(n, x);
+    const OrbitAt* o = point ? reduced_.differentiated_at(*point) : nullptr;
     if (!o) return false;
     for (Ipopt::Index i = 0, e = 0; i < m; ++i)
-      for (Ipopt::Index k = 0; k < n; ++k, ++e) values[e] = o->gradients(i + 1, k);
+      for (Ipopt::Index k = 0; k < n; ++k, ++e) values[e] = o->gradients(i + 1, k) * reduced_.scales()[k].dx_dy(o->x[k]);
     return true;
   }
 
@@ -333,7 +435,9 @@ class GaitNlp : public Ipopt::TNLP {
                          Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
                          Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     solver_return = status;
-    final_x = Eigen::Map<const Eigen::VectorXd>(x, n);
+    final_x.resize(n);
+    for (Ipopt::Index k = 0; k < n; ++k) final_x[k] = reduced_.scales()[k].from_ipopt(x[k]);
+    final_multipliers = lambda ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(lambda, m)) : Eigen::VectorXd::Zero(m);
   }
 
 
@@ -384,7 +488,7 @@ int refined_ntst(const CollocationSystem& system, double relative_error, double 
 struct Checked {
   std::vector<int> variables;
   std::vector<std::string> measures;  // objective first, then the constraints'
-  std::vector<double> widths;
+  std::vector<VariableScale> scales;
 };
 
 Checked check_problem(const Model& model, const Eigen::VectorXd& p, const GaitOptimisationProblem& problem) {
@@ -397,8 +501,13 @@ Checked check_problem(const Model& model, const Eigen::VectorXd& p, const GaitOp
     if (!(v.lower < v.upper)) throw Error("the bounds of '" + v.parameter + "' are empty");
     if (!(p[i] >= v.lower && p[i] <= v.upper))
       throw Error("the start " + v.parameter + " = " + std::to_string(p[i]) + " is outside its bounds");
+    const ParameterInfo& info = model.parameters()[static_cast<size_t>(i)];
+    for (double b : {v.lower, v.upper})
+      if (std::isfinite(b) && !info.admits(b))
+        throw Error("the bound " + std::to_string(b) + " of '" + v.parameter + "' is outside its admissible range " +
+                    info.range_text());
     c.variables.push_back(i);
-    c.widths.push_back(v.upper - v.lower);
+    c.scales.push_back(VariableScale::of(info, v.lower, v.upper, p[i]));
   }
   c.measures.push_back(problem.objective);
   for (const auto& k : problem.constraints) c.measures.push_back(k.measure);
@@ -409,13 +518,83 @@ Checked check_problem(const Model& model, const Eigen::VectorXd& p, const GaitOp
 
 }  // namespace
 
+const char* to_string(OptimisationTermination termination) {
+  switch (termination) {
+    case OptimisationTermination::optimal: return "optimal";
+    case OptimisationTermination::not_optimal: return "not_optimal";
+    case OptimisationTermination::max_iterations: return "max_iterations";
+    case OptimisationTermination::interrupted: return "interrupted";
+    case OptimisationTermination::infeasible: return "infeasible";
+    case OptimisationTermination::failed: return "failed";
+  }
+  return "failed";
+}
+
+OptimalityCheck check_optimality(const OptimalityPoint& point, double tolerance) {
+  OptimalityCheck c;
+  c.tolerance = tolerance;
+  const Eigen::Index nv = point.x.size(), nc = point.constraints.size();
+  const double size = point.objective_size > 0 ? point.objective_size : 1.0;
+  // The gradient of the Lagrangian J + lambda^T c (Ipopt's sign convention).
+  Eigen::VectorXd g = point.gradient;
+  if (nc > 0) g += point.constraint_gradients.transpose() * point.multipliers;
+  c.projected_gradient.resize(nv);
+  Eigen::Index worst = -1;
+  for (Eigen::Index k = 0; k < nv; ++k) {
+    const double s = point.scales[k];
+    // -g is the descent direction: it points at the lower bound when g > 0.
+    const double distance = g[k] > 0 ? point.x[k] - point.lower[k] : point.upper[k] - point.x[k];
+    const double r = std::abs(g[k]) * s / size * std::min(1.0, std::max(distance, 0.0) / s);
+    c.projected_gradient[k] = std::isnan(r) ? kInfinity : r;
+    if (worst < 0 || c.projected_gradient[k] > c.projected_gradient[worst]) worst = k;
+    c.stationarity = std::max(c.stationarity, c.projected_gradient[k]);
+  }
+  Eigen::Index worst_c = -1, worst_m = -1;
+  double complementarity = 0.0;
+  for (Eigen::Index i = 0; i < nc; ++i) {
+    const double ci = point.constraints[i], si = point.constraint_sizes[i];
+    const double violation = std::max({point.constraint_lower[i] - ci, ci - point.constraint_upper[i], 0.0}) / si;
+    if (!(violation <= c.feasibility)) {
+      c.feasibility = std::isnan(violation) ? kInfinity : violation;
+      worst_c = i;
+    }
+    // lambda > 0 pushes c towards its upper bound, lambda < 0 towards its lower one: a
+    // multiplier is allowed only on a bound that holds with equality.
+    const double lambda = point.multipliers[i];
+    const double distance = lambda > 0 ? point.constraint_upper[i] - ci : ci - point.constraint_lower[i];
+    const double m = std::abs(lambda) * std::min(std::max(distance, 0.0), si) / size;
+    if (!(m <= complementarity)) {
+      complementarity = std::isnan(m) ? kInfinity : m;
+      worst_m = i;
+    }
+  }
+  c.complementarity = complementarity;
+  c.passed = c.stationarity <= tolerance && c.feasibility <= tolerance && c.complementarity <= tolerance;
+  auto text = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  if (c.stationarity > tolerance)
+    c.reason = "the projected gradient of variable " + std::to_string(worst + 1) + " is " + text(c.stationarity) +
+               " (scaled), above " + text(tolerance);
+  else if (c.feasibility > tolerance)
+    c.reason = "constraint " + std::to_string(worst_c + 1) + " is violated by " + text(c.feasibility) + " (relative)";
+  else if (c.complementarity > tolerance)
+    c.reason = "the multiplier of constraint " + std::to_string(worst_m + 1) + " pushes on a bound that is not active (" +
+               text(c.complementarity) + ")";
+  return c;
+}
+
 ReducedObjective reduced_objective(const CollocationSystem& system, Eigen::VectorXd& u, const Eigen::VectorXd& parameters,
                                    const std::vector<int>& variables, const std::string& measure,
                                    const NewtonOptions& newton) {
   if (!solve_collocation(system, parameters, u, newton).converged)
     throw NumericalError("Newton on the collocation equations did not converge");
-  std::vector<double> widths(variables.size(), kInfinity);
-  ReducedProblem reduced(system, parameters, variables, {measure}, widths, newton);
+  std::vector<VariableScale> scales;
+  for (int i : variables)
+    scales.push_back(VariableScale::of(system.model().parameters()[static_cast<size_t>(i)], -kInfinity, kInfinity, parameters[i]));
+  ReducedProblem reduced(system, parameters, variables, {measure}, scales, newton);
   reduced.set_start(u);
   ReducedObjective r;
   r.value = reduced.anchor().values[0];
@@ -430,6 +609,7 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
   const Model& model = system->model();
   const Checked checked = check_problem(model, parameters, problem);
   GaitOptimum best;
+  if (options.evaluation_observer) options.evaluation_observer(parameters);
   if (!solve_collocation(*system, parameters, u, options.newton).converged)
     throw Error("the start orbit does not solve the collocation equations at the start parameters");
 
@@ -469,13 +649,20 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
     throw Error("Ipopt could not be initialised");
 
   double sign = problem.maximise ? -1.0 : 1.0;
-  int iterations = 0;
-  std::string status;
+  int iterations = 0, restarts = 0;
+  OptimisationTermination termination = OptimisationTermination::failed;
+  std::string message;
   Eigen::VectorXd x;
+  double start_size = 0.0;  // |objective| at the start
+  const size_t nc = problem.constraints.size();
   for (int round = 0;; ++round) {
-    ReducedProblem reduced(*system, parameters, checked.variables, checked.measures, checked.widths, options.newton);
+    ReducedProblem reduced(*system, parameters, checked.variables, checked.measures, checked.scales, options.newton,
+                           options.evaluation_observer);
     reduced.set_start(u);
-    if (round == 0 && problem.absolute && reduced.anchor().values[0] < 0) sign = -sign;
+    if (round == 0) {
+      if (problem.absolute && reduced.anchor().values[0] < 0) sign = -sign;
+      start_size = std::abs(reduced.anchor().values[0]);
+    }
     auto* nlp_raw =
         new GaitNlp(reduced, problem, sign, options, callback, system->mesh().ntst(), iterations, best.history);
     Ipopt::SmartPtr<Ipopt::TNLP> nlp = nlp_raw;
@@ -492,32 +679,92 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
     x = o->x;
     switch (result) {
       case Ipopt::Solve_Succeeded:
-      case Ipopt::Solved_To_Acceptable_Level: status = "optimal"; break;
-      case Ipopt::Maximum_Iterations_Exceeded: status = "max_iterations"; break;
-      case Ipopt::User_Requested_Stop: status = "interrupted"; break;
-      case Ipopt::Infeasible_Problem_Detected: status = "the constraints cannot be met (Ipopt: locally infeasible)"; break;
-      default: status = std::string("Ipopt stopped: ") + best.ipopt_status; break;
+      case Ipopt::Solved_To_Acceptable_Level: termination = OptimisationTermination::optimal; break;
+      case Ipopt::Maximum_Iterations_Exceeded:
+        termination = OptimisationTermination::max_iterations;
+        message = "Ipopt reached max_iterations = " + std::to_string(options.max_iterations);
+        break;
+      case Ipopt::User_Requested_Stop:
+        termination = OptimisationTermination::interrupted;
+        message = "interrupted";
+        break;
+      case Ipopt::Infeasible_Problem_Detected:
+        termination = OptimisationTermination::infeasible;
+        message = "the constraints cannot be met (Ipopt: locally infeasible)";
+        break;
+      default:
+        termination = OptimisationTermination::failed;
+        message = std::string("Ipopt stopped: ") + best.ipopt_status;
+        break;
     }
     best.gradient = o->gradients.row(0).transpose();
     best.constraint_values = o->values.tail(o->values.size() - 1);
     best.objective = o->values[0];
-    if (status != "optimal" || !refine(system, u, parameters)) break;
+
+    // Ipopt's status is not enough (docs/theory.md 11, "Verdict"): the first-order conditions
+    // are checked at the returned point with our own gradients, in the variables' own scales.
+    OptimalityPoint point;
+    const Eigen::Index nv = x.size();
+    point.x = x;
+    point.lower.resize(nv);
+    point.upper.resize(nv);
+    point.scales.resize(nv);
+    for (Eigen::Index k = 0; k < nv; ++k) {
+      point.lower[k] = problem.variables[static_cast<size_t>(k)].lower;
+      point.upper[k] = problem.variables[static_cast<size_t>(k)].upper;
+      point.scales[k] = std::max(checked.scales[static_cast<size_t>(k)].typical(x[k]), 1e-300);
+    }
+    point.gradient = sign * best.gradient;
+    point.objective_size = std::max(std::abs(best.objective), start_size);
+    if (!(point.objective_size > 0)) point.objective_size = nlp_raw->objective_size();
+    point.constraints = best.constraint_values;
+    point.constraint_lower.resize(static_cast<Eigen::Index>(nc));
+    point.constraint_upper.resize(static_cast<Eigen::Index>(nc));
+    point.constraint_sizes.resize(static_cast<Eigen::Index>(nc));
+    for (size_t i = 0; i < nc; ++i) {
+      point.constraint_lower[static_cast<Eigen::Index>(i)] = problem.constraints[i].lower;
+      point.constraint_upper[static_cast<Eigen::Index>(i)] = problem.constraints[i].upper;
+      point.constraint_sizes[static_cast<Eigen::Index>(i)] = nlp_raw->constraint_size(i);
+    }
+    point.constraint_gradients = o->gradients.bottomRows(static_cast<Eigen::Index>(nc));
+    point.multipliers = nlp_raw->final_multipliers.size() == static_cast<Eigen::Index>(nc)
+                            ? nlp_raw->final_multipliers
+                            : Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nc));
+    best.optimality = check_optimality(point, options.kkt_tolerance);
+
+    if (termination == OptimisationTermination::optimal && !best.optimality.passed) {
+      // A fresh Ipopt solve from the returned point (a new quasi-Newton memory), a few times.
+      if (restarts < options.max_restarts) {
+        ++restarts;
+        continue;
+      }
+      termination = OptimisationTermination::not_optimal;
+      message = "Ipopt reported success (" + best.ipopt_status + ") at a point that is not optimal: " +
+                best.optimality.reason;
+      break;
+    }
+    if (termination != OptimisationTermination::optimal || !refine(system, u, parameters)) break;
   }
 
-  best.status = status;
-  best.converged = status == "optimal";
+  if (termination == OptimisationTermination::optimal) message = "optimal (" + best.ipopt_status + ")";
+  best.termination = termination;
+  best.message = message;
+  best.converged = termination == OptimisationTermination::optimal;
   best.iterations = iterations;
   best.parameters = parameters;
   best.variables = x;
   best.system = system;
   best.u = u;
+  if (options.evaluation_observer) options.evaluation_observer(parameters);
   best.measures = measure_orbit(*system, u, parameters, true);
   best.multipliers = multipliers_of(*system, u, parameters);
   best.stable = best.multipliers.stable(options.stability_tolerance);
   best.mesh_error = estimate_mesh_error(*system, u).relative_error;
+  // At a bound by the true position, in the variable's effective width (a huge bound does not
+  // widen the test).
   for (size_t k = 0; k < problem.variables.size(); ++k) {
     const auto& v = problem.variables[k];
-    const double tol = 1e-7 * std::max(1.0, v.upper - v.lower);
+    const double tol = 1e-7 * std::max(1.0, std::isfinite(checked.scales[k].width) ? checked.scales[k].width : 1.0);
     const Eigen::Index i = static_cast<Eigen::Index>(k);
     best.variables_at_bound.push_back(x[i] <= v.lower + tol ? -1 : (x[i] >= v.upper - tol ? 1 : 0));
   }

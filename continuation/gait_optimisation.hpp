@@ -84,7 +84,17 @@ struct GaitOptimisationOptions {
   double mesh_tolerance = 1e-7;
   int max_ntst = 400;
   double stability_tolerance = 1e-9;  // |mu| <= 1 + this is stable
+  // The optimality check after Ipopt returns (check_optimality, docs/theory.md 11): the largest
+  // projected, scaled gradient of the Lagrangian and the constraint violation allowed at a point
+  // called optimal, relative to the objective's and each constraint's size.
+  double kkt_tolerance = 1e-5;
+  // Ipopt solves restarted from a point that fails the check (fresh quasi-Newton memory), before
+  // the run ends not optimal.
+  int max_restarts = 2;
   const std::atomic<bool>* interrupt = nullptr;  // set by a signal handler: stop after this iteration
+  // Called with every parameter vector at which the model is about to be evaluated (orbit
+  // solves, measures, their difference quotients): for tests that the bounds are kept.
+  std::function<void(const Eigen::VectorXd& parameters)> evaluation_observer;
 };
 
 // One Ipopt iteration, for progress lines and the history table.
@@ -100,11 +110,52 @@ struct OptimisationIterate {
 };
 using OptimisationCallback = std::function<void(const OptimisationIterate&)>;
 
+// How an optimisation ended. Only `optimal` is a checked optimum: Ipopt reported success AND
+// the first-order (KKT) conditions hold at the returned point by check_optimality.
+enum class OptimisationTermination {
+  optimal,
+  not_optimal,     // Ipopt reported success, but the point fails check_optimality (after restarts)
+  max_iterations,  // Ipopt's iteration limit on a mesh
+  interrupted,     // GaitOptimisationOptions::interrupt was set
+  infeasible,      // Ipopt: the constraints cannot be met (locally infeasible)
+  failed,          // any other stop of Ipopt (tiny step, restoration failure, ...)
+};
+// The summary's "status" text: "optimal", "not_optimal", "max_iterations", "interrupted",
+// "infeasible", "failed".
+const char* to_string(OptimisationTermination termination);
+
+// The first-order optimality conditions at a point of the reduced problem, evaluated by our own
+// gradients (not Ipopt's). Per variable the projected gradient of the Lagrangian
+// G_k = dJ/dx_k + sum_i lambda_i dc_i/dx_k (J the minimised objective, sign included), in units
+// of the objective's size per the variable's scale s_k: r_k = |G_k| s_k / size * min(1, dist_k / s_k),
+// dist_k the distance to the bound that -G_k points at (infinite without one): a free variable
+// needs G_k = 0, one on a bound only that G pushes outward. Per constraint the violation of
+// its bounds and the complementarity of its multiplier, in units of its size.
+struct OptimalityCheck {
+  bool passed = false;
+  double stationarity = 0.0;      // max_k r_k
+  double feasibility = 0.0;       // max_i violation_i / size_i
+  double complementarity = 0.0;   // max_i |lambda_i| min(distance to its pushed bound, size_i) / objective size
+  double tolerance = 0.0;
+  Eigen::VectorXd projected_gradient;  // r_k, per variable
+  std::string reason;                  // why not passed ("" when passed)
+};
+struct OptimalityPoint {
+  Eigen::VectorXd x, lower, upper;  // the variables and their bounds
+  Eigen::VectorXd scales;           // s_k > 0: the variable's typical size
+  Eigen::VectorXd gradient;         // dJ/dx of the minimised objective J
+  double objective_size = 1.0;      // > 0
+  Eigen::VectorXd constraints, constraint_lower, constraint_upper, constraint_sizes;
+  Eigen::MatrixXd constraint_gradients;  // constraints x variables
+  Eigen::VectorXd multipliers;           // Ipopt's lambda (Lagrangian J + lambda^T c)
+};
+OptimalityCheck check_optimality(const OptimalityPoint& point, double tolerance);
+
 struct GaitOptimum {
-  // "optimal" (Ipopt: Solve_Succeeded or Solved_To_Acceptable_Level), "max_iterations",
-  // "interrupted", or the reason it failed.
-  std::string status;
-  bool converged = false;
+  OptimisationTermination termination = OptimisationTermination::failed;
+  std::string message;     // what happened, in words (for the log and the manifest)
+  bool converged = false;  // termination == optimal
+  OptimalityCheck optimality;  // the check at the returned point (the last round's)
   std::string ipopt_status;  // Ipopt's ApplicationReturnStatus / SolverReturn, for the record
   Eigen::VectorXd parameters;  // every parameter at the optimum
   Eigen::VectorXd variables;

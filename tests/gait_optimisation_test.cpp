@@ -74,7 +74,7 @@ TEST(GaitOptimisation, LinearOscillatorResonanceIsExact) {
   const Resonance r;
   const auto& [model, p, s, problem] = r;
   const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
-  ASSERT_TRUE(best.converged) << best.status;
+  ASSERT_TRUE(best.converged) << best.message;
   const double c = p[model->parameter_index("c")], k = p[model->parameter_index("k")];
   const double exact = std::sqrt(k - c * c / 2);
   std::cout << std::setprecision(10) << "resonance: omega = " << best.variables[0] << " (exact " << exact << "), " << best.iterations
@@ -144,7 +144,7 @@ TEST(GaitOptimisation, Case2OptimaMatchTheContinuationExtrema) {
     problem.absolute = true;
     problem.variables = {{"omega", 1.0, 12.0}};
     const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
-    ASSERT_TRUE(best.converged) << measure << ": " << best.status;
+    ASSERT_TRUE(best.converged) << measure << ": " << best.message;
     std::cout << std::setprecision(10) << "case 2, max |" << measure << "|: optimiser omega = " << best.variables[0]
               << ", continuation extremum " << omega << "\n";
     EXPECT_NEAR(best.variables[0], omega, 1e-6) << measure;
@@ -165,7 +165,7 @@ TEST(GaitOptimisation, TwoParameterOptimumIsALocalMaximum) {
   problem.absolute = true;
   problem.variables = {{"omega", 0.2, 40.0}, {"psi", 0.0, 3.141592653589793}};
   const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
-  ASSERT_TRUE(best.converged) << best.status;
+  ASSERT_TRUE(best.converged) << best.message;
   std::cout << std::setprecision(10) << "case 7, max |V_bar|: omega = " << best.variables[0] << ", psi = " << best.variables[1]
             << ", V_bar = " << best.objective << ", " << best.iterations << " iterations, " << best.orbits_solved
             << " orbits\n";
@@ -211,7 +211,7 @@ TEST(GaitOptimisation, PowerConstraintIsActiveAtTheConstrainedOptimum) {
   const double cap = 0.8 * power;
   capped.constraints = {{"mean_input_power", -std::numeric_limits<double>::infinity(), cap}};
   const GaitOptimum best = optimise_gait(s.system, s.u, p, capped, {});
-  ASSERT_TRUE(best.converged) << best.status;
+  ASSERT_TRUE(best.converged) << best.message;
   EXPECT_NEAR(best.measures.get("mean_input_power"), cap, 1e-8 * cap);
   EXPECT_LT(std::abs(best.objective), std::abs(unconstrained.objective));
   EXPECT_LT(best.variables[0], unconstrained.variables[0]);  // power grows with omega here
@@ -232,7 +232,7 @@ TEST(GaitOptimisation, StabilityConstraintStopsTheOptimumAtThePitchfork) {
   problem.variables = {{"omega", 2.0, 12.0}};
   problem.constraints = {{kMaxMultiplier, -std::numeric_limits<double>::infinity(), 1.0}};
   const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
-  ASSERT_TRUE(best.converged) << best.status;
+  ASSERT_TRUE(best.converged) << best.message;
   std::cout << std::setprecision(10) << "case 4, fastest stable symmetric gait: omega = " << best.variables[0]
             << ", max |mu| = " << best.constraint_values[0] << "\n";
   EXPECT_NEAR(best.constraint_values[0], 1.0, 1e-7);
@@ -269,7 +269,7 @@ TEST(GaitOptimisation, MonotoneObjectiveEndsOnItsBounds) {
   for (bool maximise : {true, false}) {
     problem.maximise = maximise;
     const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, {});
-    ASSERT_TRUE(best.converged) << best.status;
+    ASSERT_TRUE(best.converged) << best.message;
     EXPECT_NEAR(best.variables[0], maximise ? 1.0 : 5.0, 1e-7);
     EXPECT_EQ(best.variables_at_bound, std::vector<int>{maximise ? -1 : 1});
   }
@@ -282,7 +282,7 @@ TEST(GaitOptimisation, AnInterruptStopsAfterTheCurrentIterationWithTheIterate) {
   GaitOptimisationOptions options;
   options.interrupt = &stop;
   const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, options);
-  EXPECT_EQ(best.status, "interrupted");
+  EXPECT_EQ(best.termination, OptimisationTermination::interrupted);
   EXPECT_FALSE(best.converged);
   EXPECT_LE(best.iterations, 1);
   ASSERT_EQ(best.variables.size(), 1);
