@@ -290,6 +290,145 @@ TEST(GaitOptimisation, AnInterruptStopsAfterTheCurrentIterationWithTheIterate) {
   EXPECT_EQ(best.u.size(), best.system->size());
 }
 
+// Case 7's problem (examples/case7_optimise.yaml) with an upper bound on omega of `upper`.
+struct Case7 {
+  std::unique_ptr<Model> model = load("nlink", {{"links", 6}, {"body_link", 1}});
+  Eigen::VectorXd p = [this] {
+    Eigen::VectorXd q = model->default_parameters();
+    for (const char* a : {"A_1", "A_2", "A_3", "A_4", "A_5"}) q[model->parameter_index(a)] = 1.0;
+    q[model->parameter_index("omega")] = 1.0;
+    q[model->parameter_index("psi")] = 1.2;
+    return q;
+  }();
+  Start s = symmetric_start(*model, p, 30, 30);
+  GaitOptimisationProblem problem(double upper) const {
+    GaitOptimisationProblem r;
+    r.objective = "V_bar";
+    r.absolute = true;
+    r.variables = {{"omega", 0.2, upper}, {"psi", 0.0, 3.141592653589793}};
+    return r;
+  }
+};
+
+class HugeBoundTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(HugeBoundTest, FindsTheTrueOptimumOrSaysNotOptimalAndNeverLeavesTheBounds) {
+  // A huge upper bound on omega once made the variable's scale (1 % of the width) and with it
+  // the difference step and the objective's scale absurd: "optimal" at omega = 504 (1e20),
+  // 90478 (1e6), and the model evaluated at omega = -2e303 (1e308). The true optimum is the one
+  // of examples/case7_optimise.yaml (bounds [0.2, 40]): omega = 10.5429, psi = 2.01144,
+  // |V_bar| = 0.1118320 (TwoParameterOptimumIsALocalMaximum confirms it by shooting).
+  const double upper = GetParam();
+  const Case7 c;
+  const int omega = c.model->parameter_index("omega"), psi = c.model->parameter_index("psi");
+  GaitOptimisationOptions options;
+  int evaluations = 0, outside = 0;
+  double largest = 0.0;
+  options.evaluation_observer = [&](const Eigen::VectorXd& q) {
+    ++evaluations;
+    largest = std::max(largest, q[omega]);
+    if (!(q[omega] >= 0.2 && q[omega] <= upper && q[psi] >= 0.0 && q[psi] <= 3.141592653589793)) ++outside;
+  };
+  const GaitOptimum best = optimise_gait(c.s.system, c.s.u, c.p, c.problem(upper), options);
+  std::cout << std::setprecision(10) << "omega in [0.2, " << upper << "]: " << to_string(best.termination)
+            << ", omega = " << best.variables[0] << ", psi = " << best.variables[1] << ", V_bar = " << best.objective
+            << ", stationarity " << best.optimality.stationarity << ", " << evaluations << " evaluations up to omega = "
+            << largest << "\n";
+  EXPECT_GT(evaluations, 0);
+  EXPECT_EQ(outside, 0) << "the model was evaluated outside the bounds";
+  EXPECT_EQ(best.converged, best.termination == OptimisationTermination::optimal);
+  if (best.converged) {
+    EXPECT_TRUE(best.optimality.passed);
+    EXPECT_NEAR(best.variables[0], 10.5429065, 1e-5 * 10.54);
+    EXPECT_NEAR(best.variables[1], 2.01144413, 1e-5 * 2.01);
+    EXPECT_NEAR(std::abs(best.objective), 0.1118319622, 1e-9);
+    EXPECT_EQ(best.variables_at_bound, (std::vector<int>{0, 0}));
+  } else {
+    EXPECT_FALSE(best.optimality.passed && best.termination == OptimisationTermination::not_optimal) << best.message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(GaitOptimisation, HugeBoundTest, ::testing::Values(1e20, 1e6, 1e308));
+
+TEST(GaitOptimisation, OptimalityCheckRejectsPointsThatAreNotKktPoints) {
+  // One variable x in [0.2, 1e20] of size s = x, and psi in [0, pi] (minimised J, size 0.003:
+  // the point the 1e20 bound once ended at, with a psi gradient a free psi must not have).
+  OptimalityPoint point;
+  point.x = Eigen::Vector2d(503.95, 1.2);
+  point.lower = Eigen::Vector2d(0.2, 0.0);
+  point.upper = Eigen::Vector2d(1e20, 3.141592653589793);
+  point.scales = Eigen::Vector2d(503.95, 1.2);
+  point.objective_size = 0.003;
+  point.gradient = Eigen::Vector2d(1e-12, -2e-4);
+  OptimalityCheck c = check_optimality(point, 1e-5);
+  EXPECT_FALSE(c.passed);
+  EXPECT_NEAR(c.projected_gradient[1], 2e-4 * 1.2 / 0.003, 1e-12);  // its bound pi is farther than its scale
+  EXPECT_NEAR(c.stationarity, c.projected_gradient[1], 0.0);
+  EXPECT_NE(c.reason.find("variable 2"), std::string::npos) << c.reason;
+
+  point.gradient[1] = 1e-9;  // stationary: accepted
+  EXPECT_TRUE(check_optimality(point, 1e-5).passed);
+
+  // On its lower bound x is optimal when -g points outward (g > 0), not when it points inward.
+  point.x[0] = 0.2;
+  point.scales[0] = 0.2;
+  point.gradient[0] = 0.5;
+  EXPECT_TRUE(check_optimality(point, 1e-5).passed);
+  point.gradient[0] = -0.5;
+  EXPECT_FALSE(check_optimality(point, 1e-5).passed);
+  // Near the bound but not on it (0.1 % of its scale), an outward gradient is not enough.
+  point.gradient[0] = 0.5;
+  point.x[0] = 0.2002;
+  c = check_optimality(point, 1e-5);
+  EXPECT_FALSE(c.passed);
+  EXPECT_NEAR(c.projected_gradient[0], 0.5 * 0.2002 / 0.003 * (0.0002 / 0.2002), 1e-9);
+
+  // A constraint c(x) <= 1 active with multiplier lambda = 2: the Lagrangian's gradient
+  // g + lambda dc/dx vanishes. Violated, or with the multiplier on an inactive bound: rejected.
+  point.x[0] = 3.0;
+  point.scales[0] = 3.0;
+  point.gradient = Eigen::Vector2d(-2e-3, 0.0);
+  point.constraints = Eigen::VectorXd::Constant(1, 1.0);
+  point.constraint_lower = Eigen::VectorXd::Constant(1, -std::numeric_limits<double>::infinity());
+  point.constraint_upper = Eigen::VectorXd::Constant(1, 1.0);
+  point.constraint_sizes = Eigen::VectorXd::Constant(1, 1.0);
+  point.constraint_gradients = Eigen::MatrixXd(1, 2);
+  point.constraint_gradients << 1e-3, 0.0;
+  point.multipliers = Eigen::VectorXd::Constant(1, 2.0);
+  EXPECT_TRUE(check_optimality(point, 1e-5).passed) << check_optimality(point, 1e-5).reason;
+  point.constraints[0] = 1.01;
+  c = check_optimality(point, 1e-5);
+  EXPECT_FALSE(c.passed);
+  EXPECT_NEAR(c.feasibility, 0.01, 1e-12);
+  point.constraints[0] = 0.5;  // inactive, yet lambda pushes on it
+  c = check_optimality(point, 1e-5);
+  EXPECT_FALSE(c.passed);
+  EXPECT_GT(c.complementarity, 1e-5);
+}
+
+TEST(GaitOptimisation, IpoptSuccessAtANonOptimalPointIsNotOptimal) {
+  // Ipopt's tolerance set to 10: Ipopt calls the start solved (its scaled KKT error is below
+  // 10), but the resonance is at omega = 0.98, not at the start 0.8. The check rejects it,
+  // the restarts stop there again, and the run ends not optimal with the iterate and its orbit.
+  const Resonance r;
+  const auto& [model, p, s, problem] = r;
+  GaitOptimisationOptions options;
+  options.tolerance = 10;
+  const GaitOptimum best = optimise_gait(s.system, s.u, p, problem, options);
+  EXPECT_EQ(best.ipopt_status, "SUCCESS");
+  EXPECT_EQ(best.termination, OptimisationTermination::not_optimal) << best.message;
+  EXPECT_FALSE(best.converged);
+  EXPECT_FALSE(best.optimality.passed);
+  EXPECT_GT(best.optimality.stationarity, options.kkt_tolerance);
+  EXPECT_STREQ(to_string(best.termination), "not_optimal");
+  EXPECT_EQ(best.u.size(), best.system->size());
+  // The same problem at the default tolerance passes the check at the exact resonance.
+  const GaitOptimum exact = optimise_gait(s.system, s.u, p, problem, {});
+  EXPECT_EQ(exact.termination, OptimisationTermination::optimal) << exact.message;
+  EXPECT_TRUE(exact.optimality.passed);
+  EXPECT_LT(exact.optimality.stationarity, 1e-3 * options.kkt_tolerance);
+}
+
 TEST(GaitOptimisation, ProblemsThatDoNotFitTheModelAreRefused) {
   auto model = load("linear_oscillator");
   Eigen::VectorXd p = model->default_parameters();
@@ -302,6 +441,8 @@ TEST(GaitOptimisation, ProblemsThatDoNotFitTheModelAreRefused) {
   problem.variables = {{"omega", 2.0, 3.0}};  // the start omega = 1 is outside
   EXPECT_THROW(optimise_gait(s.system, s.u, p, problem, {}), Error);
   problem.variables = {{"stiffness", 0.5, 3.0}};
+  EXPECT_THROW(optimise_gait(s.system, s.u, p, problem, {}), Error);
+  problem.variables = {{"omega", -1.0, 3.0}};  // omega > 0 is the model's own range
   EXPECT_THROW(optimise_gait(s.system, s.u, p, problem, {}), Error);
 }
 

@@ -129,6 +129,72 @@ TEST_F(CliTest, SigtermStopsAfterTheIterationWithTheIterateSaved) {
     EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp")) << entry.path();
 }
 
+// examples/case7_optimise.yaml with omega's bounds [0.2, upper].
+std::string case7_with_upper_bound(const std::string& upper) {
+  return "model:\n  plugin: nlink\n  options: {links: 6, body_link: 1}\n"
+         "  parameters: {omega: 1, psi: 1.2, A_1: 1, A_2: 1, A_3: 1, A_4: 1, A_5: 1,\n"
+         "               k_1: 1, k_2: 1, k_3: 1, k_4: 1, k_5: 1}\n"
+         "optimise:\n  objective: V_bar\n  absolute: true\n"
+         "  variables: {omega: [0.2, " + upper + "], psi: [0, 3.141592653589793]}\n"
+         "  start: {transient_periods: 30}\n  mesh: {ntst: 30}\noutput: best\n";
+}
+
+class OptimiseHugeBoundTest : public CliTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(OptimiseHugeBoundTest, ExitsZeroOnlyAtTheCheckedTrueOptimum) {
+  // Once "optimal" with exit 0 at omega = 503.95, |V_bar| = 0.0030 (upper 1e20; the start has
+  // 0.055) and at omega = 90478 (1e6). The true optimum is examples/case7_optimise.yaml's:
+  // omega = 10.5429, psi = 2.01144, |V_bar| = 0.1118320. Either the run finds it, checked, or
+  // it says it did not (exit 1, status not optimal, the iterate saved).
+  write("case.yaml", case7_with_upper_bound(GetParam()));
+  const RunResult r = run({"optimise", "case.yaml"});
+  const auto summary = read_json(dir_ / "best" / "summary.json");
+  const auto manifest = read_json(dir_ / "best" / "manifest.json");
+  if (r.status == 0) {
+    EXPECT_EQ(summary["status"], "optimal");
+    EXPECT_TRUE(summary["optimality"]["passed"].get<bool>());
+    EXPECT_LE(summary["optimality"]["stationarity"].get<double>(), summary["optimality"]["tolerance"].get<double>());
+    EXPECT_NEAR(summary["variables"]["omega"].get<double>(), 10.5429065, 1e-5 * 10.54) << r.err;
+    EXPECT_NEAR(summary["variables"]["psi"].get<double>(), 2.01144413, 1e-5 * 2.01);
+    EXPECT_NEAR(std::abs(summary["objective"]["value"].get<double>()), 0.1118319622, 1e-9);
+    EXPECT_EQ(summary["at_bound"]["omega"], "none");
+    EXPECT_EQ(summary["at_bound"]["psi"], "none");
+    EXPECT_EQ(manifest["status"], "completed");
+  } else {
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(summary["status"], "optimal");
+    EXPECT_FALSE(summary["converged"].get<bool>());
+    EXPECT_EQ(manifest["status"], "failed");
+    EXPECT_TRUE(fs::exists(dir_ / "best" / "profiles" / "label_1.json"));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Optimise, OptimiseHugeBoundTest, ::testing::Values("1e20", "1e6", "1e308"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           return std::string("Upper") + (info.index == 0 ? "1e20" : info.index == 1 ? "1e6" : "1e308");
+                         });
+
+TEST_F(CliTest, IpoptSuccessThatFailsTheOptimalityCheckExitsOne) {
+  // tolerance 10: Ipopt calls the start (case 2, omega = 3) solved; the optimum of |V_bar| is
+  // at 7.0017. The check at the returned point rejects it: exit 1, status not_optimal, the
+  // projected gradient recorded, the iterate saved.
+  write("case.yaml", kCase2Model + "optimise:\n  objective: V_bar\n  absolute: true\n  variables: {omega: [1, 12]}\n"
+                                   "  tolerance: 10\n  mesh: {ntst: 20}\noutput: best\n");
+  const RunResult r = run({"optimise", "case.yaml"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "not_optimal")) << r.err;
+  const auto summary = read_json(dir_ / "best" / "summary.json");
+  EXPECT_EQ(summary["status"], "not_optimal");
+  EXPECT_FALSE(summary["converged"].get<bool>());
+  EXPECT_EQ(summary["ipopt_status"], "SUCCESS");
+  EXPECT_FALSE(summary["optimality"]["passed"].get<bool>());
+  EXPECT_GT(summary["optimality"]["projected_gradient"]["omega"].get<double>(),
+            summary["optimality"]["tolerance"].get<double>());
+  const auto manifest = read_json(dir_ / "best" / "manifest.json");
+  EXPECT_EQ(manifest["status"], "failed");
+  EXPECT_TRUE(fs::exists(dir_ / "best" / "profiles" / "label_1.json"));
+}
+
 TEST_F(CliTest, OptimiseExplainListsItsKeys) {
   const RunResult r = run({"optimise", "--explain"});
   ASSERT_EQ(r.status, 0) << r.err;
