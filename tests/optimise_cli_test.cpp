@@ -174,7 +174,7 @@ INSTANTIATE_TEST_SUITE_P(Optimise, OptimiseHugeBoundTest, ::testing::Values("1e2
                            return std::string("Upper") + (info.index == 0 ? "1e20" : info.index == 1 ? "1e6" : "1e308");
                          });
 
-TEST_F(CliTest, IpoptSuccessThatFailsTheOptimalityCheckExitsOne) {
+TEST_F(CliTest, OptimiseIpoptSuccessThatFailsTheOptimalityCheckExitsOne) {
   // tolerance 10: Ipopt calls the start (case 2, omega = 3) solved; the optimum of |V_bar| is
   // at 7.0017. The check at the returned point rejects it: exit 1, status not_optimal, the
   // projected gradient recorded, the iterate saved.
