@@ -129,24 +129,34 @@ TEST_F(CliTest, SigtermStopsAfterTheIterationWithTheIterateSaved) {
     EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp")) << entry.path();
 }
 
-// examples/case7_optimise.yaml with omega's bounds [0.2, upper].
-std::string case7_with_upper_bound(const std::string& upper) {
+// examples/case7_optimise.yaml with omega's bounds [0.2, upper], and psi a variable or not.
+std::string case7_with_upper_bound(const std::string& upper, bool psi) {
   return "model:\n  plugin: nlink\n  options: {links: 6, body_link: 1}\n"
          "  parameters: {omega: 1, psi: 1.2, A_1: 1, A_2: 1, A_3: 1, A_4: 1, A_5: 1,\n"
          "               k_1: 1, k_2: 1, k_3: 1, k_4: 1, k_5: 1}\n"
          "optimise:\n  objective: V_bar\n  absolute: true\n"
-         "  variables: {omega: [0.2, " + upper + "], psi: [0, 3.141592653589793]}\n"
+         "  variables: {omega: [0.2, " + upper + "]" + (psi ? ", psi: [0, 3.141592653589793]" : "") + "}\n"
          "  start: {transient_periods: 30}\n  mesh: {ntst: 30}\noutput: best\n";
 }
 
-class OptimiseHugeBoundTest : public CliTest, public ::testing::WithParamInterface<const char*> {};
+struct HugeBound {
+  const char* name;
+  const char* upper;
+  bool psi;           // psi a variable (else fixed at 1.2)
+  double omega, objective;  // the true optimum
+};
+
+class OptimiseHugeBoundTest : public CliTest, public ::testing::WithParamInterface<HugeBound> {};
 
 TEST_P(OptimiseHugeBoundTest, ExitsZeroOnlyAtTheCheckedTrueOptimum) {
   // Once "optimal" with exit 0 at omega = 503.95, |V_bar| = 0.0030 (upper 1e20; the start has
-  // 0.055) and at omega = 90478 (1e6). The true optimum is examples/case7_optimise.yaml's:
-  // omega = 10.5429, psi = 2.01144, |V_bar| = 0.1118320. Either the run finds it, checked, or
-  // it says it did not (exit 1, status not optimal, the iterate saved).
-  write("case.yaml", case7_with_upper_bound(GetParam()));
+  // 0.055) and, with omega alone, at omega = 90478 (1e6), |V_bar| = 7.5e-6. The true optimum
+  // is examples/case7_optimise.yaml's: omega = 10.5429, psi = 2.01144, |V_bar| = 0.1118320;
+  // with psi = 1.2 fixed omega = 2.85528, |V_bar| = 0.0724340 (the same run with omega in
+  // [0.2, 40]). Either the run finds it, checked, or it says it did not (exit 1, status not
+  // optimal, the iterate saved).
+  const HugeBound& c = GetParam();
+  write("case.yaml", case7_with_upper_bound(c.upper, c.psi));
   const RunResult r = run({"optimise", "case.yaml"});
   const auto summary = read_json(dir_ / "best" / "summary.json");
   const auto manifest = read_json(dir_ / "best" / "manifest.json");
@@ -154,11 +164,15 @@ TEST_P(OptimiseHugeBoundTest, ExitsZeroOnlyAtTheCheckedTrueOptimum) {
     EXPECT_EQ(summary["status"], "optimal");
     EXPECT_TRUE(summary["optimality"]["passed"].get<bool>());
     EXPECT_LE(summary["optimality"]["stationarity"].get<double>(), summary["optimality"]["tolerance"].get<double>());
-    EXPECT_NEAR(summary["variables"]["omega"].get<double>(), 10.5429065, 1e-5 * 10.54) << r.err;
-    EXPECT_NEAR(summary["variables"]["psi"].get<double>(), 2.01144413, 1e-5 * 2.01);
-    EXPECT_NEAR(std::abs(summary["objective"]["value"].get<double>()), 0.1118319622, 1e-9);
+    EXPECT_NEAR(summary["variables"]["omega"].get<double>(), c.omega, 1e-5 * c.omega) << r.err;
+    if (c.psi) {
+      EXPECT_NEAR(summary["variables"]["psi"].get<double>(), 2.01144413, 1e-5 * 2.01);
+    }
+    EXPECT_NEAR(std::abs(summary["objective"]["value"].get<double>()), c.objective, 1e-8 * c.objective);
     EXPECT_EQ(summary["at_bound"]["omega"], "none");
-    EXPECT_EQ(summary["at_bound"]["psi"], "none");
+    if (c.psi) {
+      EXPECT_EQ(summary["at_bound"]["psi"], "none");
+    }
     EXPECT_EQ(manifest["status"], "completed");
   } else {
     EXPECT_EQ(r.status, 1) << r.err;
@@ -169,10 +183,12 @@ TEST_P(OptimiseHugeBoundTest, ExitsZeroOnlyAtTheCheckedTrueOptimum) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Optimise, OptimiseHugeBoundTest, ::testing::Values("1e20", "1e6", "1e308"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           return std::string("Upper") + (info.index == 0 ? "1e20" : info.index == 1 ? "1e6" : "1e308");
-                         });
+INSTANTIATE_TEST_SUITE_P(Optimise, OptimiseHugeBoundTest,
+                         ::testing::Values(HugeBound{"Upper1e20", "1e20", true, 10.5429065, 0.1118319622},
+                                           HugeBound{"Upper1e6", "1e6", true, 10.5429065, 0.1118319622},
+                                           HugeBound{"Upper1e6OmegaAlone", "1e6", false, 2.8552779, 0.07243404913},
+                                           HugeBound{"Upper1e308", "1e308", true, 10.5429065, 0.1118319622}),
+                         [](const ::testing::TestParamInfo<HugeBound>& info) { return std::string(info.param.name); });
 
 TEST_F(CliTest, OptimiseIpoptSuccessThatFailsTheOptimalityCheckExitsOne) {
   // tolerance 10: Ipopt calls the start (case 2, omega = 3) solved; the optimum of |V_bar| is
