@@ -406,7 +406,7 @@ void bench_optimise(const std::vector<int>& meshes, const std::vector<int>& link
       best.keep_min(Elapsed::since(clock));
     }
     std::printf("%s: omega = %.8g, psi = %.8g, V_bar = %.10g; %d iterations, %d orbits solved, final NTST %d\n",
-                result.status.c_str(), result.variables[0], result.variables[1], result.objective, result.iterations,
+                to_string(result.termination), result.variables[0], result.variables[1], result.objective, result.iterations,
                 result.orbits_solved, result.system->mesh().ntst());
     std::printf("whole run %.3f s CPU (%.3f s wall); %.2f ms per iteration, %.2f ms per orbit solved\n", best.cpu,
                 best.wall, 1e3 * best.cpu / result.iterations, 1e3 * best.cpu / result.orbits_solved);
