@@ -15,6 +15,8 @@ option(SWIMCONT_BUILD_BENCH "Build the benchmarks" ON)
 include(GNUInstallDirs)
 set(SWIMCONT_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/swimcont/plugins")
 # All plugins built in this tree land in one folder, so the binary finds them without installation.
+# Only a binary running from this tree searches it (core/plugin_loader.cpp compares its own
+# location with SWIMCONT_BUILD_APPS_DIR, set below); an installed or copied binary never does.
 set(SWIMCONT_BUILD_PLUGIN_DIR "${CMAKE_BINARY_DIR}/plugins")
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
@@ -56,6 +58,10 @@ add_subdirectory(core)
 add_subdirectory(continuation)
 add_subdirectory(models)
 add_subdirectory(apps)
+# The folder of the build-tree swimcont binary: the one location that trusts SWIMCONT_BUILD_PLUGIN_DIR
+# (for the loader's source only, so the rest of core does not depend on it).
+set_property(SOURCE core/plugin_loader.cpp DIRECTORY core APPEND PROPERTY COMPILE_DEFINITIONS
+  SWIMCONT_BUILD_APPS_DIR="$<TARGET_FILE_DIR:swimcont>")
 
 if(SWIMCONT_BUILD_TESTS)
   enable_testing()

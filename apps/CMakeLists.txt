@@ -1,9 +1,10 @@
 # apps: the `swimcont` command line. swimcont_app holds everything but main(), so tests can
 # call the commands and the config validation directly.
 #
-# SWIMCONT_FUZZ (clang only): also the libFuzzer target of the configuration loader,
-# swimcont_config_fuzzer (apps/fuzz/config_fuzzer.cpp), with this folder's code instrumented
-# for coverage. Combine with SWIMCONT_SANITIZE; scripts/test.sh builds and runs it.
+# SWIMCONT_FUZZ (clang only): also the libFuzzer targets of the configuration loader,
+# swimcont_config_fuzzer (apps/fuzz/config_fuzzer.cpp), and of the plugin table validation,
+# swimcont_plugin_table_fuzzer (apps/fuzz/plugin_table_fuzzer.cpp), with this folder's code
+# instrumented for coverage. Combine with SWIMCONT_SANITIZE; scripts/test.sh builds and runs it.
 option(SWIMCONT_FUZZ "Build the libFuzzer target of the configuration loader (needs clang)" OFF)
 if(SWIMCONT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -35,4 +36,11 @@ if(SWIMCONT_FUZZ)
   add_executable(swimcont_config_fuzzer fuzz/config_fuzzer.cpp)
   target_link_libraries(swimcont_config_fuzzer PRIVATE swimcont_app)
   target_link_options(swimcont_config_fuzzer PRIVATE -fsanitize=fuzzer)
+  # The plugin table validation (core/plugin_loader.cpp) and the Model built from it: compiled
+  # here from their sources, so they are instrumented for coverage like this folder's code.
+  add_executable(swimcont_plugin_table_fuzzer fuzz/plugin_table_fuzzer.cpp
+    ${PROJECT_SOURCE_DIR}/core/plugin_loader.cpp ${PROJECT_SOURCE_DIR}/core/model.cpp)
+  target_include_directories(swimcont_plugin_table_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(swimcont_plugin_table_fuzzer PRIVATE swimcont_sdk Eigen3::Eigen ${CMAKE_DL_LIBS})
+  target_link_options(swimcont_plugin_table_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()

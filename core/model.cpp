@@ -32,12 +32,21 @@ std::string ParameterInfo::range_text() const {
 }
 
 Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table* table,
-             const std::vector<int64_t>& option_values)
-    : library_(std::move(library)), table_(table), name_(table->name ? table->name : "?") {
+             const std::vector<int64_t>& option_values, std::string origin)
+    : library_(std::move(library)), table_(table), name_(table->name ? table->name : "?"),
+      path_(!origin.empty() ? std::move(origin) : library_ ? library_->path() : "(table in this process)") {
   char error[1024] = {0};
   instance_ = table_->create(option_values.data(), error, sizeof error);
+  error[sizeof error - 1] = '\0';
   if (!instance_) throw Error("model '" + name_ + "': cannot create an instance: " + error);
   const swimcont_model_info* info = table_->info(instance_);
+  try {
+    validate_model_info(info, path_);
+  } catch (...) {
+    table_->destroy(instance_);  // the destructor does not run for a constructor that throws
+    instance_ = nullptr;
+    throw;
+  }
   n_ = static_cast<int>(info->state_dimension);
   np_ = static_cast<int>(info->parameter_count);
   ng_ = static_cast<int>(info->observable_count);
@@ -47,21 +56,18 @@ Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table*
     parameters_.push_back({p.name, p.doc ? p.doc : "", p.default_value, p.lower, p.upper, p.lower_open != 0,
                            p.upper_open != 0});
   }
-  for (int i = 0; i < ng_; ++i) observables_.push_back({info->observables[i].name, info->observables[i].doc});
+  for (int i = 0; i < ng_; ++i)
+    observables_.push_back({info->observables[i].name, info->observables[i].doc ? info->observables[i].doc : ""});
   frequency_parameter_ = static_cast<int>(info->frequency_parameter);
   body_velocity_observable_ = static_cast<int>(info->body_velocity_observable);
   if (info->symmetry_sign) symmetry_sign_ = Eigen::Map<const Eigen::VectorXd>(info->symmetry_sign, n_);
   if (table_->table_size >= offsetof(swimcont_model_table, evaluate_parameter) + sizeof(table_->evaluate_parameter))
     evaluate_parameter_ = table_->evaluate_parameter;
-  if (frequency_parameter_ < 0 || frequency_parameter_ >= np_)
-    throw PluginError("model '" + name_ + "' names no valid frequency parameter");
 }
 
 Model::~Model() {
   if (instance_) table_->destroy(instance_);
 }
-
-const std::string& Model::library_path() const { return library_->path(); }
 
 int Model::parameter_index(std::string_view name) const {
   for (int i = 0; i < np_; ++i)
@@ -94,7 +100,7 @@ static std::string shortest(double v) {
 
 void Model::fail(const char* call, double t, const double* z, const double* p, const std::string& why) const {
   std::ostringstream s;
-  s << "model '" << name_ << "' (" << library_->path() << "): " << call << " failed at t = " << shortest(t)
+  s << "model '" << name_ << "' (" << path_ << "): " << call << " failed at t = " << shortest(t)
     << ", state (";
   for (int i = 0; i < n_; ++i) s << (i ? ", " : "") << state_names_[i] << " = " << shortest(z[i]);
   s << "), parameters (";

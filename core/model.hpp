@@ -46,15 +46,17 @@ class PluginLibrary;  // a dlopen'ed shared library (plugin_loader.hpp)
 
 class Model {
  public:
-  // Creates an instance from a loaded table; option_values has one entry per table option.
+  // Creates an instance from a table (build_model in plugin_loader.hpp checks the table and the
+  // options first); option_values has one entry per table option. What the instance describes
+  // is checked by validate_model_info (PluginError naming `origin`, default: the library's path).
   Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table* table,
-        const std::vector<int64_t>& option_values);
+        const std::vector<int64_t>& option_values, std::string origin = {});
   ~Model();
   Model(const Model&) = delete;
   Model& operator=(const Model&) = delete;
 
   const std::string& name() const { return name_; }
-  const std::string& library_path() const;
+  const std::string& library_path() const { return path_; }
   uint32_t abi_version() const { return table_->abi_version; }
 
   int state_dimension() const { return n_; }
@@ -108,6 +110,7 @@ class Model {
   const swimcont_model_table* table_;
   swimcont_model_instance* instance_ = nullptr;
   std::string name_;
+  std::string path_;  // the plugin's file, or what built the table in this process
   int n_ = 0, np_ = 0, ng_ = 0;
   std::vector<std::string> state_names_;
   std::vector<ParameterInfo> parameters_;

@@ -5,7 +5,12 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <string_view>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -27,6 +32,7 @@ PluginLibrary::~PluginLibrary() {
 }
 
 const swimcont_model_table* PluginLibrary::table() const {
+  if (checked_table_) return checked_table_;
   dlerror();
   auto version_fn = reinterpret_cast<swimcont_model_abi_version_fn>(dlsym(handle_, SWIMCONT_ABI_VERSION_SYMBOL));
   if (!version_fn)
@@ -39,36 +45,235 @@ const swimcont_model_table* PluginLibrary::table() const {
   auto table_fn = reinterpret_cast<swimcont_model_table_fn>(dlsym(handle_, SWIMCONT_TABLE_SYMBOL));
   if (!table_fn) throw PluginError(path_ + " is not a swimcont plugin: it exports no " SWIMCONT_TABLE_SYMBOL "()");
   const swimcont_model_table* table = table_fn();
-  if (!table || table->abi_version != version || table->table_size < SWIMCONT_MODEL_TABLE_MIN_SIZE ||
-      !table->create || !table->destroy || !table->info || !table->rhs || !table->jacobian_state ||
-      !table->jacobian_parameters || !table->jacobian_time || !table->observables)
-    throw PluginError(path_ + ": the model table is incomplete (a required function is missing)");
+  validate_model_table(table, path_);
+  checked_table_ = table;
   return table;
 }
 
-static fs::path executable_dir() {
-  std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : exe.parent_path();
+// --- Validation of a model table (include/swimcont/model_abi.h) ------------------------------
+
+namespace {
+
+[[noreturn]] void bad_field(const std::string& origin, const std::string& field, const std::string& problem) {
+  throw PluginError("plugin " + origin + ": table field " + field + " " + problem);
 }
 
-PluginLoader::PluginLoader() {
-  if (const char* env = std::getenv("SWIMCONT_PLUGIN_PATH")) {
-    std::stringstream s(env);
-    std::string item;
-    while (std::getline(s, item, ':'))
-      if (!item.empty()) search_path_.emplace_back(item);
+std::string indexed(const std::string& array, size_t i, const char* member) {
+  return array + "[" + std::to_string(i) + "]" + (member ? std::string(".") + member : std::string());
+}
+
+// A name configs, CSV headers and messages use: letters, digits, '_', '-', '.', at most
+// kMaxNameLength characters. Read with strnlen so an unterminated name cannot run away.
+std::string checked_name(const char* name, const std::string& origin, const std::string& field) {
+  if (!name) bad_field(origin, field, "is NULL");
+  const size_t length = strnlen(name, kMaxNameLength + 1);
+  if (length == 0) bad_field(origin, field, "is empty");
+  if (length > kMaxNameLength)
+    bad_field(origin, field, "is longer than " + std::to_string(kMaxNameLength) + " characters");
+  for (size_t i = 0; i < length; ++i) {
+    const unsigned char c = static_cast<unsigned char>(name[i]);
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                         c == '-' || c == '.';
+    if (!allowed) {
+      std::ostringstream problem;
+      problem << "'" << std::string_view(name, i) << "...' contains the character ";
+      if (c >= 0x20 && c < 0x7f) {
+        problem << "'" << static_cast<char>(c) << "'";
+      } else {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned>(c));
+        problem << code;
+      }
+      problem << " (a name has letters, digits, '_', '-' and '.' only)";
+      bad_field(origin, field, problem.str());
+    }
   }
-#ifdef SWIMCONT_BUILD_PLUGIN_DIR
-  search_path_.emplace_back(SWIMCONT_BUILD_PLUGIN_DIR);
-#endif
-  // Relocatable install: <prefix>/bin/swimcont finds <prefix>/lib/swimcont/plugins.
-  const fs::path exe = executable_dir();
-  if (!exe.empty()) search_path_.push_back(exe.parent_path() / "lib" / "swimcont" / "plugins");
-#ifdef SWIMCONT_INSTALL_PLUGIN_DIR
-  search_path_.emplace_back(SWIMCONT_INSTALL_PLUGIN_DIR);
+  return std::string(name, length);
+}
+
+// Names in one namespace (the states, the parameters, the observables, the options) are unique.
+void check_unique(const std::vector<std::string>& names, const std::string& origin, const std::string& array) {
+  for (size_t i = 0; i < names.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (names[i] == names[j])
+        bad_field(origin, indexed(array, i, "name"),
+                  "'" + names[i] + "' repeats " + indexed(array, j, "name") + " (names must be unique)");
+}
+
+void check_count(size_t count, size_t limit, const void* array, const std::string& origin, const std::string& count_field,
+                 const std::string& array_field) {
+  if (count > limit)
+    bad_field(origin, count_field, "is " + std::to_string(count) + ", more than the limit " + std::to_string(limit));
+  if (count > 0 && !array) bad_field(origin, array_field, "is NULL but " + count_field + " is " + std::to_string(count));
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void validate_model_table(const swimcont_model_table* t, const std::string& origin) {
+  if (!t) throw PluginError("plugin " + origin + ": " SWIMCONT_TABLE_SYMBOL "() returned NULL");
+  if (t->abi_version != SWIMCONT_MODEL_ABI_VERSION)
+    bad_field(origin, "abi_version", "is " + std::to_string(t->abi_version) + ", but this swimcont speaks version " +
+                                         std::to_string(SWIMCONT_MODEL_ABI_VERSION));
+  if (t->table_size < SWIMCONT_MODEL_TABLE_MIN_SIZE)
+    bad_field(origin, "table_size", "is " + std::to_string(t->table_size) + ", smaller than the smallest version-" +
+                                        std::to_string(SWIMCONT_MODEL_ABI_VERSION) + " table (" +
+                                        std::to_string(SWIMCONT_MODEL_TABLE_MIN_SIZE) + " bytes)");
+  checked_name(t->name, origin, "name");
+  // The functions swimcont calls unconditionally (the optional ones are documented in model_abi.h).
+  const std::pair<const char*, bool> required[] = {
+      {"create", t->create != nullptr},         {"destroy", t->destroy != nullptr},
+      {"info", t->info != nullptr},             {"rhs", t->rhs != nullptr},
+      {"jacobian_state", t->jacobian_state != nullptr}, {"jacobian_parameters", t->jacobian_parameters != nullptr},
+      {"jacobian_time", t->jacobian_time != nullptr},   {"observables", t->observables != nullptr}};
+  for (const auto& [field, present] : required)
+    if (!present) bad_field(origin, field, "is NULL (a required function)");
+  check_count(t->option_count, kMaxOptionCount, t->options, origin, "option_count", "options");
+  std::vector<std::string> names;
+  for (size_t i = 0; i < t->option_count; ++i) {
+    const swimcont_option_info& o = t->options[i];
+    names.push_back(checked_name(o.name, origin, indexed("options", i, "name")));
+    if (o.min_value > o.max_value)
+      bad_field(origin, indexed("options", i, nullptr),
+                "('" + names.back() + "') has min_value " + std::to_string(o.min_value) + " > max_value " +
+                    std::to_string(o.max_value));
+    if (o.default_value < o.min_value || o.default_value > o.max_value)
+      bad_field(origin, indexed("options", i, "default_value"),
+                "('" + names.back() + "') is " + std::to_string(o.default_value) + ", outside its range [" +
+                    std::to_string(o.min_value) + ", " + std::to_string(o.max_value) + "]");
+  }
+  check_unique(names, origin, "options");
+}
+
+void validate_model_info(const swimcont_model_info* info, const std::string& origin) {
+  if (!info) throw PluginError("plugin " + origin + ": info() returned NULL for the new instance");
+  const std::string at = "info().";
+  const size_t n = info->state_dimension, np = info->parameter_count, ng = info->observable_count;
+  if (n == 0) bad_field(origin, at + "state_dimension", "is 0 (a model has at least one state)");
+  check_count(n, kMaxStateDimension, info->state_names, origin, at + "state_dimension", at + "state_names");
+  if (np == 0) bad_field(origin, at + "parameter_count", "is 0 (a model has at least its frequency parameter)");
+  check_count(np, kMaxParameterCount, info->parameters, origin, at + "parameter_count", at + "parameters");
+  check_count(ng, kMaxObservableCount, info->observables, origin, at + "observable_count", at + "observables");
+
+  const bool locomotion = info->body_velocity_observable != -1;
+  std::vector<std::string> names;
+  for (size_t i = 0; i < n; ++i) {
+    const std::string field = indexed(at + "state_names", i, nullptr);
+    names.push_back(checked_name(info->state_names[i], origin, field));
+    // Output columns beside the states (trajectory.csv of `simulate`, docs/user-guide.md).
+    if (names.back() == "t") bad_field(origin, field, "is 't', the name of the time column");
+    if (locomotion && (names.back() == "x" || names.back() == "y" || names.back() == "theta"))
+      bad_field(origin, field, "is '" + names.back() + "', a column of the body pose of a swimmer");
+  }
+  for (size_t i = 1; i < n; ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (names[i] == names[j])
+        bad_field(origin, indexed(at + "state_names", i, nullptr),
+                  "'" + names[i] + "' repeats " + indexed(at + "state_names", j, nullptr) + " (names must be unique)");
+
+  names.clear();
+  for (size_t i = 0; i < np; ++i) {
+    const swimcont_parameter_info& p = info->parameters[i];
+    names.push_back(checked_name(p.name, origin, indexed(at + "parameters", i, "name")));
+    const std::string field = indexed(at + "parameters", i, nullptr), which = "('" + names.back() + "')";
+    if (std::isnan(p.lower)) bad_field(origin, field + ".lower", which + " is NaN");
+    if (std::isnan(p.upper)) bad_field(origin, field + ".upper", which + " is NaN");
+    const ParameterInfo range{names.back(), "", p.default_value, p.lower, p.upper, p.lower_open != 0, p.upper_open != 0};
+    if (p.lower > p.upper || (p.lower == p.upper && (range.lower_open || range.upper_open)))
+      bad_field(origin, field, which + " has an empty range " + range.range_text());
+    // A default of +-inf is allowed at an infinite end of its range: a threshold never crossed.
+    const bool infinite_end = std::isinf(p.default_value) && (p.default_value == p.lower || p.default_value == p.upper);
+    if (!range.admits(p.default_value) && !infinite_end)
+      bad_field(origin, field + ".default_value",
+                which + " is " + number(p.default_value) + ", outside its range " + range.range_text());
+  }
+  check_unique(names, origin, at + "parameters");
+
+  names.clear();
+  for (size_t i = 0; i < ng; ++i) names.push_back(checked_name(info->observables[i].name, origin, indexed(at + "observables", i, "name")));
+  check_unique(names, origin, at + "observables");
+
+  const int64_t w = info->frequency_parameter;
+  if (w < 0 || static_cast<size_t>(w) >= np)
+    bad_field(origin, at + "frequency_parameter",
+              "is " + std::to_string(w) + ", not the index of a parameter (0 to " + std::to_string(np - 1) + ")");
+  // The period is 2 pi / omega (model_abi.h): it needs omega > 0.
+  if (!(info->parameters[w].default_value > 0.0) || std::isinf(info->parameters[w].default_value))
+    bad_field(origin, indexed(at + "parameters", static_cast<size_t>(w), "default_value"),
+              "('" + std::string(info->parameters[w].name) + "', the frequency parameter) is " +
+                  number(info->parameters[w].default_value) + ": the period 2 pi / omega needs a finite omega > 0");
+  const int64_t b = info->body_velocity_observable;
+  if (locomotion && (b < 0 || ng < 3 || static_cast<size_t>(b) > ng - 3))
+    bad_field(origin, at + "body_velocity_observable",
+              "is " + std::to_string(b) + ": it must be -1 or the first of three observables (0 to " +
+                  (ng >= 3 ? std::to_string(ng - 3) : std::string("none, the model has ") + std::to_string(ng)) + ")");
+  if (info->symmetry_sign)
+    for (size_t i = 0; i < n; ++i)
+      if (info->symmetry_sign[i] != 1.0 && info->symmetry_sign[i] != -1.0)
+        bad_field(origin, indexed(at + "symmetry_sign", i, nullptr),
+                  "is " + number(info->symmetry_sign[i]) + ", not +1 or -1 (S is a diagonal of signs)");
+}
+
+// --- The search path ---------------------------------------------------------------------------
+
+static fs::path executable_path() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe;
+}
+
+// The build tree's plugin folder is trusted by the binary that lives in the build tree only. Why
+// the running binary's own location, not a second compile definition for an installed target:
+// a binary copied out of the tree by hand (not by `cmake --install`) would still carry the
+// build-tree definition, and a deleted or world-writable build folder could then be refilled with
+// a planted plugin. /proc/self/exe is resolved by the kernel (symlinks and argv[0] cannot fake
+// it), and a binary inside the build tree's apps folder is only as trusted as that tree anyway:
+// whoever can write there can replace the binary itself. Unknown location: not trusted.
+bool PluginLoader::running_from_build_tree(const fs::path& executable) {
+#ifdef SWIMCONT_BUILD_APPS_DIR
+  if (executable.empty() || !executable.is_absolute()) return false;
+  // The kernel appends " (deleted)" when the running file was removed: its tree is gone.
+  const std::string text = executable.string();
+  static const std::string deleted = " (deleted)";
+  if (text.size() >= deleted.size() && text.compare(text.size() - deleted.size(), deleted.size(), deleted) == 0)
+    return false;
+  std::error_code ec;
+  const fs::path apps = fs::weakly_canonical(SWIMCONT_BUILD_APPS_DIR, ec);
+  if (ec) return false;
+  const fs::path dir = fs::weakly_canonical(executable.parent_path(), ec);
+  return !ec && dir == apps;
+#else
+  (void)executable;
+  return false;
 #endif
 }
+
+std::vector<fs::path> PluginLoader::default_search_path(const fs::path& executable, const char* plugin_path) {
+  std::vector<fs::path> path;
+  if (plugin_path) {
+    std::stringstream s(plugin_path);
+    std::string item;
+    while (std::getline(s, item, ':'))
+      if (!item.empty()) path.emplace_back(item);
+  }
+#ifdef SWIMCONT_BUILD_PLUGIN_DIR
+  if (running_from_build_tree(executable)) path.emplace_back(SWIMCONT_BUILD_PLUGIN_DIR);
+#endif
+  // Relocatable install: <prefix>/bin/swimcont finds <prefix>/lib/swimcont/plugins.
+  if (!executable.empty()) path.push_back(executable.parent_path().parent_path() / "lib" / "swimcont" / "plugins");
+#ifdef SWIMCONT_INSTALL_PLUGIN_DIR
+  if (std::find(path.begin(), path.end(), fs::path(SWIMCONT_INSTALL_PLUGIN_DIR)) == path.end())
+    path.emplace_back(SWIMCONT_INSTALL_PLUGIN_DIR);
+#endif
+  return path;
+}
+
+PluginLoader::PluginLoader() : search_path_(default_search_path(executable_path(), std::getenv("SWIMCONT_PLUGIN_PATH"))) {}
 
 PluginLoader::PluginLoader(std::vector<fs::path> search_path) : search_path_(std::move(search_path)) {}
 
@@ -101,29 +306,37 @@ std::shared_ptr<PluginLibrary> PluginLoader::open_file(const fs::path& file) {
 }
 
 PluginDescription PluginLoader::describe(const std::shared_ptr<PluginLibrary>& library) {
-  const swimcont_model_table* t = library->table();
-  PluginDescription d{t->name ? t->name : "", t->description ? t->description : "", library->path(), {}};
+  const swimcont_model_table* t = library->table();  // validated: names non-NULL
+  PluginDescription d{t->name, t->description ? t->description : "", library->path(), {}};
   for (size_t i = 0; i < t->option_count; ++i)
     d.options.push_back({t->options[i].name, t->options[i].doc ? t->options[i].doc : "",
                          t->options[i].default_value, t->options[i].min_value, t->options[i].max_value});
   return d;
 }
 
-std::unique_ptr<Model> PluginLoader::instantiate(const std::shared_ptr<PluginLibrary>& library,
-                                                 const std::vector<std::pair<std::string, int64_t>>& options) {
-  const PluginDescription d = describe(library);
+std::unique_ptr<Model> build_model(const swimcont_model_table* table, const std::string& origin,
+                                   const std::vector<std::pair<std::string, int64_t>>& options,
+                                   std::shared_ptr<PluginLibrary> library) {
+  validate_model_table(table, origin);
+  const std::string name = table->name;
   std::vector<int64_t> values;
-  for (const auto& o : d.options) values.push_back(o.default_value);
+  for (size_t i = 0; i < table->option_count; ++i) values.push_back(table->options[i].default_value);
   for (const auto& [key, value] : options) {
     size_t i = 0;
-    while (i < d.options.size() && d.options[i].name != key) ++i;
-    if (i == d.options.size()) throw Error("model '" + d.name + "' has no option '" + key + "'");
-    if (value < d.options[i].min_value || value > d.options[i].max_value)
-      throw Error("model '" + d.name + "': option '" + key + "' = " + std::to_string(value) + " is outside [" +
-                  std::to_string(d.options[i].min_value) + ", " + std::to_string(d.options[i].max_value) + "]");
+    while (i < table->option_count && key != table->options[i].name) ++i;
+    if (i == table->option_count) throw Error("model '" + name + "' has no option '" + key + "'");
+    const swimcont_option_info& o = table->options[i];
+    if (value < o.min_value || value > o.max_value)
+      throw Error("model '" + name + "': option '" + key + "' = " + std::to_string(value) + " is outside [" +
+                  std::to_string(o.min_value) + ", " + std::to_string(o.max_value) + "]");
     values[i] = value;
   }
-  return std::make_unique<Model>(library, library->table(), values);
+  return std::make_unique<Model>(std::move(library), table, values, origin);
+}
+
+std::unique_ptr<Model> PluginLoader::instantiate(const std::shared_ptr<PluginLibrary>& library,
+                                                 const std::vector<std::pair<std::string, int64_t>>& options) {
+  return build_model(library->table(), library->path(), options, library);
 }
 
 }  // namespace swimcont
