@@ -84,33 +84,122 @@ BIFURCATION_TYPES = {"pitchfork", "fold", "period_doubling", "torus", "branch_po
 
 # --- Reading the folder -------------------------------------------------------------------------
 
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
+class DataError(Exception):
+    """A data file of the folder that cannot be read as swimcont writes it: printed by main as
+    "error: FILE:LINE: problem" (LINE omitted when the problem is the whole file), exit status 1."""
+
+    def __init__(self, path, line, problem):
+        Exception.__init__(self, "%s:%s: %s" % (path, line, problem) if line else "%s: %s" % (path, problem))
+
+
+def _line_of(text, position):
+    return text.count("\n", 0, position) + 1
+
+
+def read_json(path, expect=dict):
+    """The JSON value of a file, which must be of type `expect` (a dict or a list)."""
+    try:
+        with open(path) as f:
+            text = f.read()
+    except UnicodeDecodeError as error:
+        raise DataError(path, None, "not text (%s)" % error)
+    try:
+        value = json.loads(text)
+    except ValueError as error:
+        line = getattr(error, "lineno", None)
+        reason = getattr(error, "msg", str(error))
+        if getattr(error, "colno", None):
+            reason += " (column %d)" % error.colno
+        if text.strip() and text.rstrip()[-1] not in "]}":
+            reason += "; the file is cut short"
+        raise DataError(path, line, "not valid JSON: %s" % reason)
+    if not isinstance(value, expect):
+        raise DataError(path, 1, "expected a JSON %s, got %s" % (
+            "object" if expect is dict else "array", type(value).__name__))
+    return value
+
+
+def json_array_lines(text):
+    """The line of each element of the (valid) top-level JSON array in text."""
+    decoder, lines, i = json.JSONDecoder(), [], text.index("[") + 1
+    space = " \t\r\n"
+    while True:
+        while i < len(text) and text[i] in space:
+            i += 1
+        if i >= len(text) or text[i] == "]":
+            return lines
+        lines.append(_line_of(text, i))
+        _, i = decoder.raw_decode(text, i)
+        while i < len(text) and text[i] in space + ",":
+            i += 1
+
+
+class Column(list):
+    """The text cells of one CSV column, with the file and the line of each cell."""
+
+    def __init__(self, path, name):
+        list.__init__(self)
+        self.path, self.name, self.lines = path, name, []
+
+
+class Columns(dict):
+    """name -> Column; a column the file lacks is a DataError naming the header's line."""
+
+    def __init__(self, path, names):
+        dict.__init__(self, ((n, Column(path, n)) for n in names))
+        self.path, self.names = path, names
+
+    def __missing__(self, name):
+        raise DataError(self.path, 1, "no column '%s' in the header (it has: %s)" % (name, ", ".join(self.names)))
 
 
 def read_csv(path):
-    """Columns of a CSV file with a header: (names, {name: [text, ...]})."""
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    if not rows:
-        raise ValueError("%s is empty" % path)
-    names = rows[0]
-    columns = {n: [] for n in names}
-    for row in rows[1:]:
+    """Columns of a CSV file with a header: (names, Columns). Every row must have one cell per
+    column of the header (a shorter last row: the file was cut short)."""
+    try:
+        with open(path, newline="") as f:
+            text = f.read()
+    except UnicodeDecodeError as error:
+        raise DataError(path, None, "not text (%s)" % error)
+    reader = csv.reader(text.splitlines(keepends=True))
+    try:
+        rows = [(reader.line_num, row) for row in reader]
+    except csv.Error as error:
+        raise DataError(path, reader.line_num, "not CSV (%s)" % error)
+    if not rows or not rows[0][1]:
+        raise DataError(path, 1, "empty: no header line")
+    names = rows[0][1]
+    for k, n in enumerate(names):
+        if not n.strip():
+            raise DataError(path, 1, "column %d of the header has no name" % (k + 1))
+        if n in names[:k]:
+            raise DataError(path, 1, "the header names column '%s' twice" % n)
+    columns = Columns(path, names)
+    for index, (line, row) in enumerate(rows[1:]):
         if not row:
             continue
+        if len(row) != len(names):
+            cut = " (the file is cut short)" if index == len(rows) - 2 and not text.endswith("\n") else ""
+            raise DataError(path, line, "%d cells, but the header has %d columns%s" % (len(row), len(names), cut))
         for n, v in zip(names, row):
             columns[n].append(v)
+            columns[n].lines.append(line)
     return names, columns
 
 
 def numbers(texts):
+    """The cells as floats: an empty cell is a missing value (NaN); other text is a DataError
+    naming the file, line and column."""
     out = np.empty(len(texts))
     for i, t in enumerate(texts):
+        if not t.strip():
+            out[i] = math.nan
+            continue
         try:
             out[i] = float(t)
         except ValueError:
+            if isinstance(texts, Column):
+                raise DataError(texts.path, texts.lines[i], "column '%s': '%s' is not a number" % (texts.name, t))
             out[i] = math.nan
     return out
 
@@ -123,7 +212,7 @@ def manifest_of(folder):
         raise UsageError("'%s' is not a swimcont output folder: it has no manifest.json" % folder)
     try:
         manifest = read_json(path)
-    except (OSError, ValueError) as error:
+    except (OSError, ValueError, DataError) as error:
         raise UsageError("'%s' is not a swimcont output folder: manifest.json is unreadable (%s)" % (folder, error))
     if not isinstance(manifest, dict) or "command" not in manifest:
         raise UsageError("'%s' is not a swimcont output folder: manifest.json names no command" % folder)
@@ -508,6 +597,8 @@ class Branches:
 
     def __init__(self, folder, manifest):
         names, columns = read_csv(os.path.join(folder, "branches.csv"))
+        for required in ("branch", "point", "label", "type"):
+            columns[required]  # a DataError naming the header when absent
         self.names = names
         config = (manifest.get("resolved_config") or manifest.get("config") or {}).get("continue") or {}
         parameter = config.get("parameter")
@@ -570,17 +661,27 @@ def stability_runs(stable):
 
 
 def special_points(folder):
+    """label -> point of special_points.json and user_points.json: arrays of objects, each with
+    an integer "label" and a string "type" (a point without them is a DataError at its line)."""
     points = []
     for name in ("special_points.json", "user_points.json"):
         path = os.path.join(folder, name)
-        if os.path.isfile(path):
-            try:
-                data = read_json(path)
-            except ValueError as error:
-                warn("%s is unreadable (%s): its points are not marked" % (path, error))
-                continue
-            points.extend(p for p in data if isinstance(p, dict))
-    return {int(p["label"]): p for p in points if "label" in p}
+        if not os.path.isfile(path):
+            continue
+        data = read_json(path, expect=list)
+        with open(path) as f:
+            lines = json_array_lines(f.read())
+        for k, (p, line) in enumerate(zip(data, lines)):
+            if not isinstance(p, dict):
+                raise DataError(path, line, "point %d is not an object" % k)
+            for key, kind in (("label", int), ("type", str)):
+                if key not in p:
+                    raise DataError(path, line, "point %d has no \"%s\"" % (k, key))
+                if not isinstance(p[key], kind) or isinstance(p[key], bool):
+                    raise DataError(path, line, "point %d: \"%s\" is %s, not %s" % (
+                        k, key, json.dumps(p[key]), "an integer" if kind is int else "a string"))
+            points.append(p)
+    return {p["label"]: p for p in points}
 
 
 def use_log_x(branches, options):
@@ -973,7 +1074,9 @@ def main(argv):
         plotter(options.folder, manifest, writer, options)
     except UsageError as error:
         fail(str(error), EXIT_USAGE)
-    except (OSError, ValueError, KeyError, IndexError) as error:
+    except DataError as error:
+        fail(str(error))
+    except (OSError, ValueError, KeyError, IndexError, TypeError, AttributeError) as error:
         fail("cannot plot '%s': %s: %s" % (options.folder, type(error).__name__, error))
     return 0
 

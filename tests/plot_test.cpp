@@ -240,4 +240,93 @@ TEST_F(PlotTest, ReproduceRefusesAnUnknownFigure) {
   EXPECT_FALSE(fs::exists(dir_ / "r")) << "an output folder was made for a refused run";
 }
 
+// Hostile or cut-short data files (written by hand here, as a crash, a disk full or an editor
+// could leave them): each gives one message "error: FILE:LINE: problem" naming the file and the
+// line, exit status 1 (scripts/swimcont_plot.py: unreadable data), and no Python traceback.
+struct HostileFile {
+  std::string name;
+  std::string command;  // the manifest's command: simulate or continue
+  std::string file;     // the file replaced
+  std::string text;     // its hostile contents
+  std::string where;    // "FILE:LINE" the message must name (FILE relative to the folder)
+  std::string problem;
+};
+void PrintTo(const HostileFile& h, std::ostream* os) { *os << h.name; }
+
+const char* const kBranchesHeader =
+    "branch,point,label,type,omega,norm,mean_x,mean_v,max_multiplier,stable,newton_iterations,step,formulation\n";
+const char* const kBranchesRows =
+    "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n"
+    "1,1,,,1.1,0.6,0,0,0.6,1,2,0.1,symmetric\n"
+    "1,2,2,fold,1.2,0.7,0,0,1.0,0,2,0.1,symmetric\n"
+    "1,3,3,end,1.3,0.8,0,0,1.2,0,3,0.1,symmetric\n";
+const char* const kSpecialPoints =
+    "[\n  {\"label\": 1, \"type\": \"start\", \"branch\": 1},\n  {\"label\": 2, \"type\": \"fold\", \"branch\": 1}\n]\n";
+const char* const kTrajectory = "t,x,v\n0,1,0\n0.5,0.8,-0.4\n1,0.4,-0.7\n1.5,0,-0.8\n2,-0.4,-0.7\n";
+
+class PlotHostileFile : public PlotTest, public ::testing::WithParamInterface<HostileFile> {
+ protected:
+  // A folder as `simulate` or `continue` of the duffing model writes it (the files plot reads).
+  fs::path folder(const std::string& command) const {
+    const fs::path f = dir_ / command;
+    fs::create_directories(f);
+    if (command == "simulate") {
+      write(command + "/manifest.json", R"({"command": "simulate", "status": "completed",
+        "model": {"plugin": "duffing", "state_names": ["x", "v"], "parameters": {"omega": 3.14159}}})");
+      write(command + "/trajectory.csv", kTrajectory);
+      write(command + "/summary.json", R"({"converged": false, "period": 2.0})");
+    } else {
+      write(command + "/manifest.json", R"({"command": "continue", "status": "completed",
+        "resolved_config": {"continue": {"parameter": "omega"}},
+        "model": {"plugin": "duffing", "state_names": ["x", "v"]}, "branches": [{"id": 1}]})");
+      write(command + "/branches.csv", std::string(kBranchesHeader) + kBranchesRows);
+      write(command + "/special_points.json", kSpecialPoints);
+    }
+    return f;
+  }
+};
+
+TEST_P(PlotHostileFile, NamesTheFileAndLineOnly) {
+  const HostileFile& h = GetParam();
+  const fs::path f = folder(h.command);
+  // The intact folder plots, so the error below is the hostile file's own.
+  const RunResult intact = run({"plot", f.string(), "--format", "png", "--no-animation", "--quiet"});
+  ASSERT_EQ(intact.status, 0) << "the intact folder must plot:\n" << intact.err;
+  write(h.command + "/" + h.file, h.text);
+  const RunResult r = run({"plot", f.string(), "--format", "png", "--no-animation"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "error: " + (f / h.where).string() + ": " + h.problem)) << r.err;
+  EXPECT_FALSE(contains(r.err, "Traceback (most recent call last)")) << r.err;
+  EXPECT_EQ(r.err.find("error:"), r.err.rfind("error:")) << "one message\n" << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PlotTest, PlotHostileFile,
+    ::testing::Values(
+        HostileFile{"BranchesWithoutBranchColumn", "continue", "branches.csv",
+                    "point,label,type,omega,norm\n0,1,start,1,0.5\n", "branches.csv:1",
+                    "no column 'branch' in the header (it has: point, label, type, omega, norm)"},
+        HostileFile{"BranchesCutShort", "continue", "branches.csv",
+                    std::string(kBranchesHeader) + "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n1,1,,,1.1,0.6,0",
+                    "branches.csv:3", "7 cells, but the header has 13 columns (the file is cut short)"},
+        HostileFile{"BranchesWithTextInANumberColumn", "continue", "branches.csv",
+                    std::string(kBranchesHeader) + "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n"
+                                                   "1,1,,,one,0.6,0,0,0.6,1,2,0.1,symmetric\n",
+                    "branches.csv:3", "column 'omega': 'one' is not a number"},
+        HostileFile{"SpecialPointsCutShort", "continue", "special_points.json",
+                    "[\n  {\"label\": 1, \"type\": \"start\", \"branch\": 1},\n  {\"label\": 2, \"ty",
+                    "special_points.json:3", "not valid JSON: "},
+        HostileFile{"SpecialPointWithoutType", "continue", "special_points.json",
+                    "[\n  {\"label\": 1, \"type\": \"start\"},\n  {\"label\": 2,\n   \"branch\": 1}\n]\n",
+                    "special_points.json:3", "point 1 has no \"type\""},
+        HostileFile{"SpecialPointsNotAnArray", "continue", "special_points.json", "{\"label\": 1}\n",
+                    "special_points.json:1", "expected a JSON array, got dict"},
+        HostileFile{"TrajectoryWithoutTime", "simulate", "trajectory.csv", "x,v\n1,0\n0.8,-0.4\n",
+                    "trajectory.csv:1", "no column 't' in the header (it has: x, v)"},
+        HostileFile{"TrajectoryWithTextInACell", "simulate", "trajectory.csv", "t,x,v\n0,1,0\n0.5,0.8,-0.4\n1,x,-0.7\n",
+                    "trajectory.csv:4", "column 'x': 'x' is not a number"},
+        HostileFile{"SummaryNotAnObject", "simulate", "summary.json", "[1, 2]\n", "summary.json:1",
+                    "expected a JSON object, got list"}),
+    [](const auto& info) { return info.param.name; });
+
 }  // namespace
