@@ -166,7 +166,10 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
   try {
     out.model = PluginLoader::instantiate(out.library, out.options);
   } catch (const PluginError& e) {
-    throw PluginConfigError(file, section.mark_of("options"), section.key_path("options"), e.what());
+    // A table that fails validation is the plugin's fault, not the options': reported at the
+    // key that chose the plugin (or at the options when the file came from --plugin-file).
+    const char* key = plugin_file ? "options" : "plugin";
+    throw PluginConfigError(file, section.mark_of(key), section.key_path(key), e.what());
   } catch (const Error& e) {
     section.fail("options", e.what());
   }

@@ -9,16 +9,20 @@
 #             install test, which rerun the paper's cases end to end (minutes under the
 #             sanitizers; stage 1 runs them), to keep CI within its budget.
 #   fuzz      libFuzzer build (clang, SWIMCONT_FUZZ with the sanitizers) in $build/fuzz: the
-#             configuration loader fuzzed for $SWIMCONT_FUZZ_SECONDS (60) seconds from
-#             apps/fuzz/corpus; a crash, a sanitizer report or an unexpected exception fails it
-#             and leaves the input in $build/fuzz/crash-*.
+#             configuration loader for $SWIMCONT_FUZZ_SECONDS (45) seconds from apps/fuzz/corpus,
+#             whole runs (simulate, continue, optimise through the command line) for
+#             $SWIMCONT_FUZZ_RUN_SECONDS (45) from apps/fuzz/run_corpus, and plugin tables for
+#             $SWIMCONT_FUZZ_TABLE_SECONDS (20); a crash, a sanitizer report or an unexpected
+#             exception fails it and leaves the input in $build/fuzz/crash-*.
 # Environment: SWIMCONT_BUILD_DIR (default build/), SWIMCONT_TEST_STAGES (default
-# "release sanitize fuzz"), SWIMCONT_FUZZ_SECONDS.
+# "release sanitize fuzz"), SWIMCONT_FUZZ_SECONDS, SWIMCONT_FUZZ_RUN_SECONDS, SWIMCONT_FUZZ_TABLE_SECONDS.
 set -eu
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${SWIMCONT_BUILD_DIR:-$root/build}
 stages=${SWIMCONT_TEST_STAGES:-release sanitize fuzz}
-fuzz_seconds=${SWIMCONT_FUZZ_SECONDS:-60}
+fuzz_seconds=${SWIMCONT_FUZZ_SECONDS:-45}
+fuzz_run_seconds=${SWIMCONT_FUZZ_RUN_SECONDS:-45}
+fuzz_table_seconds=${SWIMCONT_FUZZ_TABLE_SECONDS:-20}
 jobs=$(nproc 2>/dev/null || echo 2)
 summary=""
 
@@ -52,17 +56,22 @@ for stage in $stages; do
        ctest --output-on-failure -j "$jobs" -E '^(example\.|sdk_install$)')
       ;;
     fuzz)
-      echo "== stage fuzz: libFuzzer on the configuration loader, $fuzz_seconds s, in $build/fuzz"
+      echo "== stage fuzz: libFuzzer on the configuration loader ($fuzz_seconds s), whole runs ($fuzz_run_seconds s) and plugin tables ($fuzz_table_seconds s), in $build/fuzz"
       cmake -S "$root" -B "$build/fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
             -DCMAKE_CXX_COMPILER=clang++ -DSWIMCONT_FUZZ=ON -DSWIMCONT_SANITIZE=ON -DSWIMCONT_BUILD_TESTS=OFF \
             -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
             -DSWIMCONT_BUILD_BENCH=OFF
-      cmake --build "$build/fuzz" -j "$jobs" --target swimcont_config_fuzzer
-      mkdir -p "$build/fuzz/corpus"
+      cmake --build "$build/fuzz" -j "$jobs" --target swimcont_config_fuzzer swimcont_run_fuzzer swimcont_plugin_table_fuzzer
+      mkdir -p "$build/fuzz/corpus" "$build/fuzz/run_corpus" "$build/fuzz/plugin_table_corpus"
       (cd "$build/fuzz" &&
        ./apps/swimcont_config_fuzzer -max_total_time="$fuzz_seconds" -max_len=4096 -timeout=10 \
          -rss_limit_mb=2048 -print_final_stats=1 -dict="$root/apps/fuzz/config.dict" \
-         corpus "$root/apps/fuzz/corpus")
+         corpus "$root/apps/fuzz/corpus" &&
+       ./apps/swimcont_run_fuzzer -max_total_time="$fuzz_run_seconds" -max_len=2048 -timeout=20 \
+         -rss_limit_mb=2048 -print_final_stats=1 -dict="$root/apps/fuzz/config.dict" \
+         run_corpus "$root/apps/fuzz/run_corpus" &&
+       ./apps/swimcont_plugin_table_fuzzer -max_total_time="$fuzz_table_seconds" -max_len=512 -timeout=10 \
+         -rss_limit_mb=2048 -print_final_stats=1 plugin_table_corpus)
       ;;
     *)
       echo "scripts/test.sh: unknown stage '$stage' (release, sanitize, fuzz)" >&2
