@@ -4,6 +4,7 @@
 #include "apps/model_config.hpp"
 #include "apps/progress_bar.hpp"
 #include "apps/run_output.hpp"
+#include "apps/start_orbit_config.hpp"
 #include "core/errors.hpp"
 
 #include <spdlog/spdlog.h>
@@ -100,6 +101,14 @@ int run_simulate(const CommandLine& line) {
                             " numbers to trajectory.csv (about " + short_number(trajectory_values * 20 / 1e9) +
                             " GB), more than the limit of " + short_number(kMaxTrajectoryValues) +
                             ": lower periods or samples_per_period");
+  // A period double precision cannot resolve (omega ~ 1e300) or overflow (omega ~ 1e-308) is
+  // refused at its key. The grid is that of core/simulation.cpp: the statistics samples.
+  {
+    const int stride = std::max(1, (options.statistics_samples_per_period + options.samples_per_period - 1) /
+                                       options.samples_per_period);
+    check_time_grid_at(sim, "periods", model, run.model.parameters, static_cast<double>(options.max_periods),
+                       static_cast<double>(stride) * options.samples_per_period);
+  }
 
   // Everything is valid: only now does the output folder come into existence.
   OutputFolder folder(run.output, line.force);
@@ -163,17 +172,23 @@ int run_simulate(const CommandLine& line) {
   };
 
   options.keep_all_periods = false;
+  // Polled between integration steps: a signal stops even a stiff period within a step.
+  options.integrator.interrupt = interrupt_flag();
   std::string failure;
   SimulationResult result;
   try {
     result = simulate(model, run.model.parameters, z0, options, observer);
+  } catch (const StepBudgetExceeded& e) {
+    failure = std::string(e.what()) + " (simulate.integrator.max_steps = " + std::to_string(e.max_steps()) +
+              "): raise simulate.integrator.max_steps (the budget is per output sample), or loosen simulate.integrator.relative_tolerance if the model is stiff";
   } catch (const std::exception& e) {
     failure = e.what();
   }
   progress.finish();
 
   // Write what exists, whatever happened.
-  const bool interrupted = failure.empty() && result.stop == SimulationStop::stopped_by_observer;
+  const bool interrupted = failure.empty() && (result.stop == SimulationStop::stopped_by_observer ||
+                                               result.stop == SimulationStop::interrupted);
   trajectory->commit();
   folder.record("trajectory.csv");
   periods_table->commit();
@@ -192,7 +207,9 @@ int run_simulate(const CommandLine& line) {
     status = kExitFailure;
   } else if (interrupted) {
     manifest.set_status("interrupted", "stopped by signal " + std::to_string(interrupt_signal()) + " after period " +
-                                           std::to_string(periods_done));
+                                           std::to_string(periods_done) +
+                                           (result.stop == SimulationStop::interrupted ? " (within period " +
+                                                std::to_string(periods_done + 1) + ")" : ""));
     spdlog::warn("interrupted after {} periods; the results so far are saved", periods_done);
     status = interrupted_exit_status();
   } else {

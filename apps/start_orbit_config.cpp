@@ -2,7 +2,9 @@
 
 #include "apps/run_output.hpp"
 #include "continuation/continuation.hpp"  // asymmetry
+#include "apps/interrupt.hpp"
 #include "core/errors.hpp"
+#include "core/simulation.hpp"
 #include "core/starting_orbit.hpp"
 
 #include <spdlog/spdlog.h>
@@ -139,6 +141,25 @@ StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& mod
   return s;
 }
 
+void check_time_grid_at(const ConfigSection& section, std::string_view periods_key, const Model& model,
+                        const Eigen::VectorXd& parameters, double periods, double samples) {
+  const TimeGridCheck grid = check_time_grid(model.period(parameters), periods, samples);
+  if (grid.ok()) return;
+  if (grid.problem == TimeGridProblem::end_time_overflow || grid.problem == TimeGridProblem::unresolved)
+    section.fail(periods_key, grid.reason);
+  // The frequency's entry in model.parameters, or the model section when it is the default.
+  const std::string& name = model.parameters()[static_cast<size_t>(model.frequency_parameter())].name;
+  const YAML::Node& root = section.document().root;
+  YAML::Mark mark = section.mark();
+  if (root.IsMap() && root["model"] && root["model"].IsMap()) {
+    const YAML::Node model_node = root["model"];
+    mark = model_node.Mark();
+    const YAML::Node params = model_node["parameters"];  // const: a look-up never inserts
+    if (params && params.IsMap() && params[name]) mark = params[name].Mark();
+  }
+  section.fail_at(mark, "model.parameters." + name, grid.reason);
+}
+
 StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection& mesh_section, const Model& model,
                                  const Eigen::VectorXd& parameters, const IntegratorOptions& integrator) {
   const int n = model.state_dimension();
@@ -156,6 +177,11 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
   const int ntst = static_cast<int>(mesh_section.integer("ntst"));
   const int ncol = static_cast<int>(mesh_section.integer("ncol"));
   const int transient = static_cast<int>(start.integer("transient_periods"));
+  // The transient's output times are the period ends, then the orbit's nodes on one period.
+  check_time_grid_at(start, "transient_periods", model, parameters, std::max(transient, 1),
+                     static_cast<double>(ntst) * (ncol + 1));
+  IntegratorOptions transient_options = integrator;
+  transient_options.interrupt = interrupt_flag();
   NewtonOptions newton;
   newton.max_iterations = 40;
 
@@ -164,7 +190,14 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
     s.parameters = parameters;
     s.system = std::make_shared<CollocationSystem>(
         model, CollocationMesh(ntst, ncol, symmetry == OrbitSymmetry::half_period ? 0.5 : 1.0), symmetry);
-    s.u = orbit_from_initial_state(*s.system, parameters, z0, transient, integrator);
+    try {
+      s.u = orbit_from_initial_state(*s.system, parameters, z0, transient, transient_options);
+    } catch (const StepBudgetExceeded& e) {
+      start.section("integrator")
+          .fail("max_steps", std::string(e.what()) + " (one period of the transient, or of the sampled orbit): raise "
+                             "start.integrator.max_steps, or loosen start.integrator.relative_tolerance / "
+                             "absolute_tolerance if the model is stiff");
+    }
     const NewtonReport report = solve_collocation(*s.system, parameters, s.u, newton);
     spdlog::debug("start: Newton on the {} formulation: {} in {} iterations (residual {})", symmetry_name(symmetry),
                   report.converged ? "converged" : "failed", report.iterations, short_number(report.residual_norm));

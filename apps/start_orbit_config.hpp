@@ -21,6 +21,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <string_view>
 
 namespace swimcont::app {
 
@@ -63,6 +64,12 @@ StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& mod
 // `mesh_section`'s mesh; symmetric: auto follows a symmetric start on half a period.
 StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection& mesh_section, const Model& model,
                                  const Eigen::VectorXd& parameters, const IntegratorOptions& integrator);
+
+// Refuses, with one error at model.parameters.<frequency> (or at `periods_key` of `section` when
+// the end time overflows), a time grid of `periods` periods of `samples` outputs each that
+// double precision cannot compute (core/simulation.hpp, check_time_grid).
+void check_time_grid_at(const ConfigSection& section, std::string_view periods_key, const Model& model,
+                        const Eigen::VectorXd& parameters, double periods, double samples);
 
 // The `start` table, and the `mesh` table (continuation: with adapt_every, the steps between
 // mesh checks along a branch).

@@ -3,10 +3,12 @@
 // times never shorten the steps. Used by `simulate`, by shooting and by the Floquet checks.
 #pragma once
 
+#include "core/errors.hpp"
 #include "core/model.hpp"
 
 #include <Eigen/Core>
 
+#include <atomic>
 #include <functional>
 #include <vector>
 
@@ -16,7 +18,33 @@ struct IntegratorOptions {
   double relative_tolerance = 1e-10;
   double absolute_tolerance = 1e-12;
   double initial_step = 1e-3;
-  long max_steps = 50'000'000;  // over the whole call; beyond it the integration fails
+  // Steps allowed between two consecutive output times (docs/user-guide.md, integrator.max_steps);
+  // beyond it the integration fails with StepBudgetExceeded.
+  long max_steps = 50'000'000;
+  // Polled between steps (core knows nothing of signals: the caller passes its flag). When it is
+  // set, integrate() stops after the current step and returns IntegrationOutcome::interrupted.
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+enum class IntegrationOutcome { completed, interrupted };
+
+// More than max_steps steps between two output times: the caller names its budget's key.
+class StepBudgetExceeded : public NumericalError {
+ public:
+  StepBudgetExceeded(long max_steps, double from, double to);
+  long max_steps() const { return max_steps_; }
+  double from() const { return from_; }  // the last output time reached
+  double to() const { return to_; }      // the output time not reached
+ private:
+  long max_steps_;
+  double from_, to_;
+};
+
+// The flag of IntegratorOptions::interrupt was set where no partial result can be returned
+// (integrate_flow, the transient of a starting orbit).
+class IntegrationInterrupted : public Error {
+ public:
+  using Error::Error;
 };
 
 // y' = F(t, y) on plain arrays.
@@ -24,13 +52,17 @@ using OdeSystem = std::function<void(double t, const double* y, double* dydt)>;
 // Called at each requested output time with the state there.
 using OdeObserver = std::function<void(double t, const Eigen::VectorXd& y)>;
 
-// Integrates from (times.front(), y) through the increasing output times; y ends at times.back().
-// Throws NumericalError when the step size collapses or max_steps is exceeded.
-void integrate(const OdeSystem& system, Eigen::VectorXd& y, const std::vector<double>& times,
-               const OdeObserver& observer, const IntegratorOptions& options = {});
+// Integrates from (times.front(), y) through the increasing output times; y ends at times.back()
+// (completed) or, when options.interrupt was set, at the time the integration stopped
+// (interrupted: the observer has seen the output times up to there). Throws StepBudgetExceeded
+// when more than max_steps steps lie between two output times, NumericalError when the step size
+// collapses or stops advancing the time.
+IntegrationOutcome integrate(const OdeSystem& system, Eigen::VectorXd& y, const std::vector<double>& times,
+                             const OdeObserver& observer, const IntegratorOptions& options = {});
 
 // The model's flow z(t1) from z(t0) = z0, with the monodromy dz(t1)/dz0 when asked
-// (integrating the variational equations Y' = f_z Y, Y(t0) = I, alongside).
+// (integrating the variational equations Y' = f_z Y, Y(t0) = I, alongside). Throws
+// IntegrationInterrupted when options.interrupt is set before the end.
 struct Flow {
   Eigen::VectorXd state;
   Eigen::MatrixXd sensitivity;  // empty unless requested

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
 #include <string>
 
 namespace swimcont {
@@ -13,8 +16,47 @@ const char* to_string(SimulationStop stop) {
     case SimulationStop::converged: return "converged";
     case SimulationStop::period_limit: return "period_limit";
     case SimulationStop::stopped_by_observer: return "stopped";
+    case SimulationStop::interrupted: return "interrupted";
   }
   return "?";
+}
+
+TimeGridCheck check_time_grid(double period, double periods, double samples_per_period) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  // Steps are fractions of the sample spacing down to ~eps of it: keep them normal numbers.
+  constexpr double min_spacing = 1e3 * std::numeric_limits<double>::min() / eps;
+  constexpr double max_end_time = 1e300;
+  auto text = [](double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+  };
+  // The bounds on omega that follow, for T = 2 pi / omega (Model::period).
+  const double two_pi = 2.0 * std::numbers::pi;
+  TimeGridCheck c;
+  if (!(period > 0.0) || !std::isfinite(period)) {
+    c.problem = TimeGridProblem::period_not_finite;
+    c.reason = "the period T = 2 pi / omega = " + text(period) +
+               " is not a finite positive number in double precision: use omega of at least " +
+               text(two_pi * std::max(1.0, periods) / max_end_time);
+  } else if (period / samples_per_period < min_spacing) {
+    c.problem = TimeGridProblem::spacing_underflow;
+    c.reason = "the period T = 2 pi / omega = " + text(period) + " split into " + text(samples_per_period) +
+               " samples gives time steps below " + text(min_spacing) +
+               ", too close to the smallest double to integrate: use omega of at most " +
+               text(two_pi / (min_spacing * samples_per_period));
+  } else if (!(periods * period <= max_end_time)) {
+    c.problem = TimeGridProblem::end_time_overflow;
+    c.reason = "the end time " + text(periods) + " periods x T = " + text(periods * period) + " exceeds " +
+               text(max_end_time) + ": use fewer periods or omega of at least " + text(two_pi * periods / max_end_time);
+  } else if (periods * samples_per_period > 1.0 / (1e3 * eps)) {
+    c.problem = TimeGridProblem::unresolved;
+    c.reason = text(periods) + " periods of " + text(samples_per_period) +
+               " samples are more output times than double precision separates on one time axis "
+               "(at most " + text(1.0 / (1e3 * eps)) + "): use fewer periods";
+  }
+  return c;
 }
 
 bool has_planar_body_velocity(const Model& model) {
@@ -109,6 +151,8 @@ SimulationResult simulate(const Model& model, const Eigen::VectorXd& parameters,
   const int stride = std::max(1, (options.statistics_samples_per_period + options.samples_per_period - 1) /
                                      options.samples_per_period);
   const int samples = stride * options.samples_per_period;
+  if (const TimeGridCheck grid = check_time_grid(T, static_cast<double>(options.max_periods), samples); !grid.ok())
+    throw Error("simulate: " + grid.reason);
 
   Eigen::VectorXd g(std::max(ng, 1));
   OdeSystem system = [&](double t, const double* y, double* dy) {
@@ -159,7 +203,10 @@ SimulationResult simulate(const Model& model, const Eigen::VectorXd& parameters,
       if (j > 0 && j % stride == 0 && observer.on_sample) observer.on_sample(t, s.head(n), pose_of(s));
       ++j;
     };
-    integrate(system, y, times, sample, options.integrator);
+    if (integrate(system, y, times, sample, options.integrator) == IntegrationOutcome::interrupted) {
+      result.stop = SimulationStop::interrupted;  // the partial period is not a record
+      break;
+    }
     if (j != samples + 1)
       throw NumericalError("simulate: the integrator delivered " + std::to_string(j) + " of " +
                            std::to_string(samples + 1) + " samples in period " + std::to_string(k));

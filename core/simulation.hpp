@@ -19,6 +19,7 @@
 
 #include <functional>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace swimcont {
@@ -56,12 +57,28 @@ struct PeriodRecord {
   double kappa = std::numeric_limits<double>::quiet_NaN();
 };
 
-enum class SimulationStop { converged, period_limit, stopped_by_observer };
+// interrupted: IntegratorOptions::interrupt was set mid-period; the periods before it are complete.
+enum class SimulationStop { converged, period_limit, stopped_by_observer, interrupted };
 const char* to_string(SimulationStop stop);
+
+// Whether the output times t = k T + j T / M of `periods` periods with M samples each can be
+// computed in double precision (docs/user-guide.md, ranges of `simulate`): the period finite,
+// the sample spacing T / M a normal number with 1e3 eps * (smallest normal) / eps headroom for
+// the steps below it, the end time periods * T at most 1e300, and the times distinct
+// (periods * M at most 1 / (1e3 eps), so that spacing / ulp(t_end) >= 1e3).
+enum class TimeGridProblem { none, period_not_finite, spacing_underflow, end_time_overflow, unresolved };
+struct TimeGridCheck {
+  TimeGridProblem problem = TimeGridProblem::none;
+  std::string reason;  // for people: what is wrong and what to change; empty when none
+  bool ok() const { return problem == TimeGridProblem::none; }
+};
+TimeGridCheck check_time_grid(double period, double periods, double samples_per_period);
 
 struct SimulationResult {
   std::vector<PeriodRecord> periods;  // every period, or the last one (keep_all_periods = false)
   double period = 0.0;  // T
+  // interrupted: final_state is the state where the integration stopped, inside the period
+  // after the last one in `periods`.
   bool converged = false;  // the last period's map_change is below the tolerance
   SimulationStop stop = SimulationStop::period_limit;
   Eigen::VectorXd final_state;
