@@ -90,6 +90,21 @@ bool sign_change(double a, double b) {
   return std::isfinite(a) && std::isfinite(b) && a != 0.0 && b != 0.0 && (a < 0) != (b < 0);
 }
 
+// Step in arclength of the central differences behind the extremum test (docs/theory.md section 7).
+constexpr double kExtremumStep = 3e-5;
+
+// Significance of the zero and extremum tests of an observable f between two points
+// (docs/theory.md section 7, "rounding"): f is known to about 1e3 eps S, with S the larger of
+// |f| at either point and the orbits' scale max |z| (the collocation unknowns). A sign change of f
+// is noise when |f| is below that level at both points (d of a swimmer that does not move: 1e-15);
+// a sign change of df/dsigma is noise when f is, or when the differences f(sigma + h) - f(sigma - h)
+// = 2 h df/dsigma behind the derivative are below that level at both points (a flat f).
+double rounding_level(double f_a, double f_b, const Eigen::VectorXd& u_a, const Eigen::VectorXd& u_b) {
+  const double scale = std::max({std::abs(f_a), std::abs(f_b), u_a.lpNorm<Eigen::Infinity>(),
+                                 u_b.lpNorm<Eigen::Infinity>()});
+  return 1e3 * std::numeric_limits<double>::epsilon() * scale;
+}
+
 // What kind of special point a sign change of each test announces.
 struct Detection {
   SpecialPointType type;
@@ -449,7 +464,7 @@ struct ContinuationRun::Impl {
     // Fig. 5, case 7), with 3e-5 both are below 1e-8. The two orbits serve every observable.
     t.extrema.assign(settings.extremum_observables.size(), kNaN);
     if (wanted(Detection::extremum) && !settings.extremum_observables.empty()) {
-      const double eps = 3e-5;
+      const double eps = kExtremumStep;
       const OrbitMeasures ahead = measures_along_tangent(point, eps), behind = measures_along_tangent(point, -eps);
       for (size_t i = 0; i < settings.extremum_observables.size(); ++i) {
         const std::string& name = settings.extremum_observables[i];
@@ -713,14 +728,25 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       for (size_t i = 0; i < settings.zero_observables.size(); ++i) {
         const double a = previous.tests.zeros[i], b = current.tests.zeros[i];
         // On a symmetric branch some observables vanish identically: ignore round-off noise.
-        const double noise = 1e-9 * (1.0 + std::abs(previous.point.measures.get("period")));
+        // Beyond that, an observable at the rounding level of the orbit is zero (rounding_level).
+        const double noise = std::max(1e-9 * (1.0 + std::abs(previous.point.measures.get("period"))),
+                                      rounding_level(a, b, previous.point.u, current.point.u));
         if (sign_change(a, b) && (std::abs(a) > noise || std::abs(b) > noise))
           checks.push_back({SpecialPointType::zero, settings.zero_observables[i], static_cast<int>(i), Detection::zero});
       }
-      for (size_t i = 0; i < settings.extremum_observables.size(); ++i)
-        if (sign_change(previous.tests.extrema[i], current.tests.extrema[i]))
-          checks.push_back({SpecialPointType::extremum, settings.extremum_observables[i], static_cast<int>(i),
-                            Detection::extremum});
+      for (size_t i = 0; i < settings.extremum_observables.size(); ++i) {
+        const double a = previous.tests.extrema[i], b = current.tests.extrema[i];
+        if (!sign_change(a, b)) continue;
+        const std::string& name = settings.extremum_observables[i];
+        if (previous.point.measures.has(name) && current.point.measures.has(name)) {
+          const double fa = previous.point.measures.get(name), fb = current.point.measures.get(name);
+          const double noise = rounding_level(fa, fb, previous.point.u, current.point.u);
+          const bool f_is_noise = std::max(std::abs(fa), std::abs(fb)) <= noise;
+          const bool slope_is_noise = kExtremumStep * std::max(std::abs(a), std::abs(b)) <= noise;
+          if (f_is_noise || slope_is_noise) continue;
+        }
+        checks.push_back({SpecialPointType::extremum, name, static_cast<int>(i), Detection::extremum});
+      }
       const double sigma_b = impl.weighted(previous.point.tangent)
                                  .dot((Eigen::VectorXd(N + 1) << current.point.u - previous.point.u,
                                        current.lambda - previous.lambda).finished());

@@ -290,6 +290,41 @@ TEST_F(Case4Diagram, PitchforkCurveInKOneMatchesOneParameterRuns) {
     }
 }
 
+// Case 4 without springs (k_1 = k_2 = 0): the swimmer does not move, d and V_bar are rounding
+// noise (~1e-15) along the whole branch. Their sign changes are not zeros or extrema
+// (docs/theory.md section 7, rounding); before the significance rule the branch reported 86.
+TEST(Continuation, RoundingNoiseOfAnObservableHasNoZerosOrExtrema) {
+  auto model = load("nlink", {{"links", 3}});
+  Eigen::VectorXd p = case4_parameters(*model, 2.0);
+  p[model->parameter_index("k_1")] = 0.0;
+  p[model->parameter_index("k_2")] = 0.0;
+  ContinuationSettings s;
+  s.parameter = "omega";
+  s.lower = 0.085;
+  s.upper = 10.0;
+  s.log_scale = true;
+  s.zero_observables = {"d", "delta_theta"};
+  s.extremum_observables = {"d", "V_bar"};
+  auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(50, 4, 0.5), OrbitSymmetry::half_period);
+  const Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 5);
+  size_t points = 0;
+  for (int direction : {+1, -1}) {
+    s.direction = direction;
+    ContinuationRun run(*model, p, s);
+    const Branch& b = run.trace(system, u);
+    EXPECT_TRUE(b.stop_reason.find("bound") != std::string::npos) << b.stop_reason;
+    points += b.points.size();
+    double largest_d = 0.0;
+    for (const auto& pt : b.points) largest_d = std::max(largest_d, std::abs(pt.measures.get("d")));
+    EXPECT_LT(largest_d, 1e-12);  // the premise: d is noise here
+    for (const auto& sp : b.special_points) {
+      EXPECT_NE(sp.type, SpecialPointType::zero) << sp.observable << " at omega = " << sp.point.p[0];
+      EXPECT_NE(sp.type, SpecialPointType::extremum) << sp.observable << " at omega = " << sp.point.p[0];
+    }
+  }
+  EXPECT_GT(points, 20u);
+}
+
 TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
   auto model = load("duffing");
   Eigen::VectorXd p = model->default_parameters();
