@@ -1,7 +1,7 @@
 // Atomic file writes: content goes to a temporary file in the target's folder, which is
 // flushed to disk and then renamed over the target (rename is atomic within a file system),
 // so a reader never sees a half-written file and an interrupted run leaves either the old
-// file or the new one (issue 4, output safety).
+// file or the new one (docs/reliability.md).
 #pragma once
 
 #include <filesystem>

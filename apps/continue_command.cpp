@@ -77,7 +77,7 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 
 // --- Output of points -------------------------------------------------------------------------
 
-// The special point in the interface of issue 3 (special_points.json).
+// The special point as special_points.json records it.
 json describe_special(const SpecialPoint& sp, const Model& model, const std::string& parameter) {
   json j;
   j["label"] = sp.label;
@@ -117,7 +117,7 @@ double physical_memory_bytes() {
   return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 16e9;
 }
 
-// Refuses up front a run that could need more memory than the machine has (issue 4, part 5),
+// Refuses up front a run that could need more memory than the machine has,
 // stating the estimate. Per branch every point keeps its orbit and tangent: 2 vectors of
 // `unknowns` = states x NTST x NCOL doubles (twice that on the full period of a switched branch);
 // the Newton matrix has unknowns x (states x (NCOL + 1) + 1) nonzeros of 8 + 4 bytes, about
@@ -649,7 +649,7 @@ class RunRecord {
 
 // --- Progress -----------------------------------------------------------------------------------
 
-// One compact progress line per step (style.md 8), with the branch ids and labels of the record.
+// One compact progress line per step (Ceres- and BifurcationKit-style), with the branch ids and labels of the record.
 class ProgressPrinter {
  public:
   ProgressPrinter(bool enabled, std::string parameter)

@@ -1,6 +1,6 @@
 // `swimcont continue CONFIG [--output DIR] [--resume]`: branches of periodic orbits in one
-// parameter, with stability, special points and branch switching at pitchforks (issue 3,
-// part 7), robust to bad input, numerical failure and interruption (issue 4). Output folder:
+// parameter, with stability, special points and branch switching at pitchforks, robust to bad
+// input, numerical failure and interruption. Output folder:
 //   branches.csv          one row per point: branch, point, label, type, the free parameter,
 //                         norm, the orbit measures (d, V_bar, ...), max_multiplier, stable, ...
 //   special_points.json   the labelled special points (fold, pitchfork, period_doubling, torus,

@@ -103,7 +103,7 @@ OptimisePlan read_plan(const PreparedRun& run) {
   options.mesh_tolerance = mesh.real("tolerance");
   if (max_ntst_of(mesh) < mesh.integer("ntst"))
     mesh.fail("max_ntst", "is " + std::to_string(max_ntst_of(mesh)) + ", below ntst = " + std::to_string(mesh.integer("ntst")));
-  // Refused up front (issue 4, part 5): the Newton matrix grows as NTST (n NCOL)^2.
+  // Refused up front: the Newton matrix grows as NTST (n NCOL)^2.
   const double unknowns = static_cast<double>(max_ntst_of(mesh)) * mesh.integer("ncol") * model.state_dimension();
   if (unknowns > 1e7)
     mesh.fail(mesh.given("max_ntst") ? "max_ntst" : "ntst",

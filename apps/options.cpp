@@ -649,6 +649,10 @@ void ConfigSection::fail(std::string_view key, const std::string& problem) const
   throw ConfigError(document_->file, mark_of(key), key_path(key), problem);
 }
 
+void ConfigSection::fail_run(std::string_view key, const std::string& problem) const {
+  throw Error(ConfigError(document_->file, mark_of(key), key_path(key), problem).what());
+}
+
 void ConfigSection::fail_at(YAML::Mark mark, const std::string& key_path, const std::string& problem) const {
   throw ConfigError(document_->file, mark, key_path, problem);
 }

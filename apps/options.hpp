@@ -10,7 +10,7 @@
 //   - `swimcont <command> --explain`   (explain_text / explain_markdown),
 //   - the docs' YAML reference (accepted_key_paths lists every key path; a test compares
 //                              docs/user-guide.md with it),
-// so they cannot disagree (design.md, style.md 5: COCO and BifurcationKit do the same).
+// so they cannot disagree (COCO and BifurcationKit do the same).
 //
 // How to add a command's table (for example `continue`):
 //   1. Write a function returning its section table, next to the command:
@@ -192,6 +192,10 @@ class ConfigSection {
   YAML::Mark mark_of(std::string_view key) const;
   [[noreturn]] void fail(std::string_view key, const std::string& problem) const;
   [[noreturn]] void fail_at(YAML::Mark mark, const std::string& key_path, const std::string& problem) const;
+  // A valid value the run could not work with (a start orbit that does not converge from this
+  // transient, a step budget this model exhausts): the same FILE:LINE:COLUMN: key message, but a
+  // run failure (Error, exit 1), not an input error.
+  [[noreturn]] void fail_run(std::string_view key, const std::string& problem) const;
 
   // The section with every default filled in (for the run's manifest).
   nlohmann::ordered_json resolved() const;

@@ -1,5 +1,5 @@
 // `swimcont reproduce [--output DIR]`: regenerates the figures of the paper's sections 3-5
-// (Figs. 2-15) from the shipped examples into one folder (issue 5, part 2). Each figure is a
+// (Figs. 2-15) from the shipped examples into one folder. Each figure is a
 // list of runs of shipped examples (examples/*.yaml, run by this same binary as
 // `simulate`/`continue`) and the `plot` of their folders; Fig. 9, the stability limit curve in
 // the (k_1, omega) plane, comes from repeated one-parameter continuations in omega, one per k_1

@@ -21,7 +21,7 @@ namespace swimcont::app {
 
 namespace {
 
-// Trajectory rows beyond this many numbers (about 10 GB of CSV) are refused up front (issue 4, part 5).
+// Trajectory rows beyond this many numbers (about 10 GB of CSV) are refused up front.
 constexpr double kMaxTrajectoryValues = 5e8;
 
 void append_number(std::string& line, double v) {
@@ -287,7 +287,7 @@ Command simulate_command() {
 nlohmann::ordered_json simulation_summary(const Model& model, const PeriodRecord& last, double period,
                                           double tolerance, const std::string& stop_reason) {
   nlohmann::ordered_json s;
-  // The paper's names (issue 2): the last period's values.
+  // The paper's names: the last period's values.
   s["d"] = number_or_null(last.d);
   s["V_bar"] = number_or_null(last.V_bar);
   s["theta_bar"] = number_or_null(last.theta_bar);

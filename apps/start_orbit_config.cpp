@@ -133,7 +133,7 @@ StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& mod
     start.fail("symmetric", "label " + std::to_string(start.integer("label")) +
                                 " is a full-period orbit: it cannot be followed on half a period");
   if (symmetric == "false" && s.system->symmetry() == OrbitSymmetry::half_period) {
-    // Followed on the full period (methods.md 3: a symmetric orbit extended by its symmetry).
+    // Followed on the full period (docs/theory.md section 5: a symmetric orbit extended by its symmetry).
     auto full = std::make_shared<CollocationSystem>(model, doubled_mesh(s.system->mesh()), OrbitSymmetry::none);
     s.u = s.system->transfer(s.u, *full);
     s.system = full;
@@ -194,7 +194,7 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
       s.u = orbit_from_initial_state(*s.system, parameters, z0, transient, transient_options);
     } catch (const StepBudgetExceeded& e) {
       start.section("integrator")
-          .fail("max_steps", std::string(e.what()) + " (one period of the transient, or of the sampled orbit): raise "
+          .fail_run("max_steps", std::string(e.what()) + " (one period of the transient, or of the sampled orbit): raise "
                              "start.integrator.max_steps, or loosen start.integrator.relative_tolerance / "
                              "absolute_tolerance if the model is stiff");
     }
@@ -210,7 +210,7 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
     s = attempt(OrbitSymmetry::half_period);
   } else {
     s = attempt(OrbitSymmetry::none);
-    // auto: a symmetric orbit is followed on half a period (methods.md 3).
+    // auto: a symmetric orbit is followed on half a period (docs/theory.md section 5).
     if (s && symmetric == "auto" && model.symmetry_sign() && asymmetry(*s->system, s->u) < 1e-6) {
       auto half = std::make_shared<CollocationSystem>(model, CollocationMesh(ntst, ncol, 0.5), OrbitSymmetry::half_period);
       Eigen::VectorXd u = s->system->transfer(s->u, *half);
@@ -221,7 +221,7 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
     }
   }
   if (!s)
-    start.fail(start.given("initial_state") ? "initial_state" : "transient_periods",
+    start.fail_run(start.given("initial_state") ? "initial_state" : "transient_periods",
                "Newton on the collocation equations did not converge from the simulated start (try more "
                "transient_periods, another initial_state, or a finer mesh)");
   return *s;

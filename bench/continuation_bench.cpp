@@ -1,4 +1,4 @@
-// Whole-continuation timings for docs/benchmarks.md (issue 3, Performance): a plain timing
+// Whole-continuation timings for docs/benchmarks.md: a plain timing
 // program, since what is measured is a run of many steps, not a kernel.
 //
 //   continuation_bench case4 [--repeat R] [--solvers condensation,klu,umfpack]

@@ -39,7 +39,7 @@ namespace {
 
 // z(s + 1/2) - S z(s) at `samples` times s in [0, 1/2), stacked, and max |z| over them: zero
 // on the symmetric set; the samples change direction where a full-period branch crosses that
-// set (at a pitchfork of the symmetric branch, methods.md 4).
+// set (at a pitchfork of the symmetric branch, docs/theory.md section 8).
 struct SymmetryGap {
   Eigen::VectorXd gap;
   double scale = 0.0;
@@ -74,7 +74,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Relative asymmetry below which a full-period orbit is taken to lie on the symmetric set.
 constexpr double kSymmetricSet = 1e-2;
 
-// Test-function values at one point (methods.md 5).
+// Test-function values at one point (docs/theory.md section 7).
 struct TestValues {
   double fold = kNaN;      // parameter component of the tangent
   double branch = kNaN;    // symmetric branch: det(I + DP) (pitchfork); full: det(I - M) (branch point)
@@ -303,7 +303,7 @@ struct ContinuationRun::Impl {
 
   // Multipliers and stability of a converged orbit. The period map's Jacobian comes from
   // condensing the Jacobian the corrector last assembled when that was at this point
-  // (methods.md 2: no model evaluation), else from a new linearisation.
+  // (docs/theory.md section 2: no model evaluation), else from a new linearisation.
   void compute_multipliers(BranchPoint& point) const {
     const bool assembled_here = system->mesh().ntst() >= 2 && linearised_at(point.u, point.p[k]);
     const Eigen::MatrixXd map =
@@ -385,7 +385,7 @@ struct ContinuationRun::Impl {
 
   // An asymmetric branch whose step a -> b crosses the symmetric set (the symmetry gap changes
   // direction) next to a pitchfork already located on a symmetric branch ends on that
-  // pitchfork's orbit, exact on the doubled mesh of its half period (methods.md 4). Locating the
+  // pitchfork's orbit, exact on the doubled mesh of its half period (docs/theory.md section 8). Locating the
   // crossing anew would be Newton at a singular point, where the two branches meet. On success
   // a is moved onto that mesh (so that the step's zeros can still be located between a and the
   // end) and `end` holds the pitchfork's orbit, its bifurcation and extremum tests blank: its
@@ -424,7 +424,7 @@ struct ContinuationRun::Impl {
     return false;
   }
 
-  // The test functions at a point (methods.md 5); with `only`, just that one (the others NaN).
+  // The test functions at a point (docs/theory.md section 7); with `only`, just that one (the others NaN).
   TestValues evaluate_tests(const BranchPoint& point, const Detection* only = nullptr) const {
     auto wanted = [&](Detection::Test test) { return !only || only->test == test; };
     TestValues t;
@@ -766,7 +766,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
         sp.stable_after = current.point.stable;
         if (det.type == SpecialPointType::torus && half && std::isfinite(located.tests.pair_angle) &&
             std::abs(std::abs(located.tests.pair_angle) - std::numbers::pi / 2) < 1e-2)
-          sp.type = SpecialPointType::period_doubling;  // eig(DP) = +-i (methods.md 3)
+          sp.type = SpecialPointType::period_doubling;  // eig(DP) = +-i (docs/theory.md section 5)
         if (det.type == SpecialPointType::extremum) {
           const double v = located.point.measures.get(det.observable);
           const bool maximum = std::abs(v) >= std::abs(previous.point.measures.get(det.observable)) &&
@@ -878,7 +878,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
 
 // trace_branch, with an error it does not handle itself (a model that cannot be evaluated
 // outside the corrector: observables, multipliers) ending the branch like a numerical stop:
-// the points so far stand and the reason is stated (issue 4: never lose a branch to one error).
+// the points so far stand and the reason is stated (never lose a branch to one error).
 static void trace_branch_or_stop(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
                                  const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent,
                                  int& next_label, const StepCallback& callback, const std::atomic<bool>* interrupt,

@@ -84,11 +84,11 @@ class ContinuationRun {
   // with the parameter initially increasing (direction +1) or decreasing (-1); 0: settings.direction.
   Branch& trace(std::shared_ptr<const CollocationSystem> system, const Eigen::VectorXd& u0, int direction = 0);
   // Traces the two full-period branches born at a symmetry-breaking pitchfork of a symmetric
-  // branch (methods.md 4); returns their ids (none when an earlier branch already covers it).
+  // branch (docs/theory.md section 8); returns their ids (none when an earlier branch already covers it).
   std::vector<int> switch_at(const SpecialPoint& pitchfork);
   // A pitchfork of a symmetric branch traced by another run (the run learns those it traces
   // itself): asymmetric branches that reach it end there, on its orbit, without locating it
-  // again (methods.md 4). Needs the point's system, u and parameters.
+  // again (docs/theory.md section 8). Needs the point's system, u and parameters.
   void add_known_pitchfork(const SpecialPoint& pitchfork);
 
   const std::vector<Branch>& branches() const { return branches_; }

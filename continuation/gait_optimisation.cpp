@@ -32,7 +32,7 @@ bool has_gait_measure(const Model& model, const std::string& name) {
 
 namespace {
 
-// Multipliers of a converged orbit from its period map (methods.md 2-3).
+// Multipliers of a converged orbit from its period map (docs/theory.md sections 2-5).
 FloquetMultipliers multipliers_of(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p) {
   return floquet_multipliers_of_map(system.period_map_jacobian(u, p), system.symmetry() == OrbitSymmetry::half_period);
 }

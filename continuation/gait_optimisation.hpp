@@ -2,7 +2,7 @@
 // maximise or minimise a measure of the periodic orbit (mean speed V_bar, displacement per
 // cycle d, efficiency), within bounds and under bounds on other measures, with Ipopt.
 //
-// Reduced-space formulation (methods.md 6 gives the measures): the unknowns are the chosen
+// Reduced-space formulation (docs/theory.md section 9 gives the measures): the unknowns are the chosen
 // parameters x alone; at each x the periodic orbit u(x) solves the collocation equations
 // r(u, x) = 0 (Newton, warm-started from the last iterate with the first-order predictor
 // u + V dx), and the objective is J(x) = M(u(x), x). Its gradient follows from the orbit's

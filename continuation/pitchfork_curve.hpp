@@ -2,7 +2,7 @@
 // limit of the symmetric orbit in the k_1-omega plane).
 //
 // On a symmetric branch, computed on half a period, a pitchfork is a regular zero of
-// g(p) = det(I + DP(p)), DP the Jacobian of the half-period map (methods.md 3). In the plane of
+// g(p) = det(I + DP(p)), DP the Jacobian of the half-period map (docs/theory.md section 5). In the plane of
 // two parameters the pitchforks form the curve g = 0, traced by pseudo-arclength in scaled
 // coordinates (log of a parameter on a log scale, else the parameter over its range width):
 // a predictor along the secant of the last two points, then a corrector on the line through

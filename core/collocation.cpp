@@ -279,7 +279,7 @@ Eigen::MatrixXd CollocationSystem::condense(
     const std::function<void(int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const {
   const int ntst = mesh_.ntst(), m = n_ * mesh_.ncol();
   // Linearised equations of interval j: A_left dz_{j,0} + A_right (dz_{j,1}, ..., dz_{j,ncol}) = 0.
-  // Eliminating the interior nodes leaves dz_{j,ncol} = T_j dz_{j,0} (methods.md 2); the
+  // Eliminating the interior nodes leaves dz_{j,ncol} = T_j dz_{j,0} (docs/theory.md section 2); the
   // right end here is z itself at the interval end (the identification with B z(0) is not used).
   Eigen::MatrixXd a_left(m, n_), a_right(m, m), eliminated(m, n_), next(n_, n_);
   Eigen::MatrixXd product = Eigen::MatrixXd::Identity(n_, n_);

@@ -1,8 +1,8 @@
 // CollocationSystem: the periodic-orbit boundary-value problem of a forced ODE, discretised
-// by orthogonal collocation (methods.md 1-2). With T = 2 pi / omega and t = T s,
+// by orthogonal collocation (docs/theory.md sections 1-2). With T = 2 pi / omega and t = T s,
 //   dz/ds = T f(T s, z, p),  s in [0, span],  z(span) = B z(0),
 // where span = 1, B = I for a full period, and span = 1/2, B = S (the model's symmetry
-// sign) for a symmetric orbit z(t + T/2) = S z(t) computed on half a period (methods.md 3).
+// sign) for a symmetric orbit z(t + T/2) = S z(t) computed on half a period (docs/theory.md section 5).
 // Forced: no phase condition; the system is square, n * NTST * NCOL equations and unknowns.
 //
 // Unknown layout: for interval j = 0..NTST-1 and node l = 0..NCOL-1, the n values of z at
@@ -63,7 +63,7 @@ class CollocationSystem {
   Eigen::MatrixXd parameter_derivatives(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const;
 
   // Jacobian of the period map over the span from condensation of the collocation Jacobian
-  // interval by interval (methods.md 2): for none, the monodromy M = dz(1)/dz(0); for
+  // interval by interval (docs/theory.md section 2): for none, the monodromy M = dz(1)/dz(0); for
   // half_period, DP = S dz(1/2)/dz(0), whose eigenvalues squared are the Floquet multipliers.
   Eigen::MatrixXd period_map_jacobian(const Eigen::VectorXd& u, const Eigen::VectorXd& p) const;
   // The same from a Jacobian that linearise() assembled at the orbit (bordered or not), without

@@ -1,4 +1,4 @@
-// The structured LU of a collocation Jacobian (methods.md 2), behind SparseLinearSolver so that
+// The structured LU of a collocation Jacobian (docs/theory.md section 2), behind SparseLinearSolver so that
 // Newton and the continuation use it like KLU or UMFPACK: "condensation".
 //
 // It solves the matrices CollocationSystem::linearise assembles, unbordered (Newton at fixed

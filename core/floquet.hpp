@@ -14,7 +14,7 @@ struct FloquetMultipliers {
   Eigen::MatrixXcd vectors;
   // Eigenvalues of the map Jacobian they came from, same order: equal to `values` for a
   // monodromy, eig(DP) for a half map (their signs tell a pitchfork, eig(DP) = -1, from a
-  // fold, +1: methods.md 3).
+  // fold, +1: docs/theory.md section 5).
   Eigen::VectorXcd map_eigenvalues;
   double largest_modulus() const;
   // Stable when every |mu| <= 1 + tolerance (a multiplier on the unit circle, as at a

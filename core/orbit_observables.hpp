@@ -1,4 +1,4 @@
-// Measures of a periodic orbit computed from its collocation polynomial (methods.md 6):
+// Measures of a periodic orbit computed from its collocation polynomial (docs/theory.md section 9):
 // state means, amplitudes and first-harmonic phases, period means of the model's observables,
 // and, for planar swimmers (a model with a body-velocity observable), the locomotion
 // measures of the paper's section 4: theta_bar, delta_theta, d, V_bar and kappa.

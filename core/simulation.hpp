@@ -7,7 +7,7 @@
 // (Model::body_velocity_observable() >= 0, observables (v_x, v_y, angular rate) in body
 // coordinates), the pose q = (x, y, theta) is integrated alongside, q' = Rot(theta) v
 // (paper eq. 3), from q(0) = 0, and every period yields the locomotion measures of the
-// paper's section 4 (methods.md 6): theta_bar (period mean of theta, by an appended
+// paper's section 4 (docs/theory.md section 9): theta_bar (period mean of theta, by an appended
 // quadrature state), d = Delta r . (cos theta_bar, sin theta_bar), V_bar = d / T,
 // delta_theta = theta(end) - theta(start) and kappa = delta_theta / d.
 #pragma once

@@ -1,4 +1,4 @@
-// Starting orbits for collocation (issue 3, part 2): from a state integrated forward until
+// Starting orbits for collocation: from a state integrated forward until
 // the transient has died out, sampled at the collocation nodes and refined by Newton.
 #pragma once
 

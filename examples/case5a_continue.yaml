@@ -3,7 +3,7 @@
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
 #   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
 #   condensation solver, Floquet multipliers from the same condensation;
-#   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
+#   symmetric orbits on half a period (docs/theory.md section 5), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: d changes sign twice (direction reversals), with a maximum of |d| between them.
 model:

@@ -2,7 +2,7 @@
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
 #   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
 #   condensation solver, Floquet multipliers from the same condensation;
-#   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
+#   symmetric orbits on half a period (docs/theory.md section 5), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: above omega = 0.1 (the range the paper plots) d changes sign once; below it, two
 #   more reversals the paper's range does not show.

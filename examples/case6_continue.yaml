@@ -4,7 +4,7 @@
 # Method: `swimcont continue`: pseudo-arclength continuation of the orthogonal-collocation
 #   problem (NCOL 4 Gauss points, NTST grown by the error estimate), Newton with the structured
 #   condensation solver, Floquet multipliers from the same condensation;
-#   symmetric orbits on half a period (methods.md 3), branch switching at pitchforks.
+#   symmetric orbits on half a period (docs/theory.md section 5), branch switching at pitchforks.
 #   Special points located to 1e-8 in the parameter.
 # Prints: a pitchfork pair on the symmetric branch, and zeros of delta_theta (of the net
 #   curvature kappa = delta_theta / d: steering reversal) on the asymmetric branches.

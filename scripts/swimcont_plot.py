@@ -750,7 +750,7 @@ def bifurcation_panel(ax, branches, y, points, logx):
     c = branches.columns
     x_all, y_all = c[branches.parameter], c[y]
     if y == "kappa" and "d" in c:
-        # kappa = delta_theta / d has poles where d = 0 (methods.md 5): leave gaps there
+        # kappa = delta_theta / d has poles where d = 0 (docs/theory.md section 7): leave gaps there
         # instead of spikes of 1e12.
         d = np.abs(c["d"])
         y_all = np.where(d > 1e-6 * np.nanmax(d), y_all, np.nan)
@@ -809,7 +809,7 @@ def bifurcation_panel(ax, branches, y, points, logx):
 
 def read_profile(folder, label, period):
     """(t, states, names) of profiles/label_<k>.csv over one whole period: a symmetric
-    (half-period) profile is completed by z(t + T/2) = -z(t) (methods.md 3)."""
+    (half-period) profile is completed by z(t + T/2) = -z(t) (docs/theory.md section 5)."""
     path = os.path.join(folder, "profiles", "label_%d.csv" % label)
     if not os.path.isfile(path):
         return None

@@ -212,7 +212,7 @@ TEST_F(CliTest, ModelFailureExitsOneAndRecordsTheReason) {
   EXPECT_TRUE(fs::exists(dir_ / "failed" / "periods.csv"));
 }
 
-// --- Broken plugins (issue 4, part 2): each refused or reported with the plugin, the call, the
+// --- Broken plugins: each refused or reported with the plugin, the call, the
 // state and the parameters -------------------------------------------------------------------
 
 TEST_F(CliTest, PluginOfAnotherInterfaceVersionIsRefusedByNameAndByFile) {

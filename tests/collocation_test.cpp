@@ -1,4 +1,4 @@
-// Collocation of periodic orbits (methods.md 1-2): the mesh's quadrature, the convergence
+// Collocation of periodic orbits (docs/theory.md sections 1-2): the mesh's quadrature, the convergence
 // orders against an exact solution (linear oscillator) and against shooting (Duffing), the
 // residual Jacobian and dr/dp against central differences, the half- and full-period
 // formulations against each other, and mesh adaptation.
@@ -182,7 +182,7 @@ TEST(CollocationMesh, LocateAndValidation) {
   EXPECT_THROW(CollocationMesh(std::vector<double>{0.0, 0.5, 0.5, 1.0}, 3), Error);
 }
 
-// Mesh points converge as h^(2 NCOL), interior nodes as h^(NCOL + 1) (methods.md 2).
+// Mesh points converge as h^(2 NCOL), interior nodes as h^(NCOL + 1) (docs/theory.md section 2).
 TEST(Collocation, LinearOscillatorConvergesAtTheTheoreticalOrders) {
   auto model = load_model("linear_oscillator");
   const Eigen::VectorXd p = model->default_parameters();

@@ -171,7 +171,7 @@ TEST(CondensationSolver, MatchesKluOnDuffingAtAFold) {
   const CollocationSystem& at = *fold->point.system;
   Eigen::SparseMatrix<double> jacobian;
   Eigen::VectorXd residual;
-  // The unbordered Jacobian is singular at the fold: DP has the eigenvalue +1 (methods.md 3).
+  // The unbordered Jacobian is singular at the fold: DP has the eigenvalue +1 (docs/theory.md section 5).
   at.linearise(fold->point.u, fold->point.p, -1, nullptr, jacobian, residual);
   const Eigen::VectorXcd eig = at.period_map_jacobian(jacobian).eigenvalues();
   double to_one = 1.0;

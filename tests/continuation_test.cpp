@@ -117,7 +117,7 @@ TEST_F(Case4Diagram, TwoSupercriticalPitchforksWhereThePaperHasThem) {
 
 TEST_F(Case4Diagram, PitchforksAreHalfMapMultipliersMinusOneByShooting) {
   // Independent check: at the located omega, shooting on the half-period map (variational
-  // equations) has an eigenvalue of DP at -1 (methods.md 3).
+  // equations) has an eigenvalue of DP at -1 (docs/theory.md section 5).
   for (const auto* pf : pitchforks()) {
     const Eigen::VectorXd z0 = pf->point.system->evaluate(pf->point.u, 0.0);
     const ShootingResult shot = shoot_periodic_orbit(*model_, pf->point.p, z0, OrbitSymmetry::half_period);
@@ -347,7 +347,7 @@ TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
     const Eigen::VectorXd z0 = f->point.system->evaluate(f->point.u, 0.0);
     const ShootingResult shot = shoot_periodic_orbit(*model, f->point.p, z0, OrbitSymmetry::half_period);
     ASSERT_TRUE(shot.converged);
-    // A fold of a symmetric orbit: DP has the eigenvalue +1 (methods.md 3).
+    // A fold of a symmetric orbit: DP has the eigenvalue +1 (docs/theory.md section 5).
     EXPECT_LT(distance_to_eigenvalue(shot.map_jacobian, 1.0), 1e-6);
     EXPECT_NE(f->stable_before, f->stable_after);
   }

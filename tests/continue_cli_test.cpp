@@ -1,4 +1,4 @@
-// `swimcont continue` through the real binary (issue 4): bad input gives one message with file,
+// `swimcont continue` through the real binary: bad input gives one message with file,
 // line and key and no output folder; broken models are reported with the call, state and
 // parameters; a numerical stop (the minimum step) ends a branch with its reason, saved, and the
 // run completes; SIGTERM saves a complete, parseable branch table and --resume finishes the run
@@ -92,7 +92,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSection{"FollowEmptyRange",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {parameter: k_1, range: [0.2, 0.1]}\n",
                  "case.yaml:8:35: key 'continue.follow.range'", "is empty"},
-        // Resource limits (issue 4, part 5): refused up front with the estimate.
+        // Resource limits: refused up front with the estimate.
         BadSection{"HugeMesh", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ntst: 1000000000}\n",
                  "case.yaml:8:16: key 'continue.mesh.ntst'", "this run could need about"},
         BadSection{"HugePointCount", "continue:\n  parameter: omega\n  range: [1, 3]\n  max_points: 1000000000000\n",

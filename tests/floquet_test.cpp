@@ -1,4 +1,4 @@
-// Floquet multipliers (methods.md 2-3): the monodromy from condensing the collocation
+// Floquet multipliers (docs/theory.md sections 2-5): the monodromy from condensing the collocation
 // Jacobian against the exact one (linear oscillator) and against the variational equations
 // (Duffing), the half-period map against the full period, and the sorting of the multipliers.
 #include "core/collocation.hpp"

@@ -221,7 +221,7 @@ TEST(GaitOptimisation, StabilityConstraintStopsTheOptimumAtThePitchfork) {
   // Case 4's symmetric gait is fastest at omega = 3.40, where it is unstable (between the
   // pitchforks at 1.1715 and 8.7688). Asked for the fastest stable symmetric gait from
   // omega = 10, the optimiser stops where stability is lost: on the upper pitchfork, which
-  // shooting confirms (the half-period map has the eigenvalue -1 there, methods.md 3).
+  // shooting confirms (the half-period map has the eigenvalue -1 there, docs/theory.md section 5).
   auto model = load("nlink", {{"links", 3}});
   const Eigen::VectorXd p =
       parameters_of(*model, {{"A_1", 0.5}, {"A_2", 0.0}, {"k_1", 0.01}, {"k_2", 1.0}, {"omega", 10.0}});

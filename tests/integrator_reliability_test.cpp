@@ -215,7 +215,8 @@ TEST_F(IntegratorCli, ContinueStartStepBudgetNamesItsKey) {
   write("c.yaml",
         "model:\n  plugin: linear_oscillator\ncontinue:\n  parameter: omega\n  range: [0.5, 2]\n"
         "  start: {transient_periods: 5, integrator: {max_steps: 3}}\noutput: out\n");
-  expect_one_config_error(run({"continue", "c.yaml"}), 2,
+  // A valid budget this model exhausts: a run failure (exit 1) at its key, not an input error.
+  expect_one_config_error(run({"continue", "c.yaml"}), 1,
                           "c.yaml:6:57: key 'continue.start.integrator.max_steps'",
                           "raise start.integrator.max_steps", dir_ / "out");
 }

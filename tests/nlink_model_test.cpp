@@ -99,7 +99,7 @@ Swim swim(const Model& model, const Eigen::VectorXd& p, const Eigen::VectorXd& p
   return out;
 }
 
-// Symmetric periodic orbit by Newton on the half-period map: z0 = -z(T/2; z0) (methods.md 3).
+// Symmetric periodic orbit by Newton on the half-period map: z0 = -z(T/2; z0) (docs/theory.md section 5).
 struct SymmetricOrbit {
   Eigen::VectorXd initial_state;
   Eigen::MatrixXd half_monodromy;

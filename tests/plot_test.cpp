@@ -1,4 +1,4 @@
-// `swimcont plot` end to end (issue 5, part 4): the real swimcont binary (SWIMCONT_EXECUTABLE)
+// `swimcont plot` end to end: the real swimcont binary (SWIMCONT_EXECUTABLE)
 // makes a small simulate and a small continue folder, then plots them headless (no DISPLAY; the
 // script uses matplotlib's Agg backend). Each figure must be a valid PNG (signature, IHDR
 // chunk, a size no blank figure has) or SVG, listed on stdout; the errors (no folder, not a

@@ -1,5 +1,5 @@
 #!/bin/sh
-# The plugin SDK as a user meets it (issue 2, part 7):
+# The plugin SDK as a user meets it:
 #   1. install the built tree into a temporary prefix (cmake --install),
 #   2. configure and build tests/external_plugin (a forced Duffing oscillator) against it with
 #      find_package(swimcont) + swimcont_add_model,

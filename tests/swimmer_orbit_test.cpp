@@ -1,5 +1,5 @@
 // Periodic orbits of the three-link swimmer (plugin `nlink`): collocation against shooting
-// (Newton on the period map, methods.md 1) and the Floquet multipliers from condensation
+// (Newton on the period map, docs/theory.md section 1) and the Floquet multipliers from condensation
 // against the variational equations, for the paper's case 4 (symmetric unstable orbit and
 // an asymmetric stable one at omega = 2) and case 1 (symmetric stable orbit).
 #include "core/collocation.hpp"
@@ -117,7 +117,7 @@ TEST_F(SwimmerOrbit, Case4SymmetricUnstableOrbitAtOmega2) {
   EXPECT_LT(c.along_orbit, kOrbitTolerance);
   EXPECT_LT(c.multipliers, kOrbitTolerance);
   // Unstable between the two pitchforks (1.16 < omega < 8.77 in the paper), through a real
-  // half-map eigenvalue below -1 (the symmetry-breaking one, methods.md 3).
+  // half-map eigenvalue below -1 (the symmetry-breaking one, docs/theory.md section 5).
   EXPECT_FALSE(c.collocation_multipliers.stable());
   EXPECT_LT(c.collocation_multipliers.map_eigenvalues[0].real(), -1.0);
   EXPECT_NEAR(c.collocation_multipliers.map_eigenvalues[0].imag(), 0.0, 1e-12);

@@ -1,4 +1,4 @@
-// libFuzzer target for the configuration loader (issue 4, part 6): any bytes, as the YAML file
+// libFuzzer target for the configuration loader: any bytes, as the YAML file
 // of every command, must give either a valid configuration or one ConfigError, never a crash,
 // a sanitizer report, or another exception. A valid configuration must then be readable
 // through every key of its option table with the typed accessors (what a command does), so

@@ -65,7 +65,7 @@ struct NLinkModel {
                      {"input_power", "tau . phidot, equal to the viscous dissipation"}};
     d.frequency_parameter = "omega";
     d.body_velocity_observable = "body_velocity_x";
-    d.symmetry_sign.assign(joints, -1.0);  // f(-z, t + T/2) = -f(z, t), methods.md 3
+    d.symmetry_sign.assign(joints, -1.0);  // f(-z, t + T/2) = -f(z, t), docs/theory.md section 5
     return d;
   }
 
