@@ -104,13 +104,6 @@ struct ContinuePlan {
   std::optional<PitchforkCurveSettings> follow;  // follow the pitchforks in a second parameter
 };
 
-// A branch ended where it was meant to (a bound of the range, or meeting the symmetric branch);
-// anything else (the minimum step, the point limit, an error, an interrupt) is stated as an early stop.
-bool regular_stop(const std::string& reason) {
-  return reason.starts_with("reached the upper bound") || reason.starts_with("reached the lower bound") ||
-         reason.starts_with("reached the symmetric branch");
-}
-
 // Physical memory of this machine, the ceiling of a sensible run.
 double physical_memory_bytes() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
@@ -315,7 +308,8 @@ struct BranchRecord {
   std::string origin;        // "up" or "down" from the start, "switch+" or "switch-" at a pitchfork
   int parent = -1, parent_label = -1;
   std::vector<std::vector<std::string>> rows;  // branches.csv cells, one vector per point
-  std::string stop_reason;
+  StopReason stop = StopReason::none;
+  std::string stop_reason;  // in words (Branch::stop_message), as the files say it
   std::vector<int> labels;
 };
 
@@ -394,7 +388,8 @@ class RunRecord {
       sp.index += index_offset;
       (sp.type == SpecialPointType::user ? users : specials).push_back(describe_special(sp, model_, parameter_));
     }
-    rec->stop_reason = b.stop_reason;
+    rec->stop = b.stop;
+    rec->stop_reason = b.stop_message;
     return rec->id;
   }
 
@@ -409,7 +404,8 @@ class RunRecord {
       b.parent_label = rec.parent_label;
       b.symmetry = rec.formulation == "symmetric" ? OrbitSymmetry::half_period : OrbitSymmetry::none;
       b.parameter = parameter_;
-      b.stop_reason = rec.stop_reason;
+      b.stop = rec.stop;
+      b.stop_message = rec.stop_reason;
       for (const auto& row : rec.rows) {
         BranchPoint pt;
         pt.p = base;
@@ -511,7 +507,8 @@ class RunRecord {
     json stops = json::array(), early = json::array();
     for (const auto& b : branches) {
       stops.push_back(b.stop_reason);
-      if (!regular_stop(b.stop_reason)) early.push_back({{"branch", b.id}, {"stop_reason", b.stop_reason}});
+      if (!is_regular_end(b.stop))
+        early.push_back({{"branch", b.id}, {"stop", to_string(b.stop)}, {"stop_reason", b.stop_reason}});
     }
     s["stop_reasons"] = stops;
     s["stopped_early"] = early;
@@ -559,6 +556,7 @@ class RunRecord {
         if (c.parent == b.id) children.push_back(c.id);
       e["children"] = children;
       e["points"] = b.rows.size();
+      e["stop"] = to_string(b.stop);
       e["stop_reason"] = b.stop_reason;
       e["labels"] = b.labels;
       out.push_back(e);
@@ -584,6 +582,9 @@ class RunRecord {
       b.origin = e["origin"].get<std::string>();
       b.parent = e["parent"].is_null() ? -1 : e["parent"].get<int>();
       b.parent_label = e["parent_label"].is_null() ? -1 : e["parent_label"].get<int>();
+      const std::optional<StopReason> stop = parse_stop_reason(e.value("stop", std::string()));
+      if (!stop) refuse("its manifest does not say how branch " + std::to_string(b.id) + " ended (an older swimcont?)");
+      b.stop = *stop;
       b.stop_reason = e["stop_reason"].get<std::string>();
       b.labels = e["labels"].get<std::vector<int>>();
       for (int l : b.labels) r.next_label = std::max(r.next_label, l + 1);
@@ -667,7 +668,7 @@ class ProgressPrinter {
     const int branch = it == branch_ids_.end() ? r.branch : it->second;
     if (!enabled_ || branch == 0) return;
     if (r.finished) {
-      std::fprintf(stderr, "branch %d: %s\n", branch, r.finished->stop_reason.c_str());
+      std::fprintf(stderr, "branch %d: %s\n", branch, r.finished->stop_message.c_str());
       return;
     }
     if (r.special) {
@@ -712,7 +713,7 @@ class ContinueRunner {
     std::map<int, std::map<int, int>> redo_switches;  // pitchfork label -> (sign -> branch id)
     for (size_t i = 0; i < record_.branches.size() && !interrupted(); ++i) {
       const BranchRecord& rec = record_.branches[i];
-      if (rec.stop_reason != "interrupted") continue;
+      if (rec.stop != StopReason::interrupted) continue;
       if (rec.origin.starts_with("switch") && rec.rows.size() <= 1)
         redo_switches[rec.parent_label][rec.origin == "switch+" ? +1 : -1] = rec.id;  // only its start: switch again
       else
@@ -872,6 +873,7 @@ class ContinueRunner {
     if (label <= 0) throw Error("branch " + std::to_string(id) + " has no labelled last point to resume from");
     const int remaining = plan_.settings.max_points - static_cast<int>(rec.rows.size()) + 1;
     if (remaining < 2) {
+      rec.stop = StopReason::max_points;
       rec.stop_reason = "reached the maximum number of points";
       return;
     }
@@ -943,8 +945,11 @@ class ContinueRunner {
         record_.merge(b, targets.at(sign), true, origin, offset, folder_);
     }
     if (run.branches().size() == before && !interrupted())  // covered meanwhile by a branch ending here
-      for (const auto& [sign, id] : targets)
-        record_.find(id)->stop_reason = "not continued: another branch already ends on this pitchfork";
+      for (const auto& [sign, id] : targets) {
+        BranchRecord& covered = *record_.find(id);
+        covered.stop = StopReason::not_continued;
+        covered.stop_reason = "not continued: another branch already ends on this pitchfork";
+      }
     if (!interrupted()) record_.switched.push_back(label);
     checkpoint();
   }
@@ -1040,7 +1045,7 @@ void print_run_summary(const RunRecord& record, const std::string& parameter, Ve
                    b.stop_reason.c_str());
   }
   for (const auto& b : record.branches)
-    if (!regular_stop(b.stop_reason) && b.stop_reason != "interrupted")
+    if (!is_regular_end(b.stop) && b.stop != StopReason::interrupted)
       spdlog::warn("branch {} stopped early: {}", b.id, b.stop_reason);
 }
 

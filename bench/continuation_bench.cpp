@@ -130,7 +130,7 @@ class Recorder {
       if (r.finished) {
         b.finished_wall = wall_seconds();
         b.finished_cpu = cpu_seconds();
-        b.stop_reason = r.finished->stop_reason;
+        b.stop_reason = r.finished->stop_message;
         b.points = static_cast<int>(r.finished->points.size());
         b.symmetry = r.finished->symmetry == OrbitSymmetry::half_period ? "symmetric" : "full";
         return;

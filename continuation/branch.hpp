@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace swimcont {
@@ -34,6 +35,25 @@ struct BranchPoint {
 enum class SpecialPointType { fold, pitchfork, period_doubling, torus, zero, extremum, user, branch_point };
 const char* to_string(SpecialPointType type);
 
+// Why a branch ended (Ceres' termination type): callers branch on this, show Branch::stop_message.
+enum class StopReason {
+  none,                    // still being traced
+  range_end,               // reached the lower or upper bound of the free parameter
+  meets_symmetric_branch,  // an asymmetric branch reached the symmetric one at its pitchfork
+  max_points,              // ContinuationSettings::max_points
+  step_below_minimum,      // Newton failed even at ds_min
+  start_not_converged,     // the start orbit did not converge at the start parameter
+  singular_start,          // no tangent at the start point
+  interrupted,             // ContinuationSettings::interrupt
+  error,                   // an error the branch cannot go on from (a model that cannot be evaluated)
+  not_continued,           // not traced: another branch already ends on this pitchfork
+};
+const char* to_string(StopReason reason);  // "range_end", ...: the identifiers of manifest.json
+std::optional<StopReason> parse_stop_reason(std::string_view text);
+// The branch ended where it should (its range, or the symmetric branch it joins); the others
+// stopped early, for a numerical reason or by request.
+bool is_regular_end(StopReason reason);
+
 struct SpecialPoint {
   int label = 0;
   SpecialPointType type = SpecialPointType::fold;
@@ -43,9 +63,10 @@ struct SpecialPoint {
   BranchPoint point;
   std::optional<bool> stable_before, stable_after;
   std::string criticality;       // pitchfork: "supercritical" or "subcritical" (from a probe of the new branch)
-  Eigen::VectorXd critical_vector;  // pitchfork: the symmetry-breaking null vector (full-period unknowns)
-  std::shared_ptr<const CollocationSystem> critical_system;  // its discretisation
   std::string note;
+  // Not a special point of its own: where an asymmetric branch meets the symmetric branch at
+  // its pitchfork (the end of the branch).
+  bool meets_symmetric_branch = false;
 };
 
 struct Branch {
@@ -56,7 +77,8 @@ struct Branch {
   std::string parameter;  // the free parameter
   std::vector<BranchPoint> points;
   std::vector<SpecialPoint> special_points;
-  std::string stop_reason;
+  StopReason stop = StopReason::none;
+  std::string stop_message;  // the reason in words, with the numbers (files, progress lines)
 };
 
 }  // namespace swimcont

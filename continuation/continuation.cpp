@@ -30,6 +30,45 @@ const char* to_string(SpecialPointType type) {
   return "?";
 }
 
+namespace {
+constexpr StopReason kStopReasons[] = {StopReason::none,           StopReason::range_end,
+                                       StopReason::meets_symmetric_branch, StopReason::max_points,
+                                       StopReason::step_below_minimum, StopReason::start_not_converged,
+                                       StopReason::singular_start, StopReason::interrupted,
+                                       StopReason::error,          StopReason::not_continued};
+
+void set_stop(Branch& branch, StopReason reason, std::string message) {
+  branch.stop = reason;
+  branch.stop_message = std::move(message);
+}
+}  // namespace
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::none: return "none";
+    case StopReason::range_end: return "range_end";
+    case StopReason::meets_symmetric_branch: return "meets_symmetric_branch";
+    case StopReason::max_points: return "max_points";
+    case StopReason::step_below_minimum: return "step_below_minimum";
+    case StopReason::start_not_converged: return "start_not_converged";
+    case StopReason::singular_start: return "singular_start";
+    case StopReason::interrupted: return "interrupted";
+    case StopReason::error: return "error";
+    case StopReason::not_continued: return "not_continued";
+  }
+  return "?";
+}
+
+std::optional<StopReason> parse_stop_reason(std::string_view text) {
+  for (StopReason r : kStopReasons)
+    if (text == to_string(r)) return r;
+  return std::nullopt;
+}
+
+bool is_regular_end(StopReason reason) {
+  return reason == StopReason::range_end || reason == StopReason::meets_symmetric_branch;
+}
+
 double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u) {
   const Eigen::VectorXd& w = system.inner_product_weights();
   return std::sqrt(w.dot(u.cwiseProduct(u)) / system.mesh().span());
@@ -531,13 +570,14 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
     natural[N] = 1.0;
     iterations = impl.correct(u, lambda, natural, lambda, 4 * settings.newton_max_iterations);
     if (iterations < 0) {
-      branch.stop_reason = "the start orbit did not converge (Newton failed at the start parameter)";
+      set_stop(branch, StopReason::start_not_converged,
+               "the start orbit did not converge (Newton failed at the start parameter)");
       return;
     }
     Eigen::VectorXd reference = Eigen::VectorXd::Zero(N + 1);
     reference[N] = settings.direction >= 0 ? 1.0 : -1.0;
     if (!impl.tangent(u, lambda, reference, tangent)) {
-      branch.stop_reason = "singular Jacobian at the start point";
+      set_stop(branch, StopReason::singular_start, "singular Jacobian at the start point");
       return;
     }
   } else {
@@ -656,7 +696,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
 
   for (int step = 1; step < settings.max_points; ++step) {
     if (interrupt && interrupt->load()) {
-      branch.stop_reason = "interrupted";
+      set_stop(branch, StopReason::interrupted, "interrupted");
       break;
     }
     // Predictor-corrector with step halving on failure. The norm's parameter weight follows
@@ -682,12 +722,13 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
         char where[128];
         std::snprintf(where, sizeof where, "ds_min = %g at %s = %.10g", settings.ds_min, settings.parameter.c_str(),
                       previous.lambda);
-        branch.stop_reason = std::string("Newton did not converge even with the minimum step ") + where +
-                             (impl.last_failure.empty() ? "" : " (last failure: " + impl.last_failure + ")");
+        set_stop(branch, StopReason::step_below_minimum,
+                 std::string("Newton did not converge even with the minimum step ") + where +
+                     (impl.last_failure.empty() ? "" : " (last failure: " + impl.last_failure + ")"));
         break;
       }
     }
-    if (!branch.stop_reason.empty()) break;
+    if (branch.stop != StopReason::none) break;
 
     Node current = impl.make_node(next_u, next_lambda, next_tangent, its, ds);
 
@@ -698,15 +739,17 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       N = impl.N;  // the end's mesh
       current = std::move(pitchfork_end);
       at_end = true;
-      branch.stop_reason = "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
-                           std::to_string(current.lambda) + ")";
+      set_stop(branch, StopReason::meets_symmetric_branch,
+               "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
+                   std::to_string(current.lambda) + ")");
     } else if (!in_range(current.lambda)) {
       const double bound = current.lambda > settings.upper ? settings.upper : settings.lower;
       Node end;
       if (solve_at(previous, current, bound, end)) current = end;
       at_end = true;
-      branch.stop_reason = std::string("reached the ") + (bound == settings.upper ? "upper" : "lower") +
-                           " bound of " + settings.parameter;
+      set_stop(branch, StopReason::range_end,
+               std::string("reached the ") + (bound == settings.upper ? "upper" : "lower") + " bound of " +
+                   settings.parameter);
     }
 
     // Special points between previous and current, in order of arclength.
@@ -783,6 +826,7 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
           // An asymmetric branch that folds onto the symmetric set meets the symmetric branch
           // at its pitchfork: the branch is complete (beyond it lies the mirror image).
           sp.note = "the branch meets the symmetric branch here (pitchfork)";
+          sp.meets_symmetric_branch = true;
         }
         sp.point = located.point;
         found.emplace_back(located.point.step, located);
@@ -816,22 +860,23 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
     bool stop_here = false;
     double end_sigma = std::numeric_limits<double>::infinity();  // where the branch meets the symmetric one
     for (size_t i = 0; i < specials.size(); ++i)
-      if (specials[i].note.find("meets the symmetric") != std::string::npos) end_sigma = std::min(end_sigma, found[i].first);
+      if (specials[i].meets_symmetric_branch) end_sigma = std::min(end_sigma, found[i].first);
     for (size_t i : order) {
       SpecialPoint& sp = specials[i];
-      if (found[i].first > end_sigma || (found[i].first == end_sigma && sp.note.find("meets the symmetric") == std::string::npos))
+      if (found[i].first > end_sigma || (found[i].first == end_sigma && !sp.meets_symmetric_branch))
         continue;  // beyond the end of the branch
       sp.label = next_label++;
       sp.point.label = sp.label;
       sp.point.label_type = to_string(sp.type);
       sp.index = static_cast<int>(branch.points.size());
-      if (sp.note.find("meets the symmetric") != std::string::npos) {
+      if (sp.meets_symmetric_branch) {
         // Not a special point of its own: the pitchfork is already on the symmetric branch.
         sp.point.label_type = "end";
         branch.points.push_back(sp.point);
         stop_here = true;
-        branch.stop_reason = "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
-                             std::to_string(sp.point.p[impl.k]) + ")";
+        set_stop(branch, StopReason::meets_symmetric_branch,
+                 "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
+                     std::to_string(sp.point.p[impl.k]) + ")");
         break;
       }
       branch.points.push_back(sp.point);
@@ -870,9 +915,9 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
         }
       }
     }
-    if (step + 1 >= settings.max_points) branch.stop_reason = "reached the maximum number of points";
+    if (step + 1 >= settings.max_points) set_stop(branch, StopReason::max_points, "reached the maximum number of points");
   }
-  if (branch.stop_reason.empty()) branch.stop_reason = "reached the maximum number of points";
+  if (branch.stop == StopReason::none) set_stop(branch, StopReason::max_points, "reached the maximum number of points");
   finish_branch(branch, next_label, callback);
 }
 
@@ -886,7 +931,7 @@ static void trace_branch_or_stop(ContinuationRun::Impl& impl, const Continuation
   try {
     trace_branch(impl, settings, branch, u0, lambda0, start_tangent, next_label, callback, interrupt, first_step);
   } catch (const Error& e) {
-    branch.stop_reason = std::string("stopped by an error: ") + e.what();
+    set_stop(branch, StopReason::error, std::string("stopped by an error: ") + e.what());
     finish_branch(branch, next_label, callback);
   }
 }
@@ -963,17 +1008,13 @@ std::vector<int> ContinuationRun::switch_at(const SpecialPoint& pitchfork) {
   }
   if (parent)
     for (auto& sp : parent->special_points)
-      if (sp.label == pitchfork.label) {
-        sp.criticality = criticality;
-        sp.critical_vector = x.head(N);
-        sp.critical_system = full;
-      }
+      if (sp.label == pitchfork.label) sp.criticality = criticality;
 
   // An asymmetric branch that already ended on this pitchfork covers it.
   for (const auto& b : branches_)
     if (b.symmetry == OrbitSymmetry::none && !b.points.empty() &&
         std::abs(b.points.back().p[free_index_] - lambda) < 1e-6 * std::max(1.0, std::abs(lambda)) &&
-        b.stop_reason.find("symmetric branch") != std::string::npos)
+        b.stop == StopReason::meets_symmetric_branch)
       return {};
 
   std::vector<int> ids;

@@ -167,7 +167,7 @@ TEST(CondensationSolver, MatchesKluOnDuffingAtAFold) {
   const SpecialPoint* fold = nullptr;
   for (const auto& sp : b.special_points)
     if (sp.type == SpecialPointType::fold) fold = &sp;
-  ASSERT_NE(fold, nullptr) << b.stop_reason;
+  ASSERT_NE(fold, nullptr) << b.stop_message;
   const CollocationSystem& at = *fold->point.system;
   Eigen::SparseMatrix<double> jacobian;
   Eigen::VectorXd residual;

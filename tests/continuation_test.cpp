@@ -67,11 +67,11 @@ class Case4Diagram : public ::testing::Test {
     Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 5);
     run_ = new ContinuationRun(*model_, p, s);
     // Both directions from omega = 2 make the whole symmetric branch.
-    std::cout << "up: " << run_->trace(system, u).stop_reason << "\n";
+    std::cout << "up: " << run_->trace(system, u).stop_message << "\n";
     ContinuationSettings down = s;
     down.direction = -1;
     down_run_ = new ContinuationRun(*model_, p, down);
-    std::cout << "down: " << down_run_->trace(system, u).stop_reason << "\n";
+    std::cout << "down: " << down_run_->trace(system, u).stop_message << "\n";
     // The down run learns the up run's pitchfork (omega = 8.77): its asymmetric branches, born at
     // 1.17, end on it exactly; the up run's, born at 8.77, locate their end at 1.17 themselves.
     for (const auto& sp : run_->branches().front().special_points)
@@ -81,7 +81,7 @@ class Case4Diagram : public ::testing::Test {
       for (const auto& sp : specials)
         if (sp.type == SpecialPointType::pitchfork) r->switch_at(sp);
       for (const auto& b : r->branches())
-        std::cout << "branch " << b.id << " (" << b.points.size() << " points): " << b.stop_reason << "\n";
+        std::cout << "branch " << b.id << " (" << b.points.size() << " points): " << b.stop_message << "\n";
     }
   }
   static void TearDownTestSuite() {
@@ -150,7 +150,7 @@ TEST_F(Case4Diagram, AsymmetricOrbitsAtOmega2PassNearThePaperInitialConditions) 
   for (ContinuationRun* r : {run_, down_run_})
     for (const auto& b : r->branches()) {
       if (b.symmetry != OrbitSymmetry::none) continue;
-      EXPECT_NE(b.stop_reason.find("symmetric branch"), std::string::npos) << b.stop_reason;
+      EXPECT_EQ(b.stop, StopReason::meets_symmetric_branch) << b.stop_message;
       for (const auto& sp : b.special_points)
         if (sp.type == SpecialPointType::user && std::abs(sp.point.p[w] - 2.0) < 1e-12)
           starts.push_back(sp.point.system->evaluate(sp.point.u, 0.0));
@@ -193,7 +193,7 @@ TEST_F(Case4Diagram, AsymmetricBranchesEndOnThePitchforks) {
       if (b.symmetry != OrbitSymmetry::none) continue;
       ++asymmetric;
       const BranchPoint& end = b.points.back();
-      EXPECT_NE(b.stop_reason.find("reached the symmetric branch at a pitchfork"), std::string::npos) << b.stop_reason;
+      EXPECT_EQ(b.stop, StopReason::meets_symmetric_branch) << b.stop_message;
       if (r == 1) {
         EXPECT_EQ(end.p[omega], upper) << "the end is the known pitchfork itself";
         EXPECT_LT(asymmetry(*end.system, end.u), 1e-12);
@@ -312,7 +312,7 @@ TEST(Continuation, RoundingNoiseOfAnObservableHasNoZerosOrExtrema) {
     s.direction = direction;
     ContinuationRun run(*model, p, s);
     const Branch& b = run.trace(system, u);
-    EXPECT_TRUE(b.stop_reason.find("bound") != std::string::npos) << b.stop_reason;
+    EXPECT_EQ(b.stop, StopReason::range_end) << b.stop_message;
     points += b.points.size();
     double largest_d = 0.0;
     for (const auto& pt : b.points) largest_d = std::max(largest_d, std::abs(pt.measures.get("d")));
@@ -342,7 +342,7 @@ TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
   ContinuationRun run(*model, p, s);
   const Branch& b = run.trace(system, u);
   const auto folds = of_type(b, SpecialPointType::fold);
-  ASSERT_EQ(folds.size(), 2u) << b.stop_reason;
+  ASSERT_EQ(folds.size(), 2u) << b.stop_message;
   for (const auto* f : folds) {
     const Eigen::VectorXd z0 = f->point.system->evaluate(f->point.u, 0.0);
     const ShootingResult shot = shoot_periodic_orbit(*model, f->point.p, z0, OrbitSymmetry::half_period);
@@ -369,7 +369,8 @@ TEST(Continuation, NewtonFailureHalvesTheStepThenStopsWithTheBranchSaved) {
   s.ds_min = 1e-4;
   ContinuationRun run(*model, p, s);
   const Branch& b = run.trace(system, u);
-  EXPECT_NE(b.stop_reason.find("ds_min"), std::string::npos) << b.stop_reason;
+  EXPECT_EQ(b.stop, StopReason::step_below_minimum) << b.stop_message;
+  EXPECT_NE(b.stop_message.find("ds_min"), std::string::npos) << b.stop_message;
   ASSERT_GE(b.points.size(), 3u);
   EXPECT_EQ(b.points.back().label_type, "end");
   EXPECT_LE(b.points.back().p[0], 1.5);
@@ -399,7 +400,8 @@ TEST(Continuation, UserPointsAreSampledExactly) {
     EXPECT_NEAR(sp->point.measures.get("amplitude_x"), amplitude, 1e-9);
   }
   EXPECT_EQ(b.points.back().p[0], 2.0);
-  EXPECT_NE(b.stop_reason.find("upper bound"), std::string::npos);
+  EXPECT_EQ(b.stop, StopReason::range_end) << b.stop_message;
+  EXPECT_NE(b.stop_message.find("upper bound"), std::string::npos);
 }
 
 }  // namespace

@@ -129,6 +129,8 @@ void expect_numerical_stop(const RunResult& r, const fs::path& out, const std::v
   EXPECT_EQ(manifest["status"], "completed");
   ASSERT_EQ(manifest["branches"].size(), 2u);
   const std::string reason = manifest["branches"][0]["stop_reason"];
+  EXPECT_EQ(manifest["branches"][0]["stop"], "step_below_minimum");  // typed, for code that reads the manifest
+  EXPECT_EQ(manifest["branches"][1]["stop"], "range_end");
   EXPECT_TRUE(contains(reason, "Newton did not converge even with the minimum step ds_min = 0.0001 at omega = "))
       << reason;
   for (const auto& part : reason_parts) EXPECT_TRUE(contains(reason, part)) << part << "\n" << reason;
@@ -137,6 +139,7 @@ void expect_numerical_stop(const RunResult& r, const fs::path& out, const std::v
   ASSERT_EQ(summary["stopped_early"].size(), 1u);
   EXPECT_EQ(summary["stopped_early"][0]["branch"], 1);
   EXPECT_EQ(summary["stopped_early"][0]["stop_reason"], reason);
+  EXPECT_EQ(summary["stopped_early"][0]["stop"], "step_below_minimum");
   EXPECT_TRUE(contains(r.err, "[warning] branch 1 stopped early: " + reason)) << r.err;
   // The branch so far is saved, up to the failing value within the minimum step.
   const auto end_label = manifest["branches"][0]["labels"].back().get<int>();
