@@ -572,7 +572,7 @@ class RunRecord {
     auto refuse = [&](const std::string& why) {
       throw UsageError("cannot resume the run in " + folder.string() + ": " + why);
     };
-    if (!manifest.contains("branches") || !manifest["branches"].is_array()) refuse("its manifest lists no branches");
+    if (!manifest.contains("branches") || !manifest["branches"].is_array()) refuse("its manifest lists no branches: the run ended before it saved one; start it again with --force");
     std::map<int, size_t> points_of;
     for (const auto& e : manifest["branches"]) {
       if (!e.contains("origin")) refuse("its manifest does not say where each branch comes from (an older swimcont)");

@@ -127,7 +127,8 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
     });
     if (!valid)
       section.fail("plugin", "invalid plugin name '" + name +
-                                 "': a plugin is named by letters, digits, '_' and '-' (to load a file, use --plugin-file)");
+                                 "': a config names a plugin, not a path (letters, digits, '_' and '-'; to load a "
+                                 "file, use --plugin-file)");
     try {
       out.library = loader.open(name);
     } catch (const PluginError& e) {

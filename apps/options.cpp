@@ -91,7 +91,8 @@ std::string describe_node(const YAML::Node& n) {
   if (is_empty(n)) return "nothing (the key has no value)";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a map";
-  if (n.IsScalar() && !is_plain_scalar(n)) return "the string \"" + n.Scalar() + "\"";
+  if (n.IsScalar() && n.Tag() == "!") return "the quoted string \"" + n.Scalar() + "\"";
+  if (n.IsScalar() && !is_plain_scalar(n)) return "the string \"" + n.Scalar() + "\" (tagged " + n.Tag() + ")";
   return "'" + n.Scalar() + "'";
 }
 

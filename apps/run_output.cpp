@@ -111,7 +111,8 @@ OutputFolder::OutputFolder(fs::path folder, bool force) : folder_(std::move(fold
 
 OutputFolder OutputFolder::reopen(fs::path folder) {
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) throw UsageError("output folder " + folder.string() + " does not exist");
+  if (!fs::is_directory(folder, ec))
+    throw UsageError("--resume: " + folder.string() + " holds no run to resume (no such folder)");
   OutputFolder out;
   out.folder_ = std::move(folder);
   out.lock_ = FolderLock::acquire(out.folder_);

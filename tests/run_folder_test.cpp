@@ -26,6 +26,11 @@ const std::string kCase4Slow =
     "continue:\n  parameter: omega\n  range: [0.085, 10]\n  scale: log\n"
     "  start: {symmetric: \"true\", transient_periods: 5}\n  mesh: {ntst: 50, ncol: 4, adapt_every: 3}\n"
     "  step: {initial: 0.02, max: 0.02}\noutput: run\n";
+// A continuation of a few dozen points (well under a second).
+const std::string kShortContinuation =
+    "model:\n  plugin: duffing\n  parameters: {omega: 1.2, A: 0.4}\ncontinue:\n  parameter: omega\n"
+    "  range: [1.0, 1.4]\n  max_points: 30\n  start: {transient_periods: 20}\n  mesh: {ntst: 10, ncol: 3}\n"
+    "output: run\n";
 const std::string kShortRun = "model:\n  plugin: duffing\nsimulate:\n  periods: 5\noutput: short\n";
 
 class RunFolderTest : public CliTest {
@@ -72,10 +77,7 @@ TEST_F(RunFolderTest, LiveRunsFolderIsRefusedEvenWithForce) {
 TEST_F(RunFolderTest, LockHeldByAnotherProcessRefusesResumeAndForce) {
   // A continue run's folder, interrupted at once, then locked by this test process as a second
   // `swimcont` would hold it: neither --resume nor --force may touch it.
-  write("case.yaml",
-        "model:\n  plugin: duffing\n  parameters: {omega: 1.2, A: 0.4}\ncontinue:\n  parameter: omega\n"
-        "  range: [1.0, 1.4]\n  max_points: 30\n  start: {transient_periods: 20}\n  mesh: {ntst: 10, ncol: 3}\n"
-        "output: run\n");
+  write("case.yaml", kShortContinuation);
   ASSERT_EQ(run({"continue", "case.yaml", "--quiet"}).status, 0);
   auto manifest = read_json(dir_ / "run" / "manifest.json");
   manifest["status"] = "interrupted";
@@ -143,6 +145,7 @@ TEST_F(RunFolderTest, KilledRunsLockAndTemporariesAreClearedByResume) {
   write("case.yaml", kCase4Slow);
   const pid_t pid = start({"continue", "case.yaml", "--quiet"});
   ASSERT_TRUE(wait_for_file(dir_ / "run" / "branches.csv", 60));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // past the manifest written after it
   ASSERT_EQ(stop(pid, SIGKILL).status, 128 + SIGKILL);
   EXPECT_TRUE(fs::exists(dir_ / "run" / app::kLockFileName)) << "SIGKILL leaves the file (not the flock)";
   write("run/.branches.csv.tmp-999999-3", "half a table");
@@ -157,10 +160,7 @@ TEST_F(RunFolderTest, KilledRunsLockAndTemporariesAreClearedByResume) {
 }
 
 TEST_F(RunFolderTest, UnknownManifestStatusIsNotResumed) {
-  write("case.yaml",
-        "model:\n  plugin: duffing\n  parameters: {omega: 1.2, A: 0.4}\ncontinue:\n  parameter: omega\n"
-        "  range: [1.0, 1.4]\n  max_points: 30\n  start: {transient_periods: 20}\n  mesh: {ntst: 10, ncol: 3}\n"
-        "output: run\n");
+  write("case.yaml", kShortContinuation);
   ASSERT_EQ(run({"continue", "case.yaml", "--quiet"}).status, 0);
   auto manifest = read_json(dir_ / "run" / "manifest.json");
   manifest["status"] = "banana";
