@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# The options are documented in README.md (Building); SWIMCONT_FUZZ is in apps/CMakeLists.txt.
 option(SWIMCONT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SWIMCONT_BUILD_TESTS "Build the test suite" ON)
 option(SWIMCONT_BUILD_BENCH "Build the benchmarks" ON)
@@ -52,12 +53,17 @@ target_compile_features(swimcont_sdk INTERFACE cxx_std_20)
 # Installed as swimcont::sdk, the name SwimcontPlugin.cmake links out of tree.
 set_target_properties(swimcont_sdk PROPERTIES EXPORT_NAME sdk)
 
+# Everything `cmake --install` installs, and nothing else (no test, no benchmark): the binary and
+# every plugin swimcont_add_model installs (it adds them, cmake/SwimcontPlugin.cmake).
+# scripts/quickstart.sh builds this target, so its tree can be installed.
+add_custom_target(swimcont_installable)
 include(cmake/SwimcontPlugin.cmake)
 
 add_subdirectory(core)
 add_subdirectory(continuation)
 add_subdirectory(models)
 add_subdirectory(apps)
+add_dependencies(swimcont_installable swimcont)
 # The folder of the build-tree swimcont binary: the one location that trusts SWIMCONT_BUILD_PLUGIN_DIR
 # (for the loader's source only, so the rest of core does not depend on it).
 set_property(SOURCE core/plugin_loader.cpp DIRECTORY core APPEND PROPERTY COMPILE_DEFINITIONS

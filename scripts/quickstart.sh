@@ -9,8 +9,9 @@ jobs=$(nproc 2>/dev/null || echo 2)
 
 "$root/scripts/install_dependencies.sh"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
-# Only what the example needs: the program and the swimmer plugin (scripts/test.sh builds all).
-cmake --build "$build" -j "$jobs" --target swimcont swimcont_model_nlink
+# swimcont_installable: the program and every installed plugin, no test or benchmark (those are
+# what scripts/test.sh adds), so `cmake --install build --prefix P` works on this tree too.
+cmake --build "$build" -j "$jobs" --target swimcont_installable
 
 cd "$root"
 "$build/apps/swimcont" simulate examples/case1_simulate.yaml --force
@@ -19,3 +20,4 @@ echo "== out/case1/summary.json (paper case 1: the last simulated period)"
 cat out/case1/summary.json
 echo
 echo "The trajectory and the per-period table are in $root/out/case1 (trajectory.csv, periods.csv)."
+echo "To install: cmake --install $build --prefix \$HOME/swimcont (README.md, Building)."

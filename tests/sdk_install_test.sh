@@ -2,7 +2,8 @@
 # The plugin SDK as a user meets it:
 #   1. install the built tree into a temporary prefix (cmake --install),
 #   2. configure and build tests/external_plugin (a forced Duffing oscillator) against it with
-#      find_package(swimcont) + swimcont_add_model,
+#      find_package(swimcont) + swimcont_add_model, without a build type: the plugin must still
+#      be compiled optimised (-O3 -DNDEBUG), while an explicit Debug configuration stays Debug,
 #   3. run the INSTALLED swimcont on it, found through SWIMCONT_PLUGIN_PATH, and check
 #      summary.json: converged, the symmetric orbit's zero mean, T = 2 pi / omega, and the same
 #      numbers as the in-tree duffing plugin (the same equations) to 1e-12,
@@ -29,9 +30,38 @@ for name in failing_oscillator wrong_abi no_table nan_oscillator; do
   fi
 done
 
-echo "== build tests/external_plugin against the installed SDK"
+echo "== build tests/external_plugin against the installed SDK, no build type given"
+# As docs/plugin-guide.md (section 3) builds it, but without CMAKE_BUILD_TYPE, as a user may:
+# swimcont_add_model must still optimise the plugin. A second folder, configured only (no
+# build), checks that an explicit Debug stays Debug.
 cmake -S "$source/tests/external_plugin" -B "$work/external" -DCMAKE_PREFIX_PATH="$prefix" \
-      -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$prefix" > "$work/configure.log"
+      -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON > "$work/configure.log"
+cmake -S "$source/tests/external_plugin" -B "$work/external_debug" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Debug -DCMAKE_EXPORT_COMPILE_COMMANDS=ON > "$work/configure_debug.log"
+"$python" - "$work" <<'PY'
+import json, shlex, sys
+work = sys.argv[1]
+def flags(folder):
+    entries = [e for e in json.load(open(f"{work}/{folder}/compile_commands.json"))
+               if e["file"].endswith("external_duffing.cpp")]
+    if len(entries) != 1:
+        sys.exit(f"FAIL: {folder}/compile_commands.json has {len(entries)} entries for external_duffing.cpp")
+    return shlex.split(entries[0]["command"]) if "command" in entries[0] else entries[0]["arguments"]
+def opt_levels(args):
+    return [a for a in args if a.startswith("-O")]
+failures = []
+def expect(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+plain, debug = flags("external"), flags("external_debug")
+# The last -O wins with GCC and Clang.
+expect(opt_levels(plain)[-1:] == ["-O3"], f"no build type: the plugin is compiled with -O3 (got {opt_levels(plain)})")
+expect("-DNDEBUG" in plain, "no build type: the plugin is compiled with -DNDEBUG")
+expect(opt_levels(debug) in ([], ["-O0"]) and "-g" in debug and "-DNDEBUG" not in debug,
+       f"explicit Debug stays Debug: -g, no optimisation, no NDEBUG (got {opt_levels(debug)})")
+sys.exit(1 if failures else 0)
+PY
 cmake --build "$work/external" > "$work/build.log"
 plugin="$work/external/swimcont_model_external_duffing.so"
 if [ ! -f "$plugin" ]; then echo "FAIL: $plugin was not built"; cat "$work/build.log"; exit 1; fi
