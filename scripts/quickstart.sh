@@ -20,4 +20,4 @@ echo "== out/case1/summary.json (paper case 1: the last simulated period)"
 cat out/case1/summary.json
 echo
 echo "The trajectory and the per-period table are in $root/out/case1 (trajectory.csv, periods.csv)."
-echo "To install: cmake --install $build --prefix \$HOME/swimcont (README.md, Building)."
+echo "To install: cmake --install $build --prefix \$HOME/swimcont (README.md, Building and installing)."
