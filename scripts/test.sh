@@ -37,7 +37,8 @@ for stage in $stages; do
   case $stage in
     release)
       echo "== stage release: build $build and run every test"
-      cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release
+      # Tests and benchmarks on explicitly: a build/ configured without them keeps the cache value.
+      cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DSWIMCONT_BUILD_TESTS=ON -DSWIMCONT_BUILD_BENCH=ON
       cmake --build "$build" -j "$jobs"
       (cd "$build" && ctest --output-on-failure -j "$jobs")
       ;;
