@@ -148,10 +148,8 @@ int parameter_named_at(const ConfigSection& section, const std::string& key, con
   for (const auto& p : model.parameters()) names.push_back(p.name);
   const auto named = std::find(names.begin(), names.end(), name);
   if (named == names.end()) {
-    const std::string suggestion = closest_match(name, names);
     section.fail(key, "model '" + model.name() + "' has no parameter '" + name + "'" +
-                          (suggestion.empty() ? " (it has: " + join(names, ", ") + ")"
-                                              : "; did you mean '" + suggestion + "'?"));
+                          did_you_mean(name, names, " (it has: " + join(names, ", ") + ")"));
   }
   return static_cast<int>(named - names.begin());
 }
@@ -190,9 +188,6 @@ ContinuePlan read_plan(const PreparedRun& run) {
   settings.ds = step.real("initial");
   settings.ds_min = step.real("min");
   settings.ds_max = step.real("max");
-  if (settings.ds_min > settings.ds || settings.ds > settings.ds_max)
-    step.fail("initial", "needs min <= initial <= max (min " + short_number(settings.ds_min) + ", max " +
-                             short_number(settings.ds_max) + ")");
   settings.newton_tolerance = cont.section("newton").real("tolerance");
   settings.newton_max_iterations = static_cast<int>(cont.section("newton").integer("max_iterations"));
   settings.detect_bifurcations = detect.boolean("bifurcations");
@@ -201,10 +196,8 @@ ContinuePlan read_plan(const PreparedRun& run) {
   auto known_measures = [&](std::string_view key, const std::vector<std::string>& names) {
     for (const auto& n : names)
       if (std::find(measure_names.begin(), measure_names.end(), n) == measure_names.end()) {
-        const std::string suggestion = closest_match(n, measure_names);
         detect.fail(key, "'" + n + "' is not an orbit measure of model '" + model.name() + "'" +
-                             (suggestion.empty() ? " (it has: " + join(measure_names, ", ") + ")"
-                                                 : "; did you mean '" + suggestion + "'?"));
+                             did_you_mean(n, measure_names, " (it has: " + join(measure_names, ", ") + ")"));
       }
   };
   const bool locomotion = model.body_velocity_observable() >= 0;
@@ -273,6 +266,23 @@ ContinuePlan read_plan(const PreparedRun& run) {
   settings.max_points = static_cast<int>(cont.integer("max_points"));
   settings.interrupt = interrupt_flag();
   if (plan.follow) plan.follow->interrupt = settings.interrupt;
+  // The invariants live with the settings (ContinuationSettings::validate); each is reported at
+  // the key it came from.
+  if (const auto violations = settings.validate(); !violations.empty()) {
+    static const std::map<std::string, std::pair<std::string, std::string>> key_of = {
+        {"parameter", {"", "parameter"}},          {"lower", {"", "range"}},
+        {"log_scale", {"", "scale"}},              {"ds", {"step", "initial"}},
+        {"ds_min", {"step", "min"}},               {"ds_max", {"step", "max"}},
+        {"max_points", {"", "max_points"}},        {"newton_tolerance", {"newton", "tolerance"}},
+        {"newton_max_iterations", {"newton", "max_iterations"}}, {"locate_tolerance", {"detect", "tolerance"}},
+        {"adapt_mesh_every", {"mesh", "adapt_every"}}, {"mesh_tolerance", {"mesh", "tolerance"}},
+        {"max_ntst", {"mesh", "max_ntst"}},        {"linear_solver", {"", "linear_solver"}}};
+    const SettingsViolation& v = violations.front();
+    const auto it = key_of.find(v.field);
+    if (it == key_of.end()) cont.fail("parameter", v.field + " " + v.problem);  // not from a key of the file
+    const ConfigSection at = it->second.first.empty() ? cont : cont.section(it->second.first);
+    at.fail(it->second.second, v.problem);
+  }
   return plan;
 }
 
@@ -1137,23 +1147,32 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     const auto mesh = mesh_section_table(/*continuation=*/true);
 
     auto step = std::make_shared<OptionTable>("step", "pseudo-arclength step size control");
-    step->add(real_option("initial", "first step").with_default("0.02").greater_than(0));
+    const ContinuationSettings defaults;  // the single source of the defaults below
+    step->add(real_option("initial", "first step").with_default(defaults.ds).greater_than(0));
     step->add(real_option("min", "smallest step: a branch whose Newton corrector fails even at this step ends there")
-                  .with_default("1e-6")
+                  .with_default(defaults.ds_min)
                   .greater_than(0));
-    step->add(real_option("max", "largest step").with_default("0.3").greater_than(0));
+    step->add(real_option("max", "largest step").with_default(defaults.ds_max).greater_than(0));
 
     auto newton = std::make_shared<OptionTable>("newton", "the Newton corrector");
-    newton->add(real_option("tolerance", "relative size of the last Newton update").with_default("1e-10").greater_than(0));
-    newton->add(integer_option("max_iterations", "iterations before the step is halved").with_default("8").at_least(1).at_most(100));
+    newton->add(real_option("tolerance", "relative size of the last Newton update")
+                    .with_default(defaults.newton_tolerance)
+                    .greater_than(0));
+    newton->add(integer_option("max_iterations", "iterations before the step is halved")
+                    .with_default(defaults.newton_max_iterations)
+                    .at_least(1)
+                    .at_most(100));
 
     auto detect = std::make_shared<OptionTable>("detect", "special points to detect and locate");
-    detect->add(boolean_option("bifurcations", "folds, pitchforks, period doublings, tori").with_default("true"));
+    detect->add(boolean_option("bifurcations", "folds, pitchforks, period doublings, tori")
+                    .with_default(defaults.detect_bifurcations ? "true" : "false"));
     detect->add(string_list_option("zeros", "orbit measures whose zeros are located, e.g. [d, delta_theta]")
                     .default_described("[d, delta_theta] for swimmers, [] otherwise"));
     detect->add(string_list_option("extrema", "orbit measures whose extrema along the branch are located, e.g. [d, V_bar]")
                     .default_described("[d, V_bar] for swimmers, [] otherwise"));
-    detect->add(real_option("tolerance", "location tolerance in the parameter").with_default("1e-8").greater_than(0));
+    detect->add(real_option("tolerance", "location tolerance in the parameter")
+                    .with_default(defaults.locate_tolerance)
+                    .greater_than(0));
 
     auto follow = std::make_shared<OptionTable>(
         "follow", "follow every pitchfork of the symmetric branches in a second parameter (the stability limit "
@@ -1179,9 +1198,11 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     t->add(real_list_option("user_points", "parameter values at which every branch is sampled exactly")
                .default_described("none"));
     t->add(integer_option("max_points", "points per branch (a run that could need more memory than the machine has is refused)")
-               .with_default("2000")
+               .with_default(defaults.max_points)
                .at_least(2));
-    t->add(string_option("linear_solver", "linear solver of the Newton steps (docs/benchmarks.md)").with_default("condensation").one_of({"condensation", "klu", "umfpack"}));
+    t->add(string_option("linear_solver", "linear solver of the Newton steps (docs/benchmarks.md)")
+               .with_default(defaults.linear_solver)
+               .one_of({"condensation", "klu", "umfpack"}));
     t->add(table_option("start", start));
     t->add(table_option("mesh", mesh));
     t->add(table_option("step", step));

@@ -132,10 +132,10 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
     try {
       out.library = loader.open(name);
     } catch (const PluginError& e) {
-      std::string problem = e.what();
-      const std::string suggestion = closest_match(name, available_plugins(loader));
-      if (!suggestion.empty() && suggestion != name) problem += "\ndid you mean '" + suggestion + "'?";
-      throw PluginConfigError(file, section.mark_of("plugin"), section.key_path("plugin"), problem);
+      // The loader's message ends with the folders searched: the suggestion goes on a line of its own.
+      const std::string hint = did_you_mean(name, available_plugins(loader));
+      throw PluginConfigError(file, section.mark_of("plugin"), section.key_path("plugin"),
+                              e.what() + (hint.empty() ? "" : "\n" + hint.substr(2)));
     }
     out.plugin = PluginLoader::describe(out.library);
   }
@@ -148,12 +148,9 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
     const std::string path = section.key_path("options") + "." + entry.key;
     auto it = std::find(option_names.begin(), option_names.end(), entry.key);
     if (it == option_names.end()) {
-      const std::string s = closest_match(entry.key, option_names);
       std::string known;
       for (const auto& n : option_names) known += (known.empty() ? "" : ", ") + n;
-      const std::string hint = !s.empty()               ? "; did you mean '" + s + "'?"
-                               : option_names.empty() ? " (it has none)"
-                                                      : " (it has: " + known + ")";
+      const std::string hint = did_you_mean(entry.key, option_names, option_names.empty() ? " (it has none)" : " (it has: " + known + ")");
       section.fail_at(entry.key_mark, path, "model '" + out.plugin.name + "' has no option '" + entry.key + "'" + hint);
     }
     const auto& info = out.plugin.options[static_cast<size_t>(it - option_names.begin())];
@@ -185,10 +182,9 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
     const std::string path = section.key_path("parameters") + "." + entry.key;
     auto it = std::find(parameter_names.begin(), parameter_names.end(), entry.key);
     if (it == parameter_names.end()) {
-      const std::string s = closest_match(entry.key, parameter_names);
       section.fail_at(entry.key_mark, path,
                       "model '" + model.name() + "' has no parameter '" + entry.key + "'" +
-                          (s.empty() ? " (it has: " + names_of_parameters(model) + ")" : "; did you mean '" + s + "'?"));
+                          did_you_mean(entry.key, parameter_names, " (it has: " + names_of_parameters(model) + ")"));
     }
     const int index = static_cast<int>(it - parameter_names.begin());
     const double value = real_of(entry.value);

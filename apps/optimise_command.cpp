@@ -32,12 +32,11 @@ void check_measure(const ConfigSection& section, YAML::Mark mark, const std::str
   std::vector<std::string> names = orbit_measure_names(model);
   if (has_gait_measure(model, kEfficiency)) names.push_back(kEfficiency);
   names.push_back(kMaxMultiplier);
-  const std::string suggestion = closest_match(name, names);
   std::string known;
   for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
   section.fail_at(mark, key_path,
                   "model '" + model.name() + "' has no orbit measure '" + name + "'" +
-                      (suggestion.empty() ? "; its measures are: " + known : "; did you mean '" + suggestion + "'?"));
+                      did_you_mean(name, names, "; its measures are: " + known));
 }
 
 struct OptimisePlan {
@@ -62,9 +61,7 @@ OptimisePlan read_plan(const PreparedRun& run) {
   for (const auto& e : variables) {
     const std::string path = opt.key_path("variables") + "." + e.key;
     if (std::find(names.begin(), names.end(), e.key) == names.end()) {
-      const std::string s = closest_match(e.key, names);
-      opt.fail_at(e.key_mark, path,
-                  "model '" + model.name() + "' has no parameter '" + e.key + "'" + (s.empty() ? "" : "; did you mean '" + s + "'?"));
+      opt.fail_at(e.key_mark, path, "model '" + model.name() + "' has no parameter '" + e.key + "'" + did_you_mean(e.key, names));
     }
     std::vector<double> bounds;
     for (const auto& x : e.value) bounds.push_back(real_of(x));

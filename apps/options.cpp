@@ -198,8 +198,8 @@ class Validator {
     if (root)
       if (auto f = ctx_.foreign_keys.find(name); f != ctx_.foreign_keys.end()) fail(mark, key_path, f->second);
     const std::string parent = key_path.substr(0, key_path.size() - name.size());
-    const std::string suggestion = closest_match(name, t.names());
-    if (!suggestion.empty()) fail(mark, key_path, "unknown key; did you mean '" + parent + suggestion + "'?");
+    if (const std::string hint = did_you_mean(name, t.names(), "", parent); !hint.empty())
+      fail(mark, key_path, "unknown key" + hint);
     fail(mark, key_path,
          "unknown key; the keys " + std::string(root ? "of the file" : "of '" + parent.substr(0, parent.size() - 1) + "'") +
              " are: " + join(t.names(), ", "));
@@ -237,9 +237,8 @@ class Validator {
         if (!v.IsScalar()) fail(mark, path, "expected a string, got " + describe_node(v));
         if (!spec.allowed.empty() &&
             std::find(spec.allowed.begin(), spec.allowed.end(), v.Scalar()) == spec.allowed.end()) {
-          const std::string s = closest_match(v.Scalar(), spec.allowed);
           fail(mark, path, "'" + v.Scalar() + "' is not one of: " + join(spec.allowed, ", ") +
-                               (s.empty() ? "" : "; did you mean '" + s + "'?"));
+                               did_you_mean(v.Scalar(), spec.allowed));
         }
         return;
       }
@@ -267,9 +266,7 @@ class Validator {
             fail(at, path, "'" + name + "' is listed twice");
           seen[name] = at.line + 1;
           if (!spec.allowed.empty() && std::find(spec.allowed.begin(), spec.allowed.end(), name) == spec.allowed.end()) {
-            const std::string suggestion = closest_match(name, spec.allowed);
-            fail(at, path, "'" + name + "' is not one of: " + join(spec.allowed, ", ") +
-                               (suggestion.empty() ? "" : "; did you mean '" + suggestion + "'?"));
+            fail(at, path, "'" + name + "' is not one of: " + join(spec.allowed, ", ") + did_you_mean(name, spec.allowed));
           }
         }
         return;
@@ -316,6 +313,18 @@ OptionSpec& OptionSpec::with_default(std::string yaml) {
   default_yaml = std::move(yaml);
   return *this;
 }
+OptionSpec& OptionSpec::with_default(double value) {
+  // Shortest round-trip text, with the exponent as people write it: 1e-06 -> 1e-6.
+  std::string text = format_number(value);
+  const size_t e = text.find('e');
+  if (e != std::string::npos) {
+    size_t digits = e + 1 + ((text[e + 1] == '-' || text[e + 1] == '+') ? 1 : 0);
+    while (digits + 1 < text.size() && text[digits] == '0') text.erase(digits, 1);
+    if (text[e + 1] == '+') text.erase(e + 1, 1);
+  }
+  return with_default(text);
+}
+OptionSpec& OptionSpec::with_default(int value) { return with_default(std::to_string(value)); }
 OptionSpec& OptionSpec::default_described(std::string words) {
   default_doc = std::move(words);
   return *this;
@@ -735,6 +744,13 @@ nlohmann::ordered_json yaml_to_json(const YAML::Node& node) {
   if (const auto r = parse_real(node)) return *r;
   if (const auto b = parse_boolean(node)) return *b;
   return node.Scalar();
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates, std::string otherwise,
+                         std::string_view prefix) {
+  const std::string s = closest_match(word, candidates);
+  if (s.empty() || s == word) return otherwise;
+  return "; did you mean '" + std::string(prefix) + s + "'?";
 }
 
 size_t edit_distance(std::string_view a, std::string_view b) {

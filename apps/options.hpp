@@ -71,6 +71,9 @@ struct OptionSpec {
   std::shared_ptr<const OptionTable> table;  // nested table (type == table)
 
   OptionSpec& with_default(std::string yaml);
+  // A default taken from a settings struct (its single source), written as YAML ("1e-6", "0.3").
+  OptionSpec& with_default(double value);
+  OptionSpec& with_default(int value);
   OptionSpec& default_described(std::string words);
   OptionSpec& is_required();
   OptionSpec& at_least(double value);
@@ -226,6 +229,10 @@ nlohmann::ordered_json yaml_to_json(const YAML::Node& node);
 
 // The closest of the candidates within a small edit distance, or "" ("did you mean").
 std::string closest_match(std::string_view word, const std::vector<std::string>& candidates);
+// Every "did you mean" of a message: "; did you mean '<prefix><closest>'?", or `otherwise` when
+// no candidate is close (or the closest is the word itself).
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates, std::string otherwise = "",
+                         std::string_view prefix = "");
 size_t edit_distance(std::string_view a, std::string_view b);
 
 // --explain: the table as aligned text, or as a Markdown table (the docs' reference).

@@ -259,22 +259,23 @@ std::shared_ptr<const OptionTable> mesh_section_table(bool continuation) {
   if (continuation)
     mesh->add(integer_option("adapt_every", "steps between mesh checks: NTST grows or the mesh is redistributed "
                                             "(error equidistribution) when the error estimate asks; 0: never")
-                  .with_default("3")
+                  .with_default(ContinuationSettings{}.adapt_mesh_every)
                   .at_least(0));
   mesh->add(real_option("tolerance", "estimated error of the orbit, relative to max(1, max |z|), above which "
                                      "NTST grows (AUTO-07p's estimate); 0: NTST stays fixed")
-                .with_default("1e-7")
+                .with_default(ContinuationSettings{}.mesh_tolerance)
                 .at_least(0));
   mesh->add(integer_option("max_ntst", continuation ? "the largest NTST the growth may reach (on the half period for "
                                                       "symmetric orbits, twice that on full-period branches)"
                                                     : "the largest NTST the growth may reach")
-                .default_described("400, or ntst if larger")
+                .default_described(std::to_string(ContinuationSettings{}.max_ntst) + ", or ntst if larger")
                 .at_least(2));
   return mesh;
 }
 
 long long max_ntst_of(const ConfigSection& mesh) {
-  return mesh.given("max_ntst") ? mesh.integer("max_ntst") : std::max<long long>(400, mesh.integer("ntst"));
+  return mesh.given("max_ntst") ? mesh.integer("max_ntst")
+                                : std::max<long long>(ContinuationSettings{}.max_ntst, mesh.integer("ntst"));
 }
 
 }  // namespace swimcont::app

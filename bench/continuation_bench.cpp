@@ -83,26 +83,16 @@ std::unique_ptr<Model> load_swimmer(int links) {
 }
 
 // The settings `swimcont continue` derives for a swimmer from a config that gives only the
-// parameter, range, scale and user points (apps/continue_command.cpp defaults).
+// parameter, range, scale and user points: ContinuationSettings{}, the defaults the command's
+// option table reads, with the swimmer's default zeros and extrema.
 ContinuationSettings app_defaults(double lower, double upper, bool log_scale, const std::string& solver) {
   ContinuationSettings s;
   s.parameter = "omega";
   s.lower = lower;
   s.upper = upper;
   s.log_scale = log_scale;
-  s.ds = 0.02;
-  s.ds_min = 1e-6;
-  s.ds_max = 0.3;
-  s.max_points = 2000;
-  s.newton_tolerance = 1e-10;
-  s.newton_max_iterations = 8;
-  s.detect_bifurcations = true;
-  s.locate_tolerance = 1e-8;
   s.zero_observables = {"d", "delta_theta"};
   s.extremum_observables = {"d", "V_bar"};
-  s.adapt_mesh_every = 3;
-  s.mesh_tolerance = 1e-7;
-  s.max_ntst = 400;
   s.linear_solver = solver;
   return s;
 }

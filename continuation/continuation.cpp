@@ -524,10 +524,43 @@ struct ContinuationRun::Impl {
   }
 };
 
+std::vector<SettingsViolation> ContinuationSettings::validate() const {
+  std::vector<SettingsViolation> out;
+  auto check = [&](bool ok, const char* field, std::string problem) {
+    if (!ok) out.push_back({field, std::move(problem)});
+  };
+  auto text = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return std::string(buf);
+  };
+  check(!parameter.empty(), "parameter", "names no parameter");
+  check(lower < upper, "lower", "the range is empty: lower (" + text(lower) + ") must be below upper (" + text(upper) + ")");
+  check(!log_scale || lower > 0, "log_scale", "a log scale needs a positive range (lower " + text(lower) + ")");
+  check(direction == 1 || direction == -1, "direction", "is +1 or -1, not " + std::to_string(direction));
+  check(ds_min > 0, "ds_min", "must be positive, not " + text(ds_min));
+  check(ds_min <= ds && ds <= ds_max, "ds",
+        "needs min <= initial <= max (min " + text(ds_min) + ", max " + text(ds_max) + ")");
+  check(max_points >= 2, "max_points", "must be at least 2, not " + std::to_string(max_points));
+  check(newton_tolerance > 0, "newton_tolerance", "must be positive, not " + text(newton_tolerance));
+  check(newton_max_iterations >= 1, "newton_max_iterations", "must be at least 1");
+  check(locate_tolerance > 0, "locate_tolerance", "must be positive, not " + text(locate_tolerance));
+  check(stability_tolerance >= 0, "stability_tolerance", "must not be negative");
+  check(adapt_mesh_every >= 0, "adapt_mesh_every", "must not be negative (0: never)");
+  check(mesh_tolerance >= 0, "mesh_tolerance", "must not be negative (0: NTST fixed)");
+  check(max_ntst >= 2, "max_ntst", "must be at least 2, not " + std::to_string(max_ntst));
+  check(switch_step > 0, "switch_step", "must be positive, not " + text(switch_step));
+  check(linear_solver == "condensation" || linear_solver == "klu" || linear_solver == "umfpack", "linear_solver",
+        "is one of condensation, klu, umfpack, not '" + linear_solver + "'");
+  return out;
+}
+
 ContinuationRun::ContinuationRun(const Model& model, Eigen::VectorXd parameters, ContinuationSettings settings,
                                  StepCallback callback)
     : model_(model), parameters_(std::move(parameters)), settings_(std::move(settings)),
       callback_(std::move(callback)) {
+  if (const auto violations = settings_.validate(); !violations.empty())
+    throw Error("invalid continuation settings: " + violations.front().field + " " + violations.front().problem);
   free_index_ = model_.parameter_index(settings_.parameter);
   if (settings_.log_scale && !(parameters_[free_index_] > 0.0))
     throw Error("continuation in log scale needs a positive '" + settings_.parameter + "'");

@@ -22,6 +22,15 @@
 
 namespace swimcont {
 
+// A violated invariant of a settings struct: the field and the problem, for a front end to
+// report at its own name of the field (a YAML key, a keyword argument).
+struct SettingsViolation {
+  std::string field;
+  std::string problem;
+};
+
+// The settings of a run and their defaults: the single source the front ends read (the YAML
+// option table of `swimcont continue` takes its defaults from ContinuationSettings{}).
 struct ContinuationSettings {
   // What to follow.
   std::string parameter = "omega";
@@ -32,7 +41,7 @@ struct ContinuationSettings {
   // Step control (arclength in the continuation norm).
   double ds = 0.02;
   double ds_min = 1e-6;
-  double ds_max = 0.5;
+  double ds_max = 0.3;
   int max_points = 2000;   // per branch
   // Newton corrector.
   double newton_tolerance = 1e-10;
@@ -48,7 +57,7 @@ struct ContinuationSettings {
   // mesh_tolerance (relative to max |z|; 0: NTST fixed) NTST grows, up to max_ntst (per half
   // period on symmetric branches, twice that on full-period ones), else an uneven mesh is
   // redistributed (equidistribution of the estimate, as AUTO-07p does).
-  int adapt_mesh_every = 0;
+  int adapt_mesh_every = 3;
   double mesh_tolerance = 1e-7;
   int max_ntst = 400;
   // Linear algebra.
@@ -57,6 +66,11 @@ struct ContinuationSettings {
   double switch_step = 0.05;
   // Set by a signal handler: the run stops after the current step.
   const std::atomic<bool>* interrupt = nullptr;
+
+  // Every violated invariant (0 < ds_min <= ds <= ds_max, lower < upper, a positive range on a
+  // log scale, the point, iteration and mesh bounds, positive tolerances); empty when valid.
+  // ContinuationRun refuses settings that have any.
+  std::vector<SettingsViolation> validate() const;
 };
 
 // One line of progress, after each accepted step.

@@ -156,6 +156,7 @@ TEST(CondensationSolver, MatchesKluOnDuffingAtAFold) {
   auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(40, 4, 0.5), OrbitSymmetry::half_period);
   Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
   ContinuationSettings s;
+  s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
   s.parameter = "omega";
   s.lower = 0.5;
   s.upper = 5.0;
@@ -192,6 +193,7 @@ TEST(CondensationSolver, ContinuationFindsTheSameFoldsAsWithKlu) {
   std::vector<std::vector<double>> folds;
   for (const char* solver : {"klu", "condensation"}) {
     ContinuationSettings s;
+    s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
     s.parameter = "omega";
     s.lower = 0.5;
     s.upper = 5.0;

@@ -54,6 +54,7 @@ class Case4Diagram : public ::testing::Test {
     model_ = load("nlink", {{"links", 3}}).release();
     Eigen::VectorXd p = case4_parameters(*model_, 2.0);
     ContinuationSettings s;
+    s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
     s.parameter = "omega";
     s.lower = 0.085;
     s.upper = 10.0;
@@ -271,6 +272,8 @@ TEST_F(Case4Diagram, PitchforkCurveInKOneMatchesOneParameterRuns) {
       Eigen::VectorXd p = case4_parameters(*model_, 2.0);
       p[k1] = nearest->p[k1];
       ContinuationSettings c;
+      c.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
+      c.ds_max = 0.5;
       c.parameter = "omega";
       c.lower = 0.3;
       c.upper = 30.0;
@@ -299,6 +302,8 @@ TEST(Continuation, RoundingNoiseOfAnObservableHasNoZerosOrExtrema) {
   p[model->parameter_index("k_1")] = 0.0;
   p[model->parameter_index("k_2")] = 0.0;
   ContinuationSettings s;
+  s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
+  s.ds_max = 0.5;
   s.parameter = "omega";
   s.lower = 0.085;
   s.upper = 10.0;
@@ -334,6 +339,7 @@ TEST(Continuation, DuffingFoldsHaveAMultiplierOneByShooting) {
   auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(40, 4, 0.5), OrbitSymmetry::half_period);
   Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
   ContinuationSettings s;
+  s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
   s.parameter = "omega";
   s.lower = 0.5;
   s.upper = 5.0;
@@ -362,6 +368,8 @@ TEST(Continuation, NewtonFailureHalvesTheStepThenStopsWithTheBranchSaved) {
   auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(20, 4, 0.5), OrbitSymmetry::half_period);
   Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
   ContinuationSettings s;
+  s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
+  s.ds_max = 0.5;
   s.parameter = "omega";
   s.lower = 0.5;
   s.upper = 3.0;
@@ -383,6 +391,8 @@ TEST(Continuation, UserPointsAreSampledExactly) {
   auto system = std::make_shared<CollocationSystem>(*model, CollocationMesh(20, 4, 0.5), OrbitSymmetry::half_period);
   Eigen::VectorXd u = orbit_from_initial_state(*system, p, Eigen::VectorXd::Zero(2), 100);
   ContinuationSettings s;
+  s.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
+  s.ds_max = 0.5;
   s.parameter = "omega";
   s.lower = 0.5;
   s.upper = 2.0;

@@ -125,6 +125,8 @@ TEST(GaitOptimisation, Case2OptimaMatchTheContinuationExtrema) {
   const Eigen::VectorXd p = case2_parameters(*model, 4.0);
   const Start s = symmetric_start(*model, p, 40);
   ContinuationSettings settings;
+  settings.adapt_mesh_every = 0;  // a fixed mesh: the checks below were set on it
+  settings.ds_max = 0.5;
   settings.parameter = "omega";
   settings.lower = 1.0;
   settings.upper = 12.0;
