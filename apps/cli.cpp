@@ -1,5 +1,6 @@
 // The command line: CLI11 (Debian's libcli11-dev, header only) builds one subcommand per
 // registered command, all with the same options.
+#include "apps/check_plugin_command.hpp"
 #include "apps/command.hpp"
 #include "apps/plot_command.hpp"
 #include "apps/reproduce_command.hpp"
@@ -63,6 +64,9 @@ int swimcont_main(int argc, const char* const* argv) {
   CLI::App* plot = add_plot_subcommand(app, plot_options);
   ReproduceOptions reproduce_options;
   CLI::App* reproduce = add_reproduce_subcommand(app, reproduce_options);
+  // `check-plugin` takes a plugin name or file (apps/check_plugin_command.hpp).
+  CheckPluginOptions check_plugin_options;
+  CLI::App* check_plugin = add_check_plugin_subcommand(app, check_plugin_options);
 
   try {
     app.parse(argc, argv);
@@ -71,6 +75,7 @@ int swimcont_main(int argc, const char* const* argv) {
     return status == 0 ? kExitSuccess : kExitUsage;
   }
   if (plot->parsed()) return run_plot(plot_options);
+  if (check_plugin->parsed()) return run_check_plugin(check_plugin_options);
   if (reproduce->parsed()) {
     try {
       return run_reproduce(reproduce_options);
