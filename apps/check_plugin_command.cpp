@@ -22,7 +22,7 @@ namespace swimcont::app {
 namespace {
 
 // Repeated calls must agree bit for bit; the combined evaluate may share work between f and its
-// Jacobians (docs/model.md), so it only has to agree to rounding.
+// Jacobians (docs/plugin-guide.md, section 2), so it only has to agree to rounding.
 constexpr double kCombinedTolerance = 1e-12;
 // f(t + T/2, S z, p) = S f(t, z, p) holds exactly in exact arithmetic; t + T/2 is rounded.
 constexpr double kSymmetryTolerance = 1e-10;
@@ -250,7 +250,7 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
                  "d f[" + states[static_cast<size_t>(i)] + "] / d t", at);
       }
 
-      // 2. The declared symmetry f(t + T/2, S z, p) = S f(t, z, p) (docs/model.md).
+      // 2. The declared symmetry f(t + T/2, S z, p) = S f(t, z, p) (docs/theory.md, section 5).
       if (const auto& S = model.symmetry_sign()) {
         const Eigen::VectorXd shifted = model.rhs(t + 0.5 * model.period(p), S->cwiseProduct(z), p);
         const Eigen::VectorXd expected = S->cwiseProduct(f);
@@ -475,8 +475,9 @@ int check_plugin(const CheckPluginOptions& o) {
   head << "  options:";
   if (options.empty()) head << " (none)";
   for (size_t i = 0; i < options.size(); ++i) head << (i ? ", " : " ") << options[i].first << " = " << options[i].second;
-  head << "\n  " << model->state_dimension() << " states, " << model->parameter_count() << " parameters, "
-       << model->observable_count() << " observables; " << o.samples << " random points, seed " << o.seed << "\n"
+  auto count = [](int k, const char* noun) { return std::to_string(k) + " " + noun + (k == 1 ? "" : "s"); };
+  head << "\n  " << count(model->state_dimension(), "state") << ", " << count(model->parameter_count(), "parameter")
+       << ", " << count(model->observable_count(), "observable") << "; " << o.samples << " random points, seed " << o.seed << "\n"
        << "  points: t uniform in [0, T), T = 2 pi / " << model->parameters()[model->frequency_parameter()].name
        << "; z_i uniform in [-1, 1]; p = c (1 + " << kParameterSpread << " u), or " << kParameterSpread
        << " u where c = 0, around c = the defaults";

@@ -3,7 +3,7 @@
 // checks a model plugin the way the in-tree tests check the shipped models (docs/plugin-guide.md,
 // "Checking a plugin"): at random points (t, z, p) it compares df/dz, df/dp and df/dt with
 // Richardson-extrapolated central differences of f, verifies the declared Z2 symmetry
-// f(t + T/2, S z, p) = S f(t, z, p) (docs/model.md), that evaluations are deterministic and that
+// f(t + T/2, S z, p) = S f(t, z, p) (docs/theory.md, section 5), that evaluations are deterministic and that
 // the combined evaluate agrees with the separate calls, and that no evaluation fails or returns
 // non-finite values; it also times one evaluation. One PASS/FAIL line per check on stdout, with
 // the worst error and where it was found.
