@@ -588,86 +588,350 @@ static void finish_branch(Branch& branch, int& next_label, const StepCallback& c
 
 // Traces one branch. `start_tangent` set means the start is a branch point (no correction there,
 // no detection on the first step) and the first step follows that tangent.
-static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
-                         const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent,
-                         int& next_label, const StepCallback& callback, const std::atomic<bool>* interrupt,
-                         double first_step) {
-  int N = impl.N;  // unknowns of the current mesh (NTST may grow)
-  Eigen::VectorXd u = u0;
-  double lambda = lambda0;
-  impl.set_scale(lambda);
-  Eigen::VectorXd tangent;
-  int iterations = 0;
-  if (!start_tangent) {
-    Eigen::VectorXd natural = Eigen::VectorXd::Zero(N + 1);
-    natural[N] = 1.0;
-    iterations = impl.correct(u, lambda, natural, lambda, 4 * settings.newton_max_iterations);
-    if (iterations < 0) {
-      set_stop(branch, StopReason::start_not_converged,
-               "the start orbit did not converge (Newton failed at the start parameter)");
-      return;
+// One branch, traced step by step (BifurcationKit's PALC iterator, in parts): the stepper
+// (advance: predictor, corrector, step halving; control_step), the branch ends (branch_end),
+// the events between two points (detect_special_points, add_user_points, located by locate and
+// solve_at; stored by store_special_points) and the mesh (adapt_mesh_if_due).
+class BranchTracer {
+ public:
+  BranchTracer(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch, int& next_label,
+               const StepCallback& callback, const std::atomic<bool>* interrupt)
+      : impl_(impl),
+        settings_(settings),
+        branch_(branch),
+        next_label_(next_label),
+        callback_(callback),
+        interrupt_(interrupt),
+        N_(impl.N) {}
+
+  void trace(const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent, double first_step) {
+    if (!start(u0, lambda0, start_tangent)) return;
+    ds_ = first_step > 0 ? first_step : settings_.ds;
+    skip_detection_ = start_tangent != nullptr;
+    for (int step = 1; step < settings_.max_points; ++step) {
+      if (interrupt_ && interrupt_->load()) {
+        set_stop(branch_, StopReason::interrupted, "interrupted");
+        break;
+      }
+      Node current;
+      int its = -1;
+      if (!advance(current, its)) break;
+      const bool at_end = branch_end(current);
+      std::vector<std::pair<double, Node>> found;  // (arclength from previous, node)
+      std::vector<SpecialPoint> specials;
+      if (settings_.detect_bifurcations && !skip_detection_) detect_special_points(current, found, specials);
+      skip_detection_ = false;
+      add_user_points(current, found, specials);
+      if (store_special_points(found, specials, step)) break;
+      if (at_end) {
+        current.point.label = next_label_++;
+        current.point.label_type = "end";
+      }
+      branch_.points.push_back(current.point);
+      report(current, step, ds_, nullptr);
+      if (at_end) break;
+      control_step(its);
+      tangent_ = current.point.tangent;
+      previous_ = std::move(current);
+      adapt_mesh_if_due();
+      if (step + 1 >= settings_.max_points)
+        set_stop(branch_, StopReason::max_points, "reached the maximum number of points");
     }
-    Eigen::VectorXd reference = Eigen::VectorXd::Zero(N + 1);
-    reference[N] = settings.direction >= 0 ? 1.0 : -1.0;
-    if (!impl.tangent(u, lambda, reference, tangent)) {
-      set_stop(branch, StopReason::singular_start, "singular Jacobian at the start point");
-      return;
-    }
-  } else {
-    tangent = *start_tangent / impl.norm(*start_tangent);
+    if (branch_.stop == StopReason::none)
+      set_stop(branch_, StopReason::max_points, "reached the maximum number of points");
+    finish_branch(branch_, next_label_, callback_);
   }
 
-  auto report = [&](const Node& node, int step, double ds, const SpecialPoint* special, bool finished) {
-    if (!callback) return;
-    StepReport r;
-    r.branch = branch.id;
-    r.step = step;
-    r.parameter = node.lambda;
-    r.norm = orbit_norm(*impl.system, node.point.u);
-    r.ds = ds;
-    r.newton_iterations = node.point.newton_iterations;
-    r.max_multiplier = node.point.multipliers.largest_modulus();
-    r.stable = node.point.stable;
-    r.special = special;
-    r.finished = finished ? &branch : nullptr;
-    callback(r);
-  };
+ private:
+  // The first point: corrected at the start parameter (its tangent from the natural
+  // parametrisation), or given with its tangent (a branch switched onto). False: no start.
+  bool start(const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent) {
+    Eigen::VectorXd u = u0;
+    double lambda = lambda0;
+    impl_.set_scale(lambda);
+    int iterations = 0;
+    if (!start_tangent) {
+      Eigen::VectorXd natural = Eigen::VectorXd::Zero(N_ + 1);
+      natural[N_] = 1.0;
+      iterations = impl_.correct(u, lambda, natural, lambda, 4 * settings_.newton_max_iterations);
+      if (iterations < 0) {
+        set_stop(branch_, StopReason::start_not_converged,
+                 "the start orbit did not converge (Newton failed at the start parameter)");
+        return false;
+      }
+      Eigen::VectorXd reference = Eigen::VectorXd::Zero(N_ + 1);
+      reference[N_] = settings_.direction >= 0 ? 1.0 : -1.0;
+      if (!impl_.tangent(u, lambda, reference, tangent_)) {
+        set_stop(branch_, StopReason::singular_start, "singular Jacobian at the start point");
+        return false;
+      }
+    } else {
+      tangent_ = *start_tangent / impl_.norm(*start_tangent);
+    }
 
-  Node previous = impl.make_node(u, lambda, tangent, iterations, 0.0);
-  previous.point.label = next_label++;
-  previous.point.label_type = "start";
-  branch.points.push_back(previous.point);
-  report(previous, 0, 0.0, nullptr, false);
+    previous_ = impl_.make_node(u, lambda, tangent_, iterations, 0.0);
+    previous_.point.label = next_label_++;
+    previous_.point.label_type = "start";
+    branch_.points.push_back(previous_.point);
+    report(previous_, 0, 0.0, nullptr);
+    return true;
+  }
 
-  auto in_range = [&](double l) { return l >= settings.lower && l <= settings.upper; };
-  double ds = first_step > 0 ? first_step : settings.ds;
-  bool skip_detection = start_tangent != nullptr;
-  int accepted_since_adapt = 0;
+  // The stepper: tangent predictor, pseudo-arclength corrector, the step halved on failure
+  // down to ds_min (then the branch ends with that reason: false).
+  bool advance(Node& current, int& its) {
+    // The norm's parameter weight follows the parameter (log scale), so the tangent is
+    // renormalised in this step's norm.
+    impl_.set_scale(previous_.lambda);
+    tangent_ /= impl_.norm(tangent_);
+    Eigen::VectorXd next_u;
+    double next_lambda = 0.0;
+    Eigen::VectorXd next_tangent;
+    while (true) {
+      next_u = previous_.point.u + ds_ * tangent_.head(N_);
+      next_lambda = previous_.lambda + ds_ * tangent_[N_];
+      const Eigen::VectorXd border = impl_.weighted(tangent_);
+      const double c = border.head(N_).dot(next_u) + border[N_] * next_lambda;
+      its = impl_.correct(next_u, next_lambda, border, c);
+      bool ok = its >= 0 && impl_.tangent(next_u, next_lambda, tangent_, next_tangent, true);
+      // A tangent that turns sharply means the corrector jumped: take a smaller step.
+      if (ok && impl_.weighted(tangent_).dot(next_tangent) < 0.9 && ds_ > settings_.ds_min * 4) ok = false;
+      if (ok) break;
+      ds_ *= 0.5;
+      if (ds_ < settings_.ds_min) {
+        char where[128];
+        std::snprintf(where, sizeof where, "ds_min = %g at %s = %.10g", settings_.ds_min, settings_.parameter.c_str(),
+                      previous_.lambda);
+        set_stop(branch_, StopReason::step_below_minimum,
+                 std::string("Newton did not converge even with the minimum step ") + where +
+                     (impl_.last_failure.empty() ? "" : " (last failure: " + impl_.last_failure + ")"));
+        return false;
+      }
+    }
+
+    current = impl_.make_node(next_u, next_lambda, next_tangent, its, ds_);
+    return true;
+  }
+
+  // Step control: grow after easy corrections, shrink after hard ones.
+  void control_step(int its) {
+    if (its <= 3)
+      ds_ = std::min(ds_ * 1.5, settings_.ds_max);
+    else if (its >= 6)
+      ds_ = std::max(ds_ * 0.6, settings_.ds_min);
+  }
+
+  // Where the branch ends on this step: on a known pitchfork (an asymmetric branch reaching
+  // the symmetric one) or on a bound of the range, with current moved onto that end exactly.
+  bool branch_end(Node& current) {
+    bool at_end = false;
+    Node pitchfork_end;
+    if (!skip_detection_ && impl_.end_at_known_pitchfork(previous_, current, pitchfork_end)) {
+      N_ = impl_.N;  // the end's mesh
+      current = std::move(pitchfork_end);
+      at_end = true;
+      set_stop(branch_, StopReason::meets_symmetric_branch,
+               "reached the symmetric branch at a pitchfork (" + settings_.parameter + " = " +
+                   std::to_string(current.lambda) + ")");
+    } else if (!in_range(current.lambda)) {
+      const double bound = current.lambda > settings_.upper ? settings_.upper : settings_.lower;
+      Node end;
+      if (solve_at(previous_, current, bound, end)) current = end;
+      at_end = true;
+      set_stop(branch_, StopReason::range_end,
+               std::string("reached the ") + (bound == settings_.upper ? "upper" : "lower") + " bound of " +
+                   settings_.parameter);
+    }
+
+    return at_end;
+  }
+
+  // The events between previous and current: sign changes of the test functions (fold,
+  // branch point or pitchfork, period doubling, torus, zeros and extrema of measures), each
+  // located on the arclength (docs/theory.md section 7).
+  void detect_special_points(const Node& current, std::vector<std::pair<double, Node>>& found,
+                             std::vector<SpecialPoint>& specials) {
+    const bool half = impl_.system->symmetry() == OrbitSymmetry::half_period;
+    std::vector<Detection> checks;
+    const bool fold = sign_change(previous_.tests.fold, current.tests.fold);
+    if (fold) checks.push_back({SpecialPointType::fold, "", -1, Detection::fold});
+    if (!fold && sign_change(previous_.tests.branch, current.tests.branch))
+      checks.push_back(
+          {half ? SpecialPointType::pitchfork : SpecialPointType::branch_point, "", -1, Detection::branch});
+    if (!half && sign_change(previous_.tests.doubling, current.tests.doubling))
+      checks.push_back({SpecialPointType::period_doubling, "", -1, Detection::doubling});
+    if (previous_.tests.unstable_pairs != current.tests.unstable_pairs &&
+        std::isfinite(previous_.tests.pair_distance) && std::isfinite(current.tests.pair_distance))
+      checks.push_back({SpecialPointType::torus, "", -1, Detection::torus});
+    for (size_t i = 0; i < settings_.zero_observables.size(); ++i) {
+      const double a = previous_.tests.zeros[i], b = current.tests.zeros[i];
+      // On a symmetric branch some observables vanish identically: ignore round-off noise.
+      // Beyond that, an observable at the rounding level of the orbit is zero (rounding_level).
+      const double noise = std::max(1e-9 * (1.0 + std::abs(previous_.point.measures.get("period"))),
+                                    rounding_level(a, b, previous_.point.u, current.point.u));
+      if (sign_change(a, b) && (std::abs(a) > noise || std::abs(b) > noise))
+        checks.push_back(
+            {SpecialPointType::zero, settings_.zero_observables[i], static_cast<int>(i), Detection::zero});
+    }
+    for (size_t i = 0; i < settings_.extremum_observables.size(); ++i) {
+      const double a = previous_.tests.extrema[i], b = current.tests.extrema[i];
+      if (!sign_change(a, b)) continue;
+      const std::string& name = settings_.extremum_observables[i];
+      if (previous_.point.measures.has(name) && current.point.measures.has(name)) {
+        const double fa = previous_.point.measures.get(name), fb = current.point.measures.get(name);
+        const double noise = rounding_level(fa, fb, previous_.point.u, current.point.u);
+        const bool f_is_noise = std::max(std::abs(fa), std::abs(fb)) <= noise;
+        const bool slope_is_noise = kExtremumStep * std::max(std::abs(a), std::abs(b)) <= noise;
+        if (f_is_noise || slope_is_noise) continue;
+      }
+      checks.push_back({SpecialPointType::extremum, name, static_cast<int>(i), Detection::extremum});
+    }
+    const double sigma_b =
+        impl_.weighted(previous_.point.tangent)
+            .dot((Eigen::VectorXd(N_ + 1) << current.point.u - previous_.point.u, current.lambda - previous_.lambda)
+                     .finished());
+    for (const auto& det : checks) {
+      Node located;
+      if (!locate(previous_, current, sigma_b, det, located)) continue;
+      // A zero or extremum found on a range end (d = 0 at psi = 0, say) is that end.
+      const double at_bound =
+          std::min(std::abs(located.lambda - settings_.lower), std::abs(located.lambda - settings_.upper));
+      if ((det.type == SpecialPointType::zero || det.type == SpecialPointType::extremum) &&
+          at_bound < 10 * settings_.locate_tolerance)
+        continue;
+      SpecialPoint sp;
+      sp.type = det.type;
+      sp.observable = det.observable;
+      sp.branch = branch_.id;
+      sp.stable_before = previous_.point.stable;
+      sp.stable_after = current.point.stable;
+      if (det.type == SpecialPointType::torus && half && std::isfinite(located.tests.pair_angle) &&
+          std::abs(std::abs(located.tests.pair_angle) - std::numbers::pi / 2) < 1e-2)
+        sp.type = SpecialPointType::period_doubling;  // eig(DP) = +-i (docs/theory.md section 5)
+      if (det.type == SpecialPointType::extremum) {
+        const double v = located.point.measures.get(det.observable);
+        const bool maximum = std::abs(v) >= std::abs(previous_.point.measures.get(det.observable)) &&
+                             std::abs(v) >= std::abs(current.point.measures.get(det.observable));
+        sp.note = std::string(maximum ? "maximum" : "minimum") + " of |" + det.observable + "|";
+      }
+      // Located to 1e-8 in the parameter, a point of the parabola lambda - lambda* ~ eps^2 of a
+      // pitchfork is within ~1e-4 of the symmetric set; a genuine asymmetric fold is O(1) away.
+      const double located_asymmetry = half ? 0.0 : asymmetry(*impl_.system, located.point.u);
+      if (!half && det.type == SpecialPointType::zero && located_asymmetry < kSymmetricSet)
+        continue;  // an observable that vanishes on symmetric orbits, crossing zero at a pitchfork
+      if (!half && (det.type == SpecialPointType::fold || det.type == SpecialPointType::branch_point) &&
+          located_asymmetry < kSymmetricSet) {
+        // An asymmetric branch that folds onto the symmetric set meets the symmetric branch
+        // at its pitchfork: the branch is complete (beyond it lies the mirror image).
+        sp.note = "the branch meets the symmetric branch here (pitchfork)";
+        sp.meets_symmetric_branch = true;
+      }
+      sp.point = located.point;
+      found.emplace_back(located.point.step, located);
+      specials.push_back(std::move(sp));
+    }
+  }
+
+  void add_user_points(const Node& current, std::vector<std::pair<double, Node>>& found,
+                       std::vector<SpecialPoint>& specials) {
+    // User points (AUTO's UZ): exact parameter values crossed by this step.
+    for (double value : settings_.user_points) {
+      if ((value - previous_.lambda) * (value - current.lambda) < 0.0) {
+        Node at;
+        if (!solve_at(previous_, current, value, at)) continue;
+        SpecialPoint sp;
+        sp.type = SpecialPointType::user;
+        sp.branch = branch_.id;
+        sp.stable_before = sp.stable_after = at.point.stable;
+        sp.point = at.point;
+        const double sigma =
+            impl_.weighted(previous_.point.tangent)
+                .dot((Eigen::VectorXd(N_ + 1) << at.point.u - previous_.point.u, at.lambda - previous_.lambda)
+                         .finished());
+        found.emplace_back(sigma, at);
+        specials.push_back(std::move(sp));
+      }
+    }
+  }
+
+  // Stores the located points in arclength order (those beyond an end on the symmetric branch
+  // dropped); true when the branch ended there.
+  bool store_special_points(std::vector<std::pair<double, Node>>& found, std::vector<SpecialPoint>& specials,
+                            int step) {
+    std::vector<size_t> order(found.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return found[a].first < found[b].first; });
+    bool stop_here = false;
+    double end_sigma = std::numeric_limits<double>::infinity();  // where the branch meets the symmetric one
+    for (size_t i = 0; i < specials.size(); ++i)
+      if (specials[i].meets_symmetric_branch) end_sigma = std::min(end_sigma, found[i].first);
+    for (size_t i : order) {
+      SpecialPoint& sp = specials[i];
+      if (found[i].first > end_sigma || (found[i].first == end_sigma && !sp.meets_symmetric_branch))
+        continue;  // beyond the end of the branch
+      sp.label = next_label_++;
+      sp.point.label = sp.label;
+      sp.point.label_type = to_string(sp.type);
+      sp.index = static_cast<int>(branch_.points.size());
+      if (sp.meets_symmetric_branch) {
+        // Not a special point of its own: the pitchfork is already on the symmetric branch.
+        sp.point.label_type = "end";
+        branch_.points.push_back(sp.point);
+        stop_here = true;
+        set_stop(branch_, StopReason::meets_symmetric_branch,
+                 "reached the symmetric branch at a pitchfork (" + settings_.parameter + " = " +
+                     std::to_string(sp.point.p[impl_.k]) + ")");
+        break;
+      }
+      branch_.points.push_back(sp.point);
+      branch_.special_points.push_back(sp);
+      report(found[i].second, step, ds_, &branch_.special_points.back());
+    }
+    return stop_here;
+  }
+
+  void adapt_mesh_if_due() {
+    // The mesh: NTST grows where the estimated error exceeds the tolerance, an uneven mesh is
+    // redistributed; the point is re-solved on the new mesh (else the old one is kept).
+    if (settings_.adapt_mesh_every > 0 && ++accepted_since_adapt_ >= settings_.adapt_mesh_every) {
+      accepted_since_adapt_ = 0;
+      const int ntst = impl_.mesh_intervals_needed(previous_.point.u);
+      if (ntst > 0) {
+        auto adapted = std::make_shared<CollocationSystem>(
+            impl_.model, adapt_mesh(*impl_.system, previous_.point.u, ntst), impl_.system->symmetry());
+        previous_.point.tangent = tangent_;
+        if (impl_.move_node(adapted, previous_)) {
+          tangent_ = previous_.point.tangent;
+          N_ = impl_.N;
+        }
+      }
+    }
+  }
 
   // Solves at a fixed parameter value between two nodes (user points, range ends).
-  auto solve_at = [&](const Node& a, const Node& b, double value, Node& out) {
+  bool solve_at(const Node& a, const Node& b, double value, Node& out) {
     const double f = (value - a.lambda) / (b.lambda - a.lambda);
     Eigen::VectorXd uu = a.point.u + f * (b.point.u - a.point.u);
     double ll = value;
-    Eigen::VectorXd natural = Eigen::VectorXd::Zero(N + 1);
-    natural[N] = 1.0;
-    impl.set_scale(a.lambda);
-    const int its = impl.correct(uu, ll, natural, value);
+    Eigen::VectorXd natural = Eigen::VectorXd::Zero(N_ + 1);
+    natural[N_] = 1.0;
+    impl_.set_scale(a.lambda);
+    const int its = impl_.correct(uu, ll, natural, value);
     if (its < 0) return false;
     Eigen::VectorXd t;
-    if (!impl.tangent(uu, ll, a.point.tangent, t)) t = a.point.tangent;
-    out = impl.make_node(uu, ll, t, its, 0.0);
+    if (!impl_.tangent(uu, ll, a.point.tangent, t)) t = a.point.tangent;
+    out = impl_.make_node(uu, ll, t, its, 0.0);
     return true;
-  };
+  }
 
   // Locates a zero of a test between nodes a and b (arclength sigma_b apart) by the Illinois
   // variant of regula falsi on the arclength from a, re-solving the orbit at each trial.
-  auto locate = [&](const Node& a, const Node& b, double sigma_b, const Detection& det, Node& out) {
+  bool locate(const Node& a, const Node& b, double sigma_b, const Detection& det, Node& out) {
     double lo = 0.0, hi = sigma_b;
     double f_lo = test_value(a.tests, det), f_hi = test_value(b.tests, det);
     double lambda_lo = a.lambda, lambda_hi = b.lambda;
-    const Eigen::VectorXd border = impl.weighted(a.point.tangent);
-    const double c0 = border.head(N).dot(a.point.u) + border[N] * a.lambda;
+    const Eigen::VectorXd border = impl_.weighted(a.point.tangent);
+    const double c0 = border.head(N_).dot(a.point.u) + border[N_] * a.lambda;
     int side = 0;
     bool found = false;
     double best = std::numeric_limits<double>::infinity();  // |test| of the point kept in out
@@ -681,11 +945,11 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       const double f = sigma / sigma_b;
       Eigen::VectorXd uu = a.point.u + f * (b.point.u - a.point.u);
       double ll = a.lambda + f * (b.lambda - a.lambda);
-      int its = impl.correct(uu, ll, border, c0 + sigma);
+      int its = impl_.correct(uu, ll, border, c0 + sigma);
       if (its < 0) {
-        uu = a.point.u + sigma * a.point.tangent.head(N);
-        ll = a.lambda + sigma * a.point.tangent[N];
-        its = impl.correct(uu, ll, border, c0 + sigma);
+        uu = a.point.u + sigma * a.point.tangent.head(N_);
+        ll = a.lambda + sigma * a.point.tangent[N_];
+        its = impl_.correct(uu, ll, border, c0 + sigma);
       }
       if (its < 0) {
         if (++failures > 6) break;
@@ -693,8 +957,8 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       }
       failures = 0;
       Eigen::VectorXd t;
-      if (!impl.tangent(uu, ll, a.point.tangent, t)) break;
-      Node trial = impl.make_node(uu, ll, t, its, sigma, &det);
+      if (!impl_.tangent(uu, ll, a.point.tangent, t)) break;
+      Node trial = impl_.make_node(uu, ll, t, its, sigma, &det);
       const double value = test_value(trial.tests, det);
       if (!std::isfinite(value)) break;
       if (std::abs(value) < best) {
@@ -718,240 +982,52 @@ static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings
       }
       // Located when the bracket is narrow in the parameter (the tolerance is stated in the
       // parameter; at a fold the parameter is flat, and the orbit there ill-determined).
-      if (std::abs(lambda_hi - lambda_lo) < settings.locate_tolerance && hi - lo < 1e-2 * sigma_b) break;
-      if ((hi - lo) * impl.parameter_scale(ll) < 1e-3 * settings.locate_tolerance) break;
+      if (std::abs(lambda_hi - lambda_lo) < settings_.locate_tolerance && hi - lo < 1e-2 * sigma_b) break;
+      if ((hi - lo) * impl_.parameter_scale(ll) < 1e-3 * settings_.locate_tolerance) break;
     }
     // The trials computed only the located test; the point kept gets everything.
     if (found)
-      out = impl.make_node(out.point.u, out.lambda, out.point.tangent, out.point.newton_iterations, out.point.step);
+      out = impl_.make_node(out.point.u, out.lambda, out.point.tangent, out.point.newton_iterations, out.point.step);
     return found;
-  };
-
-  for (int step = 1; step < settings.max_points; ++step) {
-    if (interrupt && interrupt->load()) {
-      set_stop(branch, StopReason::interrupted, "interrupted");
-      break;
-    }
-    // Predictor-corrector with step halving on failure. The norm's parameter weight follows
-    // the parameter (log scale), so the tangent is renormalised in this step's norm.
-    impl.set_scale(previous.lambda);
-    tangent /= impl.norm(tangent);
-    Eigen::VectorXd next_u;
-    double next_lambda = 0.0;
-    Eigen::VectorXd next_tangent;
-    int its = -1;
-    while (true) {
-      next_u = previous.point.u + ds * tangent.head(N);
-      next_lambda = previous.lambda + ds * tangent[N];
-      const Eigen::VectorXd border = impl.weighted(tangent);
-      const double c = border.head(N).dot(next_u) + border[N] * next_lambda;
-      its = impl.correct(next_u, next_lambda, border, c);
-      bool ok = its >= 0 && impl.tangent(next_u, next_lambda, tangent, next_tangent, true);
-      // A tangent that turns sharply means the corrector jumped: take a smaller step.
-      if (ok && impl.weighted(tangent).dot(next_tangent) < 0.9 && ds > settings.ds_min * 4) ok = false;
-      if (ok) break;
-      ds *= 0.5;
-      if (ds < settings.ds_min) {
-        char where[128];
-        std::snprintf(where, sizeof where, "ds_min = %g at %s = %.10g", settings.ds_min, settings.parameter.c_str(),
-                      previous.lambda);
-        set_stop(branch, StopReason::step_below_minimum,
-                 std::string("Newton did not converge even with the minimum step ") + where +
-                     (impl.last_failure.empty() ? "" : " (last failure: " + impl.last_failure + ")"));
-        break;
-      }
-    }
-    if (branch.stop != StopReason::none) break;
-
-    Node current = impl.make_node(next_u, next_lambda, next_tangent, its, ds);
-
-    // The end of an asymmetric branch on a known pitchfork, or a range end, exactly.
-    bool at_end = false;
-    Node pitchfork_end;
-    if (!skip_detection && impl.end_at_known_pitchfork(previous, current, pitchfork_end)) {
-      N = impl.N;  // the end's mesh
-      current = std::move(pitchfork_end);
-      at_end = true;
-      set_stop(branch, StopReason::meets_symmetric_branch,
-               "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
-                   std::to_string(current.lambda) + ")");
-    } else if (!in_range(current.lambda)) {
-      const double bound = current.lambda > settings.upper ? settings.upper : settings.lower;
-      Node end;
-      if (solve_at(previous, current, bound, end)) current = end;
-      at_end = true;
-      set_stop(branch, StopReason::range_end,
-               std::string("reached the ") + (bound == settings.upper ? "upper" : "lower") + " bound of " +
-                   settings.parameter);
-    }
-
-    // Special points between previous and current, in order of arclength.
-    std::vector<std::pair<double, Node>> found;  // (arclength from previous, node)
-    std::vector<SpecialPoint> specials;
-    if (settings.detect_bifurcations && !skip_detection) {
-      const bool half = impl.system->symmetry() == OrbitSymmetry::half_period;
-      std::vector<Detection> checks;
-      const bool fold = sign_change(previous.tests.fold, current.tests.fold);
-      if (fold) checks.push_back({SpecialPointType::fold, "", -1, Detection::fold});
-      if (!fold && sign_change(previous.tests.branch, current.tests.branch))
-        checks.push_back({half ? SpecialPointType::pitchfork : SpecialPointType::branch_point, "", -1,
-                          Detection::branch});
-      if (!half && sign_change(previous.tests.doubling, current.tests.doubling))
-        checks.push_back({SpecialPointType::period_doubling, "", -1, Detection::doubling});
-      if (previous.tests.unstable_pairs != current.tests.unstable_pairs &&
-          std::isfinite(previous.tests.pair_distance) && std::isfinite(current.tests.pair_distance))
-        checks.push_back({SpecialPointType::torus, "", -1, Detection::torus});
-      for (size_t i = 0; i < settings.zero_observables.size(); ++i) {
-        const double a = previous.tests.zeros[i], b = current.tests.zeros[i];
-        // On a symmetric branch some observables vanish identically: ignore round-off noise.
-        // Beyond that, an observable at the rounding level of the orbit is zero (rounding_level).
-        const double noise = std::max(1e-9 * (1.0 + std::abs(previous.point.measures.get("period"))),
-                                      rounding_level(a, b, previous.point.u, current.point.u));
-        if (sign_change(a, b) && (std::abs(a) > noise || std::abs(b) > noise))
-          checks.push_back({SpecialPointType::zero, settings.zero_observables[i], static_cast<int>(i), Detection::zero});
-      }
-      for (size_t i = 0; i < settings.extremum_observables.size(); ++i) {
-        const double a = previous.tests.extrema[i], b = current.tests.extrema[i];
-        if (!sign_change(a, b)) continue;
-        const std::string& name = settings.extremum_observables[i];
-        if (previous.point.measures.has(name) && current.point.measures.has(name)) {
-          const double fa = previous.point.measures.get(name), fb = current.point.measures.get(name);
-          const double noise = rounding_level(fa, fb, previous.point.u, current.point.u);
-          const bool f_is_noise = std::max(std::abs(fa), std::abs(fb)) <= noise;
-          const bool slope_is_noise = kExtremumStep * std::max(std::abs(a), std::abs(b)) <= noise;
-          if (f_is_noise || slope_is_noise) continue;
-        }
-        checks.push_back({SpecialPointType::extremum, name, static_cast<int>(i), Detection::extremum});
-      }
-      const double sigma_b = impl.weighted(previous.point.tangent)
-                                 .dot((Eigen::VectorXd(N + 1) << current.point.u - previous.point.u,
-                                       current.lambda - previous.lambda).finished());
-      for (const auto& det : checks) {
-        Node located;
-        if (!locate(previous, current, sigma_b, det, located)) continue;
-        // A zero or extremum found on a range end (d = 0 at psi = 0, say) is that end.
-        const double at_bound = std::min(std::abs(located.lambda - settings.lower), std::abs(located.lambda - settings.upper));
-        if ((det.type == SpecialPointType::zero || det.type == SpecialPointType::extremum) &&
-            at_bound < 10 * settings.locate_tolerance)
-          continue;
-        SpecialPoint sp;
-        sp.type = det.type;
-        sp.observable = det.observable;
-        sp.branch = branch.id;
-        sp.stable_before = previous.point.stable;
-        sp.stable_after = current.point.stable;
-        if (det.type == SpecialPointType::torus && half && std::isfinite(located.tests.pair_angle) &&
-            std::abs(std::abs(located.tests.pair_angle) - std::numbers::pi / 2) < 1e-2)
-          sp.type = SpecialPointType::period_doubling;  // eig(DP) = +-i (docs/theory.md section 5)
-        if (det.type == SpecialPointType::extremum) {
-          const double v = located.point.measures.get(det.observable);
-          const bool maximum = std::abs(v) >= std::abs(previous.point.measures.get(det.observable)) &&
-                               std::abs(v) >= std::abs(current.point.measures.get(det.observable));
-          sp.note = std::string(maximum ? "maximum" : "minimum") + " of |" + det.observable + "|";
-        }
-        // Located to 1e-8 in the parameter, a point of the parabola lambda - lambda* ~ eps^2 of a
-        // pitchfork is within ~1e-4 of the symmetric set; a genuine asymmetric fold is O(1) away.
-        const double located_asymmetry = half ? 0.0 : asymmetry(*impl.system, located.point.u);
-        if (!half && det.type == SpecialPointType::zero && located_asymmetry < kSymmetricSet)
-          continue;  // an observable that vanishes on symmetric orbits, crossing zero at a pitchfork
-        if (!half && (det.type == SpecialPointType::fold || det.type == SpecialPointType::branch_point) &&
-            located_asymmetry < kSymmetricSet) {
-          // An asymmetric branch that folds onto the symmetric set meets the symmetric branch
-          // at its pitchfork: the branch is complete (beyond it lies the mirror image).
-          sp.note = "the branch meets the symmetric branch here (pitchfork)";
-          sp.meets_symmetric_branch = true;
-        }
-        sp.point = located.point;
-        found.emplace_back(located.point.step, located);
-        specials.push_back(std::move(sp));
-      }
-    }
-    skip_detection = false;
-
-    // User points (AUTO's UZ): exact parameter values crossed by this step.
-    for (double value : settings.user_points) {
-      if ((value - previous.lambda) * (value - current.lambda) < 0.0) {
-        Node at;
-        if (!solve_at(previous, current, value, at)) continue;
-        SpecialPoint sp;
-        sp.type = SpecialPointType::user;
-        sp.branch = branch.id;
-        sp.stable_before = sp.stable_after = at.point.stable;
-        sp.point = at.point;
-        const double sigma = impl.weighted(previous.point.tangent)
-                                 .dot((Eigen::VectorXd(N + 1) << at.point.u - previous.point.u,
-                                       at.lambda - previous.lambda).finished());
-        found.emplace_back(sigma, at);
-        specials.push_back(std::move(sp));
-      }
-    }
-
-    // Store located points in arclength order, then the new point.
-    std::vector<size_t> order(found.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return found[a].first < found[b].first; });
-    bool stop_here = false;
-    double end_sigma = std::numeric_limits<double>::infinity();  // where the branch meets the symmetric one
-    for (size_t i = 0; i < specials.size(); ++i)
-      if (specials[i].meets_symmetric_branch) end_sigma = std::min(end_sigma, found[i].first);
-    for (size_t i : order) {
-      SpecialPoint& sp = specials[i];
-      if (found[i].first > end_sigma || (found[i].first == end_sigma && !sp.meets_symmetric_branch))
-        continue;  // beyond the end of the branch
-      sp.label = next_label++;
-      sp.point.label = sp.label;
-      sp.point.label_type = to_string(sp.type);
-      sp.index = static_cast<int>(branch.points.size());
-      if (sp.meets_symmetric_branch) {
-        // Not a special point of its own: the pitchfork is already on the symmetric branch.
-        sp.point.label_type = "end";
-        branch.points.push_back(sp.point);
-        stop_here = true;
-        set_stop(branch, StopReason::meets_symmetric_branch,
-                 "reached the symmetric branch at a pitchfork (" + settings.parameter + " = " +
-                     std::to_string(sp.point.p[impl.k]) + ")");
-        break;
-      }
-      branch.points.push_back(sp.point);
-      branch.special_points.push_back(sp);
-      report(found[i].second, step, ds, &branch.special_points.back(), false);
-    }
-    if (stop_here) break;
-
-    if (at_end) {
-      current.point.label = next_label++;
-      current.point.label_type = "end";
-    }
-    branch.points.push_back(current.point);
-    report(current, step, ds, nullptr, false);
-    if (at_end) break;
-
-    // Step control: grow after easy corrections, shrink after hard ones.
-    if (its <= 3) ds = std::min(ds * 1.5, settings.ds_max);
-    else if (its >= 6) ds = std::max(ds * 0.6, settings.ds_min);
-
-    tangent = current.point.tangent;
-    previous = std::move(current);
-
-    // The mesh: NTST grows where the estimated error exceeds the tolerance, an uneven mesh is
-    // redistributed; the point is re-solved on the new mesh (else the old one is kept).
-    if (settings.adapt_mesh_every > 0 && ++accepted_since_adapt >= settings.adapt_mesh_every) {
-      accepted_since_adapt = 0;
-      const int ntst = impl.mesh_intervals_needed(previous.point.u);
-      if (ntst > 0) {
-        auto adapted = std::make_shared<CollocationSystem>(impl.model, adapt_mesh(*impl.system, previous.point.u, ntst),
-                                                           impl.system->symmetry());
-        previous.point.tangent = tangent;
-        if (impl.move_node(adapted, previous)) {
-          tangent = previous.point.tangent;
-          N = impl.N;
-        }
-      }
-    }
-    if (step + 1 >= settings.max_points) set_stop(branch, StopReason::max_points, "reached the maximum number of points");
   }
-  if (branch.stop == StopReason::none) set_stop(branch, StopReason::max_points, "reached the maximum number of points");
-  finish_branch(branch, next_label, callback);
+
+  void report(const Node& node, int step, double ds, const SpecialPoint* special) {
+    if (!callback_) return;
+    StepReport r;
+    r.branch = branch_.id;
+    r.step = step;
+    r.parameter = node.lambda;
+    r.norm = orbit_norm(*impl_.system, node.point.u);
+    r.ds = ds;
+    r.newton_iterations = node.point.newton_iterations;
+    r.max_multiplier = node.point.multipliers.largest_modulus();
+    r.stable = node.point.stable;
+    r.special = special;
+    r.finished = nullptr;
+    callback_(r);
+  }
+
+  bool in_range(double l) const { return l >= settings_.lower && l <= settings_.upper; }
+
+  ContinuationRun::Impl& impl_;
+  const ContinuationSettings& settings_;
+  Branch& branch_;
+  int& next_label_;
+  const StepCallback& callback_;
+  const std::atomic<bool>* interrupt_;
+  int N_;  // unknowns of the current mesh (NTST may grow)
+  Node previous_;
+  Eigen::VectorXd tangent_;
+  double ds_ = 0.0;
+  bool skip_detection_ = false;
+  int accepted_since_adapt_ = 0;
+};
+
+static void trace_branch(ContinuationRun::Impl& impl, const ContinuationSettings& settings, Branch& branch,
+                         const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent,
+                         int& next_label, const StepCallback& callback, const std::atomic<bool>* interrupt,
+                         double first_step) {
+  BranchTracer(impl, settings, branch, next_label, callback, interrupt).trace(u0, lambda0, start_tangent, first_step);
 }
 
 // trace_branch, with an error it does not handle itself (a model that cannot be evaluated
