@@ -1,21 +1,18 @@
 #include "apps/plot_command.hpp"
 
+#include "apps/child_process.hpp"
+
 #include "apps/command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -31,11 +28,7 @@ const char* data_file_of(const std::string& command) {
   return nullptr;
 }
 
-fs::path executable_dir() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path() : exe.parent_path();
-}
+fs::path executable_dir() { return this_executable().parent_path(); }
 
 std::string join(const std::vector<std::string>& items, const char* separator) {
   std::string out;
@@ -126,24 +119,14 @@ int run_plot(const PlotOptions& options) {
     if (!options.animation) args.emplace_back("--no-animation");
     if (options.quiet) args.emplace_back("--quiet");
 
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    const bool search_path = python.string().find('/') == std::string::npos;
-    const int spawned = search_path ? ::posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ)
-                                    : ::posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
-    if (spawned != 0)
-      throw Error("swimcont plot: cannot run Python '" + python.string() + "' (" + std::strerror(spawned) +
+    const ChildResult child = run_child(args);
+    if (!child.started)
+      throw Error("swimcont plot: cannot run Python '" + python.string() + "' (" + std::strerror(child.spawn_error) +
                   "): install Debian's python3 and python3-matplotlib (sudo apt-get install python3-matplotlib) "
                   "or set SWIMCONT_PYTHON to a Python that has matplotlib");
-    int raw = 0;
-    while (::waitpid(pid, &raw, 0) < 0)
-      if (errno != EINTR) throw Error(std::string("swimcont plot: waiting for Python failed: ") + std::strerror(errno));
-    if (WIFSIGNALED(raw)) return 128 + WTERMSIG(raw);
-    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : kExitFailure;
+    const int status = child.exit_status;
     // posix_spawnp reports a missing interpreter as the child's exit status 127.
-    if (status == 127 && search_path)
+    if (status == 127 && python.string().find('/') == std::string::npos)
       throw Error("swimcont plot: cannot run Python '" + python.string() +
                   "': install Debian's python3 and python3-matplotlib (sudo apt-get install python3-matplotlib) "
                   "or set SWIMCONT_PYTHON to a Python that has matplotlib");

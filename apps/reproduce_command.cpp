@@ -1,14 +1,13 @@
 #include "apps/reproduce_command.hpp"
 
+#include "apps/child_process.hpp"
+
 #include "apps/command.hpp"
 #include "apps/plot_command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,8 +16,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -75,10 +72,8 @@ const std::vector<Figure>& paper_figures() {
   return figures;
 }
 
-fs::path self_executable() { return fs::read_symlink("/proc/self/exe"); }
-
 fs::path examples_folder() {
-  const fs::path exe = self_executable();
+  const fs::path exe = this_executable();
   for (const fs::path& candidate : {exe.parent_path().parent_path() / "share" / "swimcont" / "examples",
                                     fs::path(SWIMCONT_SHARE_DIR) / "examples"})
     if (fs::is_directory(candidate)) return candidate;
@@ -86,22 +81,10 @@ fs::path examples_folder() {
                    std::string(SWIMCONT_SHARE_DIR) + "/examples)");
 }
 
-// Runs a program without a shell; its output goes to `log`. Returns the exit status.
+// Runs a program without a shell; its output goes to `log`. Returns the exit status (127: not started).
 int run_program(const std::vector<std::string>& argv, const fs::path& log) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return 127;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const ChildResult child = run_child(argv, log);
+  return child.started ? child.exit_status : 127;
 }
 
 // Fig. 9 (A_1 = 0.5, A_2 = 0, k_2 = 1): the pitchfork curve of examples/fig9_continue.yaml (the case-4 pitchforks followed in
@@ -111,7 +94,7 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
   const fs::path folder = out / "fig9";
   fs::create_directories(folder);
   const fs::path curve_run = out / "fig9_continue";
-  if (run_program({self_executable().string(), "continue", (examples_folder() / "fig9_continue.yaml").string(),
+  if (run_program({this_executable().string(), "continue", (examples_folder() / "fig9_continue.yaml").string(),
                    "--output", curve_run.string(), "--force", "--quiet"},
                   log) != 0)
     return false;
@@ -129,7 +112,7 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
                           << "  detect: {zeros: \"\", extrema: \"\"}\n";
     const fs::path run = folder / name;
     if (!quiet) std::fprintf(stderr, "  fig9: k_1 = %g\n", k1);
-    if (run_program({self_executable().string(), "continue", config.string(), "--output", run.string(), "--force",
+    if (run_program({this_executable().string(), "continue", config.string(), "--output", run.string(), "--force",
                      "--quiet"},
                     log) != 0)
       continue;
@@ -216,7 +199,7 @@ int run_reproduce(const ReproduceOptions& options) {
     for (const Run& run : figure.runs) {
       const fs::path folder = out / run.example;
       if (!done.count(run.example)) {
-        const int status = run_program({self_executable().string(), run.command,
+        const int status = run_program({this_executable().string(), run.command,
                                         (examples / (run.example + ".yaml")).string(), "--output", folder.string(),
                                         "--force", "--quiet"},
                                        log);
@@ -229,7 +212,7 @@ int run_reproduce(const ReproduceOptions& options) {
         done.insert(run.example);
       }
       const fs::path figure_folder = folder / ("figures_" + figure.id);
-      std::vector<std::string> plot{self_executable().string(), "plot", folder.string(), "--output",
+      std::vector<std::string> plot{this_executable().string(), "plot", folder.string(), "--output",
                                     figure_folder.string(), "--quiet", "--no-animation"};
       plot.insert(plot.end(), run.plot_args.begin(), run.plot_args.end());
       if (run_program(plot, log) != 0) {
