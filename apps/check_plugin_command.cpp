@@ -423,10 +423,8 @@ int check_plugin(const CheckPluginOptions& o) {
     try {
       library = loader.open(o.name);
     } catch (const PluginError& e) {
-      std::string message = e.what();
-      const std::string suggestion = closest_match(o.name, available_plugins(loader));
-      if (!suggestion.empty() && suggestion != o.name) message += "\ndid you mean '" + suggestion + "'?";
-      throw PluginError(message);
+      const std::string hint = did_you_mean(o.name, available_plugins(loader));
+      throw PluginError(e.what() + (hint.empty() ? "" : "\n" + hint.substr(2)));
     }
   }
   const PluginDescription description = PluginLoader::describe(library);
@@ -497,15 +495,8 @@ int check_plugin(const CheckPluginOptions& o) {
 int run_check_plugin(const CheckPluginOptions& options) {
   try {
     return check_plugin(options);
-  } catch (const UsageError& e) {
-    print_error(e.what());
-    return kExitUsage;
-  } catch (const PluginError& e) {
-    print_error(e.what());
-    return kExitPluginError;
-  } catch (const std::exception& e) {
-    print_error(e.what());
-    return kExitFailure;
+  } catch (...) {
+    return report_current_exception();
   }
 }
 

@@ -79,12 +79,8 @@ int swimcont_main(int argc, const char* const* argv) {
   if (reproduce->parsed()) {
     try {
       return run_reproduce(reproduce_options);
-    } catch (const UsageError& e) {
-      print_error(e.what());
-      return kExitUsage;
-    } catch (const std::exception& e) {
-      print_error(e.what());
-      return kExitFailure;
+    } catch (...) {
+      return report_current_exception();
     }
   }
 

@@ -82,12 +82,9 @@ static int explain(const Command& command, const CommandLine& line) {
   return kExitSuccess;
 }
 
-int run_command(const Command& command, const CommandLine& line) {
-  configure_logging(line.verbosity);
+int report_current_exception() {
   try {
-    if (line.explain) return explain(command, line);
-    if (!line.config) throw UsageError("swimcont " + command.name + ": a CONFIG file is required (see --help)");
-    return command.run(line);
+    throw;
   } catch (const PluginConfigError& e) {
     print_error(e.what());
     return kExitPluginError;
@@ -103,6 +100,20 @@ int run_command(const Command& command, const CommandLine& line) {
   } catch (const std::exception& e) {
     print_error(e.what());
     return kExitFailure;
+  } catch (...) {
+    print_error("unknown error");
+    return kExitFailure;
+  }
+}
+
+int run_command(const Command& command, const CommandLine& line) {
+  configure_logging(line.verbosity);
+  try {
+    if (line.explain) return explain(command, line);
+    if (!line.config) throw UsageError("swimcont " + command.name + ": a CONFIG file is required (see --help)");
+    return command.run(line);
+  } catch (...) {
+    return report_current_exception();
   }
 }
 

@@ -91,6 +91,9 @@ void configure_logging(Verbosity verbosity);
 // Runs one command: --explain, or the run function; turns exceptions into the message on stderr
 // and the exit status above.
 int run_command(const Command& command, const CommandLine& line);
+// Inside a catch block: prints the exception being handled and returns its exit status (the
+// mapping above, for every command: ConfigError and UsageError 2, PluginError 3, others 1).
+int report_current_exception();
 
 // The whole program: parse argv with CLI11 and dispatch.
 int swimcont_main(int argc, const char* const* argv);

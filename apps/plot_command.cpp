@@ -131,12 +131,8 @@ int run_plot(const PlotOptions& options) {
                   "': install Debian's python3 and python3-matplotlib (sudo apt-get install python3-matplotlib) "
                   "or set SWIMCONT_PYTHON to a Python that has matplotlib");
     return status;  // the script's own: 0, 1 (failure, matplotlib missing) or 2 (usage)
-  } catch (const UsageError& e) {
-    print_error(e.what());
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    print_error(e.what());
-    return kExitFailure;
+  } catch (...) {
+    return report_current_exception();
   }
 }
 
