@@ -432,7 +432,8 @@ int check_plugin(const CheckPluginOptions& o) {
   for (const auto& info : description.options) options.emplace_back(info.name, info.default_value);
   for (const auto& text : o.options) {
     const auto [key, value] = split_assignment("--options", text);
-    auto it = std::find_if(options.begin(), options.end(), [&](const auto& e) { return e.first == key; });
+    const std::string name = key;  // clang 14 cannot capture a structured binding
+    auto it = std::find_if(options.begin(), options.end(), [&](const auto& e) { return e.first == name; });
     if (it == options.end()) {
       std::string known;
       for (const auto& e : options) known += (known.empty() ? "" : ", ") + e.first;
