@@ -523,6 +523,19 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::load(const std::filesystem
   return parse(text.str(), file.string());
 }
 
+// Counts the values of a node tree as a reader sees them (aliases expanded), down from budget;
+// false as soon as it runs out.
+static bool within_value_budget(const YAML::Node& node, long& budget) {
+  if (--budget < 0) return false;
+  if (node.IsSequence() || node.IsMap())
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (node.IsMap() ? !within_value_budget(it->first, budget) || !within_value_budget(it->second, budget)
+                       : !within_value_budget(*it, budget))
+        return false;
+    }
+  return true;
+}
+
 // The place of the first byte that is not part of valid UTF-8 (YAML files are Unicode; a
 // Latin-1 comment would otherwise reach the manifest as bytes no JSON reader accepts).
 static std::optional<YAML::Mark> invalid_utf8(const std::string& text) {
@@ -578,6 +591,13 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::parse(std::string text, st
                       "the file holds " + std::to_string(documents.size()) +
                           " YAML documents (separated by ---); a configuration is one document: one run per file");
   doc->root = documents.empty() ? YAML::Node() : documents.front();
+  // Aliases (*a) repeat what their anchor (&a) holds: nested, a few lines expand to billions of
+  // values ("billion laughs"), which the manifest's copy of the config would then write out.
+  long budget = kMaxConfigValues;
+  if (!within_value_budget(doc->root, budget))
+    throw ConfigError(doc->file, YAML::Mark::null_mark(), "",
+                      "expands to more than " + std::to_string(kMaxConfigValues) +
+                          " values (YAML aliases repeating their anchors): write the values out");
   return doc;
 }
 

@@ -51,6 +51,8 @@ namespace swimcont::app {
 // The largest configuration file read (bytes): far above any real one, far below what would
 // exhaust memory in the YAML parser.
 inline constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
+// The most values (scalars, lists, maps) a configuration may hold once its aliases are expanded.
+inline constexpr long kMaxConfigValues = 1000000;
 
 enum class OptionType { boolean, integer, real, string, real_list, string_list, map, table };
 

@@ -68,7 +68,10 @@ for stage in $stages; do
        ./apps/swimcont_config_fuzzer -max_total_time="$fuzz_seconds" -max_len=4096 -timeout=10 \
          -rss_limit_mb=2048 -print_final_stats=1 -dict="$root/apps/fuzz/config.dict" \
          corpus "$root/apps/fuzz/corpus" &&
-       ./apps/swimcont_run_fuzzer -max_total_time="$fuzz_run_seconds" -max_len=2048 -timeout=20 \
+       # Whole runs: at most 4000 inputs (a process that runs thousands of commands grows by
+       # about 20 kB each under the sanitizers), and killed if libFuzzer itself ever hangs.
+       timeout -s KILL $((fuzz_run_seconds + 120)) \
+       ./apps/swimcont_run_fuzzer -max_total_time="$fuzz_run_seconds" -runs=4000 -max_len=2048 -timeout=20 \
          -rss_limit_mb=2048 -print_final_stats=1 -dict="$root/apps/fuzz/config.dict" \
          run_corpus "$root/apps/fuzz/run_corpus" &&
        ./apps/swimcont_plugin_table_fuzzer -max_total_time="$fuzz_table_seconds" -max_len=512 -timeout=10 \

@@ -327,4 +327,19 @@ TEST_F(CliTest, OversizeConfigurationIsRefusedBeforeParsing) {
   EXPECT_FALSE(fs::exists(dir_ / "short"));
 }
 
+TEST_F(CliTest, AliasBombIsRefusedBeforeItExpands) {
+  // Seven levels of ten aliases: 10^7 values from eight lines, in a key the table accepts.
+  std::string text = "model:\n  plugin: duffing\nsimulate:\n  initial_state: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int level = 1; level <= 7; ++level) {  // appended piecewise: GCC 12's -Wrestrict misfires on +
+    text.append("x").append(std::to_string(level)).append(": &l").append(std::to_string(level)).append(" [");
+    for (int i = 0; i < 10; ++i) text.append(i ? ", *l" : "*l").append(std::to_string(level - 1));
+    text.append("]\n");
+  }
+  write("bomb.yaml", text + "output: short\n");
+  const RunResult r = run({"simulate", "bomb.yaml"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "YAML aliases")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "short"));
+}
+
 }  // namespace
