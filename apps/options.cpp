@@ -523,6 +523,35 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::load(const std::filesystem
   return parse(text.str(), file.string());
 }
 
+// Where a second YAML document starts, if the text has one: a document marker at column 0
+// ("---" after content or after "...", or content after "...").
+static std::optional<YAML::Mark> second_document(const std::string& text) {
+  auto is_marker = [](const std::string& line, const char* marker) {
+    return line.compare(0, 3, marker) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t');
+  };
+  bool content = false, ended = false;
+  YAML::Mark mark;
+  std::istringstream in(text);
+  std::string line;
+  for (mark.line = 0; std::getline(in, line); ++mark.line) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (is_marker(line, "---")) {
+      if (content || ended) return mark;
+      content = line.find_first_not_of(" \t", 3) != std::string::npos && line[line.find_first_not_of(" \t", 3)] != '#';
+      continue;
+    }
+    if (is_marker(line, "...")) {
+      ended = true;
+      continue;
+    }
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#' || (!content && line[first] == '%')) continue;
+    if (ended) return mark;
+    content = true;
+  }
+  return std::nullopt;
+}
+
 // Counts the values of a node tree as a reader sees them (aliases expanded), down from budget;
 // false as soon as it runs out.
 static bool within_value_budget(const YAML::Node& node, long& budget) {
@@ -579,18 +608,17 @@ std::shared_ptr<const ConfigDocument> ConfigDocument::parse(std::string text, st
     throw ConfigError(doc->file, YAML::Mark::null_mark(), "",
                       "is " + std::to_string(doc->text.size()) + " bytes, more than the " +
                           std::to_string(kMaxConfigBytes) + " a configuration file may have");
-  std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(doc->text);
+    doc->root = YAML::Load(doc->text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(doc->file, e.mark, "", "YAML syntax error: " + e.msg);
   }
-  // One run per file: a second document (after "---") would be ignored silently otherwise.
-  if (documents.size() > 1)
-    throw ConfigError(doc->file, documents[1].Mark(), "",
-                      "the file holds " + std::to_string(documents.size()) +
-                          " YAML documents (separated by ---); a configuration is one document: one run per file");
-  doc->root = documents.empty() ? YAML::Node() : documents.front();
+  // One run per file: a second document would be ignored silently otherwise. (Found by a scan
+  // of the document markers, not YAML::LoadAll, which loops forever on some malformed input.)
+  if (const auto second = second_document(doc->text))
+    throw ConfigError(doc->file, *second, "",
+                      "the file holds more than one YAML document (a second starts here); a configuration is "
+                      "one document: one run per file");
   // Aliases (*a) repeat what their anchor (&a) holds: nested, a few lines expand to billions of
   // values ("billion laughs"), which the manifest's copy of the config would then write out.
   long budget = kMaxConfigValues;

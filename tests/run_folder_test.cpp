@@ -293,7 +293,10 @@ TEST_F(CliTest, EmptyPathsOnTheCommandLineAreRefused) {
 TEST_F(CliTest, SecondYamlDocumentIsRefused) {
   write("two.yaml", kShortRun + "---\nmodel:\n  plugin: nlink\n");
   const RunResult r = run({"simulate", "two.yaml"});
-  expect_one_config_error(r, 2, "two.yaml:7:1", "2 YAML documents", dir_ / "short");
+  expect_one_config_error(r, 2, "two.yaml:6:1", "more than one YAML document", dir_ / "short");
+  // A single document with its explicit markers is one document.
+  write("one.yaml", "%YAML 1.2\n---\n" + kShortRun + "...\n# the end\n");
+  EXPECT_EQ(run({"simulate", "one.yaml", "--quiet"}).status, 0);
 }
 
 TEST_F(CliTest, ExplicitStringTagIsNotANumber) {
