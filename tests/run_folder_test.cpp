@@ -42,6 +42,15 @@ class RunFolderTest : public CliTest {
     EXPECT_TRUE(wait_for_file(dir_ / output / "manifest.json", 30)) << "the long run never started";
     return pid;
   }
+  // A completed short continuation in run/ whose manifest is then made to say `status`.
+  bool short_run_saying(const std::string& status) {
+    write("case.yaml", kShortContinuation);
+    if (run({"continue", "case.yaml", "--quiet"}).status != 0) return false;
+    auto manifest = read_json(dir_ / "run" / "manifest.json");
+    manifest["status"] = status;
+    std::ofstream(dir_ / "run" / "manifest.json") << manifest.dump(2);
+    return true;
+  }
   RunResult stop(pid_t pid, int signal_number = SIGTERM) {
     EXPECT_EQ(::kill(pid, signal_number), 0);
     return finish(pid);
@@ -77,11 +86,7 @@ TEST_F(RunFolderTest, LiveRunsFolderIsRefusedEvenWithForce) {
 TEST_F(RunFolderTest, LockHeldByAnotherProcessRefusesResumeAndForce) {
   // A continue run's folder, interrupted at once, then locked by this test process as a second
   // `swimcont` would hold it: neither --resume nor --force may touch it.
-  write("case.yaml", kShortContinuation);
-  ASSERT_EQ(run({"continue", "case.yaml", "--quiet"}).status, 0);
-  auto manifest = read_json(dir_ / "run" / "manifest.json");
-  manifest["status"] = "interrupted";
-  std::ofstream(dir_ / "run" / "manifest.json") << manifest.dump(2);
+  ASSERT_TRUE(short_run_saying("interrupted"));
   const std::string saved = read_file(dir_ / "run" / "branches.csv");
   {
     const pid_t holder = ::fork();
@@ -160,11 +165,7 @@ TEST_F(RunFolderTest, KilledRunsLockAndTemporariesAreClearedByResume) {
 }
 
 TEST_F(RunFolderTest, UnknownManifestStatusIsNotResumed) {
-  write("case.yaml", kShortContinuation);
-  ASSERT_EQ(run({"continue", "case.yaml", "--quiet"}).status, 0);
-  auto manifest = read_json(dir_ / "run" / "manifest.json");
-  manifest["status"] = "banana";
-  std::ofstream(dir_ / "run" / "manifest.json") << manifest.dump(2);
+  ASSERT_TRUE(short_run_saying("banana"));
   const RunResult r = run({"continue", "case.yaml", "--resume"});
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "status 'banana'")) << r.err;
