@@ -61,6 +61,7 @@ include(cmake/SwimcontPlugin.cmake)
 
 add_subdirectory(core)
 add_subdirectory(continuation)
+add_subdirectory(api)
 add_subdirectory(models)
 add_subdirectory(apps)
 add_dependencies(swimcont_installable swimcont)

@@ -200,13 +200,9 @@ ContinuePlan read_plan(const PreparedRun& run) {
                              did_you_mean(n, measure_names, " (it has: " + join(measure_names, ", ") + ")"));
       }
   };
-  const bool locomotion = model.body_velocity_observable() >= 0;
-  settings.zero_observables = detect.given("zeros") ? detect.string_list("zeros")
-                              : locomotion          ? std::vector<std::string>{"d", "delta_theta"}
-                                                    : std::vector<std::string>{};
-  settings.extremum_observables = detect.given("extrema") ? detect.string_list("extrema")
-                                  : locomotion            ? std::vector<std::string>{"d", "V_bar"}
-                                                          : std::vector<std::string>{};
+  const ContinuationSettings defaults = continuation_defaults(model);
+  settings.zero_observables = detect.given("zeros") ? detect.string_list("zeros") : defaults.zero_observables;
+  settings.extremum_observables = detect.given("extrema") ? detect.string_list("extrema") : defaults.extremum_observables;
   known_measures("zeros", settings.zero_observables);
   known_measures("extrema", settings.extremum_observables);
   settings.user_points = cont.given("user_points") ? cont.real_list("user_points") : std::vector<double>{};

@@ -74,20 +74,6 @@ IntegratorOptions integrator_options(const ConfigSection& s) {
   return o;
 }
 
-std::vector<std::string> available_plugins(const PluginLoader& loader) {
-  std::set<std::string> names;
-  const std::string prefix = "swimcont_model_", suffix = ".so";
-  for (const auto& dir : loader.search_path()) {
-    std::error_code ec;
-    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string f = it->path().filename().string();
-      if (f.size() > prefix.size() + suffix.size() && f.starts_with(prefix) && f.ends_with(suffix))
-        names.insert(f.substr(prefix.size(), f.size() - prefix.size() - suffix.size()));
-    }
-  }
-  return {names.begin(), names.end()};
-}
-
 namespace {
 
 std::string number_text(double v) {
@@ -107,100 +93,47 @@ std::string names_of_parameters(const Model& m) {
 
 LoadedModel load_model(const ConfigSection& section, const std::optional<fs::path>& plugin_file,
                        const PluginLoader& loader) {
-  LoadedModel out;
-  const std::string file = section.document().file;
-
-  // 1. The plugin: by name on the search path, or from --plugin-file.
-  if (plugin_file) {
-    out.library = PluginLoader::open_file(*plugin_file);  // PluginError: exit 3, names the file
-    out.from_plugin_file = true;
-    out.plugin = PluginLoader::describe(out.library);
-    if (section.given("plugin") && section.string("plugin") != out.plugin.name)
-      section.fail("plugin", "--plugin-file " + plugin_file->string() + " holds model '" + out.plugin.name +
-                                 "', not '" + section.string("plugin") + "'");
-  } else {
-    const std::string name = section.string("plugin");
-    // A name, never a path (a plugin is code: only --plugin-file loads one from a path). The
-    // loader refuses the same names; here the refusal is an input error at its key (exit 2).
-    const bool valid = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-    });
-    if (!valid)
-      section.fail("plugin", "invalid plugin name '" + name +
-                                 "': a config names a plugin, not a path (letters, digits, '_' and '-'; to load a "
-                                 "file, use --plugin-file)");
-    try {
-      out.library = loader.open(name);
-    } catch (const PluginError& e) {
-      // The loader's message ends with the folders searched: the suggestion goes on a line of its own.
-      const std::string hint = did_you_mean(name, available_plugins(loader));
-      throw PluginConfigError(file, section.mark_of("plugin"), section.key_path("plugin"),
-                              e.what() + (hint.empty() ? "" : "\n" + hint.substr(2)));
+  // The section as a ModelSpec (entries in file order, so that the first mistake reported is the
+  // first in the file); the library checks it (swimcont::load_model) and each violation is
+  // reported at its entry: an unknown name at its key, a wrong value at the value.
+  ModelSpec spec;
+  if (plugin_file) spec.plugin_file = *plugin_file;
+  if (section.given("plugin") || !plugin_file) spec.plugin = section.string("plugin");
+  spec.search_path = loader.search_path();
+  std::map<std::string, ConfigSection::MapEntry> entries;  // "options.links" -> its entry
+  for (const char* table : {"options", "parameters"})
+    for (const auto& entry : section.map_entries(table)) {
+      if (std::string(table) == "options")
+        spec.options.emplace_back(entry.key, integer_of(entry.value));
+      else
+        spec.parameters.emplace_back(entry.key, real_of(entry.value));
+      entries.emplace(std::string(table) + "." + entry.key, entry);
     }
-    out.plugin = PluginLoader::describe(out.library);
-  }
-
-  // 2. Structural options, against the plugin's declared names and ranges.
-  for (const auto& o : out.plugin.options) out.options.emplace_back(o.name, o.default_value);
-  std::vector<std::string> option_names;
-  for (const auto& o : out.plugin.options) option_names.push_back(o.name);
-  for (const auto& entry : section.map_entries("options")) {
-    const std::string path = section.key_path("options") + "." + entry.key;
-    auto it = std::find(option_names.begin(), option_names.end(), entry.key);
-    if (it == option_names.end()) {
-      std::string known;
-      for (const auto& n : option_names) known += (known.empty() ? "" : ", ") + n;
-      const std::string hint = did_you_mean(entry.key, option_names, option_names.empty() ? " (it has none)" : " (it has: " + known + ")");
-      section.fail_at(entry.key_mark, path, "model '" + out.plugin.name + "' has no option '" + entry.key + "'" + hint);
-    }
-    const auto& info = out.plugin.options[static_cast<size_t>(it - option_names.begin())];
-    const int64_t value = integer_of(entry.value);
-    if (value < info.min_value || value > info.max_value)
-      section.fail_at(entry.value.Mark(), path,
-                      std::to_string(value) + " is outside the admissible range [" + std::to_string(info.min_value) +
-                          ", " + std::to_string(info.max_value) + "] (" + info.doc + ")");
-    out.options[static_cast<size_t>(it - option_names.begin())].second = value;
-  }
+  swimcont::LoadedModel loaded;
   try {
-    out.model = PluginLoader::instantiate(out.library, out.options);
-  } catch (const PluginError& e) {
-    // A table that fails validation is the plugin's fault, not the options': reported at the
+    loaded = swimcont::load_model(spec);
+  } catch (const SettingsError& e) {
+    const SettingsViolation& v = e.violations().front();
+    const auto it = entries.find(v.field);
+    if (it != entries.end()) {
+      const YAML::Mark mark = v.kind == SettingsViolation::Kind::unknown_name ? it->second.key_mark
+                                                                               : it->second.value.Mark();
+      section.fail_at(mark, section.key_path(v.field), v.problem);
+    }
+    // A default out of place (the frequency not given), or the plugin or the options as a whole.
+    const std::string key = v.field.substr(0, v.field.find('.'));
+    section.fail(key, v.problem);
+  } catch (const PluginInstanceError& e) {
+    // A table or instance that fails validation is the plugin's fault, not the options': at the
     // key that chose the plugin (or at the options when the file came from --plugin-file).
     const char* key = plugin_file ? "options" : "plugin";
-    throw PluginConfigError(file, section.mark_of(key), section.key_path(key), e.what());
-  } catch (const Error& e) {
-    section.fail("options", e.what());
+    throw PluginConfigError(section.document().file, section.mark_of(key), section.key_path(key), e.what());
+  } catch (const PluginError& e) {
+    if (plugin_file) throw;  // --plugin-file itself: exit 3, the message names the file
+    throw PluginConfigError(section.document().file, section.mark_of("plugin"), section.key_path("plugin"), e.what());
   }
-  const Model& model = *out.model;
-
-  // 3. Parameters: names with "did you mean", the plugin's bounds, and omega > 0 always.
-  out.parameters = model.default_parameters();
-  std::vector<std::string> parameter_names;
-  for (const auto& p : model.parameters()) parameter_names.push_back(p.name);
-  YAML::Mark frequency_mark = section.mark_of("parameters");
-  for (const auto& entry : section.map_entries("parameters")) {
-    const std::string path = section.key_path("parameters") + "." + entry.key;
-    auto it = std::find(parameter_names.begin(), parameter_names.end(), entry.key);
-    if (it == parameter_names.end()) {
-      section.fail_at(entry.key_mark, path,
-                      "model '" + model.name() + "' has no parameter '" + entry.key + "'" +
-                          did_you_mean(entry.key, parameter_names, " (it has: " + names_of_parameters(model) + ")"));
-    }
-    const int index = static_cast<int>(it - parameter_names.begin());
-    const double value = real_of(entry.value);
-    const ParameterInfo& info = model.parameters()[static_cast<size_t>(index)];
-    if (!info.admits(value))
-      section.fail_at(entry.value.Mark(), path,
-                      number_text(value) + " is outside the admissible range " + info.range_text() + " of '" +
-                          info.name + "' (" + info.doc + ")");
-    out.parameters[index] = value;
-    if (index == model.frequency_parameter()) frequency_mark = entry.value.Mark();
-  }
-  const double omega = out.parameters[model.frequency_parameter()];
-  if (!(omega > 0.0) || !std::isfinite(omega))
-    section.fail_at(frequency_mark, section.key_path("parameters") + "." + parameter_names[model.frequency_parameter()],
-                    "the forcing frequency must be positive and finite (the period is 2 pi / omega), got " +
-                        number_text(omega));
+  LoadedModel out;
+  static_cast<swimcont::LoadedModel&>(out) = std::move(loaded);
   return out;
 }
 

@@ -15,6 +15,8 @@
 #include "core/ode_integrator.hpp"
 #include "core/plugin_loader.hpp"
 
+#include <swimcont/swimcont.hpp>
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -42,14 +44,8 @@ std::shared_ptr<const OptionTable> root_config_table(const std::string& command,
 
 IntegratorOptions integrator_options(const ConfigSection& integrator_section);
 
-struct LoadedModel {
-  std::shared_ptr<PluginLibrary> library;
-  PluginDescription plugin;
-  std::unique_ptr<Model> model;
-  Eigen::VectorXd parameters;                              // every parameter, defaults filled in
-  std::vector<std::pair<std::string, int64_t>> options;    // every option, defaults filled in
-  bool from_plugin_file = false;                           // loaded with --plugin-file
-
+// The library's LoadedModel (include/swimcont/swimcont.hpp) with the manifest's description.
+struct LoadedModel : swimcont::LoadedModel {
   // For the manifest: plugin name, path, interface version, options and parameters by name.
   nlohmann::ordered_json describe() const;
 };
@@ -64,7 +60,6 @@ LoadedModel load_model(const ConfigSection& model_section,
 // --explain with a config: the loaded model's options, parameters, states and observables.
 std::string explain_model(const LoadedModel& loaded);
 
-// Names of the plugins found on a search path (for "did you mean" and --explain).
-std::vector<std::string> available_plugins(const PluginLoader& loader);
+
 
 }  // namespace swimcont::app

@@ -31,6 +31,8 @@
 //   5. Document the new keys in docs/user-guide.md (the docs test lists the ones missing).
 #pragma once
 
+#include "core/did_you_mean.hpp"  // did_you_mean, closest_match: one helper for every message
+
 #include "core/errors.hpp"
 
 #include <nlohmann/json.hpp>
@@ -228,14 +230,6 @@ ConfigSection validate_config(std::shared_ptr<const ConfigDocument> document, st
 
 // The YAML document as plain JSON (scalars typed as YAML reads them), for the manifest.
 nlohmann::ordered_json yaml_to_json(const YAML::Node& node);
-
-// The closest of the candidates within a small edit distance, or "" ("did you mean").
-std::string closest_match(std::string_view word, const std::vector<std::string>& candidates);
-// Every "did you mean" of a message: "; did you mean '<prefix><closest>'?", or `otherwise` when
-// no candidate is close (or the closest is the word itself).
-std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates, std::string otherwise = "",
-                         std::string_view prefix = "");
-size_t edit_distance(std::string_view a, std::string_view b);
 
 // --explain: the table as aligned text, or as a Markdown table (the docs' reference).
 std::string explain_text(const OptionTable& root);

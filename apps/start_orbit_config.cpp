@@ -1,11 +1,9 @@
 #include "apps/start_orbit_config.hpp"
 
 #include "apps/run_output.hpp"
-#include "continuation/continuation.hpp"  // asymmetry
 #include "apps/interrupt.hpp"
 #include "core/errors.hpp"
 #include "core/simulation.hpp"
-#include "core/starting_orbit.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -162,69 +160,44 @@ void check_time_grid_at(const ConfigSection& section, std::string_view periods_k
 
 StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection& mesh_section, const Model& model,
                                  const Eigen::VectorXd& parameters, const IntegratorOptions& integrator) {
-  const int n = model.state_dimension();
-  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(n);
+  OrbitSettings settings;
   if (start.given("initial_state")) {
     const auto v = start.real_list("initial_state");
-    if (static_cast<int>(v.size()) != n)
-      start.fail("initial_state", "has " + std::to_string(v.size()) + " entries, but model '" + model.name() +
-                                      "' has " + std::to_string(n) + " states");
-    z0 = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+    settings.initial_state = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
   }
   const std::string symmetric = start.string("symmetric");
-  if (symmetric == "true" && !model.symmetry_sign())
-    start.fail("symmetric", "model '" + model.name() + "' declares no symmetry");
-  const int ntst = static_cast<int>(mesh_section.integer("ntst"));
-  const int ncol = static_cast<int>(mesh_section.integer("ncol"));
-  const int transient = static_cast<int>(start.integer("transient_periods"));
-  // The transient's output times are the period ends, then the orbit's nodes on one period.
-  check_time_grid_at(start, "transient_periods", model, parameters, std::max(transient, 1),
-                     static_cast<double>(ntst) * (ncol + 1));
-  IntegratorOptions transient_options = integrator;
-  transient_options.interrupt = interrupt_flag();
-  NewtonOptions newton;
-  newton.max_iterations = 40;
-
-  auto attempt = [&](OrbitSymmetry symmetry) -> std::optional<StartOrbit> {
-    StartOrbit s;
-    s.parameters = parameters;
-    s.system = std::make_shared<CollocationSystem>(
-        model, CollocationMesh(ntst, ncol, symmetry == OrbitSymmetry::half_period ? 0.5 : 1.0), symmetry);
-    try {
-      s.u = orbit_from_initial_state(*s.system, parameters, z0, transient, transient_options);
-    } catch (const StepBudgetExceeded& e) {
-      start.section("integrator")
-          .fail_run("max_steps", std::string(e.what()) + " (one period of the transient, or of the sampled orbit): raise "
-                             "start.integrator.max_steps, or loosen start.integrator.relative_tolerance / "
-                             "absolute_tolerance if the model is stiff");
-    }
-    const NewtonReport report = solve_collocation(*s.system, parameters, s.u, newton);
-    spdlog::debug("start: Newton on the {} formulation: {} in {} iterations (residual {})", symmetry_name(symmetry),
-                  report.converged ? "converged" : "failed", report.iterations, short_number(report.residual_norm));
-    if (!report.converged) return std::nullopt;
-    return s;
-  };
-
-  std::optional<StartOrbit> s;
-  if (symmetric == "true") {
-    s = attempt(OrbitSymmetry::half_period);
-  } else {
-    s = attempt(OrbitSymmetry::none);
-    // auto: a symmetric orbit is followed on half a period (docs/theory.md section 5).
-    if (s && symmetric == "auto" && model.symmetry_sign() && asymmetry(*s->system, s->u) < 1e-6) {
-      auto half = std::make_shared<CollocationSystem>(model, CollocationMesh(ntst, ncol, 0.5), OrbitSymmetry::half_period);
-      Eigen::VectorXd u = s->system->transfer(s->u, *half);
-      if (solve_collocation(*half, parameters, u, newton).converged) {
-        s->system = half;
-        s->u = u;
-      }
-    }
+  settings.symmetry = symmetric == "true"    ? OrbitSymmetryChoice::symmetric
+                      : symmetric == "false" ? OrbitSymmetryChoice::full
+                                             : OrbitSymmetryChoice::automatic;
+  settings.ntst = static_cast<int>(mesh_section.integer("ntst"));
+  settings.ncol = static_cast<int>(mesh_section.integer("ncol"));
+  settings.transient_periods = static_cast<int>(start.integer("transient_periods"));
+  settings.integrator = integrator;
+  settings.interrupt = interrupt_flag();
+  // The time grid is refused at the frequency's entry or at transient_periods (its own keys).
+  check_time_grid_at(start, "transient_periods", model, parameters, std::max(settings.transient_periods, 1),
+                     static_cast<double>(settings.ntst) * (settings.ncol + 1));
+  OrbitSolution solution;
+  try {
+    solution = solve_orbit(model, parameters, settings);
+  } catch (const SettingsError& e) {
+    const SettingsViolation& v = e.violations().front();
+    if (v.field == "ntst" || v.field == "ncol") mesh_section.fail(v.field, v.problem);
+    start.fail(v.field == "symmetry" ? "symmetric" : v.field, v.problem);
   }
-  if (!s)
-    start.fail_run(start.given("initial_state") ? "initial_state" : "transient_periods",
-               "Newton on the collocation equations did not converge from the simulated start (try more "
-               "transient_periods, another initial_state, or a finer mesh)");
-  return *s;
+  switch (solution.status) {
+    case OrbitStatus::converged: return solution.orbit;
+    case OrbitStatus::interrupted: throw IntegrationInterrupted(solution.message);
+    case OrbitStatus::step_budget_exceeded:
+      start.section("integrator")
+          .fail_run("max_steps", solution.message + " (one period of the transient, or of the sampled orbit): raise "
+                                 "start.integrator.max_steps, or loosen start.integrator.relative_tolerance / "
+                                 "absolute_tolerance if the model is stiff");
+    case OrbitStatus::not_converged: break;
+  }
+  start.fail_run(start.given("initial_state") ? "initial_state" : "transient_periods",
+                 "Newton on the collocation equations did not converge from the simulated start (try more "
+                 "transient_periods, another initial_state, or a finer mesh)");
 }
 
 std::shared_ptr<const OptionTable> start_section_table() {

@@ -14,6 +14,8 @@
 #include "core/collocation.hpp"
 #include "core/model.hpp"
 
+#include <swimcont/swimcont.hpp>
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -25,11 +27,8 @@
 
 namespace swimcont::app {
 
-struct StartOrbit {
-  std::shared_ptr<CollocationSystem> system;
-  Eigen::VectorXd u;
-  Eigen::VectorXd parameters;  // every parameter
-};
+// A start orbit: the library's Orbit (include/swimcont/swimcont.hpp).
+using StartOrbit = swimcont::Orbit;
 
 // "symmetric" (half period) or "full": the formulation's name in every output file.
 const char* symmetry_name(OrbitSymmetry s);

@@ -559,8 +559,7 @@ ContinuationRun::ContinuationRun(const Model& model, Eigen::VectorXd parameters,
                                  StepCallback callback)
     : model_(model), parameters_(std::move(parameters)), settings_(std::move(settings)),
       callback_(std::move(callback)) {
-  if (const auto violations = settings_.validate(); !violations.empty())
-    throw Error("invalid continuation settings: " + violations.front().field + " " + violations.front().problem);
+  if (auto violations = settings_.validate(); !violations.empty()) throw SettingsError(std::move(violations));
   free_index_ = model_.parameter_index(settings_.parameter);
   if (settings_.log_scale && !(parameters_[free_index_] > 0.0))
     throw Error("continuation in log scale needs a positive '" + settings_.parameter + "'");

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "continuation/branch.hpp"
+#include "core/errors.hpp"
 #include "core/sparse_linear_solver.hpp"
 
 #include <atomic>
@@ -21,13 +22,6 @@
 #include <vector>
 
 namespace swimcont {
-
-// A violated invariant of a settings struct: the field and the problem, for a front end to
-// report at its own name of the field (a YAML key, a keyword argument).
-struct SettingsViolation {
-  std::string field;
-  std::string problem;
-};
 
 // The settings of a run and their defaults: the single source the front ends read (the YAML
 // option table of `swimcont continue` takes its defaults from ContinuationSettings{}).

@@ -1,0 +1,110 @@
+// solve_orbit: a periodic orbit from a simulated transient refined by Newton on the
+// collocation equations (docs/theory.md sections 3-5), and the measures of an orbit.
+#include <swimcont/swimcont.hpp>
+
+#include "core/floquet.hpp"
+#include "core/orbit_observables.hpp"
+#include "core/starting_orbit.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <optional>
+
+namespace swimcont {
+
+const char* to_string(OrbitStatus status) {
+  switch (status) {
+    case OrbitStatus::converged: return "converged";
+    case OrbitStatus::not_converged: return "not_converged";
+    case OrbitStatus::step_budget_exceeded: return "step_budget_exceeded";
+    case OrbitStatus::interrupted: return "interrupted";
+  }
+  return "unknown";
+}
+
+std::vector<SettingsViolation> OrbitSettings::validate() const {
+  std::vector<SettingsViolation> out;
+  if (ntst < 1) out.push_back({"ntst", "must be at least 1"});
+  if (ncol < 2 || ncol > 7) out.push_back({"ncol", "must be between 2 and 7 (Gauss points per interval)"});
+  if (transient_periods < 0) out.push_back({"transient_periods", "must be at least 0"});
+  if (newton_max_iterations < 1) out.push_back({"newton_max_iterations", "must be at least 1"});
+  if (!initial_state.allFinite()) out.push_back({"initial_state", "must be finite"});
+  return out;
+}
+
+OrbitSolution solve_orbit(const Model& model, const Eigen::VectorXd& parameters, const OrbitSettings& settings) {
+  std::vector<SettingsViolation> violations = settings.validate();
+  const int n = model.state_dimension();
+  if (settings.initial_state.size() != 0 && settings.initial_state.size() != n)
+    violations.push_back({"initial_state", "has " + std::to_string(settings.initial_state.size()) +
+                                               " entries, but model '" + model.name() + "' has " + std::to_string(n) +
+                                               " states"});
+  if (settings.symmetry == OrbitSymmetryChoice::symmetric && !model.symmetry_sign())
+    violations.push_back({"symmetry", "model '" + model.name() + "' declares no symmetry"});
+  if (violations.empty()) {
+    // The transient's output times are the period ends, then the orbit's nodes on one period.
+    const TimeGridCheck grid = check_time_grid(model.period(parameters), std::max(settings.transient_periods, 1),
+                                               static_cast<double>(settings.ntst) * (settings.ncol + 1));
+    if (!grid.ok()) violations.push_back({"transient_periods", grid.reason});
+  }
+  if (!violations.empty()) throw SettingsError(std::move(violations));
+
+  const Eigen::VectorXd z0 = settings.initial_state.size() ? settings.initial_state : Eigen::VectorXd::Zero(n);
+  IntegratorOptions transient = settings.integrator;
+  transient.interrupt = settings.interrupt;
+  NewtonOptions newton;
+  newton.max_iterations = settings.newton_max_iterations;
+
+  OrbitSolution out;
+  auto attempt = [&](OrbitSymmetry symmetry) -> bool {
+    const bool half = symmetry == OrbitSymmetry::half_period;
+    auto system = std::make_shared<CollocationSystem>(model, CollocationMesh(settings.ntst, settings.ncol, half ? 0.5 : 1.0),
+                                                      symmetry);
+    Eigen::VectorXd u;
+    try {
+      u = orbit_from_initial_state(*system, parameters, z0, settings.transient_periods, transient);
+    } catch (const StepBudgetExceeded& e) {
+      out.status = OrbitStatus::step_budget_exceeded;
+      out.message = e.what();
+      return false;
+    } catch (const IntegrationInterrupted& e) {
+      out.status = OrbitStatus::interrupted;
+      out.message = e.what();
+      return false;
+    }
+    const NewtonReport report = solve_collocation(*system, parameters, u, newton);
+    spdlog::debug("start: Newton on the {} formulation: {} in {} iterations (residual {:.3g})",
+                  half ? "symmetric" : "full", report.converged ? "converged" : "failed", report.iterations,
+                  report.residual_norm);
+    if (!report.converged) {
+      out.status = OrbitStatus::not_converged;
+      out.message = "Newton on the collocation equations did not converge from the simulated start";
+      return false;
+    }
+    out.status = OrbitStatus::converged;
+    out.message.clear();
+    out.orbit = Orbit{system, std::move(u), parameters};
+    return true;
+  };
+
+  if (settings.symmetry == OrbitSymmetryChoice::symmetric) {
+    attempt(OrbitSymmetry::half_period);
+  } else if (attempt(OrbitSymmetry::none) && settings.symmetry == OrbitSymmetryChoice::automatic &&
+             model.symmetry_sign() && asymmetry(*out.orbit.system, out.orbit.u) < 1e-6) {
+    // automatic: a symmetric orbit is followed on half a period (docs/theory.md section 5).
+    auto half = std::make_shared<CollocationSystem>(model, CollocationMesh(settings.ntst, settings.ncol, 0.5),
+                                                    OrbitSymmetry::half_period);
+    Eigen::VectorXd u = out.orbit.system->transfer(out.orbit.u, *half);
+    if (solve_collocation(*half, parameters, u, newton).converged) out.orbit = Orbit{half, std::move(u), parameters};
+  }
+  return out;
+}
+
+OrbitMeasures measures_of(const Orbit& orbit) { return measure_orbit(*orbit.system, orbit.u, orbit.parameters); }
+
+FloquetMultipliers multipliers_of(const Orbit& orbit) {
+  return floquet_multipliers_of_map(orbit.system->period_map_jacobian(orbit.u, orbit.parameters),
+                                    orbit.system->symmetry() == OrbitSymmetry::half_period);
+}
+
+}  // namespace swimcont

@@ -1,0 +1,165 @@
+// The library API (include/swimcont/swimcont.hpp) alone, no command line and no files: a whole
+// case-4 diagram gives the special points of the example examples/case4_continue.yaml (its
+// expected file holds the values and tolerances, read here), and bad settings raise
+// SettingsError naming every violated field.
+#include <swimcont/swimcont.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace swimcont {
+namespace {
+
+ModelSpec case4_spec() {
+  ModelSpec spec;
+  spec.plugin = "nlink";
+  spec.options = {{"links", 3}};
+  spec.parameters = {{"omega", 2}, {"A_1", 0.5}, {"A_2", 0}, {"k_1", 0.01}, {"k_2", 1}};
+  spec.search_path = {SWIMCONT_BUILD_PLUGIN_DIR};
+  return spec;
+}
+
+// The expected file's check at `key` (value with tolerances, or equals).
+nlohmann::json expected_check(const std::string& key) {
+  std::ifstream in(std::string(SWIMCONT_SOURCE_DIR) + "/examples/case4_continue.expected.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  return j.at("expect").at("summary.json").at(key);
+}
+
+void expect_close(double actual, const nlohmann::json& check, const std::string& what) {
+  const double value = check.at("value").get<double>();
+  const double tol = check.value("abs_tol", 0.0) + check.value("rel_tol", 0.0) * std::abs(value);
+  EXPECT_NEAR(actual, value, tol) << what;
+}
+
+TEST(LibraryApi, Case4DiagramHasTheExamplesSpecialPoints) {
+  const LoadedModel m = load_model(case4_spec());
+  OrbitSettings start;
+  start.symmetry = OrbitSymmetryChoice::symmetric;
+  start.transient_periods = 5;
+  start.ntst = 50;
+  start.ncol = 4;
+  const OrbitSolution orbit = solve_orbit(*m.model, m.parameters, start);
+  ASSERT_TRUE(orbit.converged()) << to_string(orbit.status) << ": " << orbit.message;
+
+  DiagramSettings s;
+  s.continuation = continuation_defaults(*m.model);
+  s.continuation.parameter = "omega";
+  s.continuation.lower = 0.085;
+  s.continuation.upper = 10;
+  s.continuation.log_scale = true;
+  s.continuation.user_points = {2};
+  const Diagram d = continue_diagram(*m.model, orbit.orbit, s);
+
+  // The symmetric branch (up and down) and the two mirror-image asymmetric ones.
+  ASSERT_EQ(d.branches.size(), 4u);
+  EXPECT_TRUE(d.complete());
+  for (const Branch& b : d.branches) EXPECT_TRUE(is_regular_end(b.stop)) << b.id << ": " << b.stop_message;
+  EXPECT_TRUE(d.special_points(SpecialPointType::fold).empty());
+
+  std::vector<const SpecialPoint*> pitchforks = d.special_points(SpecialPointType::pitchfork);
+  std::erase_if(pitchforks, [](const SpecialPoint* p) { return p->meets_symmetric_branch; });
+  ASSERT_EQ(pitchforks.size(), 2u);
+  std::sort(pitchforks.begin(), pitchforks.end(),
+            [](const SpecialPoint* a, const SpecialPoint* b) { return a->point.p[0] < b->point.p[0]; });
+  const int omega = m.model->parameter_index("omega");
+  for (int i = 0; i < 2; ++i) {
+    const std::string key = "pitchfork[" + std::to_string(i) + "]";
+    expect_close(pitchforks[i]->point.p[omega], expected_check(key + ".omega"), key);
+    EXPECT_EQ(pitchforks[i]->criticality, expected_check(key + ".criticality").at("equals").get<std::string>());
+  }
+
+  // At omega = 2 the asymmetric branches pass through the example's two initial states.
+  std::vector<Eigen::VectorXd> asymmetric_at_2;
+  for (const SpecialPoint* u : d.special_points(SpecialPointType::user)) {
+    EXPECT_DOUBLE_EQ(u->point.p[omega], 2.0);
+    if (u->point.system->symmetry() == OrbitSymmetry::none) asymmetric_at_2.push_back(u->point.system->evaluate(u->point.u, 0.0));
+  }
+  ASSERT_EQ(asymmetric_at_2.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    const nlohmann::json check = expected_check("user[" + std::to_string(i) + "].initial_state");
+    const std::vector<double> value = check.at("value").get<std::vector<double>>();
+    const double tol = check.at("abs_tol").get<double>();
+    bool found = false;
+    for (const Eigen::VectorXd& z : asymmetric_at_2)
+      found = found || (std::abs(z[0] - value[0]) <= tol && std::abs(z[1] - value[1]) <= tol);
+    EXPECT_TRUE(found) << "no asymmetric orbit at omega = 2 through (" << value[0] << ", " << value[1] << ")";
+  }
+  // Every labelled point can be found by its label.
+  for (const SpecialPoint* p : d.special_points()) EXPECT_NE(d.labelled(p->label), nullptr) << p->label;
+}
+
+TEST(LibraryApi, ModelSpecMistakesAreSettingsErrorsNamingEachField) {
+  ModelSpec spec = case4_spec();
+  spec.parameters = {{"omgea", 1.0}, {"k_1", -1.0}};
+  try {
+    load_model(spec);
+    FAIL() << "accepted an unknown parameter";
+  } catch (const SettingsError& e) {
+    ASSERT_EQ(e.violations().size(), 2u);
+    EXPECT_EQ(e.violations()[0].field, "parameters.omgea");
+    EXPECT_EQ(e.violations()[0].kind, SettingsViolation::Kind::unknown_name);
+    EXPECT_NE(e.violations()[0].problem.find("did you mean 'omega'"), std::string::npos) << e.violations()[0].problem;
+    EXPECT_EQ(e.violations()[1].field, "parameters.k_1");
+    EXPECT_EQ(e.violations()[1].kind, SettingsViolation::Kind::invalid_value);
+  }
+  spec = case4_spec();
+  spec.options = {{"lniks", 3}};
+  EXPECT_THROW(load_model(spec), SettingsError);
+  spec = case4_spec();
+  spec.plugin = "nlnik";
+  try {
+    load_model(spec);
+    FAIL() << "found a plugin that does not exist";
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'nlink'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LibraryApi, InvalidDiagramSettingsListEveryViolation) {
+  const LoadedModel m = load_model(case4_spec());
+  DiagramSettings s;
+  s.continuation.ds_min = 1.0;  // above ds: "ds" is outside [ds_min, ds_max]
+  s.continuation.lower = 3;
+  s.continuation.upper = 1;     // empty range
+  s.trace_up = s.trace_down = false;
+  const auto violations = s.validate();
+  std::vector<std::string> fields;
+  for (const auto& v : violations) fields.push_back(v.field);
+  EXPECT_NE(std::find(fields.begin(), fields.end(), "continuation.ds"), fields.end());
+  EXPECT_NE(std::find(fields.begin(), fields.end(), "continuation.lower"), fields.end());
+  EXPECT_NE(std::find(fields.begin(), fields.end(), "trace_up"), fields.end());
+  Orbit nothing;
+  EXPECT_THROW(continue_diagram(*m.model, nothing, s), SettingsError);
+
+  OrbitSettings o;
+  o.ntst = 0;
+  o.initial_state = Eigen::VectorXd::Zero(5);  // the model has 2 states
+  try {
+    solve_orbit(*m.model, m.parameters, o);
+    FAIL() << "accepted ntst = 0";
+  } catch (const SettingsError& e) {
+    ASSERT_EQ(e.violations().size(), 2u);
+    EXPECT_EQ(e.violations()[0].field, "ntst");
+    EXPECT_EQ(e.violations()[1].field, "initial_state");
+  }
+}
+
+TEST(LibraryApi, SolveOrbitReportsNewtonFailureAsAStatus) {
+  const LoadedModel m = load_model(case4_spec());
+  OrbitSettings o;
+  o.transient_periods = 0;
+  o.ntst = 2;  // far too coarse for Newton from a zero state...
+  o.ncol = 2;
+  o.newton_max_iterations = 1;  // ...in one iteration
+  o.initial_state = Eigen::Vector2d(3.0, -3.0);
+  const OrbitSolution s = solve_orbit(*m.model, m.parameters, o);
+  EXPECT_EQ(s.status, OrbitStatus::not_converged);
+  EXPECT_FALSE(s.converged());
+  EXPECT_FALSE(s.message.empty());
+}
+
+}  // namespace
+}  // namespace swimcont
