@@ -50,6 +50,8 @@ def parse_arguments(argv):
     args = parser.parse_args(argv)
     if args.runs < 1:
         parser.error("--runs must be at least 1")
+    args.swimcont = os.path.abspath(args.swimcont)
+    args.config = os.path.abspath(args.config)
     return args
 
 
@@ -168,8 +170,8 @@ def auto_solutions(path):
     solutions, at = [], 0
     while at + 16 <= len(words):
         header = [int(w) for w in words[at:at + 16]]
-        kind, nfpr, ntpl, nar, ntst, ncol, npar = (header[2], header[4], header[6], header[7], header[9],
-                                                   header[10], header[11])
+        kind, nfpr, ntpl, nar, ncol, npar = (header[2], header[4], header[6], header[7],
+                                              header[10], header[11])
         at += 16
         table = [float(w) for w in words[at:at + ntpl * nar]]
         at += ntpl * nar
@@ -208,22 +210,8 @@ def auto_initial_state(solution):
     return state
 
 
-def main(argv):
-    args = parse_arguments(argv)
-    auto_dir = os.environ.get("AUTO_DIR")
-    if not auto_dir:
-        print("AUTO_DIR is not set: no AUTO-07p build to compare with, nothing done. Build AUTO-07p "
-              "(github.com/auto-07p/auto-07p: ./configure && make) and set AUTO_DIR to its folder.")
-        return 0
-    if not os.path.isdir(os.path.join(auto_dir, "lib")) or not os.path.exists(os.path.join(auto_dir, "cmds", "cmds.make")):
-        print("AUTO_DIR=%s holds no AUTO-07p build (no lib/ or cmds/cmds.make): nothing done." % auto_dir)
-        return 0
-    if not os.access(args.swimcont, os.X_OK):
-        sys.exit("compare.py: no swimcont executable at %s (build it: cmake --build build --target swimcont "
-                 "swimcont_model_nlink, or pass --swimcont)" % args.swimcont)
-
-    work = args.keep or tempfile.mkdtemp(prefix="swimcont-auto07p-")
-    os.makedirs(work, exist_ok=True)
+def compare(args, auto_dir, work):
+    """Build, check, time and compare in `work`."""
     build_auto(auto_dir, work, args.ntst, args.jac)
     check_equations(work)
     auto_env = dict(os.environ, AUTO_DIR=auto_dir, OMP_NUM_THREADS=str(args.auto_threads))
@@ -284,16 +272,37 @@ def main(argv):
                                    max(abs(best[1][0] - z[0]), abs(best[1][1] - z[1]))))
 
     print("\nsteps")
-    print("  swimcont: %s; total %d, Newton iterations %d" % (
+    print("  swimcont: %s; total %d, Newton iterations %d (of the points kept)" % (
         ", ".join("branch %d: %d" % (b, steps[b]) for b in sorted(steps)), sum(steps.values()),
         sum(iterations.values())))
     print("  AUTO-07p: %s; total %d, Newton iterations %d (location trials included)" % (
         ", ".join("%s: %d" % (run, auto[run][1]) for run in AUTO_RUNS), sum(auto[run][1] for run in AUTO_RUNS),
         sum(auto[run][2] for run in AUTO_RUNS)))
+
+
+def main(argv):
+    args = parse_arguments(argv)
+    auto_dir = os.environ.get("AUTO_DIR")
+    if not auto_dir:
+        print("AUTO_DIR is not set: no AUTO-07p build to compare with, nothing done. Build AUTO-07p "
+              "(github.com/auto-07p/auto-07p: ./configure && make) and set AUTO_DIR to its folder.")
+        return 0
+    if not os.path.isdir(os.path.join(auto_dir, "lib")) or not os.path.exists(os.path.join(auto_dir, "cmds", "cmds.make")):
+        print("AUTO_DIR=%s holds no AUTO-07p build (no lib/ or cmds/cmds.make): nothing done." % auto_dir)
+        return 0
+    if not os.access(args.swimcont, os.X_OK):
+        sys.exit("compare.py: no swimcont executable at %s (build it: cmake --build build --target swimcont "
+                 "swimcont_model_nlink, or pass --swimcont)" % args.swimcont)
+
+    work = args.keep or tempfile.mkdtemp(prefix="swimcont-auto07p-")
+    os.makedirs(work, exist_ok=True)
+    try:
+        compare(args, auto_dir, work)
+    finally:
+        if not args.keep:
+            shutil.rmtree(work, ignore_errors=True)
     if args.keep:
         print("\noutputs kept in %s (AUTO-07p: b.*, s.*, d.*; swimcont: swimcont_out/)" % work)
-    else:
-        shutil.rmtree(work)
     return 0
 
 
