@@ -99,16 +99,17 @@ def check_equations(work):
 
 def run_timed(command, cwd, env):
     """CPU (user + system, the children it waited for included) and wall seconds of one process."""
-    start = time.monotonic()
-    process = subprocess.Popen(command, cwd=cwd, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                               stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(process.pid, 0)
-    wall = time.monotonic() - start
-    process.returncode = os.waitstatus_to_exitcode(status)
-    error = process.stderr.read().decode(errors="replace")
-    process.stderr.close()
-    if process.returncode != 0:
-        sys.exit("compare.py: %s exited with %d:\n%s" % (" ".join(command), process.returncode, error))
+    with tempfile.TemporaryFile() as errors:  # a file, not a pipe: nothing blocks while it runs
+        start = time.monotonic()
+        process = subprocess.Popen(command, cwd=cwd, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                   stderr=errors)
+        _, status, usage = os.wait4(process.pid, 0)
+        wall = time.monotonic() - start
+        process.returncode = os.waitstatus_to_exitcode(status)
+        if process.returncode != 0:
+            errors.seek(0)
+            sys.exit("compare.py: %s exited with %d:\n%s" % (" ".join(command), process.returncode,
+                                                              errors.read().decode(errors="replace")))
     return usage.ru_utime + usage.ru_stime, wall
 
 
