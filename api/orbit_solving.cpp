@@ -24,7 +24,7 @@ const char* to_string(OrbitStatus status) {
 
 std::vector<SettingsViolation> OrbitSettings::validate() const {
   std::vector<SettingsViolation> out;
-  if (ntst < 1) out.push_back({"ntst", "must be at least 1"});
+  if (ntst < 2) out.push_back({"ntst", "must be at least 2"});
   if (ncol < 2 || ncol > 7) out.push_back({"ncol", "must be between 2 and 7 (Gauss points per interval)"});
   if (transient_periods < 0) out.push_back({"transient_periods", "must be at least 0"});
   if (newton_max_iterations < 1) out.push_back({"newton_max_iterations", "must be at least 1"});

@@ -17,7 +17,7 @@ endif()
 file(GLOB SWIMCONT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SWIMCONT_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(swimcont_app STATIC ${SWIMCONT_APP_SOURCES})
-target_link_libraries(swimcont_app PUBLIC swimcont_api swimcont_continuation swimcont_core yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
+target_link_libraries(swimcont_app PUBLIC swimcont_output swimcont_api swimcont_continuation swimcont_core yaml-cpp nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_definitions(swimcont_app PUBLIC SWIMCONT_VERSION="${PROJECT_VERSION}"
   SWIMCONT_SHARE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(swimcont main.cpp)

@@ -1,5 +1,7 @@
 #include "apps/continue_command.hpp"
 
+#include "output/branch_table.hpp"
+
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
 #include "apps/run_output.hpp"
@@ -49,21 +51,6 @@ std::string byte_text(double bytes) {
   char buf[48];
   std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.3g %s", bytes, units[u]);
   return buf;
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  cells.push_back(cell);
-  return cells;
 }
 
 std::string join(const std::vector<std::string>& items, const std::string& separator) {
@@ -313,24 +300,18 @@ struct BranchRecord {
   std::string formulation;   // "symmetric" (half period) or "full"
   std::string origin;        // "up" or "down" from the start, "switch+" or "switch-" at a pitchfork
   int parent = -1, parent_label = -1;
-  std::vector<std::vector<std::string>> rows;  // branches.csv cells, one vector per point
+  std::vector<BranchRow> rows;  // its points, as branches.csv has them
   StopReason stop = StopReason::none;
   std::string stop_reason;  // in words (Branch::stop_message), as the files say it
   std::vector<int> labels;
 };
 
-// Column positions in branches.csv (column 1 is the point index).
-constexpr size_t kColumnBranch = 0, kColumnLabel = 2, kColumnType = 3, kColumnParameter = 4;
-
 class RunRecord {
  public:
-  RunRecord(const Model& model, std::string parameter) : model_(model), parameter_(std::move(parameter)) {
-    columns = {"branch", "point", "label", "type", parameter_, "norm"};
-    for (const auto& n : orbit_measure_names(model)) columns.push_back(n);
-    for (const char* c : {"max_multiplier", "stable", "newton_iterations", "step", "formulation"}) columns.emplace_back(c);
-  }
+  RunRecord(const Model& model, std::string parameter)
+      : table(BranchTable::for_model(model, parameter)), model_(model), parameter_(std::move(parameter)) {}
 
-  std::vector<std::string> columns;
+  BranchTable table;  // the columns of branches.csv (its rows are the branches' rows)
   std::vector<BranchRecord> branches;
   json specials = json::array(), users = json::array();
   json curves = json::array();  // the pitchfork curves (continue.follow), as the summary gives them
@@ -352,7 +333,6 @@ class RunRecord {
       if (b.parent_label == pitchfork_label) return true;
     return false;
   }
-  double parameter_of(const std::vector<std::string>& row) const { return std::strtod(row[kColumnParameter].c_str(), nullptr); }
 
   // Adds the branch `b` of a job: as a new branch (target 0) or appended to branch `target`,
   // whose last point is b's first (drop_first). Labels become b's label + label_offset; the
@@ -362,7 +342,7 @@ class RunRecord {
     if (!rec) {
       BranchRecord fresh;
       fresh.id = static_cast<int>(branches.size()) + 1;
-      fresh.formulation = symmetry_name(b.symmetry);
+      fresh.formulation = formulation_name(b.symmetry);
       fresh.origin = origin;
       fresh.parent = b.parent;
       fresh.parent_label = b.parent_label;
@@ -371,8 +351,8 @@ class RunRecord {
       drop_first = false;
     }
     const size_t first = drop_first && !b.points.empty() ? 1 : 0;
-    if (first == 1 && !rec->rows.empty() && rec->rows.back()[kColumnType] == "end")
-      rec->rows.back()[kColumnType] = "resumed";  // no longer the end: the branch goes on from here
+    if (first == 1 && !rec->rows.empty() && rec->rows.back().type == "end")
+      rec->rows.back().type = "resumed";  // no longer the end: the branch goes on from here
     const int index_offset = static_cast<int>(rec->rows.size()) - static_cast<int>(first);
     std::filesystem::create_directories(folder.path() / "profiles");
     for (size_t i = first; i < b.points.size(); ++i) {
@@ -385,7 +365,7 @@ class RunRecord {
         folder.write(base + ".csv", profile_csv(pt, model_));
         folder.write(base + ".json", json_text(profile_json(pt, model_, rec->id), -1));
       }
-      rec->rows.push_back(row_of(pt, rec->id, static_cast<int>(rec->rows.size())));
+      rec->rows.push_back(table.row_of(pt, rec->id, static_cast<int>(rec->rows.size()), model_.parameter_index(parameter_)));
     }
     for (auto& sp : b.special_points) {
       sp.label += label_offset;
@@ -415,9 +395,9 @@ class RunRecord {
       for (const auto& row : rec.rows) {
         BranchPoint pt;
         pt.p = base;
-        pt.p[free] = parameter_of(row);
-        pt.label = std::atoi(row[kColumnLabel].c_str());
-        pt.label_type = row[kColumnType];
+        pt.p[free] = row.parameter;
+        pt.label = row.label;
+        pt.label_type = row.type;
         b.points.push_back(std::move(pt));
       }
       for (const auto& s : specials) {
@@ -439,7 +419,7 @@ class RunRecord {
 
   static int index_of_label(const BranchRecord& rec, int label) {
     for (size_t i = 0; i < rec.rows.size(); ++i)
-      if (std::atoi(rec.rows[i][kColumnLabel].c_str()) == label) return static_cast<int>(i);
+      if (rec.rows[i].label == label) return static_cast<int>(i);
     return 0;
   }
 
@@ -468,9 +448,9 @@ class RunRecord {
   }
 
   std::string branches_csv() const {
-    std::string out = csv_line(columns);
+    std::string out = csv_line(table.columns());
     for (const auto& b : branches)
-      for (const auto& row : b.rows) out += csv_line(row);
+      for (const auto& row : b.rows) out += table.csv_row(row);
     return out;
   }
 
@@ -523,24 +503,24 @@ class RunRecord {
     json ends = json::array();
     for (const auto& b : branches) {
       if (b.rows.empty()) continue;
-      const auto& row = b.rows.back();
-      auto cell = [&](const std::string& column) -> json {
-        const auto it = std::find(columns.begin(), columns.end(), column);
-        if (it == columns.end()) return nullptr;
-        return number_or_null(std::strtod(row[static_cast<size_t>(it - columns.begin())].c_str(), nullptr));
+      const BranchRow& row = b.rows.back();
+      const auto& names = table.measure_names;
+      auto cell = [&](const std::string& name) -> json {
+        if (std::find(names.begin(), names.end(), name) == names.end()) return nullptr;
+        return number_or_null(table.measure(row, name));
       };
       json e;
       e["branch"] = b.id;
-      e["label"] = std::atoi(row[kColumnLabel].c_str());
-      e[parameter_] = parameter_of(row);
-      e["stable"] = row[columns.size() - 4] == "1";
+      e["label"] = row.label;
+      e[parameter_] = row.parameter;
+      e["stable"] = row.stable;
       e["stop_reason"] = b.stop_reason;
       for (const char* name : {"d", "V_bar", "delta_theta", "kappa"})
-        if (std::find(columns.begin(), columns.end(), name) != columns.end()) e[name] = cell(name);
+        if (std::find(names.begin(), names.end(), name) != names.end()) e[name] = cell(name);
       json mean = json::array();
       for (const auto& state : model_.state_names()) mean.push_back(cell("mean_" + state));
       e["mean_phi"] = mean;
-      e["max_multiplier"] = cell("max_multiplier");
+      e["max_multiplier"] = number_or_null(row.max_multiplier);
       e["formulation"] = b.formulation;
       ends.push_back(e);
     }
@@ -600,26 +580,30 @@ class RunRecord {
     }
     if (manifest.contains("switched_at")) r.switched = manifest["switched_at"].get<std::vector<int>>();
 
-    std::ifstream csv(folder / "branches.csv");
-    if (!csv && !r.branches.empty()) refuse("branches.csv is missing");
-    std::string line;
-    if (std::getline(csv, line) && split_csv(line) != r.columns)
-      refuse("branches.csv has other columns than this configuration writes (" + line + ")");
-    while (std::getline(csv, line)) {
-      if (line.empty()) continue;
-      std::vector<std::string> row = split_csv(line);
-      if (row.size() != r.columns.size()) refuse("branches.csv has a row with " + std::to_string(row.size()) +
-                                                 " cells instead of " + std::to_string(r.columns.size()));
-      BranchRecord* b = r.find(std::atoi(row[kColumnBranch].c_str()));
-      if (!b || b->rows.size() >= points_of[b->id]) continue;
-      b->rows.push_back(std::move(row));
+    const fs::path csv = folder / "branches.csv";
+    if (!fs::exists(csv)) {
+      if (!r.branches.empty()) refuse("branches.csv is missing");
+    } else {
+      BranchTable read;
+      try {
+        read = BranchTable::read(csv);
+      } catch (const OutputFormatError& e) {
+        refuse(e.what());
+      }
+      if (read.columns() != r.table.columns())
+        refuse("branches.csv has other columns than this configuration writes (" + join(read.columns(), ",") + ")");
+      for (BranchRow& row : read.rows) {
+        BranchRecord* b = r.find(row.branch);
+        if (!b || b->rows.size() >= points_of[b->id]) continue;
+        b->rows.push_back(std::move(row));
+      }
     }
     std::set<int> labels;
     for (auto& b : r.branches) {
       if (b.rows.size() != points_of[b.id])
         refuse("branches.csv has " + std::to_string(b.rows.size()) + " rows of branch " + std::to_string(b.id) +
                ", its manifest " + std::to_string(points_of[b.id]));
-      if (!b.rows.empty() && b.rows.back()[kColumnType] == "resumed") b.rows.back()[kColumnType] = "end";
+      if (!b.rows.empty() && b.rows.back().type == "resumed") b.rows.back().type = "end";
       labels.insert(b.labels.begin(), b.labels.end());
     }
     for (const auto& [file, list] : {std::pair{"special_points.json", &r.specials}, std::pair{"user_points.json", &r.users}}) {
@@ -636,20 +620,6 @@ class RunRecord {
   }
 
  private:
-  std::vector<std::string> row_of(const BranchPoint& pt, int branch, int index) const {
-    std::vector<std::string> cells{std::to_string(branch), std::to_string(index), std::to_string(pt.label),
-                                   pt.label_type, number_text(pt.p[model_.parameter_index(parameter_)]),
-                                   number_text(orbit_norm(*pt.system, pt.u))};
-    for (size_t i = 6; i + 5 < columns.size(); ++i)
-      cells.push_back(number_text(pt.measures.has(columns[i]) ? pt.measures.get(columns[i]) : NAN));
-    cells.push_back(number_text(pt.multipliers.largest_modulus()));
-    cells.emplace_back(pt.stable ? "1" : "0");
-    cells.push_back(std::to_string(pt.newton_iterations));
-    cells.push_back(number_text(pt.step));
-    cells.emplace_back(symmetry_name(pt.system->symmetry()));
-    return cells;
-  }
-
   const Model& model_;
   std::string parameter_;
 };
@@ -856,8 +826,7 @@ class ContinueRunner {
   StartOrbit start_from_record() {
     for (const char* origin : {"up", "down"})
       if (const BranchRecord* b = record_.with_origin(origin); b && !b->rows.empty())
-        return load_labelled_orbit(folder_.path(), std::atoi(b->rows.front()[kColumnLabel].c_str()), model_,
-                                   run_.model.parameters);
+        return load_labelled_orbit(folder_.path(), b->rows.front().label, model_, run_.model.parameters);
     return start_orbit_of(run_, plan_);  // nothing traced yet (the run was killed early)
   }
 
@@ -875,7 +844,7 @@ class ContinueRunner {
   // exact discretisation), in the direction the branch was going.
   void continue_branch(int id) {
     BranchRecord& rec = *record_.find(id);
-    const int label = std::atoi(rec.rows.back()[kColumnLabel].c_str());
+    const int label = rec.rows.back().label;
     if (label <= 0) throw Error("branch " + std::to_string(id) + " has no labelled last point to resume from");
     const int remaining = plan_.settings.max_points - static_cast<int>(rec.rows.size()) + 1;
     if (remaining < 2) {
@@ -885,7 +854,7 @@ class ContinueRunner {
     }
     int direction = rec.origin == "down" ? -1 : +1;
     if (rec.rows.size() >= 2) {
-      const double last = record_.parameter_of(rec.rows.back()), before = record_.parameter_of(rec.rows[rec.rows.size() - 2]);
+      const double last = rec.rows.back().parameter, before = rec.rows[rec.rows.size() - 2].parameter;
       if (last != before) direction = last > before ? +1 : -1;
     }
     const StartOrbit from = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
@@ -1097,7 +1066,7 @@ int run_continue(const CommandLine& line) {
     spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
                  plan.settings.parameter, short_number(plan.settings.lower), short_number(plan.settings.upper),
                  plan.settings.parameter, short_number(start->parameters[plan.free]),
-                 symmetry_name(start->system->symmetry()), start->system->mesh().ntst(), start->system->mesh().ncol());
+                 formulation_name(start->system->symmetry()), start->system->mesh().ntst(), start->system->mesh().ncol());
   else
     spdlog::info("continue --resume: {} branches saved in {}", record.branches.size(), run.output.string());
 
@@ -1178,7 +1147,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     follow->add(string_option("scale", "the second parameter (linear) or its logarithm (log) as the curve's coordinate")
                     .with_default("linear")
                     .one_of({"linear", "log"}));
-    follow->add(integer_option("max_points", "points per curve").with_default("400").at_least(2));
+    follow->add(integer_option("max_points", "points per curve").with_default(PitchforkCurveSettings{}.max_points).at_least(2));
 
     auto t = std::make_shared<OptionTable>(
         "continue", "pseudo-arclength continuation of periodic orbits in one parameter, with branch switching");

@@ -238,7 +238,7 @@ int run_optimise(const CommandLine& line) {
   spdlog::info("optimise: model '{}', {} {}{} over {} variable(s) from {} = {}, {} formulation, NTST {} NCOL {}",
                model.name(), plan.problem.maximise ? "maximise" : "minimise", plan.problem.absolute ? "|" : "",
                plan.problem.objective + (plan.problem.absolute ? "|" : ""), plan.problem.variables.size(),
-               plan.problem.objective, short_number(start_objective), symmetry_name(start.system->symmetry()),
+               plan.problem.objective, short_number(start_objective), formulation_name(start.system->symmetry()),
                start.system->mesh().ntst(), start.system->mesh().ncol());
 
   const bool verbose = line.verbosity != Verbosity::quiet;
@@ -339,11 +339,11 @@ std::shared_ptr<const OptionTable> optimise_section_table() {
     t->add(map_option("at_most", OptionType::real, "upper bounds on measures at the optimum, like {mean_input_power: 0.05} "
                                        "({max_multiplier: 1}: a stable gait)"));
     t->add(real_option("tolerance", "Ipopt's tolerance on the optimality conditions, relative to the start's objective")
-               .with_default("1e-8")
+               .with_default(GaitOptimisationOptions{}.tolerance)
                .greater_than(0));
-    t->add(integer_option("max_iterations", "Ipopt iterations per mesh").with_default("200").at_least(1).at_most(100000));
+    t->add(integer_option("max_iterations", "Ipopt iterations per mesh").with_default(GaitOptimisationOptions{}.max_iterations).at_least(1).at_most(100000));
     t->add(string_option("linear_solver", "linear solver of the Newton steps (docs/benchmarks.md)")
-               .with_default("condensation")
+               .with_default(GaitOptimisationOptions{}.newton.linear_solver)
                .one_of({"condensation", "klu", "umfpack"}));
     t->add(table_option("start", start_section_table()));
     t->add(table_option("mesh", mesh_section_table(/*continuation=*/false)));

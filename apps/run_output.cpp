@@ -19,38 +19,6 @@ namespace fs = std::filesystem;
 
 namespace swimcont::app {
 
-std::string number_text(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
-  return std::string(buf, end);
-}
-
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-nlohmann::ordered_json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
-
-std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
-
-// Appending piecewise: no temporaries, and none of GCC 12's -Wrestrict false positives on
-// `"," + std::string`.
-std::string csv_line(const std::vector<std::string>& cells) {
-  std::string line;
-  for (size_t i = 0; i < cells.size(); ++i) {
-    if (i) line += ',';
-    line += cells[i];
-  }
-  line += '\n';
-  return line;
-}
-
 void check_output_folder(const fs::path& folder, bool force, const std::optional<fs::path>& config) {
   std::error_code ec;
   const fs::path resolved = fs::weakly_canonical(fs::absolute(folder, ec), ec);
@@ -70,22 +38,6 @@ void check_output_folder(const fs::path& folder, bool force, const std::optional
   if (fs::is_empty(folder, ec) || force) return;
   throw UsageError("output folder " + folder.string() +
                    " exists and is not empty: choose another with --output, or pass --force to replace its files");
-}
-
-const char* to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::running: return "running";
-    case RunStatus::completed: return "completed";
-    case RunStatus::interrupted: return "interrupted";
-    case RunStatus::failed: return "failed";
-  }
-  return "?";
-}
-
-std::optional<RunStatus> parse_run_status(std::string_view text) {
-  for (RunStatus s : {RunStatus::running, RunStatus::completed, RunStatus::interrupted, RunStatus::failed})
-    if (text == to_string(s)) return s;
-  return std::nullopt;
 }
 
 void remove_stale_temporaries(const fs::path& folder) {

@@ -10,6 +10,9 @@
 //     written when the run starts and rewritten at the end, so even a crashed run leaves a record.
 #pragma once
 
+#include "output/number_format.hpp"
+#include "output/run_folder.hpp"
+
 #include "apps/atomic_file.hpp"
 #include "apps/folder_lock.hpp"
 
@@ -31,11 +34,7 @@ namespace swimcont::app {
 void check_output_folder(const std::filesystem::path& folder, bool force,
                          const std::optional<std::filesystem::path>& config = std::nullopt);
 
-// How a run stands, as its manifest says ("status"). A run whose manifest says "running" but
-// whose process is gone was killed without the chance to say so.
-enum class RunStatus { running, completed, interrupted, failed };
-const char* to_string(RunStatus status);
-std::optional<RunStatus> parse_run_status(std::string_view text);
+// RunStatus (how a run stands, as its manifest says): output/run_folder.hpp.
 
 // An output folder, locked for this run (apps/folder_lock.hpp) while the object lives.
 class OutputFolder {
@@ -75,14 +74,7 @@ std::string utc_timestamp();
 // written with U+FFFD in place of the bad bytes instead of failing the run.
 std::string json_text(const nlohmann::ordered_json& value, int indent = 2);
 
-// Numbers in files: the shortest text that reads back exactly ("nan", "inf", "-inf" too), six
-// significant digits for messages, JSON null for a value that is not finite, one CSV line.
-std::string number_text(double v);
-std::string short_number(double v);
-nlohmann::ordered_json number_or_null(double v);
-std::string csv_line(const std::vector<std::string>& cells);
-// A vector as a JSON list.
-std::vector<double> to_vector(const Eigen::VectorXd& v);
+// Numbers in files (number_text, short_number, number_or_null, csv_line, to_vector): output/number_format.hpp.
 
 // {"pid": ..., "host": ...} of this process, for the manifest.
 nlohmann::ordered_json this_process();

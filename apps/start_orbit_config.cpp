@@ -16,41 +16,6 @@ namespace swimcont::app {
 
 using json = nlohmann::ordered_json;
 
-const char* symmetry_name(OrbitSymmetry s) { return s == OrbitSymmetry::half_period ? "symmetric" : "full"; }
-
-std::string profile_csv(const BranchPoint& pt, const Model& model) {
-  const CollocationSystem& sys = *pt.system;
-  const double T = model.period(pt.p);
-  std::vector<std::string> cells{"s", "t"};
-  for (const auto& s : model.state_names()) cells.push_back(s);
-  std::string out = csv_line(cells);
-  const int samples = std::max(200, 4 * sys.mesh().ntst() * sys.mesh().ncol());
-  for (int k = 0; k <= samples; ++k) {
-    const double s = static_cast<double>(k) / samples;
-    const Eigen::VectorXd z = sys.evaluate(pt.u, s);
-    cells.assign({number_text(s), number_text(T * s)});
-    for (int i = 0; i < z.size(); ++i) cells.push_back(number_text(z[i]));
-    out += csv_line(cells);
-  }
-  return out;
-}
-
-json profile_json(const BranchPoint& pt, const Model& model, int branch) {
-  json j;
-  j["label"] = pt.label;
-  j["type"] = pt.label_type;
-  j["branch"] = branch;
-  j["model"] = model.name();
-  j["formulation"] = symmetry_name(pt.system->symmetry());
-  j["ncol"] = pt.system->mesh().ncol();
-  j["mesh"] = pt.system->mesh().points();
-  j["unknowns"] = std::vector<double>(pt.u.data(), pt.u.data() + pt.u.size());
-  json params = json::object();
-  for (int i = 0; i < model.parameter_count(); ++i) params[model.parameters()[i].name] = pt.p[i];
-  j["parameters"] = params;
-  return j;
-}
-
 void describe_orbit(json& j, const OrbitMeasures& m, const FloquetMultipliers& multipliers,
                     const CollocationSystem& system, const Eigen::VectorXd& u) {
   for (const char* name : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"})
@@ -67,48 +32,8 @@ void describe_orbit(json& j, const OrbitMeasures& m, const FloquetMultipliers& m
   for (Eigen::Index i = 0; i < multipliers.values.size(); ++i)
     mult.push_back({multipliers.values[i].real(), multipliers.values[i].imag()});
   j["multipliers"] = mult;
-  j["formulation"] = symmetry_name(system.symmetry());
+  j["formulation"] = formulation_name(system.symmetry());
   j["initial_state"] = to_vector(system.evaluate(u, 0.0));
-}
-
-CollocationMesh doubled_mesh(const CollocationMesh& half) {
-  std::vector<double> points = half.points();
-  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
-  return CollocationMesh(points, half.ncol());
-}
-
-StartOrbit load_labelled_orbit(const fs::path& folder, int64_t label, const Model& model, Eigen::VectorXd parameters,
-                               const std::set<std::string>& keep) {
-  const fs::path file = folder / "profiles" / ("label_" + std::to_string(label) + ".json");
-  std::ifstream in(file);
-  if (!in) throw Error("no labelled point " + std::to_string(label) + " in " + folder.string() + " (no " + file.string() + ")");
-  StartOrbit s;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.contains("model") && j.at("model").get<std::string>() != model.name())
-      throw Error(file.string() + " is an orbit of model '" + j.at("model").get<std::string>() + "', not of '" +
-                  model.name() + "'");
-    const std::vector<double> mesh = j.at("mesh").get<std::vector<double>>();
-    const int ncol = j.at("ncol").get<int>();
-    const bool half = j.at("formulation").get<std::string>() == "symmetric";
-    const std::vector<double> u = j.at("unknowns").get<std::vector<double>>();
-    for (auto it = j.at("parameters").begin(); it != j.at("parameters").end(); ++it) {
-      const int i = model.parameter_index(it.key());
-      if (!keep.count(it.key())) parameters[i] = it.value().get<double>();
-    }
-    s.system = std::make_shared<CollocationSystem>(model, CollocationMesh(mesh, ncol),
-                                                   half ? OrbitSymmetry::half_period : OrbitSymmetry::none);
-    if (half && !model.symmetry_sign()) throw Error(file.string() + " is a symmetric orbit, but the model has no symmetry");
-    if (static_cast<int>(u.size()) != s.system->size())
-      throw Error(file.string() + " holds " + std::to_string(u.size()) + " unknowns, its mesh needs " +
-                  std::to_string(s.system->size()));
-    s.u = Eigen::Map<const Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
-    if (!s.u.allFinite()) throw Error(file.string() + " holds unknowns that are not finite");
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(file.string() + " is not a labelled point of `swimcont continue`: " + e.what());
-  }
-  s.parameters = parameters;
-  return s;
 }
 
 StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& model_section, const Model& model,
@@ -207,7 +132,7 @@ std::shared_ptr<const OptionTable> start_section_table() {
     start->add(real_list_option("initial_state", "z(0) of the simulated transient, one number per state")
                    .default_described("zeros"));
     start->add(integer_option("transient_periods", "periods simulated before the orbit is sampled for Newton")
-                   .with_default("50")
+                   .with_default(OrbitSettings{}.transient_periods)
                    .at_least(0)
                    .at_most(1e6));
     start->add(string_option("symmetric",
@@ -227,8 +152,8 @@ std::shared_ptr<const OptionTable> start_section_table() {
 
 std::shared_ptr<const OptionTable> mesh_section_table(bool continuation) {
   auto mesh = std::make_shared<OptionTable>("mesh", "the collocation mesh");
-  mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").with_default("50").at_least(2));
-  mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default("4").at_least(2).at_most(7));
+  mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").with_default(OrbitSettings{}.ntst).at_least(2));
+  mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default(OrbitSettings{}.ncol).at_least(2).at_most(7));
   if (continuation)
     mesh->add(integer_option("adapt_every", "steps between mesh checks: NTST grows or the mesh is redistributed "
                                             "(error equidistribution) when the error estimate asks; 0: never")

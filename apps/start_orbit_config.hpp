@@ -13,6 +13,8 @@
 #include "continuation/branch.hpp"
 #include "core/collocation.hpp"
 #include "core/model.hpp"
+#include "output/branch_table.hpp"  // formulation_name
+#include "output/orbit_files.hpp"
 
 #include <swimcont/swimcont.hpp>
 
@@ -30,14 +32,6 @@ namespace swimcont::app {
 // A start orbit: the library's Orbit (include/swimcont/swimcont.hpp).
 using StartOrbit = swimcont::Orbit;
 
-// "symmetric" (half period) or "full": the formulation's name in every output file.
-const char* symmetry_name(OrbitSymmetry s);
-
-// The orbit at a labelled point: a table of z(s), t for people and plots...
-std::string profile_csv(const BranchPoint& point, const Model& model);
-// ...and its exact discretisation, to start a later run from it (or to resume this one).
-nlohmann::ordered_json profile_json(const BranchPoint& point, const Model& model, int branch);
-
 // The orbit's measures (d, V_bar, theta_bar, delta_theta, kappa, mean_phi, amplitude_phi, period,
 // phase_difference, every measure by name), its multipliers (max_multiplier, multipliers as
 // [re, im]), formulation and initial_state, added to `out`: the keys special_points.json,
@@ -45,13 +39,11 @@ nlohmann::ordered_json profile_json(const BranchPoint& point, const Model& model
 void describe_orbit(nlohmann::ordered_json& out, const OrbitMeasures& measures, const FloquetMultipliers& multipliers,
                     const CollocationSystem& system, const Eigen::VectorXd& u);
 
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
-CollocationMesh doubled_mesh(const CollocationMesh& half);
-
-// A labelled point of an output folder (profiles/label_<k>.json). Its parameters replace those
-// of `parameters` except the ones named in `keep`. Throws Error saying why not.
-StartOrbit load_labelled_orbit(const std::filesystem::path& folder, int64_t label, const Model& model,
-                               Eigen::VectorXd parameters, const std::set<std::string>& keep = {});
+// The labelled orbits' files (profile_csv, profile_json, read_labelled_orbit): output/orbit_files.hpp.
+inline StartOrbit load_labelled_orbit(const std::filesystem::path& folder, int64_t label, const Model& model,
+                                      Eigen::VectorXd parameters, const std::set<std::string>& keep = {}) {
+  return read_labelled_orbit(folder, label, model, std::move(parameters), keep);
+}
 
 // Start from start.run, start.label. The parameters given in model.parameters of this file win
 // over the label's, except those named in from_label (continue's free parameter, optimise's

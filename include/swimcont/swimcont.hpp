@@ -95,7 +95,7 @@ enum class OrbitSymmetryChoice {
 
 struct OrbitSettings {
   Eigen::VectorXd initial_state;  // z(0) of the transient; empty: zero
-  int transient_periods = 20;     // simulated periods before the orbit is sampled
+  int transient_periods = 50;     // simulated periods before the orbit is sampled
   OrbitSymmetryChoice symmetry = OrbitSymmetryChoice::automatic;
   int ntst = 50;  // mesh intervals (per period, or per half period when symmetric)
   int ncol = 4;   // collocation points per interval
