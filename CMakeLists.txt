@@ -65,6 +65,33 @@ add_subdirectory(api)
 add_subdirectory(models)
 add_subdirectory(apps)
 add_dependencies(swimcont_installable swimcont)
+
+# The Python module (python/, docs/python.md), for Debian's interpreter: /usr/bin/python3 has the
+# Debian packages (numpy, pybind11, pytest) that another python3 on PATH may lack. On by default
+# when pybind11 and Python's development files are found; off under the sanitizers (an
+# instrumented extension needs the sanitizer runtime preloaded into the interpreter).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the Python module")
+endif()
+set(SWIMCONT_PYTHON_FOUND OFF)
+if(NOT SWIMCONT_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(SWIMCONT_PYTHON_FOUND ON)
+    endif()
+  endif()
+endif()
+option(SWIMCONT_BUILD_PYTHON "Build the Python module (needs pybind11 and Python 3 development files)" ${SWIMCONT_PYTHON_FOUND})
+if(SWIMCONT_BUILD_PYTHON)
+  if(NOT SWIMCONT_PYTHON_FOUND)
+    message(FATAL_ERROR "SWIMCONT_BUILD_PYTHON needs pybind11 (pybind11-dev) and Python 3 development files (python3-dev)")
+  endif()
+  # Where `cmake --install` puts the package: Debian's layout, <prefix>/lib/python3/dist-packages.
+  set(SWIMCONT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "Install folder of the Python package")
+endif()
 # The folder of the build-tree swimcont binary: the one location that trusts SWIMCONT_BUILD_PLUGIN_DIR
 # (for the loader's source only, so the rest of core does not depend on it).
 set_property(SOURCE core/plugin_loader.cpp DIRECTORY core APPEND PROPERTY COMPILE_DEFINITIONS
@@ -77,6 +104,9 @@ if(SWIMCONT_BUILD_TESTS)
 endif()
 if(SWIMCONT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SWIMCONT_BUILD_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): it registers the Python tests
 endif()
 
 # Installation: binary, plugins, SDK headers and the CMake package.

@@ -13,10 +13,17 @@
 #   nlohmann-json3-dev                 JSON output
 #   libboost-dev                       Boost.Odeint time integration
 #   python3 python3-matplotlib         example checks and figures
+#   python3-dev pybind11-dev python3-pybind11 python3-numpy
+#                                      the Python module (python/, docs/python.md)
+#   python3-pytest python3-nbclient python3-nbformat python3-ipykernel
+#                                      its tests and the notebook run headless
+#   python3-pandas python3-tqdm        to_dataframe() and progress bars (optional for the module)
 #   clang libclang-rt-dev              libFuzzer and its sanitizer runtimes (scripts/test.sh, stage fuzz)
 set -eu
 packages="build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev coinor-libipopt-dev libyaml-cpp-dev
 libspdlog-dev libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev python3 python3-matplotlib
+python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-nbclient python3-nbformat
+python3-ipykernel python3-pandas python3-tqdm
 clang libclang-rt-dev"
 
 missing=""

@@ -77,6 +77,15 @@ std::vector<std::string> available_plugins(const PluginLoader& loader);
 Eigen::VectorXd parameters_with(const Model& model, Eigen::VectorXd parameters,
                                 const std::vector<std::pair<std::string, double>>& values);
 
+// --- Simulation ----------------------------------------------------------------------------------
+
+// Every violated invariant of a simulation (core/simulation.hpp) from initial_state: periods,
+// samples, tolerances and the integrator's bounds, the state's size, a time grid double precision
+// resolves (check_time_grid); fields as SimulationOptions names them ("max_periods",
+// "integrator.relative_tolerance", "initial_state"). Empty when simulate() may be called.
+std::vector<SettingsViolation> validate_simulation(const Model& model, const Eigen::VectorXd& parameters,
+                                                   const Eigen::VectorXd& initial_state, const SimulationOptions& options);
+
 // --- One periodic orbit ------------------------------------------------------------------------
 
 // A periodic orbit as the collocation discretises it: the mesh and formulation (full period, or

@@ -1,0 +1,47 @@
+# The Python module (docs/python.md): the compiled extension _swimcont on the library API
+# (swimcont_api) and the pure-Python package python/swimcont/, assembled in <build>/python/swimcont
+# so that PYTHONPATH=<build>/python imports the build tree's module; `cmake --install` puts the
+# package into SWIMCONT_PYTHON_INSTALL_DIR.
+set(SWIMCONT_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/swimcont)
+
+# NO_EXTRAS: no link-time optimisation (it would double the build's link time for a layer that
+# only converts); the symbols stay hidden as pybind11 advises.
+pybind11_add_module(_swimcont MODULE NO_EXTRAS swimcont_module.cpp)
+set_target_properties(_swimcont PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(_swimcont PRIVATE swimcont_api)
+set_target_properties(_swimcont PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SWIMCONT_PYTHON_PACKAGE_DIR})
+# The module finds the build tree's plugins only when it is the build tree's module
+# (swimcont_module.cpp, default_search_path).
+target_compile_definitions(_swimcont PRIVATE
+  SWIMCONT_PYTHON_BUILD_DIR="${SWIMCONT_PYTHON_PACKAGE_DIR}"
+  SWIMCONT_BUILD_PLUGIN_DIR="${SWIMCONT_BUILD_PLUGIN_DIR}"
+  SWIMCONT_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${SWIMCONT_PLUGIN_INSTALL_DIR}")
+
+# The pure-Python files, copied beside the extension at every build (copy_if_different), and
+# the figure code of `swimcont plot` (scripts/swimcont_plot.py), which swimcont.plot reuses.
+file(GLOB SWIMCONT_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/swimcont/*.py)
+set(SWIMCONT_PYTHON_COPIES)
+foreach(source ${SWIMCONT_PYTHON_SOURCES} ${PROJECT_SOURCE_DIR}/scripts/swimcont_plot.py)
+  get_filename_component(name ${source} NAME)
+  add_custom_command(OUTPUT ${SWIMCONT_PYTHON_PACKAGE_DIR}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source} ${SWIMCONT_PYTHON_PACKAGE_DIR}/${name}
+    DEPENDS ${source} VERBATIM)
+  list(APPEND SWIMCONT_PYTHON_COPIES ${SWIMCONT_PYTHON_PACKAGE_DIR}/${name})
+endforeach()
+add_custom_target(swimcont_python_package ALL DEPENDS ${SWIMCONT_PYTHON_COPIES})
+add_dependencies(_swimcont swimcont_python_package)
+add_custom_target(swimcont_python DEPENDS _swimcont swimcont_python_package)
+add_dependencies(swimcont_installable swimcont_python)
+
+install(TARGETS _swimcont LIBRARY DESTINATION ${SWIMCONT_PYTHON_INSTALL_DIR}/swimcont)
+install(FILES ${SWIMCONT_PYTHON_SOURCES} ${PROJECT_SOURCE_DIR}/scripts/swimcont_plot.py
+        DESTINATION ${SWIMCONT_PYTHON_INSTALL_DIR}/swimcont)
+
+# The tests (pytest, Debian's python3-pytest) need the binary and the plugins they compare with.
+if(SWIMCONT_BUILD_TESTS)
+  add_test(NAME python_tests
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};SWIMCONT_BINARY=$<TARGET_FILE:swimcont>;SWIMCONT_SOURCE_DIR=${PROJECT_SOURCE_DIR};SWIMCONT_TEST_PLUGIN_DIR=${CMAKE_BINARY_DIR}/test_plugins;SWIMCONT_BUILD_PLUGIN_DIR=${SWIMCONT_BUILD_PLUGIN_DIR}"
+    TIMEOUT 300 LABELS python)
+endif()
