@@ -381,6 +381,11 @@ PYBIND11_MODULE(_swimcont, m) {
             "zero_observables", "extremum_observables", "user_points", "adapt_mesh_every", "mesh_tolerance",
             "max_ntst",    "linear_solver",   "switch_step"};
       });
+  m.def("gait_problem_defaults", [] {
+    const GaitOptimisationProblem p;
+    return py::dict(py::arg("objective") = p.objective, py::arg("maximise") = p.maximise,
+                    py::arg("absolute") = p.absolute);
+  });
   m.def("continuation_defaults", [](const LoadedModel& model) { return continuation_defaults(*model.model); });
   py::class_<PitchforkCurveSettings>(m, "PitchforkCurveSettings")
       .def(py::init<>()) FIELD(PitchforkCurveSettings, first) FIELD(PitchforkCurveSettings, second)

@@ -400,20 +400,38 @@ def follow_pitchfork(point, second=None, *, direction=+1, **keywords):
 
 # --- Optimisation ------------------------------------------------------------------------------------
 
-def optimise(start, *, variables, objective="V_bar", maximise=True, absolute=False, constraints=None,
-             progress=False, callback=None, **keywords):
+def optimise(start, *, variables, objective=None, maximise=None, absolute=None, constraints=None, goal=None,
+             at_least=None, at_most=None, progress=False, callback=None, **keywords):
     """The gait that maximises (or minimises) a measure of the orbit over some parameters (Ipopt):
     optimise(start, objective="V_bar", absolute=True, variables={"omega": (0.2, 40), "psi": (0, 3.14)}).
 
-    constraints={"measure": (lower, upper)}; keywords: the fields of GaitOptimisationOptions
+    constraints={"measure": (lower, upper)} (or at_least={...}, at_most={...} as in the YAML file),
+    goal="maximise"|"minimise" (or maximise=True|False); keywords: the fields of GaitOptimisationOptions
     (tolerance, max_iterations, mesh_tolerance, max_ntst, kkt_tolerance, max_restarts,
     newton={...}). Returns a GaitOptimum; Ctrl-C stops after the current iteration."""
     orbit = _orbit_handle("optimise", start)
+    defaults = _swimcont.gait_problem_defaults()
+    objective = defaults["objective"] if objective is None else objective
+    absolute = defaults["absolute"] if absolute is None else absolute
+    if goal is not None:
+        if goal not in ("maximise", "minimise"):
+            hint = _swimcont.did_you_mean(str(goal), ["maximise", "minimise"])
+            raise SettingsError(f"goal: is {goal!r}; it must be 'maximise' or 'minimise'{hint}",
+                                [Violation("goal", "must be 'maximise' or 'minimise'", "invalid_value")])
+        if maximise is not None and maximise != (goal == "maximise"):
+            raise TypeError("optimise(): goal and maximise disagree; give one of them")
+        maximise = goal == "maximise"
+    maximise = defaults["maximise"] if maximise is None else maximise
+    # The YAML file's at_least / at_most tables: one (lower, upper) per measure.
+    constraints = {k: tuple(v) for k, v in dict(constraints or {}).items()}
+    for table, side in ((at_least, 0), (at_most, 1)):
+        for name, bound in dict(table or {}).items():
+            lo, hi = constraints.get(name, (-np.inf, np.inf))
+            constraints[name] = (float(bound), hi) if side == 0 else (lo, float(bound))
     options = _swimcont.GaitOptimisationOptions()
     apply("optimise", options, keywords, nested={"newton": _swimcont.NewtonOptions})
     var = [(name, *_pair("optimise", f"variables['{name}']", bounds)) for name, bounds in dict(variables).items()]
-    con = [(name, *_pair("optimise", f"constraints['{name}']", bounds))
-           for name, bounds in dict(constraints or {}).items()]
+    con = [(name, *_pair("optimise", f"constraints['{name}']", bounds)) for name, bounds in constraints.items()]
     report = _progress_callback(callback, progress, "optimise", None)
     try:
         out = _swimcont.optimise(orbit._handle, objective, bool(maximise), bool(absolute), var, con, options, report)
@@ -434,6 +452,22 @@ def optimise(start, *, variables, objective="V_bar", maximise=True, absolute=Fal
                        orbits_solved=out["orbits_solved"], history=Table(history),
                        orbit=Orbit(out["orbit"], orbit.model) if out["orbit"] is not None else None,
                        ipopt_status=out["ipopt_status"])
+
+
+def keywords(function):
+    """The keyword arguments `function` (a name: "simulate", "solve_orbit", "continuation",
+    "follow_pitchfork", "optimise") takes besides parameter values, sorted (docs/python.md)."""
+    structs = {"simulate": (_swimcont.SimulationOptions, set(_SIMULATION_ALIASES) | {"initial_state", "trajectory",
+                                                                                      "progress", "callback",
+                                                                                      "parameters"}),
+               "solve_orbit": (_swimcont.OrbitSettings, {"parameters"}),
+               "continuation": (_swimcont.ContinuationSettings, _CONTINUATION_EXTRAS | {"progress", "callback"}),
+               "follow_pitchfork": (_swimcont.PitchforkCurveSettings, _FOLLOW_EXTRAS | {"direction"}),
+               "optimise": (_swimcont.GaitOptimisationOptions, {"variables", "objective", "maximise", "absolute",
+                                                                "constraints", "goal", "at_least", "at_most",
+                                                                "progress", "callback"})}
+    struct, extras = structs[function]
+    return sorted(set(struct._fields) | extras)
 
 
 from .read import read  # noqa: E402  (the readers use the result classes above)
