@@ -20,4 +20,8 @@ echo "== out/case1/summary.json (paper case 1: the last simulated period)"
 cat out/case1/summary.json
 echo
 echo "The trajectory and the per-period table are in $root/out/case1 (trajectory.csv, periods.csv)."
+# The Python module (docs/python.md), built by swimcont_installable when pybind11 was found.
+if [ -d "$build/python/swimcont" ]; then
+  echo "Python: PYTHONPATH=$build/python /usr/bin/python3 -c 'import swimcont' (README.md, From Python)."
+fi
 echo "To install: cmake --install $build --prefix \$HOME/swimcont (README.md, Building and installing)."
