@@ -5,6 +5,7 @@ is raised."""
 import os
 import signal
 import threading
+import time
 
 import pytest
 
@@ -34,16 +35,20 @@ def test_keyboard_interrupt_returns_the_partial_diagram(start):
     def on_step(report):
         steps.append(report)
         if len(steps) == 5:
-            # Ctrl-C as the terminal sends it, from another thread while the library computes.
-            threading.Thread(target=os.kill, args=(os.getpid(), signal.SIGINT)).start()
+            # Ctrl-C as the terminal sends it, from another thread; joined, so that the signal is
+            # pending when this step's callback returns.
+            sender = threading.Thread(target=os.kill, args=(os.getpid(), signal.SIGINT))
+            sender.start()
+            sender.join()
 
     d = swimcont.continuation(start, parameter="omega", range=(0.085, 10), scale="log", callback=on_step)
     assert d.interrupted
     assert not d.complete
     assert any(b.stop is swimcont.StopReason.interrupted for b in d.branches)
-    # Stopped within a few steps of the signal, with the points computed so far.
-    assert 5 <= len(steps) <= 8
-    assert len(d.branches[0]) >= 5
+    # Stopped after the step of the signal, with the points computed so far.
+    assert len(steps) == 5
+    assert len(d.branches) == 1 and len(d.branches[0]) in (5, 6)
+    assert d.branches[0].stop is swimcont.StopReason.interrupted
     # The interpreter goes on normally afterwards.
     again = swimcont.continuation(start, parameter="omega", range=(1.95, 2.05), direction="up")
     assert again.complete and not again.interrupted
@@ -60,3 +65,42 @@ def test_an_exception_in_the_callback_stops_the_run_and_is_raised(start):
 def test_progress_bar_runs_without_tqdm_or_with_it(start, capsys):
     d = swimcont.continuation(start, parameter="omega", range=(1.95, 2.05), direction="up", progress=True)
     assert d.complete
+
+
+def test_the_gil_is_released_while_the_library_computes(start):
+    # solve_orbit (no callback takes the GIL back) runs in a second thread while this one wakes
+    # every millisecond and looks whether it has returned. With the GIL held through the call,
+    # this thread could not run between its start and its end: it would see it running at most
+    # once or twice (before the call took the GIL); released, about once per millisecond.
+    model = start.orbit.model
+    state = {"entered": False, "left": False}
+
+    def solve():
+        state["entered"] = True
+        swimcont.solve_orbit(model, transient_periods=200)
+        state["left"] = True
+
+    worker = threading.Thread(target=solve)
+    worker.start()
+    while not state["entered"]:
+        time.sleep(0.0005)
+    seen_running = 0
+    while not state["left"]:
+        seen_running += 1
+        time.sleep(0.001)
+    worker.join()
+    assert seen_running > 10
+
+
+def test_keyboard_interrupt_stops_a_simulation_after_its_period():
+    model = swimcont.load_model("nlink", links=3, omega=1, A_1=0.5, k_1=1)
+
+    def on_period(report):
+        if report["period"] == 3:
+            sender = threading.Thread(target=os.kill, args=(os.getpid(), signal.SIGINT))
+            sender.start()
+            sender.join()
+
+    sim = swimcont.simulate(model, periods=100, until_converged=False, callback=on_period)
+    assert sim.interrupted and sim.stop is swimcont.SimulationStop.interrupted
+    assert list(sim.periods.period_index) == [1, 2, 3]
