@@ -505,6 +505,8 @@ PYBIND11_MODULE(_swimcont, m) {
            })
       // The orbit at normalised times s in [0, 1] of the full period, one row per time.
       .def("evaluate", [](const OrbitHandle& o, const Eigen::VectorXd& s) {
+        for (Eigen::Index i = 0; i < s.size(); ++i)
+          if (!(s[i] >= 0.0 && s[i] <= 1.0)) throw SettingsError("s", "normalised times must lie in [0, 1]");
         Eigen::MatrixXd z(s.size(), o.model->model->state_dimension());
         for (Eigen::Index i = 0; i < s.size(); ++i) z.row(i) = o.orbit.system->evaluate(o.orbit.u, s[i]).transpose();
         return z;

@@ -227,6 +227,14 @@ def continuation(start, *, progress=False, callback=None, **keywords):
     switch = keywords.get("switch", keywords.get("switch_at_pitchforks", True))
     apply("continuation", settings, given)
     follow = _follow_settings("continuation", keywords.get("follow"), settings)
+    # Parameter names checked here, with "did you mean" (the library refuses them with a plain Error).
+    names = [p.name for p in model.parameters]
+    for keyword, name in (("parameter", settings.parameter), ("follow['parameter']", follow and follow.second)):
+        if name and name not in names:
+            raise UnknownNameError(f"{keyword}: model '{model.name}' has no parameter '{name}'"
+                                   f"{_swimcont.did_you_mean(name, names)}",
+                                   [Violation(keyword, f"model '{model.name}' has no parameter '{name}'",
+                                              "unknown_name")])
     lower, upper, log_scale = settings.lower, settings.upper, settings.log_scale
     bar = _progress_callback(callback, progress, "continuation",
                              lambda r: _progress_fraction(r, lower, upper, log_scale))

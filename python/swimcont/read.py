@@ -11,7 +11,8 @@ import pathlib
 
 import numpy as np
 
-from .results import (Branch, Diagram, GaitOptimum, OptimisationTermination, SimulationStop, Simulation,
+from .results import (Branch, Diagram, GaitOptimum, OptimisationTermination, PitchforkCurve, SimulationStop,
+                      Simulation,
                       SpecialPoint, SpecialPointTable, SpecialPointType, StopReason, Table)
 
 
@@ -107,7 +108,7 @@ def _read_diagram(folder, manifest):
                                parent_label=b["parent_label"] if b["parent_label"] is not None else -1,
                                formulation=b["formulation"], parameter_name=parameter, stop=StopReason(b["stop"]),
                                stop_message=b["stop_reason"], special_points=specials, measure_names=measure_names))
-    curves = []
+    curves = _read_curves(folder, manifest)
     complete = all(b.stop.is_regular_end for b in branches)
     return Diagram(parameter=parameter, branches=branches, curves=curves, complete=complete,
                    interrupted=bool(manifest.get("interrupted")))
@@ -138,3 +139,28 @@ def _read_optimum(folder, manifest):
                        multipliers=np.array([complex(*m) for m in s.get("multipliers", [])]), stable=s["stable"],
                        mesh_error=s.get("mesh_error", np.nan), iterations=s.get("iterations", 0),
                        orbits_solved=s.get("orbits_solved", 0), history=history)
+
+
+def _read_curves(folder, manifest):
+    """pitchfork_curves.csv (and each curve's stop reason and turning points from summary.json):
+    the parameters of a read curve are its two (first, second), so are its turning points."""
+    path = folder / "pitchfork_curves.csv"
+    if not path.is_file():
+        return []
+    columns = _csv_columns(path)
+    first, second = list(columns)[4:6]
+    summary = _json(folder / "summary.json").get("pitchfork_curves", []) if (folder / "summary.json").is_file() else []
+    about = {c["curve"]: c for c in summary}
+    curves = []
+    for number in sorted(set(columns["curve"].tolist())):
+        rows = columns["curve"] == number
+        info = about.get(number, {})
+        turning = np.array([[t[first], t[second]] for t in info.get("turning_points", [])]).reshape(-1, 2)
+        curves.append(PitchforkCurve(first_name=first, second_name=second, first=columns[first][rows],
+                                     second=columns[second][rows],
+                                     parameters=np.column_stack([columns[first][rows], columns[second][rows]]),
+                                     test=columns["test"][rows], turning_points=turning,
+                                     stop_reason=info.get("stop_reason", ""),
+                                     from_label=int(columns["from_label"][rows][0]),
+                                     direction=int(columns["direction"][rows][0])))
+    return curves

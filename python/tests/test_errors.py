@@ -41,6 +41,12 @@ def test_unknown_settings_keyword_is_a_type_error_with_did_you_mean(model):
     with pytest.raises(TypeError, match="did you mean 'max_points'"):
         swimcont.continuation(swimcont.solve_orbit(model, transient_periods=2, ntst=10), parameter="omega",
                               range=(1, 3), max_point=3)
+    with pytest.raises(TypeError, match="no parameter 'omgea'; did you mean 'omega'"):
+        swimcont.continuation(swimcont.solve_orbit(model, transient_periods=2, ntst=10), parameter="omgea",
+                              range=(1, 3))
+    with pytest.raises(TypeError, match="did you mean 'follow\\['range'\\]'"):
+        swimcont.continuation(swimcont.solve_orbit(model, transient_periods=2, ntst=10), parameter="omega",
+                              range=(1, 3), follow={"parameter": "k_1", "rnage": (0, 1)})
     with pytest.raises(TypeError, match="integrator.relative_tolerance"):
         swimcont.simulate(model, periods=1, integrator={"relative_tolerence": 1e-8})
 
@@ -67,6 +73,14 @@ def test_invalid_value_is_a_value_error_naming_the_field(model):
         swimcont.load_model("nlink", links=3, k_1=-1)
     with pytest.raises(ValueError, match="links"):
         swimcont.load_model("nlink", links=1000)
+
+
+def test_orbit_times_outside_the_period_are_refused(model):
+    orbit = swimcont.solve_orbit(model, transient_periods=2, ntst=10).orbit
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        orbit.sample([0.5, 1.5])
+    t, z = orbit.sample(11)
+    assert z.shape == (11, 2) and t[-1] == pytest.approx(orbit.period)
 
 
 def test_unknown_plugin_is_a_plugin_error_with_did_you_mean():

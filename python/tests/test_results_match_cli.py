@@ -107,3 +107,26 @@ def test_case7_optimisation_equals_the_command_line(run_cli):
     assert best.objective == summary["objective"]["value"]
     assert best.measures == summary["measures"]
     assert best.stable == summary["stable"]
+
+
+def test_fig9_pitchfork_curves_equal_the_command_line(run_cli):
+    # examples/fig9_continue.yaml: the symmetric branch's pitchforks followed in k_1.
+    folder = run_cli("continue", "fig9_continue.yaml")
+    model = swimcont.load_model("nlink", links=3, omega=2, A_1=0.5, A_2=0, k_1=0.01, k_2=1)
+    start = swimcont.solve_orbit(model, symmetry="symmetric", transient_periods=5, ntst=50, ncol=4)
+    d = swimcont.continuation(start, parameter="omega", range=(0.2, 100), scale="log", switch=False, zeros=[],
+                              extrema=[], follow={"parameter": "k_1", "range": (0.0005, 0.03)})
+    table = np.genfromtxt(folder / "pitchfork_curves.csv", delimiter=",", names=True)
+    summary = read_json(folder / "summary.json")["pitchfork_curves"]
+    assert len(d.curves) == len(summary) == 2
+    for number, (curve, info) in enumerate(zip(d.curves, summary), start=1):
+        rows = table[table["curve"] == number]
+        assert (curve.from_label, curve.direction, curve.stop_reason) == \
+            (info["from_label"], info["direction"], info["stop_reason"])
+        assert np.array_equal(rows["omega"], curve.first) and np.array_equal(rows["k_1"], curve.second)
+        assert np.array_equal(rows["test"], curve.test)
+    # read() gives the same curves from the folder.
+    read = swimcont.read(folder)
+    for live, back in zip(d.curves, read.curves):
+        assert np.array_equal(live.first, back.first) and np.array_equal(live.second, back.second)
+        assert (live.from_label, live.direction, live.stop_reason) == (back.from_label, back.direction, back.stop_reason)
