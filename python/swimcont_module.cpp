@@ -23,6 +23,7 @@
 #include <dlfcn.h>
 
 #include <atomic>
+#include <mutex>
 #include <filesystem>
 #include <optional>
 
@@ -115,6 +116,34 @@ struct Interruption {
     }
   }
 };
+
+// --- One computation at a time per model ---------------------------------------------------------
+
+// A loaded model with the lock of its plugin instance: with the GIL released, two Python threads
+// could otherwise evaluate one instance at once (an instance may keep scratch space; Model keeps
+// its own). Every LoadedModel this module makes is a ModelInstance.
+struct ModelInstance : LoadedModel {
+  explicit ModelInstance(LoadedModel&& m) : LoadedModel(std::move(m)) {}
+  std::mutex busy;
+};
+
+// While the library computes: the GIL released, then the model's lock taken (in this order, so
+// that a thread waiting for the lock holds no GIL the computing thread's callbacks need).
+struct Computing {
+  py::gil_scoped_release release;
+  std::lock_guard<std::mutex> lock;
+  explicit Computing(const LoadedModel& m) : lock(static_cast<ModelInstance&>(const_cast<LoadedModel&>(m)).busy) {}
+};
+
+// A parameter vector or state of the model's size (the library indexes them unchecked).
+const Eigen::VectorXd& sized(const Eigen::VectorXd& v, Eigen::Index n, const char* what) {
+  if (v.size() != n)
+    throw SettingsError(what, "has " + std::to_string(v.size()) + " entries, the model has " + std::to_string(n));
+  return v;
+}
+const Eigen::VectorXd& parameter_vector(const LoadedModel& m, const Eigen::VectorXd& p) {
+  return sized(p, m.model->parameter_count(), "parameters");
+}
 
 // --- Conversions -------------------------------------------------------------------------------
 
@@ -456,14 +485,18 @@ PYBIND11_MODULE(_swimcont, m) {
       .def_property_readonly("is_swimmer", [](const LoadedModel& l) { return has_planar_body_velocity(*l.model); })
       .def_property_readonly("frequency_parameter",
                              [](const LoadedModel& l) { return l.model->parameters()[l.model->frequency_parameter()].name; })
-      .def("period", [](const LoadedModel& l, const Eigen::VectorXd& p) { return l.model->period(p); })
+      .def("period", [](const LoadedModel& l, const Eigen::VectorXd& p) { return l.model->period(parameter_vector(l, p)); })
       .def("parameters_with",
            [](const LoadedModel& l, const std::vector<std::pair<std::string, double>>& values) {
              return parameters_with(*l.model, l.parameters, values);
            })
-      .def("parameter_dict", [](const LoadedModel& l, const Eigen::VectorXd& p) { return parameters_dict(*l.model, p); })
+      .def("parameter_dict",
+           [](const LoadedModel& l, const Eigen::VectorXd& p) { return parameters_dict(*l.model, parameter_vector(l, p)); })
       .def("rhs", [](const LoadedModel& l, double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) {
-        return l.model->rhs(t, z, p);
+        sized(z, l.model->state_dimension(), "z");
+        parameter_vector(l, p);
+        Computing computing(l);
+        return Eigen::VectorXd(l.model->rhs(t, z, p));
       });
 
   m.def(
@@ -477,7 +510,7 @@ PYBIND11_MODULE(_swimcont, m) {
         spec.parameters = parameters;
         spec.search_path = search_path.empty() ? default_search_path() : std::move(search_path);
         py::gil_scoped_release release;
-        return std::make_shared<LoadedModel>(load_model(spec));
+        return std::shared_ptr<LoadedModel>(std::make_shared<ModelInstance>(load_model(spec)));
       },
       py::arg("plugin"), py::arg("plugin_file"), py::arg("options"), py::arg("parameters"), py::arg("search_path"));
 
@@ -493,14 +526,14 @@ PYBIND11_MODULE(_swimcont, m) {
            [](const OrbitHandle& o) {
              OrbitMeasures measures;
              {
-               py::gil_scoped_release release;
+               Computing computing(*o.model);
                measures = measures_of(o.orbit);
              }
              return measures_dict(measures);
            })
       .def("multipliers",
            [](const OrbitHandle& o) {
-             py::gil_scoped_release release;
+             Computing computing(*o.model);
              return Eigen::VectorXcd(multipliers_of(o.orbit).values);
            })
       // The orbit at normalised times s in [0, 1] of the full period, one row per time.
@@ -514,11 +547,12 @@ PYBIND11_MODULE(_swimcont, m) {
 
   m.def("solve_orbit", [](const std::shared_ptr<LoadedModel>& model, const Eigen::VectorXd& parameters,
                           OrbitSettings settings) {
+    parameter_vector(*model, parameters);
     Interruption interruption;
     settings.interrupt = &interruption.flag;
     OrbitSolution s;
     {
-      py::gil_scoped_release release;
+      Computing computing(*model);
       s = solve_orbit(*model->model, parameters, settings);
     }
     py::object orbit = s.converged() ? py::cast(OrbitHandle{model, s.orbit}) : py::none();
@@ -531,6 +565,7 @@ PYBIND11_MODULE(_swimcont, m) {
                        const Eigen::VectorXd& initial_state, const SimulationOptions& options, bool trajectory,
                        const py::object& callback) {
     const Model& mdl = *model->model;
+    parameter_vector(*model, parameters);
     if (auto violations = validate_simulation(mdl, parameters, initial_state, options); !violations.empty())
       throw SettingsError(std::move(violations));
     Interruption interruption;
@@ -557,7 +592,7 @@ PYBIND11_MODULE(_swimcont, m) {
     };
     SimulationResult result;
     {
-      py::gil_scoped_release release;
+      Computing computing(*model);
       result = simulate(mdl, parameters, initial_state, opts, observer);
     }
     interruption.rethrow();
@@ -654,7 +689,7 @@ PYBIND11_MODULE(_swimcont, m) {
     };
     Diagram d;
     {
-      py::gil_scoped_release release;
+      Computing computing(*model);
       d = continue_diagram(*model->model, start.orbit, s, observer);
     }
     interruption.rethrow();
@@ -685,7 +720,7 @@ PYBIND11_MODULE(_swimcont, m) {
     settings.interrupt = &interruption.flag;
     PitchforkCurve c;
     {
-      py::gil_scoped_release release;
+      Computing computing(*pitchfork.model);
       c = follow_pitchfork(*pitchfork.model->model, pitchfork.point, settings, direction);
     }
     py::dict cd = curve_dict(*pitchfork.model->model, c, settings.first, settings.second);
@@ -720,7 +755,7 @@ PYBIND11_MODULE(_swimcont, m) {
     };
     GaitOptimum g;
     {
-      py::gil_scoped_release release;
+      Computing computing(*start.model);
       g = optimise(start.orbit, problem, options, on_iterate);
     }
     interruption.rethrow();

@@ -104,3 +104,25 @@ def test_keyboard_interrupt_stops_a_simulation_after_its_period():
     sim = swimcont.simulate(model, periods=100, until_converged=False, callback=on_period)
     assert sim.interrupted and sim.stop is swimcont.SimulationStop.interrupted
     assert list(sim.periods.period_index) == [1, 2, 3]
+
+
+def test_two_threads_on_one_model_give_the_sequential_results(start):
+    # The GIL is released while the library computes, so the module serialises the runs of one
+    # model instance (two threads on it must not share its evaluations).
+    def run():
+        return swimcont.continuation(start, parameter="omega", range=(1.5, 2.5), direction="both")
+
+    alone = run()
+    results = [None, None]
+
+    def worker(k):
+        results[k] = run()
+
+    threads = [threading.Thread(target=worker, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for r in results:
+        assert [b.parameter.tolist() for b in r.branches] == [b.parameter.tolist() for b in alone.branches]
+        assert [b["V_bar"].tolist() for b in r.branches] == [b["V_bar"].tolist() for b in alone.branches]
