@@ -121,17 +121,18 @@ struct Interruption {
 
 // A loaded model with the lock of its plugin instance: with the GIL released, two Python threads
 // could otherwise evaluate one instance at once (an instance may keep scratch space; Model keeps
-// its own). Every LoadedModel this module makes is a ModelInstance.
+// its own). Every LoadedModel this module makes is a ModelInstance. Recursive: a callback may
+// use its own model between two steps of the run that called it (never within an evaluation).
 struct ModelInstance : LoadedModel {
   explicit ModelInstance(LoadedModel&& m) : LoadedModel(std::move(m)) {}
-  std::mutex busy;
+  std::recursive_mutex busy;
 };
 
 // While the library computes: the GIL released, then the model's lock taken (in this order, so
 // that a thread waiting for the lock holds no GIL the computing thread's callbacks need).
 struct Computing {
   py::gil_scoped_release release;
-  std::lock_guard<std::mutex> lock;
+  std::lock_guard<std::recursive_mutex> lock;
   explicit Computing(const LoadedModel& m) : lock(static_cast<ModelInstance&>(const_cast<LoadedModel&>(m)).busy) {}
 };
 

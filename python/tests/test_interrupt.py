@@ -126,3 +126,15 @@ def test_two_threads_on_one_model_give_the_sequential_results(start):
     for r in results:
         assert [b.parameter.tolist() for b in r.branches] == [b.parameter.tolist() for b in alone.branches]
         assert [b["V_bar"].tolist() for b in r.branches] == [b["V_bar"].tolist() for b in alone.branches]
+
+
+def test_a_callback_may_use_the_model_of_its_run(start):
+    model = start.orbit.model
+    seen = []
+
+    def on_step(report):
+        if len(seen) < 2:
+            seen.append(swimcont.solve_orbit(model, transient_periods=1, ntst=10, omega=report["parameter"]).status)
+
+    swimcont.continuation(start, parameter="omega", range=(1.9, 2.1), direction="up", callback=on_step)
+    assert seen == [swimcont.OrbitStatus.converged] * 2
