@@ -118,14 +118,21 @@ def test_a_continuation_into_a_failing_region_ends_its_branch_with_the_message()
     assert not d.complete
 
 
-def test_to_dataframe_or_a_clear_import_error(model):
+def test_to_dataframe_or_a_clear_import_error(model, diagram4, monkeypatch):
     sim = swimcont.simulate(model, periods=2, until_converged=False)
-    try:
-        import pandas  # noqa: F401
-    except ImportError:
-        with pytest.raises(ImportError, match="python3-pandas"):
-            sim.periods.to_dataframe()
-        return
+    pytest.importorskip("pandas")
     df = sim.periods.to_dataframe()
     assert list(df["period_index"]) == [1, 2]
     assert np.array_equal(df["V_bar"].to_numpy(), sim.periods.V_bar)
+    branch = diagram4.branches[0]
+    df = branch.to_dataframe()
+    assert len(df) == len(branch) and np.array_equal(df["omega"].to_numpy(), branch.parameter)
+    points = diagram4.special_points.to_dataframe()
+    assert list(points["label"]) == [p.label for p in diagram4.special_points]
+    assert set(points["type"]) == {p.type.value for p in diagram4.special_points}
+    assert np.array_equal(points["V_bar"].to_numpy(), [p.measures["V_bar"] for p in diagram4.special_points])
+    assert len(diagram4.branch_table().to_dataframe()) == sum(len(b) for b in diagram4.branches)
+    # Without pandas: an ImportError that says what to install.
+    monkeypatch.setitem(__import__("sys").modules, "pandas", None)
+    with pytest.raises(ImportError, match="python3-pandas"):
+        sim.periods.to_dataframe()
