@@ -4,6 +4,7 @@
 #include "apps/command.hpp"
 #include "apps/plot_command.hpp"
 #include "apps/reproduce_command.hpp"
+#include "core/thread_pool.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +17,7 @@ namespace {
 struct ParsedOptions {
   std::string config, output, plugin_file, format = "text";
   bool force = false, explain = false, verbose = false, quiet = false;
+  int threads = 0;
   std::vector<std::pair<std::string, bool>> flags;
 };
 
@@ -52,6 +54,9 @@ int swimcont_main(int argc, const char* const* argv) {
                     "load the model from this shared library instead of by name (a plugin is code: "
                     "only this flag loads one from an explicit path)")
         ->check(non_empty);
+    sub->add_option("--threads", p.threads,
+                    "threads for the per-interval work of continuation (0: all cores; results are the same)")
+        ->check(CLI::NonNegativeNumber);
     p.flags.reserve(c.flags.size());
     for (const auto& f : c.flags) {
       p.flags.emplace_back(f.name, false);
@@ -87,6 +92,7 @@ int swimcont_main(int argc, const char* const* argv) {
   for (size_t i = 0; i < commands.size(); ++i) {
     if (!subcommands[i]->parsed()) continue;
     const ParsedOptions& p = parsed[i];
+    set_default_thread_count(p.threads);
     CommandLine line;
     line.command = commands[i].name;
     if (!p.config.empty()) line.config = p.config;

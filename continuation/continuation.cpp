@@ -2,6 +2,7 @@
 
 #include "core/condensation_solver.hpp"
 #include "core/errors.hpp"
+#include "core/thread_pool.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -205,13 +206,22 @@ struct ContinuationRun::Impl {
   double linearised_lambda = 0.0;
   // Pitchforks located on the symmetric branches traced so far: where asymmetric branches end.
   std::vector<SpecialPoint> symmetric_pitchforks;
+  // The threads of the per-interval work, one model instance each (null: one thread). Every
+  // system the run works on is given it (use); they keep only a weak reference.
+  std::shared_ptr<const IntervalExecutor> executor;
+  // Newton workspaces (no allocation inside the corrector's loop once sized).
+  Eigen::VectorXd parameters_work, rhs_work, delta_work;
 
   Impl(const Model& m, const ContinuationSettings& s, int index, Eigen::VectorXd p)
-      : model(m), settings(s), k(index), base(std::move(p)) {}
+      : model(m), settings(s), k(index), base(std::move(p)) {
+    const int threads = resolve_thread_count(settings.threads);
+    if (threads > 1) executor = std::make_shared<IntervalExecutor>(model, threads);
+  }
 
   void use(std::shared_ptr<const CollocationSystem> s) {
     if (s == system) return;
     system = std::move(s);
+    system->set_executor(executor);
     N = system->size();
     jacobian = Eigen::SparseMatrix<double>();
     solver = make_collocation_linear_solver(settings.linear_solver, *system);
@@ -242,7 +252,9 @@ struct ContinuationRun::Impl {
 
   bool factorize(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& border) {
     linearised = false;
-    system->linearise(u, params(lambda), k, &border, jacobian, residual);
+    parameters_work = base;  // same size after the first call: no allocation
+    parameters_work[k] = lambda;
+    system->linearise(u, parameters_work, k, &border, jacobian, residual);
     try {
       if (!analyzed) {
         solver->analyze(jacobian);
@@ -279,7 +291,9 @@ struct ContinuationRun::Impl {
     Eigen::VectorXd uu = u;
     double ll = lambda;
     double previous = std::numeric_limits<double>::infinity();
-    Eigen::VectorXd rhs(N + 1);
+    Eigen::VectorXd& rhs = rhs_work;
+    Eigen::VectorXd& delta = delta_work;
+    rhs.resize(N + 1);
     for (int it = 1; it <= max_iterations; ++it) {
       try {
         if (!factorize(uu, ll, border)) return -1;
@@ -289,7 +303,7 @@ struct ContinuationRun::Impl {
       }
       rhs.head(N) = -residual;
       rhs[N] = c - border.head(N).dot(uu) - border[N] * ll;
-      const Eigen::VectorXd delta = solver->solve(rhs);
+      solver->solve_into(rhs, delta);
       if (!delta.allFinite()) {
         last_failure = "the Newton update is not finite";
         return -1;
@@ -343,10 +357,15 @@ struct ContinuationRun::Impl {
   // Multipliers and stability of a converged orbit. The period map's Jacobian comes from
   // condensing the Jacobian the corrector last assembled when that was at this point
   // (docs/theory.md section 2: no model evaluation), else from a new linearisation.
+  // With the condensation solver the map comes from its factors (condensed_period_map: n x n
+  // work per interval, no further factorisation).
   void compute_multipliers(BranchPoint& point) const {
     const bool assembled_here = system->mesh().ntst() >= 2 && linearised_at(point.u, point.p[k]);
-    const Eigen::MatrixXd map =
-        assembled_here ? system->period_map_jacobian(jacobian) : system->period_map_jacobian(point.u, point.p);
+    Eigen::MatrixXd map;
+    if (!assembled_here)
+      map = system->period_map_jacobian(point.u, point.p);
+    else if (!condensed_period_map(*solver, map) || !map.allFinite())
+      map = system->period_map_jacobian(jacobian);
     const bool half = system->symmetry() == OrbitSymmetry::half_period;
     point.multipliers = floquet_multipliers_of_map(map, half);
     if (half) point.half_map_eigenvalues = point.multipliers.map_eigenvalues;  // eig(DP), already computed
@@ -549,6 +568,7 @@ std::vector<SettingsViolation> ContinuationSettings::validate() const {
   check(adapt_mesh_every >= 0, "adapt_mesh_every", "must not be negative (0: never)");
   check(mesh_tolerance >= 0, "mesh_tolerance", "must not be negative (0: NTST fixed)");
   check(max_ntst >= 2, "max_ntst", "must be at least 2, not " + std::to_string(max_ntst));
+  check(threads >= 0, "threads", "must not be negative (0: all cores), not " + std::to_string(threads));
   check(switch_step > 0, "switch_step", "must be positive, not " + text(switch_step));
   check(linear_solver == "condensation" || linear_solver == "klu" || linear_solver == "umfpack", "linear_solver",
         "is one of condensation, klu, umfpack, not '" + linear_solver + "'");

@@ -62,6 +62,10 @@ struct ContinuationSettings {
   int max_ntst = 400;
   // Linear algebra.
   std::string linear_solver = "condensation";  // or "klu", "umfpack" (docs/benchmarks.md)
+  // Threads for the per-interval work (model evaluations, the condensation's local
+  // eliminations, the measures' quadrature: core/thread_pool.hpp); 0: all cores (or the
+  // process default, set_default_thread_count). Results are bitwise the same for any count.
+  int threads = 0;
   // Branch switching: the size of the first step onto a new branch.
   double switch_step = 0.05;
   // Set by a signal handler: the run stops after the current step.

@@ -2,6 +2,7 @@
 
 #include "core/condensation_solver.hpp"
 #include "core/errors.hpp"
+#include "core/thread_pool.hpp"
 
 #include <Eigen/LU>
 
@@ -78,14 +79,35 @@ CollocationSystem::CollocationSystem(const Model& model, CollocationMesh mesh, O
     }
   }
 
-  z_work_.resize(n_);
-  dz_work_.resize(n_);
-  f_work_.resize(n_);
-  ft_work_.resize(n_);
-  wrapped_work_.resize(n_);
-  fz_work_.resize(n_, n_);
-  fp_work_.resize(n_, parameter_count_);
-  fp_column_work_.resize(n_);
+  workspace(0);
+}
+
+CollocationSystem::Workspace& CollocationSystem::workspace(int worker) const {
+  if (static_cast<int>(workspaces_.size()) <= worker) workspaces_.resize(worker + 1);
+  Workspace& w = workspaces_[worker];
+  if (w.z.size() != n_) {
+    w.z.resize(n_);
+    w.dz.resize(n_);
+    w.f.resize(n_);
+    w.ft.resize(n_);
+    w.wrapped.resize(n_);
+    w.fz.resize(n_, n_);
+    w.fp.resize(n_, parameter_count_);
+    w.fp_column.resize(n_);
+  }
+  return w;
+}
+
+void CollocationSystem::set_executor(const std::shared_ptr<const IntervalExecutor>& executor) const {
+  executor_ = executor;
+  // Size every worker's workspace now, so that the parallel sections only read the vector.
+  if (executor) workspace(executor->threads() - 1);
+}
+
+std::shared_ptr<const IntervalExecutor> CollocationSystem::executor() const {
+  std::shared_ptr<const IntervalExecutor> e = executor_.lock();
+  if (!e || e->threads() < 2 || &e->base_model() != model_) return nullptr;
+  return e;
 }
 
 const double* CollocationSystem::node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const {
@@ -104,19 +126,20 @@ void CollocationSystem::residual(const Eigen::VectorXd& u, const Eigen::VectorXd
   const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
   const Eigen::VectorXd& gauss = mesh_.gauss_points();
   r.resize(size_);
+  Workspace& w = workspace(0);
   for (int j = 0; j < ntst; ++j) {
     const double h = mesh_.width(j), s0 = mesh_.points()[j];
     for (int c = 0; c < ncol; ++c) {
-      z_work_.setZero();
-      dz_work_.setZero();
+      w.z.setZero();
+      w.dz.setZero();
       for (int l = 0; l <= ncol; ++l) {
-        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u, j, l, wrapped_work_.data()), n_);
-        z_work_.noalias() += L(c, l) * node;
-        dz_work_.noalias() += D(c, l) * node;
+        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u, j, l, w.wrapped.data()), n_);
+        w.z.noalias() += L(c, l) * node;
+        w.dz.noalias() += D(c, l) * node;
       }
       const double s = s0 + h * gauss[c];
-      model_->rhs(period * s, z_work_.data(), p.data(), f_work_.data());
-      r.segment(n_ * (j * ncol + c), n_) = dz_work_ - (h * period) * f_work_;
+      model_->rhs(period * s, w.z.data(), p.data(), w.f.data());
+      r.segment(n_ * (j * ncol + c), n_) = w.dz - (h * period) * w.f;
     }
   }
 }
@@ -156,42 +179,27 @@ void CollocationSystem::build_pattern(bool bordered, Eigen::SparseMatrix<double>
   std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
 }
 
-void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorXd& p, int free_parameter,
-                                  const Eigen::VectorXd* border_row, Eigen::SparseMatrix<double>& jacobian,
-                                  Eigen::VectorXd& residual) const {
-  if (u.size() != size_) throw Error("collocation linearise: u has the wrong length");
-  const bool bordered = free_parameter >= 0;
-  if (bordered && free_parameter >= parameter_count_)
-    throw Error("collocation linearise: free parameter index out of range");
-  if (bordered && border_row && border_row->size() != size_ + 1)
-    throw Error("collocation linearise: the border row must have length size + 1");
-  if (!has_pattern(bordered, jacobian)) build_pattern(bordered, jacobian);
-  double* values = jacobian.valuePtr();
+void CollocationSystem::linearise_interval(int j, int worker, const Model& model, const Eigen::VectorXd& u,
+                                           const Eigen::VectorXd& p, int free_parameter, double* values,
+                                           bool bordered, bool summed, double* border_column,
+                                           Eigen::VectorXd& residual) const {
   const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
-  // With two or more intervals every entry of the pattern belongs to exactly one block (or to
-  // the border) and is written once below; with one interval two blocks share positions and
-  // are summed, so the values are zeroed first.
-  const bool summed = ntst < 2;
-  if (summed) std::fill(values, values + jacobian.nonZeros(), 0.0);
-
   const int omega_index = model_->frequency_parameter();
   const double omega = p[omega_index];
   const double period = model_->period(p);
   const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
   const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
   const Eigen::VectorXd& gauss = mesh_.gauss_points();
-  residual.resize(size_);
-  double* border_column = bordered ? values + jacobian.outerIndexPtr()[size_] : nullptr;
-  double* z = z_work_.data();
-  double* dz = dz_work_.data();
-  const double* f = f_work_.data();
-  const double* fz = fz_work_.data();
-
-  for (int j = 0; j < ntst; ++j) {
+  Workspace& w = workspaces_[worker];
+  double* z = w.z.data();
+  double* dz = w.dz.data();
+  const double* f = w.f.data();
+  const double* fz = w.fz.data();
+  {
     const double h = mesh_.width(j), s0 = mesh_.points()[j];
     const double scale = h * period;
     const double* node[kMaxNodes];  // the interval's ncol + 1 node values
-    for (int l = 0; l <= ncol; ++l) node[l] = node_pointer(u, j, l, wrapped_work_.data());
+    for (int l = 0; l <= ncol; ++l) node[l] = node_pointer(u, j, l, w.wrapped.data());
     for (int c = 0; c < ncol; ++c) {
       for (int i = 0; i < n_; ++i) z[i] = dz[i] = 0.0;
       for (int l = 0; l <= ncol; ++l) {
@@ -207,9 +215,9 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
       const int row0 = n_ * (j * ncol + c);
       // One plugin call for f, f_z and, when bordered, the free parameter's column of f_p
       // (and f_t for omega).
-      model_->evaluate(t, z, p.data(), f_work_.data(), fz_work_.data(), free_parameter,
-                       bordered ? fp_column_work_.data() : nullptr,
-                       bordered && free_parameter == omega_index ? ft_work_.data() : nullptr);
+      model.evaluate(t, z, p.data(), w.f.data(), w.fz.data(), free_parameter,
+                       bordered ? w.fp_column.data() : nullptr,
+                       bordered && free_parameter == omega_index ? w.ft.data() : nullptr);
       for (int i = 0; i < n_; ++i) residual[row0 + i] = dz[i] - scale * f[i];
 
       // Block (c, l) = D(c, l) I - h T L(c, l) f_z, times B for the wrapped end node.
@@ -234,12 +242,47 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
         // dr/dp_k at fixed s. For omega: T = 2 pi / omega and t = T s move too (dT/domega = -T/omega).
         if (free_parameter == omega_index) {
           for (int i = 0; i < n_; ++i)
-            border_column[row0 + i] = scale / omega * (f_work_[i] + t * ft_work_[i]) - scale * fp_column_work_[i];
+            border_column[row0 + i] = scale / omega * (w.f[i] + t * w.ft[i]) - scale * w.fp_column[i];
         } else {
-          for (int i = 0; i < n_; ++i) border_column[row0 + i] = -scale * fp_column_work_[i];
+          for (int i = 0; i < n_; ++i) border_column[row0 + i] = -scale * w.fp_column[i];
         }
       }
     }
+  }
+}
+
+void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorXd& p, int free_parameter,
+                                  const Eigen::VectorXd* border_row, Eigen::SparseMatrix<double>& jacobian,
+                                  Eigen::VectorXd& residual) const {
+  if (u.size() != size_) throw Error("collocation linearise: u has the wrong length");
+  const bool bordered = free_parameter >= 0;
+  if (bordered && free_parameter >= parameter_count_)
+    throw Error("collocation linearise: free parameter index out of range");
+  if (bordered && border_row && border_row->size() != size_ + 1)
+    throw Error("collocation linearise: the border row must have length size + 1");
+  if (!has_pattern(bordered, jacobian)) build_pattern(bordered, jacobian);
+  double* values = jacobian.valuePtr();
+  // With two or more intervals every entry of the pattern belongs to exactly one block (or to
+  // the border) and is written once below; with one interval two blocks share positions and
+  // are summed, so the values are zeroed first.
+  const int ntst = mesh_.ntst();
+  const bool summed = ntst < 2;
+  if (summed) std::fill(values, values + jacobian.nonZeros(), 0.0);
+
+  residual.resize(size_);
+  double* border_column = bordered ? values + jacobian.outerIndexPtr()[size_] : nullptr;
+  // Intervals are independent (each writes its own blocks, residual rows and border column rows):
+  // in parallel when an executor is set, except with one interval (summed blocks).
+  const std::shared_ptr<const IntervalExecutor> parallel = summed ? nullptr : executor();
+  if (parallel) {
+    parallel->for_chunks(ntst, [&](int worker, int begin, int end) {
+      const Model& model = parallel->model(worker);
+      for (int j = begin; j < end; ++j)
+        linearise_interval(j, worker, model, u, p, free_parameter, values, bordered, summed, border_column, residual);
+    });
+  } else {
+    for (int j = 0; j < ntst; ++j)
+      linearise_interval(j, 0, *model_, u, p, free_parameter, values, bordered, summed, border_column, residual);
   }
 
   if (bordered) {
@@ -258,37 +301,50 @@ Eigen::MatrixXd CollocationSystem::parameter_derivatives(const Eigen::VectorXd& 
   const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
   const Eigen::VectorXd& gauss = mesh_.gauss_points();
   Eigen::MatrixXd result(size_, parameter_count_);
+  Workspace& w = workspace(0);
   for (int j = 0; j < ntst; ++j) {
     const double h = mesh_.width(j), s0 = mesh_.points()[j];
     const double scale = h * period;
     for (int c = 0; c < ncol; ++c) {
-      z_work_.setZero();
+      w.z.setZero();
       for (int l = 0; l <= ncol; ++l)
-        z_work_.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped_work_.data()), n_);
+        w.z.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, w.wrapped.data()), n_);
       const double t = period * (s0 + h * gauss[c]);
       const int row0 = n_ * (j * ncol + c);
-      model_->evaluate(t, z_work_.data(), p.data(), f_work_.data(), nullptr, fp_work_.data(), ft_work_.data());
-      result.middleRows(row0, n_) = -scale * fp_work_;
-      result.block(row0, omega_index, n_, 1) += scale / omega * (f_work_ + t * ft_work_);
+      model_->evaluate(t, w.z.data(), p.data(), w.f.data(), nullptr, w.fp.data(), w.ft.data());
+      result.middleRows(row0, n_) = -scale * w.fp;
+      result.block(row0, omega_index, n_, 1) += scale / omega * (w.f + t * w.ft);
     }
   }
   return result;
 }
 
-Eigen::MatrixXd CollocationSystem::condense(
-    const std::function<void(int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const {
+Eigen::MatrixXd CollocationSystem::condense(const std::function<void(int, int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const {
   const int ntst = mesh_.ntst(), m = n_ * mesh_.ncol();
   // Linearised equations of interval j: A_left dz_{j,0} + A_right (dz_{j,1}, ..., dz_{j,ncol}) = 0.
   // Eliminating the interior nodes leaves dz_{j,ncol} = T_j dz_{j,0} (docs/theory.md section 2); the
   // right end here is z itself at the interval end (the identification with B z(0) is not used).
-  Eigen::MatrixXd a_left(m, n_), a_right(m, m), eliminated(m, n_), next(n_, n_);
+  // The eliminations are independent per interval (in parallel with an executor); the product
+  // is formed afterwards in interval order.
+  std::vector<Eigen::MatrixXd> transition(ntst);  // -T_j
+  auto eliminate = [&](int worker, int begin, int end) {
+    Eigen::MatrixXd a_left(m, n_), a_right(m, m), eliminated(m, n_);
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(m);
+    for (int j = begin; j < end; ++j) {
+      blocks(j, worker, a_left, a_right);
+      lu.compute(a_right);
+      eliminated = lu.solve(a_left);
+      transition[j] = eliminated.bottomRows(n_);
+    }
+  };
+  if (const auto parallel = executor())
+    parallel->for_chunks(ntst, eliminate);
+  else
+    eliminate(0, 0, ntst);
+  Eigen::MatrixXd next(n_, n_);
   Eigen::MatrixXd product = Eigen::MatrixXd::Identity(n_, n_);
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu(m);
   for (int j = 0; j < ntst; ++j) {
-    blocks(j, a_left, a_right);
-    lu.compute(a_right);
-    eliminated = lu.solve(a_left);
-    next.noalias() = -eliminated.bottomRows(n_) * product;  // T_j times the product so far
+    next.noalias() = -transition[j] * product;  // T_j times the product so far
     product.swap(next);
   }
   if (symmetry_ == OrbitSymmetry::half_period) product = boundary_sign_.asDiagonal() * product;
@@ -302,19 +358,22 @@ Eigen::MatrixXd CollocationSystem::period_map_jacobian(const Eigen::VectorXd& u,
   const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
   const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
   const Eigen::VectorXd& gauss = mesh_.gauss_points();
-  return condense([&](int j, Eigen::MatrixXd& a_left, Eigen::MatrixXd& a_right) {
+  const std::shared_ptr<const IntervalExecutor> parallel = executor();
+  return condense([&](int j, int worker, Eigen::MatrixXd& a_left, Eigen::MatrixXd& a_right) {
     const double h = mesh_.width(j), s0 = mesh_.points()[j];
     const double scale = h * period;
+    Workspace& w = workspaces_[worker];
+    const Model& model = parallel ? parallel->model(worker) : *model_;
     for (int c = 0; c < ncol; ++c) {
-      z_work_.setZero();
+      w.z.setZero();
       for (int l = 0; l <= ncol; ++l)
-        z_work_.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, wrapped_work_.data()), n_);
+        w.z.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, w.wrapped.data()), n_);
       const double t = period * (s0 + h * gauss[c]);
-      model_->jacobian_state(t, z_work_.data(), p.data(), fz_work_.data());
+      model.jacobian_state(t, w.z.data(), p.data(), w.fz.data());
       for (int l = 0; l <= ncol; ++l) {
         Eigen::Block<Eigen::MatrixXd> block =
             l == 0 ? a_left.block(c * n_, 0, n_, n_) : a_right.block(c * n_, (l - 1) * n_, n_, n_);
-        block = -scale * L(c, l) * fz_work_;
+        block = -scale * L(c, l) * w.fz;
         block.diagonal().array() += D(c, l);
       }
     }
@@ -328,7 +387,7 @@ Eigen::MatrixXd CollocationSystem::period_map_jacobian(const Eigen::SparseMatrix
     throw Error("period_map_jacobian: the matrix is not a Jacobian assembled by this system's linearise");
   const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
   const double* values = jacobian.valuePtr();
-  return condense([&](int j, Eigen::MatrixXd& a_left, Eigen::MatrixXd& a_right) {
+  return condense([&](int j, int, Eigen::MatrixXd& a_left, Eigen::MatrixXd& a_right) {
     for (int l = 0; l <= ncol; ++l) {
       const bool wraps = (l == ncol && j + 1 == ntst);
       for (int k = 0; k < n_; ++k) {

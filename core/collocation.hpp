@@ -22,10 +22,13 @@
 #include <Eigen/SparseCore>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace swimcont {
+
+class IntervalExecutor;  // core/thread_pool.hpp
 
 enum class OrbitSymmetry {
   none,         // full period, z(1) = z(0)
@@ -42,6 +45,16 @@ class CollocationSystem {
   OrbitSymmetry symmetry() const { return symmetry_; }
   int state_dimension() const { return n_; }
   int size() const { return size_; }  // unknowns = equations
+
+  // The per-interval work of linearise, period_map_jacobian and measure_orbit's quadrature (and
+  // the condensation solver's local eliminations) runs on this executor's threads, each with its
+  // own model instance, when it was made for this system's model (else, or null: one thread).
+  // The results are bitwise the same with any number of threads (core/thread_pool.hpp). How
+  // the system computes, not what: settable on a const system. One caller at a time.
+  // The system keeps a weak reference: when the executor's owner drops it, one thread again.
+  void set_executor(const std::shared_ptr<const IntervalExecutor>& executor) const;
+  // The executor to use (alive, threads > 1, this system's model), or null.
+  std::shared_ptr<const IntervalExecutor> executor() const;
 
   // Collocation residual r(u, p).
   void residual(const Eigen::VectorXd& u, const Eigen::VectorXd& p, Eigen::VectorXd& r) const;
@@ -120,7 +133,8 @@ class CollocationSystem {
   bool has_pattern(bool bordered, const Eigen::SparseMatrix<double>& matrix) const;
   // Product of the interval transition matrices (condensation) given the blocks
   // A(c, l) = D(c, l) I - h_j T L(c, l) f_z of interval j, written by `block(j, a_left, a_right)`.
-  Eigen::MatrixXd condense(const std::function<void(int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const;
+  // blocks(j, worker, a_left, a_right) writes interval j's blocks (worker: the executor's thread).
+  Eigen::MatrixXd condense(const std::function<void(int, int, Eigen::MatrixXd&, Eigen::MatrixXd&)>& blocks) const;
 
   int parameter_count_ = 0;
   // Unbordered CSC pattern: column starts (size + 1) and row indices; the bordered pattern
@@ -133,9 +147,19 @@ class CollocationSystem {
   // + l) * n + k]. The block's rows (Gauss point c, component i) follow at + c * n + i: they are
   // consecutive rows of one column.
   std::vector<int> value_positions_;
-  // Workspaces of residual / linearise (so that they allocate nothing once sized). Not thread safe.
-  mutable Eigen::VectorXd z_work_, dz_work_, f_work_, ft_work_, wrapped_work_, fp_column_work_;
-  mutable Eigen::MatrixXd fz_work_, fp_work_;
+  // Workspaces of residual / linearise, one per executor worker (so that they allocate
+  // nothing once sized). A system is used by one caller at a time.
+  struct Workspace {
+    Eigen::VectorXd z, dz, f, ft, wrapped, fp_column;
+    Eigen::MatrixXd fz, fp;
+  };
+  Workspace& workspace(int worker) const;
+  mutable std::vector<Workspace> workspaces_;
+  mutable std::weak_ptr<const IntervalExecutor> executor_;
+  // Interval j of linearise (see there), with worker's model and workspace.
+  void linearise_interval(int j, int worker, const Model& model, const Eigen::VectorXd& u, const Eigen::VectorXd& p,
+                          int free_parameter, double* values, bool bordered, bool summed, double* border_column,
+                          Eigen::VectorXd& residual) const;
 };
 
 // AUTO-07p's error estimate of the solution u of `system` (see adapt_mesh), per mesh interval.

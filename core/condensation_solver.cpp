@@ -1,6 +1,9 @@
 #include "core/condensation_solver.hpp"
 
 #include "core/errors.hpp"
+#include "core/thread_pool.hpp"
+
+#include <Eigen/LU>
 
 #include <cmath>
 #include <string>
@@ -104,6 +107,7 @@ class CondensationSolver final : public SparseLinearSolver {
   }
 
   std::string name() const override { return "condensation"; }
+  bool factorised() const { return factorised_; }
 
   void analyze(const Eigen::SparseMatrix<double>& matrix) override {
     if (!system_.is_linearised_pattern(matrix))
@@ -119,6 +123,15 @@ class CondensationSolver final : public SparseLinearSolver {
     interior_border_.assign(bordered_ ? static_cast<size_t>(ntst_) * q_ : 0, 0.0);
     point_border_.assign(bordered_ ? static_cast<size_t>(ntst_) * n_ : 0, 0.0);
     border_work_.assign(bordered_ ? static_cast<size_t>(ntst_) * n_ : 0, 0.0);
+    border_left_.assign(bordered_ ? static_cast<size_t>(ntst_) * n_ : 0, 0.0);
+    border_right_.assign(bordered_ ? static_cast<size_t>(ntst_) * n_ : 0, 0.0);
+    border_parameter_.assign(bordered_ ? static_cast<size_t>(ntst_) : 0, 0.0);
+    interval_failed_.assign(ntst_, 0);
+    reduced_border_rhs_.assign(bordered_ ? static_cast<size_t>(ntst_) : 0, 0.0);
+    reduced_work_.assign(n_ + e_, 0.0);
+    // A chunk of intervals worth sending to another thread: about 2e4 flops of elimination.
+    const double flops = static_cast<double>(m_) * wcols_ * std::max(q_, 1);
+    min_chunk_ = std::max(1, static_cast<int>(2e4 / flops));
     final_.assign(static_cast<size_t>(n_ + e_) * (n_ + e_), 0.0);
     final_pivots_.assign(n_ + e_, 0);
     reduced_rhs_.resize(static_cast<size_t>(ntst_) * m_);
@@ -144,34 +157,31 @@ class CondensationSolver final : public SparseLinearSolver {
         for (int k = 0; k < n; ++k) border_work_[j * n + k] = values[outer[n * j * ncol_ + k + 1] - 1];
       border_lambda = values[outer[size_ + 1] - 1];
     }
-    for (int j = 0; j < ntst_; ++j) {
-      // 1. Interval j: [interior | x_j | x_{j+1} | dr/dlambda], m rows; eliminate the interior.
-      double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
-      for (int l = 0; l <= ncol_; ++l) {
-        const int column0 = l == 0 ? left : (l == ncol_ ? right : (l - 1) * n);
-        for (int k = 0; k < n; ++k) {
-          const double* source = values + system_.block_value_position(j, l, k, bordered_);
-          std::copy(source, source + m, w + static_cast<size_t>(column0 + k) * m);
+    // 1. Every interval on its own (in parallel with the system's executor): eliminate the
+    //    interior, and keep what the border row loses by it; applied below in interval order.
+    auto interval_step = [&](int, int begin, int end) {
+      for (int j = begin; j < end; ++j)
+        if (!eliminate_interval(j, values, outer)) {
+          interval_failed_[j] = 1;
+          return;  // later intervals of this chunk are not needed: the first failure is reported
         }
-      }
-      if (bordered_) {
-        const double* source = values + outer[size_] + j * m;
-        std::copy(source, source + m, w + static_cast<size_t>(parameter) * m);
-      }
-      int* pivots = interval_pivots_.data() + static_cast<size_t>(j) * q;
-      if (eliminate(w, m, wcols_, q, pivots) >= 0) singular(j);
+    };
+    std::fill(interval_failed_.begin(), interval_failed_.end(), 0);
+    if (const auto parallel = system_.executor())
+      parallel->for_chunks(ntst_, interval_step, min_chunk_);
+    else
+      interval_step(0, 0, ntst_);
+    for (int j = 0; j < ntst_; ++j)
+      if (interval_failed_[j]) singular(j);
+    for (int j = 0; j < ntst_; ++j) {
+      double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
       const int x_next = (j + 1 < ntst_) ? j + 1 : 0;  // the last interval's right end is x_0 (times B)
       if (bordered_) {
-        // The border row minus beta^T (pivot rows) has no interior entries left.
-        double* beta = interior_border_.data() + static_cast<size_t>(j) * q;
-        for (int l = 1; l < ncol_; ++l)
-          for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol_ + l) + k + 1] - 1];
-        transposed_substitute(w, m, q, beta);
         for (int k = 0; k < n; ++k) {
-          border_work_[j * n + k] -= dot(beta, w + static_cast<size_t>(left + k) * m, q);
-          border_work_[x_next * n + k] -= dot(beta, w + static_cast<size_t>(right + k) * m, q);
+          border_work_[j * n + k] -= border_left_[j * n + k];
+          border_work_[x_next * n + k] -= border_right_[j * n + k];
         }
-        border_lambda -= dot(beta, w + static_cast<size_t>(parameter) * m, q);
+        border_lambda -= border_parameter_[j];
       }
       if (j == 0) continue;
 
@@ -241,20 +251,40 @@ class CondensationSolver final : public SparseLinearSolver {
   }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const override {
+    Eigen::VectorXd x;
+    solve_into(rhs, x);
+    return x;
+  }
+
+  void solve_into(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) const override {
     if (!factorised_) throw Error("condensation solve: no factorisation");
     const int dim = size_ + e_;
     if (rhs.size() != dim) throw Error("condensation solve: the right-hand side has the wrong length");
+    if (&rhs == &x) throw Error("condensation solve: the right-hand side and the solution must differ");
+    x.resize(dim);
     const int n = n_, m = m_, q = q_, rows = 2 * n;
     const int left = q, right = q + n, parameter = q + 2 * n;
     const int first = n, next = 2 * n, lambda = 3 * n;
+    const std::shared_ptr<const IntervalExecutor> parallel = system_.executor();
     double border_rhs = bordered_ ? rhs[size_] : 0.0;
-    // Forward: the same eliminations on the right-hand side.
+    // Forward: the same eliminations on the right-hand side; the intervals' own first (in
+    // parallel), then the mesh points' in order.
+    auto forward = [&](int, int begin, int end) {
+      for (int j = begin; j < end; ++j) {
+        const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+        double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
+        std::copy(rhs.data() + j * m, rhs.data() + (j + 1) * m, r);
+        apply_elimination(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
+        if (bordered_) reduced_border_rhs_[j] = dot(interior_border_.data() + static_cast<size_t>(j) * q, r, q);
+      }
+    };
+    if (parallel)
+      parallel->for_chunks(ntst_, forward, 4 * min_chunk_);
+    else
+      forward(0, 0, ntst_);
     for (int j = 0; j < ntst_; ++j) {
-      const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
-      double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
-      std::copy(rhs.data() + j * m, rhs.data() + (j + 1) * m, r);
-      apply_elimination(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
-      if (bordered_) border_rhs -= dot(interior_border_.data() + static_cast<size_t>(j) * q, r, q);
+      const double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
+      if (bordered_) border_rhs -= reduced_border_rhs_[j];
       if (j == 0) continue;
       const double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
       double* c = coupling_rhs_.data() + static_cast<size_t>(j) * rows;
@@ -266,14 +296,13 @@ class CondensationSolver final : public SparseLinearSolver {
     }
     // The reduced system.
     const int f = n + e_;
-    Eigen::VectorXd x(dim);
     double* x0 = x.data();  // node (0, 0)
     const double* top = coupling_rhs_.data() + static_cast<size_t>(ntst_ - 1) * rows + n;
-    Eigen::VectorXd reduced(f);
+    double* reduced = reduced_work_.data();
     for (int i = 0; i < n; ++i) reduced[i] = top[i];
     if (bordered_) reduced[n] = border_rhs;
-    apply_elimination(final_.data(), f, f, final_pivots_.data(), reduced.data());
-    back_substitute(final_.data(), f, f, reduced.data());
+    apply_elimination(final_.data(), f, f, final_pivots_.data(), reduced);
+    back_substitute(final_.data(), f, f, reduced);
     for (int i = 0; i < n; ++i) x0[i] = reduced[i];
     const double dlambda = bordered_ ? reduced[n] : 0.0;
     if (bordered_) x[size_] = dlambda;
@@ -293,26 +322,102 @@ class CondensationSolver final : public SparseLinearSolver {
       }
       back_substitute(g, rows, n, xj);
     }
+    auto interiors = [&](int, int begin, int end) {
+      for (int j = begin; j < end; ++j) {
+        const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+        const double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
+        const double* xj = point(j);
+        const double* xn = point(j + 1 < ntst_ ? j + 1 : 0);
+        double* y = x.data() + static_cast<size_t>(n) * (j * ncol_ + 1);  // nodes (j, 1..ncol-1)
+        for (int i = 0; i < q; ++i) y[i] = r[i];
+        for (int k = 0; k < n; ++k) {
+          const double* wl = w + static_cast<size_t>(left + k) * m;
+          const double* wr = w + static_cast<size_t>(right + k) * m;
+          const double a = xj[k], b = xn[k];
+          for (int i = 0; i < q; ++i) y[i] -= wl[i] * a + wr[i] * b;
+        }
+        if (bordered_) {
+          const double* wp = w + static_cast<size_t>(parameter) * m;
+          for (int i = 0; i < q; ++i) y[i] -= wp[i] * dlambda;
+        }
+        back_substitute(w, m, q, y);
+      }
+    };
+    if (parallel)
+      parallel->for_chunks(ntst_, interiors, 4 * min_chunk_);
+    else
+      interiors(0, 0, ntst_);
+  }
+
+  // The period map's Jacobian from the factors (see condensed_period_map in the header).
+  Eigen::MatrixXd period_map() const {
+    if (!factorised_) throw Error("condensation period map: no factorisation");
+    const int n = n_, m = m_, q = q_;
+    const int left = q, right = q + n;
+    // After step 1, interval j's n leftover rows read E_j x_j + F_j x_{j+1} (+ lambda column):
+    // x_{j+1} = -F_j^-1 E_j x_j on the linearised orbit at fixed lambda.
+    std::vector<Eigen::MatrixXd> transition(ntst_);
+    auto each = [&](int, int begin, int end) {
+      Eigen::MatrixXd e(n, n), fj(n, n);
+      Eigen::PartialPivLU<Eigen::MatrixXd> lu(n);
+      for (int j = begin; j < end; ++j) {
+        const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+        for (int k = 0; k < n; ++k)
+          for (int i = 0; i < n; ++i) {
+            e(i, k) = w[static_cast<size_t>(left + k) * m + q + i];
+            fj(i, k) = w[static_cast<size_t>(right + k) * m + q + i];
+          }
+        lu.compute(fj);
+        transition[j] = lu.solve(e);  // -T_j
+      }
+    };
+    if (const auto parallel = system_.executor())
+      parallel->for_chunks(ntst_, each, 4 * min_chunk_);
+    else
+      each(0, 0, ntst_);
+    // The last interval's F was assembled times B (its right end is B x_0): the product is
+    // B T_{NTST-1} ... T_0, the map CollocationSystem::period_map_jacobian defines.
+    Eigen::MatrixXd product = Eigen::MatrixXd::Identity(n, n), next(n, n);
     for (int j = 0; j < ntst_; ++j) {
-      const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
-      const double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
-      const double* xj = point(j);
-      const double* xn = point(j + 1 < ntst_ ? j + 1 : 0);
-      double* y = x.data() + static_cast<size_t>(n) * (j * ncol_ + 1);  // nodes (j, 1..ncol-1)
-      for (int i = 0; i < q; ++i) y[i] = r[i];
-      for (int k = 0; k < n; ++k) {
-        const double* wl = w + static_cast<size_t>(left + k) * m;
-        const double* wr = w + static_cast<size_t>(right + k) * m;
-        const double a = xj[k], b = xn[k];
-        for (int i = 0; i < q; ++i) y[i] -= wl[i] * a + wr[i] * b;
-      }
-      if (bordered_) {
-        const double* wp = w + static_cast<size_t>(parameter) * m;
-        for (int i = 0; i < q; ++i) y[i] -= wp[i] * dlambda;
-      }
-      back_substitute(w, m, q, y);
+      next.noalias() = -transition[j] * product;
+      product.swap(next);
     }
-    return x;
+    return product;
+  }
+
+  // Step 1 of factorize for interval j: copy its blocks, eliminate the interior, and the border
+  // row's losses (border_left_, border_right_, border_parameter_). False: a zero pivot.
+  bool eliminate_interval(int j, const double* values, const int* outer) {
+    const int n = n_, m = m_, q = q_;
+    const int left = q, right = q + n, parameter = q + 2 * n;
+    // 1. Interval j: [interior | x_j | x_{j+1} | dr/dlambda], m rows; eliminate the interior.
+    double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
+    for (int l = 0; l <= ncol_; ++l) {
+      const int column0 = l == 0 ? left : (l == ncol_ ? right : (l - 1) * n);
+      for (int k = 0; k < n; ++k) {
+        const double* source = values + system_.block_value_position(j, l, k, bordered_);
+        std::copy(source, source + m, w + static_cast<size_t>(column0 + k) * m);
+      }
+    }
+    if (bordered_) {
+      const double* source = values + outer[size_] + j * m;
+      std::copy(source, source + m, w + static_cast<size_t>(parameter) * m);
+    }
+    int* pivots = interval_pivots_.data() + static_cast<size_t>(j) * q;
+    if (eliminate(w, m, wcols_, q, pivots) >= 0) return false;
+    if (bordered_) {
+      // The border row minus beta^T (pivot rows) has no interior entries left.
+      double* beta = interior_border_.data() + static_cast<size_t>(j) * q;
+      for (int l = 1; l < ncol_; ++l)
+        for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol_ + l) + k + 1] - 1];
+      transposed_substitute(w, m, q, beta);
+      for (int k = 0; k < n; ++k) {
+        border_left_[j * n + k] = dot(beta, w + static_cast<size_t>(left + k) * m, q);
+        border_right_[j * n + k] = dot(beta, w + static_cast<size_t>(right + k) * m, q);
+      }
+      border_parameter_[j] = dot(beta, w + static_cast<size_t>(parameter) * m, q);
+    }
+    return true;
   }
 
  private:
@@ -334,6 +439,12 @@ class CondensationSolver final : public SparseLinearSolver {
   std::vector<double> interior_border_; // NTST x q: U^-T (border row's interior entries)
   std::vector<double> point_border_;    // NTST x n: the same for x_j in step 2
   std::vector<double> border_work_;     // the border row's x_j entries during factorisation
+  // What interval j's step 1 takes from the border row's x_j, x_{j+1} and lambda entries.
+  std::vector<double> border_left_, border_right_, border_parameter_;
+  std::vector<char> interval_failed_;
+  int min_chunk_ = 1;
+  mutable std::vector<double> reduced_border_rhs_;
+  mutable std::vector<double> reduced_work_;  // n + e
   std::vector<double> final_;           // (n + e) x (n + e), eliminated
   std::vector<int> final_pivots_;
   mutable std::vector<double> reduced_rhs_, coupling_rhs_;
@@ -344,6 +455,13 @@ class CondensationSolver final : public SparseLinearSolver {
 std::unique_ptr<SparseLinearSolver> make_condensation_solver(const CollocationSystem& system) {
   if (system.mesh().ntst() < 2) return make_sparse_linear_solver("klu");
   return std::make_unique<CondensationSolver>(system);
+}
+
+bool condensed_period_map(const SparseLinearSolver& solver, Eigen::MatrixXd& map) {
+  const auto* condensation = dynamic_cast<const CondensationSolver*>(&solver);
+  if (!condensation || !condensation->factorised()) return false;
+  map = condensation->period_map();
+  return true;
 }
 
 std::unique_ptr<SparseLinearSolver> make_collocation_linear_solver(const std::string& name,

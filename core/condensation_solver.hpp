@@ -37,6 +37,15 @@ namespace swimcont {
 // returns KLU instead.
 std::unique_ptr<SparseLinearSolver> make_condensation_solver(const CollocationSystem& system);
 
+// The Jacobian of the period map (CollocationSystem::period_map_jacobian: the monodromy, or the
+// half map S dz(1/2)/dz(0)) of the orbit at which `solver` last factorised, from its factors
+// alone: step 1 leaves per interval the n equations E_j x_j + F_j x_{j+1} = ... in the mesh
+// points, so T_j = -F_j^-1 E_j (n x n solves) and the map is their product (docs/theory.md
+// section 2). No model evaluation and no further factorisation of the collocation matrix: the
+// multipliers of a converged point from its last Newton iteration. False (map untouched) when
+// `solver` is not a factorised condensation solver.
+bool condensed_period_map(const SparseLinearSolver& solver, Eigen::MatrixXd& map);
+
 // "condensation" (make_condensation_solver), or any name make_sparse_linear_solver knows.
 std::unique_ptr<SparseLinearSolver> make_collocation_linear_solver(const std::string& name,
                                                                    const CollocationSystem& system);

@@ -33,7 +33,7 @@ std::string ParameterInfo::range_text() const {
 
 Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table* table,
              const std::vector<int64_t>& option_values, std::string origin)
-    : library_(std::move(library)), table_(table), name_(table->name ? table->name : "?"),
+    : library_(std::move(library)), table_(table), option_values_(option_values), name_(table->name ? table->name : "?"),
       path_(!origin.empty() ? std::move(origin) : library_ ? library_->path() : "(table in this process)") {
   char error[1024] = {0};
   instance_ = table_->create(option_values.data(), error, sizeof error);
@@ -63,6 +63,10 @@ Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table*
   if (info->symmetry_sign) symmetry_sign_ = Eigen::Map<const Eigen::VectorXd>(info->symmetry_sign, n_);
   if (table_->table_size >= offsetof(swimcont_model_table, evaluate_parameter) + sizeof(table_->evaluate_parameter))
     evaluate_parameter_ = table_->evaluate_parameter;
+}
+
+std::unique_ptr<Model> Model::clone() const {
+  return std::make_unique<Model>(library_, table_, option_values_, path_);
 }
 
 Model::~Model() {

@@ -54,6 +54,9 @@ class Model {
   ~Model();
   Model(const Model&) = delete;
   Model& operator=(const Model&) = delete;
+  // A fresh instance from the same table and options (no state shared with this one): one per
+  // thread for evaluations in parallel (core/thread_pool.hpp), as an instance may cache.
+  std::unique_ptr<Model> clone() const;
 
   const std::string& name() const { return name_; }
   const std::string& library_path() const { return path_; }
@@ -109,6 +112,7 @@ class Model {
   std::shared_ptr<PluginLibrary> library_;
   const swimcont_model_table* table_;
   swimcont_model_instance* instance_ = nullptr;
+  std::vector<int64_t> option_values_;  // what created instance_ (clone)
   std::string name_;
   std::string path_;  // the plugin's file, or what built the table in this process
   int n_ = 0, np_ = 0, ng_ = 0;

@@ -1,6 +1,7 @@
 #include "core/orbit_observables.hpp"
 
 #include "core/errors.hpp"
+#include "core/thread_pool.hpp"
 
 #include <cmath>
 #include <algorithm>
@@ -156,13 +157,22 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
   Eigen::VectorXd obs_mean = Eigen::VectorXd::Zero(ng);
   Eigen::VectorXcd harmonic = Eigen::VectorXcd::Zero(n);
   double theta = 0.0, theta_integral = 0.0, x = 0.0, y = 0.0;
-  Eigen::VectorXd g(ng), z(n), rate(ncol), theta_c(ncol);
+  Eigen::VectorXd rate(ncol), theta_c(ncol);
   const Eigen::MatrixXd& basis = mesh.basis_at_gauss();  // (gauss point, node)
-  std::vector<Eigen::VectorXd> nodes(ncol + 1);
   std::vector<Eigen::VectorXd> vel(ncol, Eigen::VectorXd(2));
   const int halves = half ? 2 : 1;
-  for (int h = 0; h < halves; ++h) {
-    for (int j = 0; j < mesh.ntst(); ++j) {
+  const int ntst = mesh.ntst();
+  // The orbit and the observables at every collocation point of both halves: independent per
+  // interval (in parallel on the system's executor, each worker with its own model instance),
+  // then accumulated below in the order of the points (the same sums with any thread count).
+  const int points = halves * ntst * ncol;
+  Eigen::MatrixXd z_at(n, points), g_at(ng, points);
+  auto evaluate_points = [&](int worker, const Model& worker_model, int begin, int end) {
+    (void)worker;
+    std::vector<Eigen::VectorXd> nodes(ncol + 1);
+    Eigen::VectorXd z(n), g(ng);
+    for (int hj = begin; hj < end; ++hj) {
+      const int h = hj / ntst, j = hj % ntst;
       const double width = mesh.width(j);
       for (int l = 0; l <= ncol; ++l) nodes[l] = node_value(system, u, j, l, sign);
       for (int c = 0; c < ncol; ++c) {
@@ -172,7 +182,26 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
         if (h == 1) z = sign.cwiseProduct(z);
         const double s = s_local + 0.5 * h;
         const double t = T * s;
-        model.observables(t, z.data(), p.data(), g.data());
+        worker_model.observables(t, z.data(), p.data(), g.data());
+        z_at.col(hj * ncol + c) = z;
+        g_at.col(hj * ncol + c) = g;
+      }
+    }
+  };
+  if (const auto parallel = system.executor())
+    parallel->for_chunks(halves * ntst, [&](int worker, int begin, int end) {
+      evaluate_points(worker, parallel->model(worker), begin, end);
+    });
+  else
+    evaluate_points(0, model, 0, halves * ntst);
+  for (int h = 0; h < halves; ++h) {
+    for (int j = 0; j < ntst; ++j) {
+      const double width = mesh.width(j);
+      for (int c = 0; c < ncol; ++c) {
+        const double s_local = mesh.points()[j] + width * gauss[c];
+        const auto z = z_at.col((h * ntst + j) * ncol + c);
+        const auto g = g_at.col((h * ntst + j) * ncol + c);
+        const double s = s_local + 0.5 * h;
         const double w = width * gw[c];
         mean += w * z;
         obs_mean += w * g;

@@ -20,6 +20,9 @@ class SparseLinearSolver {
   // Numeric factorisation; throws NumericalError when the matrix is singular.
   virtual void factorize(const Eigen::SparseMatrix<double>& matrix) = 0;
   virtual Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const = 0;
+  // The same into x (resized to the system's size), which a solver may fill without allocating
+  // once x has that size (condensation does); x must not be rhs.
+  virtual void solve_into(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) const { x = solve(rhs); }
   // Sign of the determinant of the last factorised matrix (+1, -1, or 0 if unknown).
   virtual int determinant_sign() const { return 0; }
 };
