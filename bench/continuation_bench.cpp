@@ -21,6 +21,9 @@
 //       per Ipopt iteration and per orbit solved; then one evaluation of the reduced objective
 //       (the orbit re-solved by Newton plus the gradient from its sensitivities) against NTST,
 //       the number of variables (1 to 4) and the number of links.
+//   continuation_bench threads [--repeat R] [--ntst 50,200] [--links 12,24]
+//       wall time per step with 1 and 2 threads, runs alternating, and the speed-up.
+//   --threads T (any mode): threads of the runs (default 1).
 //   continuation_bench all   (everything above)
 //
 // Every measurement is repeated R times (default 5) and the minimum kept: the machine may be
@@ -85,8 +88,11 @@ std::unique_ptr<Model> load_swimmer(int links) {
 // The settings `swimcont continue` derives for a swimmer from a config that gives only the
 // parameter, range, scale and user points: ContinuationSettings{}, the defaults the command's
 // option table reads, with the swimmer's default zeros and extrema.
+int bench_threads = 1;  // --threads (1 by default: the CPU times above are single-threaded)
+
 ContinuationSettings app_defaults(double lower, double upper, bool log_scale, const std::string& solver) {
   ContinuationSettings s;
+  s.threads = bench_threads;
   s.parameter = "omega";
   s.lower = lower;
   s.upper = upper;
@@ -312,6 +318,50 @@ void bench_ntst(const std::vector<std::string>& solvers, const std::vector<int>&
   std::printf("\n");
 }
 
+// --- Threads --------------------------------------------------------------------------------------
+
+// Wall time per step with 1 and 2 threads, runs alternating (1, 2, 1, 2, ...): the case-4
+// symmetric branch at each NTST (3 links), and the links bench's branch at NTST 50 for each N.
+void bench_threads_speedup(const std::vector<int>& meshes, const std::vector<int>& links, int repeat) {
+  std::printf("## wall ms per step with 1 and 2 threads, alternating runs (minimum of %d each)\n\n", repeat);
+  std::printf("| case | unknowns | steps | 1 thread | 2 threads | speed-up |\n|---|---|---|---|---|---|\n");
+  auto measure = [&](const std::string& name, const Model& model, const Eigen::VectorXd& p, ContinuationSettings settings,
+                     const StartOrbit& start) {
+    Elapsed best[2];
+    int steps = 0;
+    for (int r = 0; r < repeat; ++r)
+      for (int t = 0; t < 2; ++t) {
+        settings.threads = t + 1;
+        best[t].keep_min(time_one_branch(model, p, settings, start, 1, steps));
+      }
+    std::printf("| %s | %d | %d | %.3f | %.3f | %.2f |\n", name.c_str(), start.system->size() + 1, steps,
+                1e3 * best[0].wall / steps, 1e3 * best[1].wall / steps, best[0].wall / best[1].wall);
+    std::fflush(stdout);
+  };
+  {
+    auto model = load_swimmer(3);
+    const Eigen::VectorXd p = case4_parameters(*model);
+    for (int ntst : meshes) {
+      const StartOrbit start = symmetric_start(*model, p, ntst, 5);
+      ContinuationSettings settings = app_defaults(0.085, 10.0, true, "condensation");
+      settings.mesh_tolerance = 0.0;
+      measure("case 4, NTST " + std::to_string(ntst), *model, p, settings, start);
+    }
+  }
+  for (int n_links : links) {
+    auto model = load_swimmer(n_links);
+    Eigen::VectorXd p = model->default_parameters();
+    p[model->parameter_index("A_1")] = 1.0;
+    p[model->parameter_index("omega")] = 1.0;
+    const StartOrbit start = symmetric_start(*model, p, 50, 20);
+    ContinuationSettings settings = app_defaults(0.05, 50.0, true, "condensation");
+    settings.max_points = n_links >= 24 ? 6 : 21;
+    settings.mesh_tolerance = 0.0;
+    measure("N = " + std::to_string(n_links) + ", NTST 50", *model, p, settings, start);
+  }
+  std::printf("\n");
+}
+
 // --- Number of links ----------------------------------------------------------------------------
 
 void bench_links(const std::vector<std::string>& solvers, const std::vector<int>& links, int repeat) {
@@ -439,6 +489,7 @@ int main(int argc, char** argv) {
     if (key == "--verbose") verbose = value != "0";
     else if (key == "--repeat") repeat = std::atoi(value.c_str());
     else if (key == "--solvers") solvers = split(value);
+    else if (key == "--threads") bench_threads = std::atoi(value.c_str());
     else if (key == "--ntst" || key == "--links") {
       std::vector<int> list;
       for (const auto& v : split(value)) list.push_back(std::atoi(v.c_str()));
@@ -453,6 +504,9 @@ int main(int argc, char** argv) {
     if (what == "case4" || what == "all") bench_case4(solvers, repeat);
     if (what == "ntst" || what == "all") bench_ntst(solvers, meshes, repeat);
     if (what == "links" || what == "all") bench_links(solvers, links, repeat);
+    if (what == "threads")
+      bench_threads_speedup(meshes_given ? meshes : std::vector<int>{50, 200},
+                            links_given ? links : std::vector<int>{12, 24}, repeat);
     if (what == "optimise" || what == "all")
       bench_optimise(meshes_given ? meshes : std::vector<int>{25, 50, 100, 200},
                      links_given ? links : std::vector<int>{3, 6, 12, 24}, repeat);

@@ -334,20 +334,35 @@ struct ContinuationRun::Impl {
   // (a corrector with border W reference converged here, as in the location of special points).
   bool tangent(const Eigen::VectorXd& u, double lambda, const Eigen::VectorXd& reference, Eigen::VectorXd& t,
                bool reuse = false) {
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(N + 1);
+    rhs[N] = 1.0;
     try {
       if (!reuse) {
         const Eigen::VectorXd border = weighted(reference);
         const bool current = linearised_at(u, lambda) && linearised_border.size() == border.size() &&
                              linearised_border == border;
+        // The factorisation at this point with the natural border e_lambda (a corrector at
+        // fixed parameter: user points, range ends, a mesh change, the start) serves as well:
+        // [J; b^T] t = e_{N+1} makes t a null vector of J for any border b, so only the
+        // orientation is left to fix. Not near a fold, where the natural border makes the
+        // matrix ill-conditioned: there (the parameter takes under 5 % of the tangent's
+        // length) the border W reference is factorised as before.
+        if (!current && linearised_at(u, lambda) && linearised_border.size() == N + 1 &&
+            linearised_border[N] == 1.0 && linearised_border.head(N).isZero(0.0)) {
+          solver->solve_into(rhs, t);
+          const double n = norm(t);
+          if (std::isfinite(n) && n > 0.0 && std::sqrt(parameter_weight) * std::abs(t[N]) / n >= 0.05) {
+            t /= weighted(reference).dot(t) < 0.0 ? -n : n;
+            return true;
+          }
+        }
         if (!current && !factorize(u, lambda, border)) return false;
       }
     } catch (const ModelEvaluationError& e) {
       last_failure = e.what();
       return false;
     }
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(N + 1);
-    rhs[N] = 1.0;
-    t = solver->solve(rhs);
+    solver->solve_into(rhs, t);
     const double n = norm(t);
     if (!std::isfinite(n) || n == 0.0) return false;
     t /= n;

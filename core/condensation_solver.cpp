@@ -3,9 +3,8 @@
 #include "core/errors.hpp"
 #include "core/thread_pool.hpp"
 
-#include <Eigen/LU>
-
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -358,17 +357,28 @@ class CondensationSolver final : public SparseLinearSolver {
     // x_{j+1} = -F_j^-1 E_j x_j on the linearised orbit at fixed lambda.
     std::vector<Eigen::MatrixXd> transition(ntst_);
     auto each = [&](int, int begin, int end) {
-      Eigen::MatrixXd e(n, n), fj(n, n);
-      Eigen::PartialPivLU<Eigen::MatrixXd> lu(n);
+      // [F_j | E_j], n x 2n column-major: F_j eliminated with partial pivoting, E_j carried
+      // along, then U^-1 on each column of E_j (the small-block routines of the factorisation).
+      std::vector<double> a(static_cast<size_t>(2) * n * n);
+      std::vector<int> pivots(n);
       for (int j = begin; j < end; ++j) {
         const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
         for (int k = 0; k < n; ++k)
           for (int i = 0; i < n; ++i) {
-            e(i, k) = w[static_cast<size_t>(left + k) * m + q + i];
-            fj(i, k) = w[static_cast<size_t>(right + k) * m + q + i];
+            a[static_cast<size_t>(k) * n + i] = w[static_cast<size_t>(right + k) * m + q + i];
+            a[static_cast<size_t>(n + k) * n + i] = w[static_cast<size_t>(left + k) * m + q + i];
           }
-        lu.compute(fj);
-        transition[j] = lu.solve(e);  // -T_j
+        Eigen::MatrixXd& t = transition[j];  // -T_j = F_j^-1 E_j
+        t.resize(n, n);
+        if (eliminate(a.data(), n, 2 * n, n, pivots.data()) >= 0) {
+          t.setConstant(std::numeric_limits<double>::quiet_NaN());  // F_j singular: no transition
+          continue;
+        }
+        for (int k = 0; k < n; ++k) {
+          double* column = a.data() + static_cast<size_t>(n + k) * n;
+          back_substitute(a.data(), n, n, column);
+          for (int i = 0; i < n; ++i) t(i, k) = column[i];
+        }
       }
     };
     if (const auto parallel = system_.executor())
