@@ -12,6 +12,7 @@
 #include "core/plugin_loader.hpp"
 #include "core/shooting.hpp"
 #include "core/sparse_linear_solver.hpp"
+#include "core/thread_pool.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -133,21 +134,27 @@ void BM_SolveBorderedUmfpack(benchmark::State& state) { solve_benchmark(state, "
 // analysed once, outside the loop, as solve_collocation and the continuation do). Bordered:
 // the corrector's iteration of pseudo-arclength continuation in omega.
 void newton_benchmark(benchmark::State& state, const std::string& solver_name, OrbitSymmetry symmetry,
-                      bool bordered = false) {
+                      bool bordered = false, int threads = 1) {
   const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), symmetry);
+  std::shared_ptr<const IntervalExecutor> executor;
+  if (threads > 1) {
+    executor = std::make_shared<const IntervalExecutor>(*case4().model, threads);
+    orbit.system.set_executor(executor);
+  }
   Eigen::VectorXd residual;
   Eigen::SparseMatrix<double> jacobian = jacobian_at(orbit, bordered, residual);
   const Eigen::VectorXd border = arclength_border(orbit);
   const int omega = case4().model->frequency_parameter();
   auto solver = make_collocation_linear_solver(solver_name, orbit.system);
   solver->analyze(jacobian);
-  Eigen::VectorXd rhs;
+  Eigen::VectorXd rhs(jacobian.rows()), x;
+  rhs.setZero();
   for (auto _ : state) {
     orbit.system.linearise(orbit.u, case4().p, bordered ? omega : -1, bordered ? &border : nullptr, jacobian, residual);
     solver->factorize(jacobian);
-    rhs = residual;
-    if (bordered) rhs.conservativeResize(rhs.size() + 1), rhs[rhs.size() - 1] = 0.0;
-    benchmark::DoNotOptimize(solver->solve(rhs));
+    rhs.head(residual.size()) = residual;  // the border's entry stays 0
+    solver->solve_into(rhs, x);
+    benchmark::DoNotOptimize(x.data());
   }
   state.counters["unknowns"] = static_cast<double>(jacobian.rows());
 }
@@ -158,6 +165,56 @@ void BM_NewtonIterationKluHalf(benchmark::State& state) { newton_benchmark(state
 void BM_BorderedIterationCondensation(benchmark::State& state) {
   newton_benchmark(state, "condensation", OrbitSymmetry::none, true);
 }
+// The same on two threads (wall time: UseRealTime below).
+void BM_BorderedIterationCondensation2Threads(benchmark::State& state) {
+  newton_benchmark(state, "condensation", OrbitSymmetry::none, true, 2);
+}
+void BM_BorderedIterationCondensationHalf2Threads(benchmark::State& state) {
+  newton_benchmark(state, "condensation", OrbitSymmetry::half_period, true, 2);
+}
+
+// The floor's model part: the one plugin call per collocation point a bordered iteration in
+// omega needs (f, f_z, df/domega, f_t), at the orbit's collocation points, and nothing else.
+// The floor of a bordered iteration is this + BM_FactorizeBorderedCondensation +
+// BM_SolveBorderedCondensation: model evaluations and the structured elimination, without
+// assembly (which only combines node values and writes the blocks).
+void BM_FloorModelEvaluations(benchmark::State& state) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  const Model& model = *case4().model;
+  const int n = model.state_dimension(), ntst = orbit.system.mesh().ntst(), ncol = orbit.system.mesh().ncol();
+  const double period = model.period(case4().p);
+  std::vector<double> t(ntst * ncol);
+  Eigen::MatrixXd z(n, ntst * ncol);
+  for (int j = 0; j < ntst; ++j)
+    for (int c = 0; c < ncol; ++c) {
+      const double s = orbit.system.mesh().points()[j] + orbit.system.mesh().width(j) * orbit.system.mesh().gauss_points()[c];
+      t[j * ncol + c] = period * s;
+      z.col(j * ncol + c) = orbit.system.evaluate(orbit.u, s);
+    }
+  Eigen::VectorXd f(n), ft(n), fp(n);
+  Eigen::MatrixXd fz(n, n);
+  const int omega = model.frequency_parameter();
+  for (auto _ : state)
+    for (int q = 0; q < ntst * ncol; ++q)
+      model.evaluate(t[q], z.col(q).data(), case4().p.data(), f.data(), fz.data(), omega, fp.data(), ft.data());
+}
+
+// The period map from the condensation's factors of the last iteration (what the continuation
+// uses for the multipliers now): n x n work per interval.
+void BM_MonodromyFromFactors(benchmark::State& state) {
+  const Orbit orbit = converged_orbit(static_cast<int>(state.range(0)), OrbitSymmetry::none);
+  Eigen::VectorXd residual;
+  const Eigen::SparseMatrix<double> jacobian = jacobian_at(orbit, true, residual);
+  auto solver = make_condensation_solver(orbit.system);
+  solver->analyze(jacobian);
+  solver->factorize(jacobian);
+  Eigen::MatrixXd map;
+  for (auto _ : state) {
+    condensed_period_map(*solver, map);
+    benchmark::DoNotOptimize(floquet_multipliers(map));
+  }
+}
+
 void BM_BorderedIterationKlu(benchmark::State& state) { newton_benchmark(state, "klu", OrbitSymmetry::none, true); }
 void BM_BorderedIterationUmfpack(benchmark::State& state) { newton_benchmark(state, "umfpack", OrbitSymmetry::none, true); }
 void BM_BorderedIterationCondensationHalf(benchmark::State& state) {
@@ -200,6 +257,10 @@ BENCHMARK(BM_BorderedIterationUmfpack) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_BorderedIterationCondensationHalf) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_MonodromyByCondensation) SWIMCONT_NTST_RANGE;
 BENCHMARK(BM_MonodromyFromJacobian) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_MonodromyFromFactors) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_FloorModelEvaluations) SWIMCONT_NTST_RANGE;
+BENCHMARK(BM_BorderedIterationCondensation2Threads) SWIMCONT_NTST_RANGE->UseRealTime();
+BENCHMARK(BM_BorderedIterationCondensationHalf2Threads) SWIMCONT_NTST_RANGE->UseRealTime();
 
 }  // namespace
 }  // namespace swimcont

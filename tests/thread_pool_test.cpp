@@ -60,13 +60,17 @@ bool same_bits(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
   return std::memcmp(x.data(), y.data(), sizeof(Scalar) * static_cast<size_t>(x.size())) == 0;
 }
 
-TEST(ThreadPool, EveryWorkerRunsOnceAndChunksCoverTheRangeOnce) {
+TEST(ThreadPool, EveryChunkRunsOnceOnAThreadOfThePool) {
   ThreadPool pool(3);
   ASSERT_EQ(pool.size(), 3);
   for (int round = 0; round < 200; ++round) {
-    std::vector<int> ran(3, 0);
-    pool.run([&](int w) { ran[w] += 1; });
-    ASSERT_EQ(ran, std::vector<int>({1, 1, 1})) << "round " << round;
+    const int chunks = 1 + round % 13;
+    std::vector<int> ran(chunks, 0), by(chunks, -1);
+    pool.run(chunks, [&](int w, int c) { ran[c] += 1, by[c] = w; });
+    for (int c = 0; c < chunks; ++c) {
+      ASSERT_EQ(ran[c], 1) << "round " << round << " chunk " << c;
+      ASSERT_TRUE(by[c] >= 0 && by[c] < 3);
+    }
   }
   auto model = load_nlink();
   IntervalExecutor executor(*model, 2);
@@ -80,31 +84,30 @@ TEST(ThreadPool, EveryWorkerRunsOnceAndChunksCoverTheRangeOnce) {
       for (int j = begin; j < end; ++j) hits[j] += 1, worker_of[j] = w;
     });
     for (int j = 0; j < count; ++j) EXPECT_EQ(hits[j], 1) << count << " " << j;
-    // Contiguous chunks in worker order.
-    for (int j = 1; j < count; ++j) EXPECT_LE(worker_of[j - 1], worker_of[j]);
+    for (int j = 0; j < count; ++j) EXPECT_TRUE(worker_of[j] == 0 || worker_of[j] == 1);
   }
 }
 
-TEST(ThreadPool, ExceptionsReachTheCallerAndTheLowestWorkerWins) {
+TEST(ThreadPool, ExceptionsReachTheCallerAndTheLowestChunkWins) {
   ThreadPool pool(2);
   try {
-    pool.run([](int w) { throw std::runtime_error("worker " + std::to_string(w)); });
+    pool.run(6, [](int, int c) { throw std::runtime_error("chunk " + std::to_string(c)); });
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "worker 0");
+    EXPECT_STREQ(e.what(), "chunk 0");
   }
   try {
-    pool.run([](int w) {
-      if (w == 1) throw NumericalError("from worker 1");
+    pool.run(6, [](int, int c) {
+      if (c >= 3) throw NumericalError("from chunk " + std::to_string(c));
     });
     FAIL() << "no exception";
   } catch (const NumericalError& e) {
-    EXPECT_STREQ(e.what(), "from worker 1");
+    EXPECT_STREQ(e.what(), "from chunk 3");
   }
   // Still usable, and a nested call runs in turn instead of deadlocking.
   std::atomic<int> inner{0};
-  pool.run([&](int) { pool.run([&](int) { inner += 1; }); });
-  EXPECT_EQ(inner.load(), 4);
+  pool.run(2, [&](int, int) { pool.run(3, [&](int, int) { inner += 1; }); });
+  EXPECT_EQ(inner.load(), 6);
 }
 
 // A converged orbit of case 4 on a full-period mesh (both branches' formulations are covered by
