@@ -215,7 +215,11 @@ struct ContinuationRun::Impl {
   Impl(const Model& m, const ContinuationSettings& s, int index, Eigen::VectorXd p)
       : model(m), settings(s), k(index), base(std::move(p)) {
     const int threads = resolve_thread_count(settings.threads);
-    if (threads > 1) executor = std::make_shared<IntervalExecutor>(model, threads);
+    try {
+      if (threads > 1) executor = std::make_shared<IntervalExecutor>(model, threads);
+    } catch (const Error&) {
+      executor.reset();  // a model that cannot make a second instance runs on one thread
+    }
   }
 
   void use(std::shared_ptr<const CollocationSystem> s) {
