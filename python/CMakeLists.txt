@@ -8,7 +8,7 @@ set(SWIMCONT_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/swimcont)
 # only converts); the symbols stay hidden as pybind11 advises.
 pybind11_add_module(_swimcont MODULE NO_EXTRAS swimcont_module.cpp)
 set_target_properties(_swimcont PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(_swimcont PRIVATE swimcont_api)
+target_link_libraries(_swimcont PRIVATE swimcont_output swimcont_api)
 set_target_properties(_swimcont PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SWIMCONT_PYTHON_PACKAGE_DIR})
 # The module finds the build tree's plugins only when it is the build tree's module
 # (swimcont_module.cpp, default_search_path).

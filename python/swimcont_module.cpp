@@ -11,6 +11,7 @@
 #include "core/did_you_mean.hpp"
 #include "core/ode_integrator.hpp"
 #include "core/orbit_observables.hpp"
+#include "output/branch_table.hpp"
 
 #include <pybind11/complex.h>
 #include <pybind11/eigen.h>
@@ -329,6 +330,43 @@ PYBIND11_MODULE(_swimcont, m) {
     } catch (const Error& e) {
       raise("SwimcontError", e.what());
     }
+  });
+
+  // branches.csv through the output module's one reader (output/branch_table.hpp): {column: array}
+  // in the file's column order; a truncated or foreign file raises with its file and line.
+  m.def("read_branch_table", [](const std::filesystem::path& file) {
+    const BranchTable t = BranchTable::read(file);
+    const auto n = static_cast<py::ssize_t>(t.rows.size());
+    auto ints = [&](auto get) {
+      py::array_t<long long> a(n);
+      for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = get(t.rows[static_cast<size_t>(i)]);
+      return a;
+    };
+    auto reals = [&](auto get) {
+      py::array_t<double> a(n);
+      for (py::ssize_t i = 0; i < n; ++i) a.mutable_at(i) = get(t.rows[static_cast<size_t>(i)]);
+      return a;
+    };
+    auto texts = [&](auto get) {
+      py::list l;
+      for (const BranchRow& r : t.rows) l.append(py::str(get(r)));
+      return py::module_::import("numpy").attr("array")(l, py::arg("dtype") = "object");
+    };
+    py::dict out;
+    out["branch"] = ints([](const BranchRow& r) { return r.branch; });
+    out["point"] = ints([](const BranchRow& r) { return r.point; });
+    out["label"] = ints([](const BranchRow& r) { return r.label; });
+    out["type"] = texts([](const BranchRow& r) { return r.type; });
+    out[py::str(t.parameter)] = reals([](const BranchRow& r) { return r.parameter; });
+    out["norm"] = reals([](const BranchRow& r) { return r.norm; });
+    for (size_t k = 0; k < t.measure_names.size(); ++k)
+      out[py::str(t.measure_names[k])] = reals([k](const BranchRow& r) { return r.measures[k]; });
+    out["max_multiplier"] = reals([](const BranchRow& r) { return r.max_multiplier; });
+    out["stable"] = ints([](const BranchRow& r) { return r.stable ? 1 : 0; });
+    out["newton_iterations"] = ints([](const BranchRow& r) { return r.newton_iterations; });
+    out["step"] = reals([](const BranchRow& r) { return r.step; });
+    out["formulation"] = texts([](const BranchRow& r) { return formulation_name(r.formulation); });
+    return out;
   });
 
   m.def("did_you_mean", [](const std::string& word, const std::vector<std::string>& candidates) {

@@ -1,6 +1,7 @@
 """swimcont.read(folder): the result objects of a folder the command line wrote (docs/python.md).
 
-Thin on purpose: the files as the command line writes them (docs/user-guide.md, output files):
+The branch table is read by the library's output module (the one reader of branches.csv, as for
+`continue --resume`); the JSON files and the other tables as the command line writes them (docs/user-guide.md, output files):
 manifest.json (the command, each branch's stop), branches.csv, special_points.json,
 user_points.json, summary.json, periods.csv, trajectory.csv, iterations.csv. The objects are the
 classes of the live results, without orbits (a folder holds no collocation unknowns to compute
@@ -10,6 +11,8 @@ import json
 import pathlib
 
 import numpy as np
+
+from . import _swimcont
 
 from .results import (Branch, Diagram, GaitOptimum, OptimisationTermination, PitchforkCurve, SimulationStop,
                       Simulation,
@@ -83,7 +86,9 @@ def _special_point(j, parameter):
 
 def _read_diagram(folder, manifest):
     parameter = manifest["resolved_config"]["continue"]["parameter"]
-    table = _csv_columns(folder / "branches.csv")
+    # The output module's reader (output/branch_table.hpp): typed columns, and a truncated or foreign
+    # table refused with its file and line.
+    table = _swimcont.read_branch_table(folder / "branches.csv")
     points = []
     for name in ("special_points.json", "user_points.json"):
         if (folder / name).is_file():
