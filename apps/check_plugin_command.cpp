@@ -36,6 +36,7 @@ const char* kind_name(CheckKind kind) {
     case CheckKind::state_jacobian: return "df/dz";
     case CheckKind::parameter_jacobian: return "df/dp";
     case CheckKind::time_jacobian: return "df/dt";
+    case CheckKind::observables_jacobian: return "dg/dz";
     case CheckKind::symmetry: return "symmetry";
     case CheckKind::determinism: return "determinism";
     case CheckKind::evaluation: return "evaluation";
@@ -141,9 +142,13 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
     return r;
   };
   CheckResult dz = result_of(CheckKind::state_jacobian), dp = result_of(CheckKind::parameter_jacobian),
-              dt = result_of(CheckKind::time_jacobian), sym = result_of(CheckKind::symmetry),
+              dt = result_of(CheckKind::time_jacobian), dg = result_of(CheckKind::observables_jacobian),
+              sym = result_of(CheckKind::symmetry),
               det = result_of(CheckKind::determinism), eval = result_of(CheckKind::evaluation);
-  dz.tolerance = dp.tolerance = dt.tolerance = tolerance;
+  dz.tolerance = dp.tolerance = dt.tolerance = dg.tolerance = tolerance;
+  const bool forced = model.kind() == ModelKind::forced;
+  const bool check_dg = model.has_observables_jacobian() && model.observable_count() > 0;
+  const int ng = model.observable_count();
   sym.tolerance = kSymmetryTolerance;
   det.tolerance = kCombinedTolerance;
   int failed_points = 0;
@@ -162,7 +167,8 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
       const double v = c + kParameterSpread * u * (c != 0.0 ? std::abs(c) : 1.0);
       if (pinfo[static_cast<size_t>(k)].admits(v)) at.p[k] = v;
     }
-    double period = model.period(at.p);
+    // An autonomous model has no period: t is then drawn from [0, 2 pi) (f must not depend on it).
+    double period = forced ? model.period(at.p) : 2.0 * std::numbers::pi;
     if (!std::isfinite(period) || period <= 0.0) period = 2.0 * std::numbers::pi;
     at.t = period * fraction(rng);
     at.z.resize(n);
@@ -178,6 +184,7 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
       Eigen::VectorXd T(n);
       model.jacobian_time(t, z.data(), p.data(), T.data());
       const Eigen::VectorXd g = model.observable_count() > 0 ? model.observables(t, z, p) : Eigen::VectorXd();
+      const Eigen::MatrixXd G = check_dg ? model.observables_jacobian_state(t, z, p) : Eigen::MatrixXd();
 
       // 3. Determinism: the same calls again, bit for bit; the combined evaluate (whole df/dp
       // and each of its columns) against the separate calls.
@@ -185,7 +192,8 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
           {"rhs", bitwise_equal(model.rhs(t, z, p), f)},
           {"jacobian_state", bitwise_equal(model.jacobian_state(t, z, p), J)},
           {"jacobian_parameters", bitwise_equal(model.jacobian_parameters(t, z, p), P)},
-          {"observables", model.observable_count() == 0 || bitwise_equal(model.observables(t, z, p), g)}};
+          {"observables", model.observable_count() == 0 || bitwise_equal(model.observables(t, z, p), g)},
+          {"observables_jacobian_state", !check_dg || bitwise_equal(model.observables_jacobian_state(t, z, p), G)}};
       for (const auto& [call, equal] : repeats)
         if (!equal && det.verdict != CheckVerdict::fail) {
           det.verdict = CheckVerdict::fail;
@@ -249,16 +257,30 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
           record(dt, std::abs(T[i] - d[i]) / std::max(1.0, std::abs(d[i])),
                  "d f[" + states[static_cast<size_t>(i)] + "] / d t", at);
       }
+      // dg/dz, one evaluation output in model interface version 2, against differences of g.
+      for (int j = 0; check_dg && j < n; ++j) {
+        Eigen::VectorXd zz = z;
+        const Eigen::VectorXd d = richardson(
+            [&](double x) {
+              zz[j] = x;
+              return model.observables(t, zz, p);
+            },
+            z[j], step_for(z[j]));
+        for (int i = 0; i < ng; ++i)
+          record(dg, std::abs(G(i, j) - d[i]) / std::max(1.0, std::abs(d[i])),
+                 "d g[" + model.observables()[static_cast<size_t>(i)].name + "] / d " + states[static_cast<size_t>(j)], at);
+      }
 
       // 2. The declared symmetry f(t + T/2, S z, p) = S f(t, z, p) (docs/theory.md, section 5).
       if (const auto& S = model.symmetry_sign()) {
-        const Eigen::VectorXd shifted = model.rhs(t + 0.5 * model.period(p), S->cwiseProduct(z), p);
+        const Eigen::VectorXd shifted = model.rhs(forced ? t + 0.5 * model.period(p) : t, S->cwiseProduct(z), p);
         const Eigen::VectorXd expected = S->cwiseProduct(f);
         for (int i = 0; i < n; ++i)
           record(sym, std::abs(shifted[i] - expected[i]) / std::max(1.0, std::abs(expected[i])),
                  "f[" + states[static_cast<size_t>(i)] + "]", at);
       }
       ++dz.points, ++dp.points, ++dt.points, ++sym.points, ++det.points, ++eval.points;
+      if (check_dg) ++dg.points;
       if (!timing_point) timing_point = at;
     } catch (const std::exception& e) {
       // A throw (ModelEvaluationError: failure or non-finite output) fails this check, naming the point.
@@ -271,8 +293,13 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
     }
   }
 
-  for (CheckResult* r : {&dz, &dp, &dt})
+  for (CheckResult* r : {&dz, &dp, &dt, &dg})
     if (r->points > 0 && r->worst > r->tolerance) r->verdict = CheckVerdict::fail;
+  if (!check_dg) {
+    dg.verdict = CheckVerdict::skipped;
+    dg.detail = model.observable_count() == 0 ? "the model has no observables"
+                                              : "the model gives no dg/dz (SWIMCONT_MODEL_HAS_OBSERVABLES_JACOBIAN unset)";
+  }
   if (!parameters_not_differentiated.empty()) {
     std::string names;
     for (const auto& name : parameters_not_differentiated) names += (names.empty() ? "" : ", ") + name;
@@ -294,7 +321,7 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
     }
 
   CheckReport report;
-  report.results = {dz, dp, dt, sym, det, eval};
+  report.results = {dz, dp, dt, dg, sym, det, eval};
 
   // 5. Timing at the first point that evaluated (reported, not checked).
   if (timing_point) {
@@ -302,7 +329,7 @@ CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int s
     const double *z = timing_point->z.data(), *p = timing_point->p.data();
     Eigen::VectorXd f(n), T(n), column(n);
     Eigen::MatrixXd J(n, n), P(n, np);
-    const int column_index = model.frequency_parameter();
+    const int column_index = forced ? model.frequency_parameter() : 0;
     try {
       CheckTiming timing;
       timing.repeats = 11;
@@ -335,13 +362,14 @@ std::string format_report(const Model& model, const CheckReport& report) {
       case CheckKind::state_jacobian:
       case CheckKind::parameter_jacobian:
       case CheckKind::time_jacobian:
+      case CheckKind::observables_jacobian:
         if (r.verdict != CheckVerdict::skipped)
           out << "worst error " << number(r.worst, 3) << " in " << r.entry << " (tolerance " << number(r.tolerance)
               << " relative to max(1, |finite difference|)), " << r.points << " points";
         break;
       case CheckKind::symmetry:
         if (r.verdict != CheckVerdict::skipped) {
-          out << "f(t + T/2, S z, p) = S f(t, z, p), S = (";
+          out << (model.kind() == ModelKind::forced ? "f(t + T/2, S z, p) = S f(t, z, p), S = (" : "f(t, S z, p) = S f(t, z, p), S = (");
           const auto& S = *model.symmetry_sign();
           for (Eigen::Index i = 0; i < S.size(); ++i) out << (i ? ", " : "") << number(S[i]);
           out << "): worst error " << number(r.worst, 3) << " in " << r.entry << " (tolerance " << number(r.tolerance)
@@ -369,10 +397,10 @@ std::string format_report(const Model& model, const CheckReport& report) {
           << ", z = " << vector_text(r.where->z, model.state_names()) << ",\n"
           << indent << "p = " << vector_text(r.where->p, parameter_names) << "\n";
   }
-  out << "NOTE  dg/dz       not checked: the Model wrapper does not expose the plugin's observables_jacobian_state\n";
   if (report.timing) {
     const CheckTiming& tm = *report.timing;
-    const std::string column = model.parameters()[static_cast<size_t>(model.frequency_parameter())].name;
+    const std::string column =
+        model.parameters()[static_cast<size_t>(model.kind() == ModelKind::forced ? model.frequency_parameter() : 0)].name;
     out << "TIME  one evaluation, median of " << tm.repeats << " batches: rhs " << number(tm.rhs_us, 3)
         << " us; rhs + df/dz " << number(tm.rhs_and_state_jacobian_us, 3) << " us; f, df/dz, df/dp, df/dt "
         << number(tm.full_evaluate_us, 3) << " us; f, df/dz, df/d" << column << ", df/dt "
@@ -476,9 +504,25 @@ int check_plugin(const CheckPluginOptions& o) {
   for (size_t i = 0; i < options.size(); ++i) head << (i ? ", " : " ") << options[i].first << " = " << options[i].second;
   auto count = [](int k, const char* noun) { return std::to_string(k) + " " + noun + (k == 1 ? "" : "s"); };
   head << "\n  " << count(model->state_dimension(), "state") << ", " << count(model->parameter_count(), "parameter")
-       << ", " << count(model->observable_count(), "observable") << "; " << o.samples << " random points, seed " << o.seed << "\n"
-       << "  points: t uniform in [0, T), T = 2 pi / " << model->parameters()[model->frequency_parameter()].name
-       << "; z_i uniform in [-1, 1]; p = c (1 + " << kParameterSpread << " u), or " << kParameterSpread
+       << ", " << count(model->observable_count(), "observable") << "; " << o.samples << " random points, seed " << o.seed << "\n";
+  // What the model declares about its states (docs/plugin-guide.md, angle and orientation states).
+  head << "  kind: " << (model->kind() == ModelKind::forced ? "forced" : "autonomous") << "; angle states: ";
+  if (model->angle_states().empty()) head << "none";
+  for (size_t i = 0; i < model->angle_states().size(); ++i) {
+    const AngleState& a = model->angle_states()[i];
+    head << (i ? ", " : "") << model->state_names()[static_cast<size_t>(a.state)] << " (period "
+         << (std::abs(a.period - 2.0 * std::numbers::pi) < 1e-15 ? std::string("2 pi") : number(a.period)) << ")";
+  }
+  head << "; orientation state: "
+       << (model->orientation_state() >= 0 ? model->state_names()[static_cast<size_t>(model->orientation_state())]
+                                            : std::string("none"))
+       << "; body geometry: "
+       << (model->body() ? std::to_string(model->body()->links.size()) + " links" : std::string("none")) << "\n";
+  if (model->kind() == ModelKind::forced)
+    head << "  points: t uniform in [0, T), T = 2 pi / " << model->parameters()[model->frequency_parameter()].name;
+  else
+    head << "  points: t uniform in [0, 2 pi) (autonomous: no period)";
+  head << "; z_i uniform in [-1, 1]; p = c (1 + " << kParameterSpread << " u), or " << kParameterSpread
        << " u where c = 0, around c = the defaults";
   if (!o.parameters.empty()) head << " and --parameters";
   head << ", u uniform in [-1, 1], kept inside the bounds\n"

@@ -2,7 +2,8 @@
 //                         [--samples N] [--seed S] [--tolerance TOL]`
 // checks a model plugin the way the in-tree tests check the shipped models (docs/plugin-guide.md,
 // "Checking a plugin"): at random points (t, z, p) it compares df/dz, df/dp and df/dt with
-// Richardson-extrapolated central differences of f, verifies the declared Z2 symmetry
+// Richardson-extrapolated central differences of f (and dg/dz with those of g, when the model
+// gives it), verifies the declared Z2 symmetry
 // f(t + T/2, S z, p) = S f(t, z, p) (docs/theory.md, section 5), that evaluations are deterministic and that
 // the combined evaluate agrees with the separate calls, and that no evaluation fails or returns
 // non-finite values; it also times one evaluation. One PASS/FAIL line per check on stdout, with
@@ -40,7 +41,15 @@ struct CheckPluginOptions {
 };
 
 // What is checked; the report prints one line per kind.
-enum class CheckKind { state_jacobian, parameter_jacobian, time_jacobian, symmetry, determinism, evaluation };
+enum class CheckKind {
+  state_jacobian,
+  parameter_jacobian,
+  time_jacobian,
+  observables_jacobian,
+  symmetry,
+  determinism,
+  evaluation
+};
 enum class CheckVerdict { pass, fail, skipped };
 
 // Where the worst error of a check was found.

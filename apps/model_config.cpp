@@ -172,6 +172,11 @@ LoadedModel load_model(const ConfigSection& section, const std::optional<fs::pat
     section.fail("options", e.what());
   }
   const Model& model = *out.model;
+  // The commands follow forced orbits only (docs/plugin-guide.md, model kinds).
+  if (model.kind() == ModelKind::autonomous)
+    section.fail(plugin_file ? "options" : "plugin",
+                 "model '" + model.name() + "' is autonomous (no forcing frequency): the commands support forced "
+                 "models only for now");
 
   // 3. Parameters: names with "did you mean", the plugin's bounds, and omega > 0 always.
   out.parameters = model.default_parameters();
@@ -221,6 +226,27 @@ nlohmann::ordered_json LoadedModel::describe() const {
   std::vector<std::string> observables;
   for (const auto& o : model->observables()) observables.push_back(o.name);
   j["observable_names"] = observables;
+  j["kind"] = model->kind() == ModelKind::autonomous ? "autonomous" : "forced";
+  nlohmann::ordered_json angles = nlohmann::ordered_json::object();
+  for (const auto& a : model->angle_states()) angles[model->state_names()[static_cast<size_t>(a.state)]] = a.period;
+  j["angle_states"] = angles;
+  const int orientation = model->orientation_state();
+  j["orientation_state"] = orientation >= 0 ? nlohmann::ordered_json(model->state_names()[static_cast<size_t>(orientation)])
+                                            : nlohmann::ordered_json();
+  // The body for figures (scripts/swimcont_plot.py draws the swimmer from it): links head first,
+  // each with its length and its absolute angle pose * theta + sum of coefficient * state.
+  if (const auto& body = model->body()) {
+    nlohmann::ordered_json links = nlohmann::ordered_json::array();
+    for (const auto& link : body->links) {
+      nlohmann::ordered_json angle = nlohmann::ordered_json::object();
+      for (const auto& [state, coefficient] : link.terms) {
+        const std::string& name = model->state_names()[static_cast<size_t>(state)];
+        angle[name] = angle.value(name, 0.0) + coefficient;  // a state named twice: its terms add
+      }
+      links.push_back({{"length", link.length}, {"pose", link.pose_coefficient}, {"angle", angle}});
+    }
+    j["body"] = {{"links", links}, {"reference_link", body->reference_link}};
+  }
   return j;
 }
 

@@ -53,16 +53,35 @@ Model::Model(std::shared_ptr<PluginLibrary> library, const swimcont_model_table*
   for (int i = 0; i < n_; ++i) state_names_.emplace_back(info->state_names[i]);
   for (int i = 0; i < np_; ++i) {
     const auto& p = info->parameters[i];
-    parameters_.push_back({p.name, p.doc ? p.doc : "", p.default_value, p.lower, p.upper, p.lower_open != 0,
-                           p.upper_open != 0});
+    parameters_.push_back({p.name, p.doc ? p.doc : "", p.default_value, p.lower, p.upper,
+                           (p.bounds & SWIMCONT_LOWER_OPEN) != 0, (p.bounds & SWIMCONT_UPPER_OPEN) != 0,
+                           p.unit ? p.unit : ""});
   }
   for (int i = 0; i < ng_; ++i)
     observables_.push_back({info->observables[i].name, info->observables[i].doc ? info->observables[i].doc : ""});
+  kind_ = info->kind == SWIMCONT_MODEL_AUTONOMOUS ? ModelKind::autonomous : ModelKind::forced;
   frequency_parameter_ = static_cast<int>(info->frequency_parameter);
+  for (size_t i = 0; i < info->angle_state_count; ++i)
+    angle_states_.push_back({static_cast<int>(info->angle_states[i].state), info->angle_states[i].period});
+  std::sort(angle_states_.begin(), angle_states_.end(),
+            [](const AngleState& a, const AngleState& b) { return a.state < b.state; });
+  orientation_state_ = static_cast<int>(info->orientation_state);
   body_velocity_observable_ = static_cast<int>(info->body_velocity_observable);
   if (info->symmetry_sign) symmetry_sign_ = Eigen::Map<const Eigen::VectorXd>(info->symmetry_sign, n_);
-  if (table_->table_size >= offsetof(swimcont_model_table, evaluate_parameter) + sizeof(table_->evaluate_parameter))
-    evaluate_parameter_ = table_->evaluate_parameter;
+  if (info->body) {
+    BodyGeometry body;
+    body.reference_link = static_cast<int>(info->body->reference_link);
+    for (size_t i = 0; i < info->body->link_count; ++i) {
+      const swimcont_body_link& l = info->body->links[i];
+      BodyLink link{l.length, l.pose_coefficient, {}};
+      for (size_t k = 0; k < l.term_count; ++k)
+        link.terms.emplace_back(static_cast<int>(l.terms[k].state), l.terms[k].coefficient);
+      body.links.push_back(std::move(link));
+    }
+    body_ = std::move(body);
+  }
+  has_observables_jacobian_ = (info->flags & SWIMCONT_MODEL_HAS_OBSERVABLES_JACOBIAN) != 0;
+  for (int i = 0; i < np_; ++i) all_parameter_columns_.push_back(i);
 }
 
 Model::~Model() {
@@ -89,7 +108,11 @@ Eigen::VectorXd Model::default_parameters() const {
   return p;
 }
 
-double Model::period(const Eigen::VectorXd& p) const { return 2.0 * std::numbers::pi / p[frequency_parameter_]; }
+double Model::period(const Eigen::VectorXd& p) const {
+  if (kind_ == ModelKind::autonomous)
+    throw Error("model '" + name_ + "' is autonomous: it has no forcing period");
+  return 2.0 * std::numbers::pi / p[frequency_parameter_];
+}
 
 // The shortest text that reads back as v (0.3, not 0.29999999999999999).
 static std::string shortest(double v) {
@@ -109,69 +132,74 @@ void Model::fail(const char* call, double t, const double* z, const double* p, c
   throw ModelEvaluationError(s.str());
 }
 
-void Model::check(int status, const char* call, double t, const double* z, const double* p, const double* out,
-                  int count) const {
+void Model::check(int status, const char* call, const char* output, double t, const double* z, const double* p,
+                  const double* out, int count) const {
+  auto name = [&] {
+    if (!output) return std::string(call);
+    return *call ? std::string(call) + " (" + output + ")" : std::string(output);
+  };
   if (status != SWIMCONT_OK) {
     const char* msg = table_->last_error ? table_->last_error(instance_) : nullptr;
-    fail(call, t, z, p, msg && *msg ? msg : "the model reported an error");
+    fail(name().c_str(), t, z, p, msg && *msg ? msg : "the model reported an error");
   }
   for (int i = 0; i < count; ++i)
-    if (!std::isfinite(out[i])) fail(call, t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
+    if (!std::isfinite(out[i])) fail(name().c_str(), t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
+}
+
+void Model::call(const char* what, double t, const double* z, const double* p, const int64_t* columns,
+                 size_t column_count, double* f, double* dfdz, double* dfdp, double* dfdt, double* g,
+                 double* dgdz) const {
+  const swimcont_evaluation e{t, z, p, columns, column_count, f, dfdz, dfdp, dfdt, g, dgdz};
+  const int status = table_->evaluate(instance_, &e);
+  // A message names the output: "rhs" for f alone (what empty), "evaluate (jacobian_state)" for one of several.
+  if (status != SWIMCONT_OK || (!f && !dfdz && !dfdp && !dfdt && !g && !dgdz))
+    check(status, *what ? what : "evaluate", nullptr, t, z, p, nullptr, 0);
+  if (f) check(status, what, "rhs", t, z, p, f, n_);
+  if (dfdz) check(status, what, "jacobian_state", t, z, p, dfdz, n_ * n_);
+  if (dfdp) check(status, what, "jacobian_parameters", t, z, p, dfdp, n_ * static_cast<int>(column_count));
+  if (dfdt) check(status, what, "jacobian_time", t, z, p, dfdt, n_);
+  if (g) check(status, what, "observables", t, z, p, g, ng_);
+  if (dgdz) check(status, what, "observables_jacobian_state", t, z, p, dgdz, ng_ * n_);
 }
 
 void Model::rhs(double t, const double* z, const double* p, double* f) const {
-  check(table_->rhs(instance_, t, z, p, f), "rhs", t, z, p, f, n_);
+  call("", t, z, p, nullptr, 0, f, nullptr, nullptr, nullptr, nullptr, nullptr);
 }
 void Model::jacobian_state(double t, const double* z, const double* p, double* dfdz) const {
-  check(table_->jacobian_state(instance_, t, z, p, dfdz), "jacobian_state", t, z, p, dfdz, n_ * n_);
+  call("", t, z, p, nullptr, 0, nullptr, dfdz, nullptr, nullptr, nullptr, nullptr);
 }
 void Model::jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const {
-  check(table_->jacobian_parameters(instance_, t, z, p, dfdp), "jacobian_parameters", t, z, p, dfdp, n_ * np_);
+  call("", t, z, p, all_parameter_columns_.data(), all_parameter_columns_.size(), nullptr, nullptr, dfdp, nullptr,
+       nullptr, nullptr);
 }
 void Model::jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
-  check(table_->jacobian_time(instance_, t, z, p, dfdt), "jacobian_time", t, z, p, dfdt, n_);
+  call("", t, z, p, nullptr, 0, nullptr, nullptr, nullptr, dfdt, nullptr, nullptr);
 }
 void Model::evaluate(double t, const double* z, const double* p, double* f, double* dfdz, double* dfdp,
                      double* dfdt) const {
-  if (!table_->evaluate) {
-    if (f) rhs(t, z, p, f);
-    if (dfdz) jacobian_state(t, z, p, dfdz);
-    if (dfdp) jacobian_parameters(t, z, p, dfdp);
-    if (dfdt) jacobian_time(t, z, p, dfdt);
-    return;
-  }
-  const int status = table_->evaluate(instance_, t, z, p, f, dfdz, dfdp, dfdt);
-  if (f) check(status, "evaluate (rhs)", t, z, p, f, n_);
-  if (dfdz) check(status, "evaluate (jacobian_state)", t, z, p, dfdz, n_ * n_);
-  if (dfdp) check(status, "evaluate (jacobian_parameters)", t, z, p, dfdp, n_ * np_);
-  if (dfdt) check(status, "evaluate (jacobian_time)", t, z, p, dfdt, n_);
-  if (!f && !dfdz && !dfdp && !dfdt) check(status, "evaluate", t, z, p, nullptr, 0);
+  call("evaluate", t, z, p, dfdp ? all_parameter_columns_.data() : nullptr, dfdp ? all_parameter_columns_.size() : 0,
+       f, dfdz, dfdp, dfdt, nullptr, nullptr);
 }
 
 void Model::evaluate(double t, const double* z, const double* p, double* f, double* dfdz, int parameter,
                      double* dfdp_column, double* dfdt) const {
   if (dfdp_column && (parameter < 0 || parameter >= np_))
     throw Error("model '" + name_ + "': parameter index " + std::to_string(parameter) + " out of range");
-  if (!evaluate_parameter_ || !dfdp_column) {
-    double* all = nullptr;
-    if (dfdp_column) {
-      parameter_jacobian_work_.resize(static_cast<size_t>(n_) * np_);
-      all = parameter_jacobian_work_.data();
-    }
-    evaluate(t, z, p, f, dfdz, all, dfdt);
-    if (all) std::copy(all + static_cast<size_t>(n_) * parameter, all + static_cast<size_t>(n_) * (parameter + 1), dfdp_column);
-    return;
-  }
-  const int status = evaluate_parameter_(instance_, t, z, p, parameter, f, dfdz, dfdp_column, dfdt);
-  if (f) check(status, "evaluate_parameter (rhs)", t, z, p, f, n_);
-  if (dfdz) check(status, "evaluate_parameter (jacobian_state)", t, z, p, dfdz, n_ * n_);
-  check(status, "evaluate_parameter (jacobian_parameters)", t, z, p, dfdp_column, n_);
-  if (dfdt) check(status, "evaluate_parameter (jacobian_time)", t, z, p, dfdt, n_);
+  const int64_t column = parameter;
+  call("evaluate", t, z, p, dfdp_column ? &column : nullptr, dfdp_column ? 1 : 0, f, dfdz, dfdp_column, dfdt, nullptr,
+       nullptr);
 }
 
 void Model::observables(double t, const double* z, const double* p, double* g) const {
   if (ng_ == 0) return;
-  check(table_->observables(instance_, t, z, p, g), "observables", t, z, p, g, ng_);
+  call("", t, z, p, nullptr, 0, nullptr, nullptr, nullptr, nullptr, g, nullptr);
+}
+
+void Model::observables_jacobian_state(double t, const double* z, const double* p, double* dgdz) const {
+  if (ng_ == 0) return;
+  if (!has_observables_jacobian_)
+    throw Error("model '" + name_ + "' does not give the observables' Jacobian dg/dz");
+  call("", t, z, p, nullptr, 0, nullptr, nullptr, nullptr, nullptr, nullptr, dgdz);
 }
 
 Eigen::VectorXd Model::rhs(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
@@ -193,6 +221,11 @@ Eigen::VectorXd Model::observables(double t, const Eigen::VectorXd& z, const Eig
   Eigen::VectorXd g(ng_);
   observables(t, z.data(), p.data(), g.data());
   return g;
+}
+Eigen::MatrixXd Model::observables_jacobian_state(double t, const Eigen::VectorXd& z, const Eigen::VectorXd& p) const {
+  Eigen::MatrixXd J(ng_, n_);
+  observables_jacobian_state(t, z.data(), p.data(), J.data());
+  return J;
 }
 
 }  // namespace swimcont

@@ -113,6 +113,41 @@ std::string number(double v) {
   return s.str();
 }
 
+std::string names_of_state(const swimcont_model_info* info, int64_t state) {
+  std::string quoted = "'";
+  quoted += info->state_names[state];
+  quoted += '\'';
+  return quoted;
+}
+
+// The body geometry (swimcont_body_geometry): links with finite positive lengths, angle terms of
+// existing states with finite coefficients, a reference link among them.
+void validate_body(const swimcont_body_geometry& body, size_t n, const std::string& origin, const std::string& at) {
+  if (body.link_count == 0) bad_field(origin, at + "link_count", "is 0 (a body has at least one link)");
+  check_count(body.link_count, kMaxBodyLinks, body.links, origin, at + "link_count", at + "links");
+  if (body.reference_link < 0 || static_cast<size_t>(body.reference_link) >= body.link_count)
+    bad_field(origin, at + "reference_link",
+              "is " + std::to_string(body.reference_link) + ", not the index of a link (0 to " +
+                  std::to_string(body.link_count - 1) + ")");
+  for (size_t i = 0; i < body.link_count; ++i) {
+    const swimcont_body_link& l = body.links[i];
+    const std::string field = indexed(at + "links", i, nullptr);
+    if (!(l.length > 0.0) || !std::isfinite(l.length))
+      bad_field(origin, field + ".length", "is " + number(l.length) + ", not a finite length > 0");
+    if (!std::isfinite(l.pose_coefficient))
+      bad_field(origin, field + ".pose_coefficient", "is " + number(l.pose_coefficient) + ", not finite");
+    check_count(l.term_count, n, l.terms, origin, field + ".term_count", field + ".terms");
+    for (size_t k = 0; k < l.term_count; ++k) {
+      const swimcont_angle_term& term = l.terms[k];
+      if (term.state < 0 || static_cast<size_t>(term.state) >= n)
+        bad_field(origin, indexed(field + ".terms", k, "state"),
+                  "is " + std::to_string(term.state) + ", not the index of a state (0 to " + std::to_string(n - 1) + ")");
+      if (!std::isfinite(term.coefficient))
+        bad_field(origin, indexed(field + ".terms", k, "coefficient"), "is " + number(term.coefficient) + ", not finite");
+    }
+  }
+}
+
 }  // namespace
 
 void validate_model_table(const swimcont_model_table* t, const std::string& origin) {
@@ -120,17 +155,16 @@ void validate_model_table(const swimcont_model_table* t, const std::string& orig
   if (t->abi_version != SWIMCONT_MODEL_ABI_VERSION)
     bad_field(origin, "abi_version", "is " + std::to_string(t->abi_version) + ", but this swimcont speaks version " +
                                          std::to_string(SWIMCONT_MODEL_ABI_VERSION));
-  if (t->table_size < SWIMCONT_MODEL_TABLE_MIN_SIZE)
-    bad_field(origin, "table_size", "is " + std::to_string(t->table_size) + ", smaller than the smallest version-" +
+  if (t->table_size < sizeof(swimcont_model_table))
+    bad_field(origin, "table_size", "is " + std::to_string(t->table_size) + ", smaller than the version-" +
                                         std::to_string(SWIMCONT_MODEL_ABI_VERSION) + " table (" +
-                                        std::to_string(SWIMCONT_MODEL_TABLE_MIN_SIZE) + " bytes)");
+                                        std::to_string(sizeof(swimcont_model_table)) + " bytes)");
   checked_name(t->name, origin, "name");
-  // The functions swimcont calls unconditionally (the optional ones are documented in model_abi.h).
-  const std::pair<const char*, bool> required[] = {
-      {"create", t->create != nullptr},         {"destroy", t->destroy != nullptr},
-      {"info", t->info != nullptr},             {"rhs", t->rhs != nullptr},
-      {"jacobian_state", t->jacobian_state != nullptr}, {"jacobian_parameters", t->jacobian_parameters != nullptr},
-      {"jacobian_time", t->jacobian_time != nullptr},   {"observables", t->observables != nullptr}};
+  // The functions swimcont calls unconditionally (last_error is optional, model_abi.h).
+  const std::pair<const char*, bool> required[] = {{"create", t->create != nullptr},
+                                                   {"destroy", t->destroy != nullptr},
+                                                   {"info", t->info != nullptr},
+                                                   {"evaluate", t->evaluate != nullptr}};
   for (const auto& [field, present] : required)
     if (!present) bad_field(origin, field, "is NULL (a required function)");
   check_count(t->option_count, kMaxOptionCount, t->options, origin, "option_count", "options");
@@ -160,6 +194,12 @@ void validate_model_info(const swimcont_model_info* info, const std::string& ori
   check_count(np, kMaxParameterCount, info->parameters, origin, at + "parameter_count", at + "parameters");
   check_count(ng, kMaxObservableCount, info->observables, origin, at + "observable_count", at + "observables");
 
+  if (info->kind != SWIMCONT_MODEL_FORCED && info->kind != SWIMCONT_MODEL_AUTONOMOUS)
+    bad_field(origin, at + "kind",
+              "is " + std::to_string(info->kind) + ", neither SWIMCONT_MODEL_FORCED (1) nor SWIMCONT_MODEL_AUTONOMOUS (2)");
+  if (info->flags & ~static_cast<uint32_t>(SWIMCONT_MODEL_HAS_OBSERVABLES_JACOBIAN))
+    bad_field(origin, at + "flags", "has unknown bits set (" + std::to_string(info->flags) + ")");
+  const bool forced = info->kind == SWIMCONT_MODEL_FORCED;
   const bool locomotion = info->body_velocity_observable != -1;
   std::vector<std::string> names;
   for (size_t i = 0; i < n; ++i) {
@@ -183,7 +223,10 @@ void validate_model_info(const swimcont_model_info* info, const std::string& ori
     const std::string field = indexed(at + "parameters", i, nullptr), which = "('" + names.back() + "')";
     if (std::isnan(p.lower)) bad_field(origin, field + ".lower", which + " is NaN");
     if (std::isnan(p.upper)) bad_field(origin, field + ".upper", which + " is NaN");
-    const ParameterInfo range{names.back(), "", p.default_value, p.lower, p.upper, p.lower_open != 0, p.upper_open != 0};
+    if (p.bounds & ~static_cast<uint32_t>(SWIMCONT_LOWER_OPEN | SWIMCONT_UPPER_OPEN))
+      bad_field(origin, field + ".bounds", which + " has unknown bits set (" + std::to_string(p.bounds) + ")");
+    const ParameterInfo range{names.back(), "", p.default_value, p.lower, p.upper,
+                              (p.bounds & SWIMCONT_LOWER_OPEN) != 0, (p.bounds & SWIMCONT_UPPER_OPEN) != 0};
     if (p.lower > p.upper || (p.lower == p.upper && (range.lower_open || range.upper_open)))
       bad_field(origin, field, which + " has an empty range " + range.range_text());
     // A default of +-inf is allowed at an infinite end of its range: a threshold never crossed.
@@ -199,24 +242,54 @@ void validate_model_info(const swimcont_model_info* info, const std::string& ori
   check_unique(names, origin, at + "observables");
 
   const int64_t w = info->frequency_parameter;
-  if (w < 0 || static_cast<size_t>(w) >= np)
+  if (!forced && w != -1)
+    bad_field(origin, at + "frequency_parameter",
+              "is " + std::to_string(w) + ", but an autonomous model has no forcing frequency (-1)");
+  if (forced && (w < 0 || static_cast<size_t>(w) >= np))
     bad_field(origin, at + "frequency_parameter",
               "is " + std::to_string(w) + ", not the index of a parameter (0 to " + std::to_string(np - 1) + ")");
   // The period is 2 pi / omega (model_abi.h): it needs omega > 0.
-  if (!(info->parameters[w].default_value > 0.0) || std::isinf(info->parameters[w].default_value))
+  if (forced && (!(info->parameters[w].default_value > 0.0) || std::isinf(info->parameters[w].default_value)))
     bad_field(origin, indexed(at + "parameters", static_cast<size_t>(w), "default_value"),
               "('" + std::string(info->parameters[w].name) + "', the frequency parameter) is " +
                   number(info->parameters[w].default_value) + ": the period 2 pi / omega needs a finite omega > 0");
+
+  // Angle states: each a state, at most once, with a finite positive period.
+  check_count(info->angle_state_count, n, info->angle_states, origin, at + "angle_state_count", at + "angle_states");
+  for (size_t i = 0; i < info->angle_state_count; ++i) {
+    const swimcont_angle_state& a = info->angle_states[i];
+    const std::string field = indexed(at + "angle_states", i, nullptr);
+    if (a.state < 0 || static_cast<size_t>(a.state) >= n)
+      bad_field(origin, field + ".state",
+                "is " + std::to_string(a.state) + ", not the index of a state (0 to " + std::to_string(n - 1) + ")");
+    for (size_t j = 0; j < i; ++j)
+      if (info->angle_states[j].state == a.state)
+        bad_field(origin, field + ".state",
+                  "(" + names_of_state(info, a.state) + ") repeats " + indexed(at + "angle_states", j, "state"));
+    if (!(a.period > 0.0) || !std::isfinite(a.period))
+      bad_field(origin, field + ".period",
+                "(" + names_of_state(info, a.state) + ") is " + number(a.period) + ", not a finite period > 0");
+  }
   const int64_t b = info->body_velocity_observable;
   if (locomotion && (b < 0 || ng < 3 || static_cast<size_t>(b) > ng - 3))
     bad_field(origin, at + "body_velocity_observable",
               "is " + std::to_string(b) + ": it must be -1 or the first of three observables (0 to " +
                   (ng >= 3 ? std::to_string(ng - 3) : std::string("none, the model has ") + std::to_string(ng)) + ")");
+  // The orientation state is the pose angle theta, so the model must describe a moving body.
+  const int64_t o = info->orientation_state;
+  if (o != -1 && (o < 0 || static_cast<size_t>(o) >= n))
+    bad_field(origin, at + "orientation_state",
+              "is " + std::to_string(o) + ": it must be -1 or the index of a state (0 to " + std::to_string(n - 1) + ")");
+  if (o != -1 && !locomotion)
+    bad_field(origin, at + "orientation_state",
+              "is " + std::to_string(o) + " (" + names_of_state(info, o) +
+                  "), but the model declares no body velocity (body_velocity_observable is -1): no pose to orient");
   if (info->symmetry_sign)
     for (size_t i = 0; i < n; ++i)
       if (info->symmetry_sign[i] != 1.0 && info->symmetry_sign[i] != -1.0)
         bad_field(origin, indexed(at + "symmetry_sign", i, nullptr),
                   "is " + number(info->symmetry_sign[i]) + ", not +1 or -1 (S is a diagonal of signs)");
+  if (info->body) validate_body(*info->body, n, origin, at + "body->");
 }
 
 // --- The search path ---------------------------------------------------------------------------

@@ -40,6 +40,7 @@ inline constexpr size_t kMaxStateDimension = 4096;
 inline constexpr size_t kMaxParameterCount = 4096;
 inline constexpr size_t kMaxObservableCount = 4096;
 inline constexpr size_t kMaxOptionCount = 64;
+inline constexpr size_t kMaxBodyLinks = 4096;
 inline constexpr size_t kMaxNameLength = 64;
 
 // Checks every field of a plugin's table that swimcont reads before creating an instance:
@@ -47,10 +48,12 @@ inline constexpr size_t kMaxNameLength = 64;
 // the required functions. `origin` names the plugin (its file) in the message, which names the
 // field: "plugin ORIGIN: table field options[1].name is NULL". Throws PluginError.
 void validate_model_table(const swimcont_model_table* table, const std::string& origin);
-// Checks what an instance describes (table->info()): state dimension, names (non-empty, of
-// letters, digits, '_', '-', '.'; unique among the states, the parameters, the observables),
-// parameter ranges and defaults, the frequency parameter, the body velocity observables and the
-// symmetry sign. Throws PluginError "plugin ORIGIN: table field info().parameters[2].name is NULL".
+// Checks what an instance describes (table->info()): the kind and flags, state dimension, names
+// (non-empty, of letters, digits, '_', '-', '.'; unique among the states, the parameters, the
+// observables), parameter ranges, bound flags and defaults, the frequency parameter (forced) or
+// its absence (autonomous), the angle states (existing, unique, finite periods > 0), the
+// orientation state, the body velocity observables, the symmetry sign and the body geometry
+// (links, lengths, angle terms, reference link). Throws PluginError "plugin ORIGIN: table field info().parameters[2].name is NULL".
 void validate_model_info(const swimcont_model_info* info, const std::string& origin);
 // Builds a model from a table in memory, without dlopen: validate_model_table, the options
 // (unknown or out of range: Error), the instance, validate_model_info. What instantiate does

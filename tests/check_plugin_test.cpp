@@ -12,7 +12,7 @@ namespace {
 
 using namespace swimcont_test;
 
-const char* const kChecks[] = {"df/dz", "df/dp", "df/dt", "symmetry", "determinism", "evaluation"};
+const char* const kChecks[] = {"df/dz", "df/dp", "df/dt", "dg/dz", "symmetry", "determinism", "evaluation"};
 
 // The report line of one check ("PASS  df/dz       worst error ..."), or "" if absent.
 std::string line_of(const std::string& out, const std::string& check) {
@@ -45,6 +45,8 @@ std::vector<std::pair<std::string, std::string>> test_plugins() { return {{"SWIM
 struct GoodModel {
   std::string name;
   std::vector<std::string> args;
+  bool gives_dgdz = true;  // SDK models with templated observables; nlink's are hand-written without dg/dz
+  std::string declares;    // the report's line of what the model declares
 };
 void PrintTo(const GoodModel& m, std::ostream* os) { *os << m.name; }
 
@@ -55,28 +57,42 @@ TEST_P(ShippedModelTest, PassesEveryCheck) {
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   for (const char* check : kChecks) {
     const std::string line = line_of(r.out, check);
-    EXPECT_EQ(line.rfind("PASS  ", 0), 0u) << check << "\n" << r.out;
+    if (std::string(check) == "dg/dz" && !GetParam().gives_dgdz)
+      EXPECT_EQ(line.rfind("SKIP  dg/dz       the model gives no dg/dz", 0), 0u) << r.out;
+    else
+      EXPECT_EQ(line.rfind("PASS  ", 0), 0u) << check << "\n" << r.out;
   }
+  EXPECT_TRUE(contains(r.out, GetParam().declares)) << r.out;
   // The Jacobians agree with the finite differences far inside the stated tolerance 1e-6 (the
   // Richardson error at step 1e-3 is O(h^4); measured at most 1.3e-9, for six links), so the
   // tolerance is not what makes them pass.
-  for (const char* check : {"df/dz", "df/dp", "df/dt"}) {
+  for (const char* check : {"df/dz", "df/dp", "df/dt", "dg/dz"}) {
+    if (std::string(check) == "dg/dz" && !GetParam().gives_dgdz) continue;
     const double worst = worst_error(line_of(r.out, check));
     EXPECT_TRUE(worst >= 0.0 && worst < 1e-7) << check << ": " << worst << "\n" << r.out;
   }
   EXPECT_TRUE(contains(r.out, "(tolerance 1e-06 relative to max(1, |finite difference|)), 20 points")) << r.out;
   EXPECT_TRUE(contains(r.out, "S = (-1, -1")) << r.out;
   EXPECT_TRUE(contains(r.out, "TIME  one evaluation, median of 11 batches: rhs ")) << r.out;
-  EXPECT_TRUE(contains(r.out, "result: PASS (6 checks)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "result: PASS (7 checks)")) << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
 INSTANTIATE_TEST_SUITE_P(CheckPlugin, ShippedModelTest,
-                         ::testing::Values(GoodModel{"nlink_3_links", {"check-plugin", "nlink", "--options", "links=3"}},
+                         ::testing::Values(GoodModel{"nlink_3_links",
+                                                     {"check-plugin", "nlink", "--options", "links=3"},
+                                                     false,
+                                                     "kind: forced; angle states: none; orientation state: none; "
+                                                     "body geometry: 3 links"},
                                            GoodModel{"nlink_6_links_body_link_2",
-                                                     {"check-plugin", "--options", "links=6,body_link=2", "nlink"}},
-                                           GoodModel{"duffing", {"check-plugin", "duffing"}},
-                                           GoodModel{"linear_oscillator", {"check-plugin", "linear_oscillator"}}),
+                                                     {"check-plugin", "--options", "links=6,body_link=2", "nlink"},
+                                                     false,
+                                                     "body geometry: 6 links"},
+                                           GoodModel{"duffing", {"check-plugin", "duffing"}, true,
+                                                     "kind: forced; angle states: none; orientation state: none; "
+                                                     "body geometry: none"},
+                                           GoodModel{"linear_oscillator", {"check-plugin", "linear_oscillator"}, true,
+                                                     "angle states: none"}),
                          [](const auto& info) { return info.param.name; });
 
 TEST_F(CliTest, CheckPluginIsReproducibleForASeedAndMovesWithIt) {
@@ -104,7 +120,7 @@ TEST_F(CliTest, CheckPluginFindsAWrongStateJacobian) {
   EXPECT_TRUE(contains(r.out, "t = ")) << r.out;
   for (const char* check : {"df/dp", "df/dt", "symmetry", "determinism", "evaluation"})
     EXPECT_EQ(line_of(r.out, check).rfind("PASS  ", 0), 0u) << check << "\n" << r.out;
-  EXPECT_TRUE(contains(r.out, "result: FAIL (1 of 6 checks: df/dz)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "result: FAIL (1 of 7 checks: df/dz)")) << r.out;
 }
 
 TEST_F(CliTest, CheckPluginFindsAWrongDeclaredSymmetry) {
@@ -116,7 +132,7 @@ TEST_F(CliTest, CheckPluginFindsAWrongDeclaredSymmetry) {
   EXPECT_GT(worst_error(line), 1e-3) << line;
   for (const char* check : {"df/dz", "df/dp", "df/dt", "determinism", "evaluation"})
     EXPECT_EQ(line_of(r.out, check).rfind("PASS  ", 0), 0u) << check << "\n" << r.out;
-  EXPECT_TRUE(contains(r.out, "result: FAIL (1 of 6 checks: symmetry)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "result: FAIL (1 of 7 checks: symmetry)")) << r.out;
 }
 
 TEST_F(CliTest, CheckPluginReportsNaNAsAFailureNamingThePointNotACrash) {
@@ -130,7 +146,7 @@ TEST_F(CliTest, CheckPluginReportsNaNAsAFailureNamingThePointNotACrash) {
     EXPECT_TRUE(contains(line, part)) << part << "\n" << line;
   EXPECT_TRUE(contains(r.out, "at sample 0: t = ")) << r.out;
   EXPECT_EQ(line_of(r.out, "df/dz").rfind("SKIP  df/dz       no sample point could be evaluated", 0), 0u) << r.out;
-  EXPECT_TRUE(contains(r.out, "result: FAIL (1 of 6 checks: evaluation)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "result: FAIL (1 of 7 checks: evaluation)")) << r.out;
 }
 
 TEST_F(CliTest, CheckPluginChecksThePointsThatEvaluateWhenSomeGiveNaN) {
@@ -195,7 +211,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "outside the admissible range (0, inf) of 'omega'"},
         BadCall{"no_samples", {"check-plugin", "duffing", "--samples", "0"}, 2, "--samples: must be at least 1"},
         BadCall{"unknown_plugin", {"check-plugin", "dufing"}, 3, "did you mean 'duffing'?"},
-        BadCall{"other_interface_version", {"check-plugin", "wrong_abi"}, 3, "was built for model interface version 2"},
+        BadCall{"other_interface_version", {"check-plugin", "wrong_abi"}, 3,
+                "was built for model interface version 3, this swimcont speaks version 2"},
+        BadCall{"version_1_plugin", {"check-plugin", "abi_version_1"}, 3,
+                "was built for model interface version 1, this swimcont speaks version 2: rebuild the plugin"},
         BadCall{"missing_file", {"check-plugin", "--plugin-file", "missing.so"}, 3, "plugin file missing.so does not exist"}),
     [](const auto& info) { return info.param.name; });
 

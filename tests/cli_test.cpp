@@ -116,7 +116,7 @@ TEST_F(CliTest, SimulateWritesEveryFile) {
   EXPECT_FALSE(manifest["interrupted"].get<bool>());
   EXPECT_FALSE(manifest["swimcont_version"].get<std::string>().empty());
   EXPECT_EQ(manifest["model"]["plugin"], "duffing");
-  EXPECT_EQ(manifest["model"]["abi_version"], 1);
+  EXPECT_EQ(manifest["model"]["abi_version"], 2);
   EXPECT_EQ(manifest["config"]["model"]["parameters"]["A"], 0.4);
   EXPECT_EQ(manifest["resolved_config"]["simulate"]["tolerance"], 1e-9);
   EXPECT_FALSE(manifest["start_time"].is_null());
@@ -220,13 +220,13 @@ TEST_F(CliTest, PluginOfAnotherInterfaceVersionIsRefusedByNameAndByFile) {
   const RunResult by_name = run({"simulate", "abi.yaml"}, {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}});
   EXPECT_EQ(by_name.status, 3) << by_name.err;
   EXPECT_TRUE(contains(by_name.err, "error: abi.yaml:2:11: key 'model.plugin': ")) << by_name.err;
-  EXPECT_TRUE(contains(by_name.err, "swimcont_model_wrong_abi.so was built for model interface version 2, this "
-                                    "swimcont speaks version 1")) << by_name.err;
+  EXPECT_TRUE(contains(by_name.err, "swimcont_model_wrong_abi.so was built for model interface version 3, this "
+                                    "swimcont speaks version 2")) << by_name.err;
   const std::string library = (test_plugin_dir() / "swimcont_model_wrong_abi.so").string();
   write("anonymous.yaml", "model: {}\noutput: out\n");
   const RunResult by_file = run({"simulate", "anonymous.yaml", "--plugin-file", library});
   EXPECT_EQ(by_file.status, 3) << by_file.err;
-  EXPECT_TRUE(contains(by_file.err, library + " was built for model interface version 2")) << by_file.err;
+  EXPECT_TRUE(contains(by_file.err, library + " was built for model interface version 3")) << by_file.err;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 

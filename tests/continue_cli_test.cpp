@@ -179,7 +179,7 @@ TEST_F(CliTest, ContinueRefusesPluginsOfAnotherInterfaceVersion) {
   const RunResult r = run({"continue", "case.yaml"}, {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}});
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_TRUE(contains(r.err, "error: case.yaml:2:11: key 'model.plugin': ")) << r.err;
-  EXPECT_TRUE(contains(r.err, "built for model interface version 2")) << r.err;
+  EXPECT_TRUE(contains(r.err, "built for model interface version 3")) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <numbers>
 
 namespace swimcont {
 namespace {
@@ -140,16 +141,18 @@ struct Valid {
   static constexpr const char* name = "valid";
   static constexpr const char* description = "x' = v, v' = A cos(omega t) - x (for the validation tests)";
   static std::vector<sdk::Option> options() { return {{"order", 1, "an option", 0, 3}, {"mode", 0, "another", 0, 1}}; }
-  explicit Valid(const std::vector<int64_t>&) {}
-  sdk::ModelDescription describe() const {
-    sdk::ModelDescription d;
-    d.state_names = {"phi_1", "phi_2"};
-    d.parameters = {{"omega", 1.0, "frequency", 0.0, sdk::kInfinity, true, false}, {"A", 1.0, "amplitude"},
-                    {"c", 0.5, "damping", 0.0, 1.0}};
-    d.observables = {{"vx", ""}, {"vy", ""}, {"turn", ""}};
-    d.body_velocity_observable = "vx";
-    d.symmetry_sign = {-1.0, -1.0};
-    return d;
+  explicit Valid(sdk::Declaration& d) {
+    const sdk::StateId phi_1 = d.state({.name = "phi_1", .angle_period = sdk::kTwoPi});
+    d.state({.name = "phi_2"});
+    d.forced(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open,
+                          .doc = "frequency"}));
+    d.parameter({.name = "A", .default_value = 1.0, .doc = "amplitude"});
+    d.parameter({.name = "c", .default_value = 0.5, .lower = 0.0, .upper = 1.0, .unit = "1/s", .doc = "damping"});
+    d.body_velocity(d.observable({.name = "vx"}));
+    d.observable({.name = "vy"});
+    d.observable({.name = "turn"});
+    d.symmetry({-1.0, -1.0});
+    d.body({{.length = 1.0, .pose = 1.0}, {.length = 0.5, .pose = 1.0, .terms = {{phi_1, 1.0}}}}, 0);
   }
   template <class S>
   void rhs(const S& t, const S* z, const S* p, S* f) const {
@@ -160,7 +163,7 @@ struct Valid {
   template <class S>
   void observables(const S&, const S* z, const S*, S* g) const {
     g[0] = z[1];
-    g[1] = z[0];
+    g[1] = z[0] * z[1];
     g[2] = 0.0 * z[0];
   }
 };
@@ -173,6 +176,10 @@ struct InfoEdit {
   std::vector<swimcont_parameter_info> parameters;
   std::vector<swimcont_observable_info> observables;
   std::vector<double> sign;
+  std::vector<swimcont_angle_state> angles;
+  swimcont_body_geometry body;
+  std::vector<swimcont_body_link> links;
+  std::vector<std::vector<swimcont_angle_term>> terms;
 };
 std::function<void(InfoEdit&)> info_edit;
 
@@ -188,6 +195,17 @@ const swimcont_model_info* edited_info(const swimcont_model_instance* instance) 
   e.info.parameters = e.parameters.data();
   e.info.observables = e.observables.data();
   e.info.symmetry_sign = e.sign.data();
+  e.angles.assign(base->angle_states, base->angle_states + base->angle_state_count);
+  e.info.angle_states = e.angles.data();
+  e.body = *base->body;
+  e.links.assign(base->body->links, base->body->links + base->body->link_count);
+  e.terms.clear();
+  for (auto& link : e.links) {
+    e.terms.emplace_back(link.terms, link.terms + link.term_count);
+    link.terms = e.terms.back().empty() ? nullptr : e.terms.back().data();
+  }
+  e.body.links = e.links.data();
+  e.info.body = &e.body;
   if (info_edit) info_edit(e);
   return &e.info;
 }
@@ -217,6 +235,21 @@ TEST(ModelTable, TheValidTableBuildsAndKeepsItsDescription) {
   EXPECT_EQ(model->state_names(), (std::vector<std::string>{"phi_1", "phi_2"}));
   EXPECT_EQ(model->parameter_index("c"), 2);
   EXPECT_EQ(model->body_velocity_observable(), 0);
+  // What version 2 adds: the kind, the angle states, the unit, the body geometry, dg/dz.
+  EXPECT_EQ(model->kind(), ModelKind::forced);
+  ASSERT_EQ(model->angle_states().size(), 1u);
+  EXPECT_EQ(model->angle_states()[0].state, 0);
+  EXPECT_EQ(model->angle_states()[0].period, 2.0 * std::numbers::pi);
+  EXPECT_EQ(model->orientation_state(), -1);
+  EXPECT_EQ(model->parameters()[2].unit, "1/s");
+  EXPECT_TRUE(model->parameters()[0].lower_open);
+  EXPECT_FALSE(model->parameters()[0].upper_open);
+  ASSERT_TRUE(model->body().has_value());
+  ASSERT_EQ(model->body()->links.size(), 2u);
+  EXPECT_EQ(model->body()->reference_link, 0);
+  EXPECT_EQ(model->body()->links[1].length, 0.5);
+  EXPECT_EQ(model->body()->links[1].terms, (std::vector<std::pair<int, double>>{{0, 1.0}}));
+  EXPECT_TRUE(model->has_observables_jacobian());
   // Options are still checked against the table (an Error, not a PluginError: the config's mistake).
   EXPECT_THROW(build_model(&table, "/x/valid.so", {{"order", 4}}), Error);
   EXPECT_THROW(build_model(&table, "/x/valid.so", {{"no_such", 0}}), Error);
@@ -227,15 +260,16 @@ TEST(ModelTable, EachTableFieldIsCheckedAndNamed) {
   EXPECT_EQ(plugin_error_of([] { validate_model_table(nullptr, "/x/valid.so"); }),
             "plugin /x/valid.so: swimcont_model_get_table() returned NULL");
   const std::vector<std::pair<TableEdit, std::string>> cases = {
-      {[](auto& t, auto&) { t.abi_version = 7; }, "abi_version is 7, but this swimcont speaks version 1"},
-      {[](auto& t, auto&) { t.table_size = 8; }, "table_size is 8, smaller than the smallest version-1 table"},
+      {[](auto& t, auto&) { t.abi_version = 7; }, "abi_version is 7, but this swimcont speaks version 2"},
+      {[](auto& t, auto&) { t.table_size = 8; }, "table_size is 8, smaller than the version-2 table"},
       {[](auto& t, auto&) { t.name = nullptr; }, "name is NULL"},
       {[](auto& t, auto&) { t.name = ""; }, "name is empty"},
       {[](auto& t, auto&) { t.name = "va lid"; }, "name 'va...' contains the character ' '"},
       {[](auto& t, auto&) { t.name = "bell\a"; }, "name 'bell...' contains the character 0x07"},
-      {[](auto& t, auto&) { t.rhs = nullptr; }, "rhs is NULL (a required function)"},
+      {[](auto& t, auto&) { t.evaluate = nullptr; }, "evaluate is NULL (a required function)"},
       {[](auto& t, auto&) { t.create = nullptr; }, "create is NULL (a required function)"},
-      {[](auto& t, auto&) { t.observables = nullptr; }, "observables is NULL (a required function)"},
+      {[](auto& t, auto&) { t.destroy = nullptr; }, "destroy is NULL (a required function)"},
+      {[](auto& t, auto&) { t.info = nullptr; }, "info is NULL (a required function)"},
       {[](auto& t, auto&) { t.options = nullptr; }, "options is NULL but option_count is 2"},
       {[](auto& t, auto&) { t.option_count = 1000; }, "option_count is 1000, more than the limit 64"},
       {[](auto&, auto& o) { o[1].name = nullptr; }, "options[1].name is NULL"},
@@ -266,7 +300,7 @@ TEST(ModelTable, EachDescriptionFieldIsCheckedAndNamed) {
       {[nan](InfoEdit& e) { e.parameters[2].lower = nan; }, "parameters[2].lower ('c') is NaN"},
       {[nan](InfoEdit& e) { e.parameters[2].upper = nan; }, "parameters[2].upper ('c') is NaN"},
       {[](InfoEdit& e) { e.parameters[2].lower = 2.0; }, "parameters[2] ('c') has an empty range [2, 1]"},
-      {[](InfoEdit& e) { e.parameters[2].upper = 0.0; e.parameters[2].upper_open = 1; },
+      {[](InfoEdit& e) { e.parameters[2].upper = 0.0; e.parameters[2].bounds = SWIMCONT_UPPER_OPEN; },
        "parameters[2] ('c') has an empty range [0, 0)"},
       {[nan](InfoEdit& e) { e.parameters[2].default_value = nan; }, "parameters[2].default_value ('c') is nan, outside its range [0, 1]"},
       {[](InfoEdit& e) { e.parameters[2].default_value = 1.5; }, "parameters[2].default_value ('c') is 1.5, outside its range [0, 1]"},
@@ -279,6 +313,40 @@ TEST(ModelTable, EachDescriptionFieldIsCheckedAndNamed) {
       {[](InfoEdit& e) { e.info.body_velocity_observable = 1; }, "body_velocity_observable is 1: it must be -1 or the first of three observables (0 to 0)"},
       {[](InfoEdit& e) { e.info.body_velocity_observable = -2; }, "body_velocity_observable is -2"},
       {[](InfoEdit& e) { e.sign[1] = 0.5; }, "symmetry_sign[1] is 0.5, not +1 or -1"},
+      // Version 2: the kind, the flags, the bound flags.
+      {[](InfoEdit& e) { e.info.kind = 0; }, "kind is 0, neither SWIMCONT_MODEL_FORCED (1) nor SWIMCONT_MODEL_AUTONOMOUS (2)"},
+      {[](InfoEdit& e) { e.info.flags = 6; }, "flags has unknown bits set (6)"},
+      {[](InfoEdit& e) { e.parameters[1].bounds = 4; }, "parameters[1].bounds ('A') has unknown bits set (4)"},
+      {[](InfoEdit& e) { e.info.kind = SWIMCONT_MODEL_AUTONOMOUS; },
+       "frequency_parameter is 0, but an autonomous model has no forcing frequency (-1)"},
+      // The angle states.
+      {[](InfoEdit& e) { e.info.angle_states = nullptr; }, "angle_states is NULL but info().angle_state_count is 1"},
+      {[](InfoEdit& e) { e.info.angle_state_count = 3; }, "angle_state_count is 3, more than the limit 2"},
+      {[](InfoEdit& e) { e.angles[0].state = 2; }, "angle_states[0].state is 2, not the index of a state (0 to 1)"},
+      {[](InfoEdit& e) { e.angles[0].state = -1; }, "angle_states[0].state is -1, not the index of a state"},
+      {[](InfoEdit& e) { e.angles.push_back(e.angles[0]); e.info.angle_states = e.angles.data(); e.info.angle_state_count = 2; },
+       "angle_states[1].state ('phi_1') repeats info().angle_states[0].state"},
+      {[](InfoEdit& e) { e.angles[0].period = 0.0; }, "angle_states[0].period ('phi_1') is 0, not a finite period > 0"},
+      {[nan](InfoEdit& e) { e.angles[0].period = nan; }, "angle_states[0].period ('phi_1') is nan, not a finite period > 0"},
+      {[](InfoEdit& e) { e.angles[0].period = sdk::kInfinity; }, "angle_states[0].period ('phi_1') is inf"},
+      // The orientation state.
+      {[](InfoEdit& e) { e.info.orientation_state = 2; },
+       "orientation_state is 2: it must be -1 or the index of a state (0 to 1)"},
+      {[](InfoEdit& e) { e.info.orientation_state = -3; }, "orientation_state is -3: it must be -1 or the index"},
+      {[](InfoEdit& e) { e.info.orientation_state = 1; e.info.body_velocity_observable = -1; },
+       "orientation_state is 1 ('phi_2'), but the model declares no body velocity (body_velocity_observable is -1)"},
+      // The body geometry.
+      {[](InfoEdit& e) { e.body.link_count = 0; }, "body->link_count is 0 (a body has at least one link)"},
+      {[](InfoEdit& e) { e.body.links = nullptr; }, "body->links is NULL but info().body->link_count is 2"},
+      {[](InfoEdit& e) { e.body.link_count = 5000; }, "body->link_count is 5000, more than the limit 4096"},
+      {[](InfoEdit& e) { e.body.reference_link = 2; }, "body->reference_link is 2, not the index of a link (0 to 1)"},
+      {[](InfoEdit& e) { e.links[1].length = 0.0; }, "body->links[1].length is 0, not a finite length > 0"},
+      {[nan](InfoEdit& e) { e.links[0].length = nan; }, "body->links[0].length is nan, not a finite length > 0"},
+      {[nan](InfoEdit& e) { e.links[0].pose_coefficient = nan; }, "body->links[0].pose_coefficient is nan, not finite"},
+      {[](InfoEdit& e) { e.links[1].terms = nullptr; }, "body->links[1].terms is NULL but info().body->links[1].term_count is 1"},
+      {[](InfoEdit& e) { e.links[1].term_count = 3; }, "body->links[1].term_count is 3, more than the limit 2"},
+      {[](InfoEdit& e) { e.terms[1][0].state = 7; }, "body->links[1].terms[0].state is 7, not the index of a state (0 to 1)"},
+      {[](InfoEdit& e) { e.terms[1][0].coefficient = sdk::kInfinity; }, "body->links[1].terms[0].coefficient is inf, not finite"},
   };
   for (const auto& [edit, expected] : cases) {
     const std::string what = build_error({}, edit);
@@ -294,8 +362,101 @@ TEST(ModelTable, EachDescriptionFieldIsCheckedAndNamed) {
               e.observables[0].doc = nullptr;
               e.info.symmetry_sign = nullptr;
               e.info.body_velocity_observable = -1;
+              e.info.angle_states = nullptr;
+              e.info.angle_state_count = 0;
+              e.info.body = nullptr;
+              e.parameters[2].unit = nullptr;
             }),
             "");
+  // The orientation state of a body that moves is accepted, and so is an autonomous model
+  // (no frequency parameter), which Model reports as such; its period is an Error.
+  EXPECT_EQ(build_error({}, [](InfoEdit& e) { e.info.orientation_state = 1; }), "");
+  EXPECT_EQ(build_error({}, [](InfoEdit& e) {
+              e.info.kind = SWIMCONT_MODEL_AUTONOMOUS;
+              e.info.frequency_parameter = -1;
+            }),
+            "");
+}
+
+TEST(ModelTable, AnAutonomousModelIsLoadedAndReportedAsSuch) {
+  swimcont_model_table table = *ValidTable::table();
+  table.info = &edited_info;
+  info_edit = [](InfoEdit& e) {
+    e.info.kind = SWIMCONT_MODEL_AUTONOMOUS;
+    e.info.frequency_parameter = -1;
+    e.info.orientation_state = 1;
+  };
+  const auto model = build_model(&table, "/x/valid.so", {});
+  info_edit = nullptr;
+  EXPECT_EQ(model->kind(), ModelKind::autonomous);
+  EXPECT_EQ(model->frequency_parameter(), -1);
+  EXPECT_EQ(model->orientation_state(), 1);
+  EXPECT_THROW((void)model->period(model->default_parameters()), Error);
+}
+
+// The SDK's one evaluation: every output at once agrees bit for bit with each asked for alone
+// (the automatic differentiation seeds them in one pass), the parameter columns come in the
+// order asked, and dg/dz is the derivative of the templated observables.
+TEST(ModelSdk, OneEvaluationGivesEachOutputAsAskedFor) {
+  swimcont_model_table table = *ValidTable::table();
+  const auto model = build_model(&table, "/x/valid.so", {});
+  const Eigen::Vector2d z(0.3, -0.7);
+  const Eigen::Vector3d p(1.3, 0.8, 0.5);
+  const double t = 0.4;
+  Eigen::Vector2d f, dfdt, column;
+  Eigen::Matrix2d dfdz;
+  Eigen::MatrixXd dfdp(2, 3);
+  model->evaluate(t, z.data(), p.data(), f.data(), dfdz.data(), dfdp.data(), dfdt.data());
+  EXPECT_EQ(f, model->rhs(t, z, p));
+  EXPECT_EQ(dfdz, model->jacobian_state(t, z, p));
+  EXPECT_EQ(dfdp, model->jacobian_parameters(t, z, p));
+  // f[1] = A cos(omega t) - phi_1: exact derivatives.
+  EXPECT_EQ(dfdz, (Eigen::Matrix2d() << 0.0, 1.0, -1.0, 0.0).finished());
+  EXPECT_DOUBLE_EQ(dfdp(1, 0), -p[1] * t * std::sin(p[0] * t));
+  EXPECT_DOUBLE_EQ(dfdp(1, 1), std::cos(p[0] * t));
+  EXPECT_EQ(dfdp(1, 2), 0.0);
+  EXPECT_DOUBLE_EQ(dfdt[1], -p[1] * p[0] * std::sin(p[0] * t));
+  model->evaluate(t, z.data(), p.data(), nullptr, nullptr, 1, column.data(), nullptr);
+  EXPECT_EQ(column, dfdp.col(1));
+  // g = (phi_2, phi_1 phi_2, 0): dg/dz = [[0, 1], [phi_2, phi_1], [0, 0]].
+  const Eigen::MatrixXd G = model->observables_jacobian_state(t, z, p);
+  ASSERT_EQ(G.rows(), 3);
+  EXPECT_EQ(G, (Eigen::MatrixXd(3, 2) << 0.0, 1.0, z[1], z[0], 0.0, 0.0).finished());
+}
+
+// Names are looked up, not counted: an unknown name is refused when the instance is created.
+struct UnknownName {
+  static constexpr const char* name = "unknown_name";
+  static constexpr const char* description = "looks up a parameter it does not declare";
+  explicit UnknownName(sdk::Declaration& d) {
+    d.state({.name = "x"});
+    d.forced(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open}));
+    EXPECT_EQ(d.parameter_index("omega").value, 0);
+    (void)d.parameter_index("omgea");
+  }
+  template <class S>
+  void rhs(const S&, const S* z, const S*, S* f) const {
+    f[0] = -z[0];
+  }
+};
+
+TEST(ModelSdk, AParameterIsLookedUpByNameAndAnUnknownNameIsRefused) {
+  swimcont_model_table table = *sdk::detail::Table<UnknownName>::table();
+  try {
+    (void)build_model(&table, "/x/unknown.so", {});
+    FAIL() << "built";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("parameter 'omgea' is not declared"), std::string::npos) << e.what();
+  }
+}
+
+// A plugin built for version 1 is refused before its table is read, naming both versions.
+TEST(PluginLoader, AVersionOnePluginIsRefusedNamingBothVersions) {
+  const PluginLoader loader({swimcont_test::test_plugin_dir()});
+  const std::string file = (swimcont_test::test_plugin_dir() / plugin_file_name("abi_version_1")).string();
+  const std::string what = plugin_error_of([&] { (void)loader.open("abi_version_1"); });
+  EXPECT_EQ(what, file + " was built for model interface version 1, this swimcont speaks version 2: rebuild the "
+                         "plugin against this swimcont's SDK");
 }
 
 // --- The search path -----------------------------------------------------------------------------

@@ -29,17 +29,16 @@ std::unique_ptr<Model> load(const std::string& name, const std::vector<std::pair
 struct PrescribedSwimmer {
   static constexpr const char* name = "prescribed_swimmer";
   static constexpr const char* description = "rigid body with a prescribed velocity";
-  explicit PrescribedSwimmer(const std::vector<int64_t>&) {}
-  swimcont::sdk::ModelDescription describe() const {
-    swimcont::sdk::ModelDescription d;
-    d.state_names = {"z"};
-    d.parameters = {{"omega", 1.0, "frequency", 0.0, sdk::kInfinity, true, false},
-                    {"V", 1.0, "speed"},
-                    {"Omega", 0.0, "steady turning rate"},
-                    {"c", 0.0, "heading oscillation amplitude"}};
-    d.observables = {{"v_x", ""}, {"v_y", ""}, {"rate", ""}};
-    d.body_velocity_observable = "v_x";
-    return d;
+  explicit PrescribedSwimmer(sdk::Declaration& d) {
+    d.state({.name = "z"});
+    d.forced(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open,
+                          .doc = "frequency"}));
+    d.parameter({.name = "V", .default_value = 1.0, .doc = "speed"});
+    d.parameter({.name = "Omega", .default_value = 0.0, .doc = "steady turning rate"});
+    d.parameter({.name = "c", .default_value = 0.0, .doc = "heading oscillation amplitude"});
+    d.body_velocity(d.observable({.name = "v_x"}));
+    d.observable({.name = "v_y"});
+    d.observable({.name = "rate"});
   }
   template <class S>
   void rhs(const S& t, const S* z, const S* p, S* f) const {

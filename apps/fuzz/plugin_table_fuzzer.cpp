@@ -1,7 +1,7 @@
 // libFuzzer target for the plugin table validation (core/plugin_loader.hpp): any bytes become a
 // model table and an instance description (include/swimcont/model_abi.h) - dimensions, counts,
 // names (NULL, empty, duplicated, garbage, too long), defaults and bounds (NaN, inf, reversed),
-// indices, signs, missing function pointers - and go through build_model, the path of every
+// indices, signs, kinds, angle states, the orientation state, body geometry, missing function pointers - and go through build_model, the path of every
 // loaded plugin without dlopen. Each must give either a model whose description is sane or one
 // PluginError (or an Error for the options, or a ModelEvaluationError from the evaluation),
 // never a crash, a sanitizer report, a leaked instance or another exception. A table only lies
@@ -33,6 +33,10 @@ struct Description {
   std::vector<swimcont_parameter_info> parameters;
   std::vector<swimcont_observable_info> observables;
   std::vector<double> sign;
+  std::vector<swimcont_angle_state> angles;
+  std::vector<swimcont_angle_term> terms;
+  std::vector<swimcont_body_link> links;
+  swimcont_body_geometry body{};
   swimcont_model_info info{};
   bool create_fails = false, info_is_null = false, rhs_nan = false;
 };
@@ -54,21 +58,20 @@ const Description& of(const swimcont_model_instance* i) { return *reinterpret_ca
 const swimcont_model_info* info(const swimcont_model_instance* i) {
   return of(i).info_is_null ? nullptr : &of(i).info;
 }
-int fill(const swimcont_model_instance* i, double* out, size_t count) {
-  for (size_t k = 0; k < count; ++k) out[k] = of(i).rhs_nan ? std::nan("") : 0.5;
+void fill(const swimcont_model_instance* i, double* out, size_t count) {
+  if (out)
+    for (size_t k = 0; k < count; ++k) out[k] = of(i).rhs_nan ? std::nan("") : 0.5;
+}
+// The one evaluation: every output asked for, sized as model_abi.h says.
+int evaluate(const swimcont_model_instance* i, const swimcont_evaluation* e) {
+  const size_t n = of(i).info.state_dimension, ng = of(i).info.observable_count;
+  fill(i, e->f, n);
+  fill(i, e->dfdz, n * n);
+  fill(i, e->dfdp, n * e->parameter_column_count);
+  fill(i, e->dfdt, n);
+  fill(i, e->g, ng);
+  fill(i, e->dgdz, ng * n);
   return SWIMCONT_OK;
-}
-size_t n_of(const swimcont_model_instance* i) { return of(i).info.state_dimension; }
-int rhs(const swimcont_model_instance* i, double, const double*, const double*, double* f) { return fill(i, f, n_of(i)); }
-int jac_z(const swimcont_model_instance* i, double, const double*, const double*, double* j) {
-  return fill(i, j, n_of(i) * n_of(i));
-}
-int jac_p(const swimcont_model_instance* i, double, const double*, const double*, double* j) {
-  return fill(i, j, n_of(i) * of(i).info.parameter_count);
-}
-int jac_t(const swimcont_model_instance* i, double, const double*, const double*, double* j) { return fill(i, j, n_of(i)); }
-int obs(const swimcont_model_instance* i, double, const double*, const double*, double* g) {
-  return fill(i, g, of(i).info.observable_count);
 }
 const char* last_error(const swimcont_model_instance*) { return "fuzzed failure"; }
 
@@ -105,7 +108,21 @@ size_t fuzz_count(FuzzedDataProvider& in, size_t small, size_t limit, bool& beyo
 void check_model(const Model& m) {
   const auto fail = [] { __builtin_trap(); };
   if (m.state_dimension() < 1 || static_cast<size_t>(m.state_dimension()) > kMaxStateDimension) fail();
-  if (m.parameter_count() < 1 || m.frequency_parameter() < 0 || m.frequency_parameter() >= m.parameter_count()) fail();
+  const bool forced = m.kind() == ModelKind::forced;
+  if (m.parameter_count() < 1 || (forced && (m.frequency_parameter() < 0 || m.frequency_parameter() >= m.parameter_count())) ||
+      (!forced && m.frequency_parameter() != -1))
+    fail();
+  for (const auto& a : m.angle_states())
+    if (a.state < 0 || a.state >= m.state_dimension() || !(a.period > 0.0) || !std::isfinite(a.period)) fail();
+  if (m.orientation_state() < -1 || m.orientation_state() >= m.state_dimension()) fail();
+  if (const auto& body = m.body()) {
+    if (body->links.empty() || body->reference_link < 0 || body->reference_link >= static_cast<int>(body->links.size())) fail();
+    for (const auto& link : body->links) {
+      if (!(link.length > 0.0) || !std::isfinite(link.length) || !std::isfinite(link.pose_coefficient)) fail();
+      for (const auto& [state, coefficient] : link.terms)
+        if (state < 0 || state >= m.state_dimension() || !std::isfinite(coefficient)) fail();
+    }
+  }
   std::set<std::string> states(m.state_names().begin(), m.state_names().end());
   if (states.size() != m.state_names().size() || states.count("") || states.count("t")) fail();
   std::set<std::string> parameters;
@@ -113,8 +130,10 @@ void check_model(const Model& m) {
     const bool infinite_end = std::isinf(p.default_value) && (p.default_value == p.lower || p.default_value == p.upper);
     if (p.name.empty() || !parameters.insert(p.name).second || !(p.admits(p.default_value) || infinite_end)) fail();
   }
-  const double omega = m.default_parameters()[m.frequency_parameter()];
-  if (!(omega > 0.0) || std::isinf(omega)) fail();
+  if (forced) {
+    const double omega = m.default_parameters()[m.frequency_parameter()];
+    if (!(omega > 0.0) || std::isinf(omega)) fail();
+  }
   const int b = m.body_velocity_observable();
   if (b != -1 && (b < 0 || b + 3 > m.observable_count())) fail();
   if (m.symmetry_sign())
@@ -152,11 +171,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   table.create = missing & 1 ? nullptr : &create;
   table.destroy = missing & 2 ? nullptr : &destroy;
   table.info = missing & 4 ? nullptr : &info;
-  table.rhs = missing & 8 ? nullptr : &rhs;
-  table.jacobian_state = missing & 16 ? nullptr : &jac_z;
-  table.jacobian_parameters = missing & 32 ? nullptr : &jac_p;
-  table.jacobian_time = missing & 64 ? nullptr : &jac_t;
-  table.observables = missing & 128 ? nullptr : &obs;
+  table.evaluate = missing & 8 ? nullptr : &evaluate;
   table.last_error = in.ConsumeBool() ? &last_error : nullptr;
 
   // The description of the instance.
@@ -174,15 +189,33 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     p.default_value = fuzz_double(in);
     p.lower = in.ConsumeBool() ? -std::numeric_limits<double>::infinity() : fuzz_double(in);
     p.upper = in.ConsumeBool() ? std::numeric_limits<double>::infinity() : fuzz_double(in);
-    p.lower_open = in.ConsumeIntegralInRange<int>(-1, 2);
-    p.upper_open = in.ConsumeIntegralInRange<int>(-1, 2);
+    p.bounds = in.ConsumeIntegralInRange<uint32_t>(0, 4);
+    p.unit = in.ConsumeBool() ? "rad" : nullptr;
   }
   info.parameters = in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : d.parameters.data();
   info.observable_count = fuzz_count(in, 6, kMaxObservableCount, beyond);
   d.observables.resize(beyond ? 2 : info.observable_count);
   for (auto& o : d.observables) o = {fuzz_name(in, d), in.ConsumeBool() ? "doc" : nullptr};
   info.observables = in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : d.observables.data();
+  info.kind = in.ConsumeIntegralInRange<int>(0, 7) == 0 ? in.ConsumeIntegralInRange<uint32_t>(0, 3) : SWIMCONT_MODEL_FORCED;
+  info.flags = in.ConsumeIntegralInRange<uint32_t>(0, 2);
   info.frequency_parameter = in.ConsumeIntegralInRange<int64_t>(-2, 7);
+  info.angle_state_count = fuzz_count(in, 3, info.state_dimension, beyond);
+  d.angles.resize(beyond ? 1 : info.angle_state_count);
+  for (auto& a : d.angles) a = {in.ConsumeIntegralInRange<int64_t>(-1, 6), in.ConsumeBool() ? 6.283185307179586 : fuzz_double(in)};
+  info.angle_states = in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : d.angles.data();
+  info.orientation_state = in.ConsumeIntegralInRange<int64_t>(-2, 6);
+  if (in.ConsumeBool()) {
+    d.terms.resize(4);
+    for (auto& term : d.terms) term = {in.ConsumeIntegralInRange<int64_t>(-1, 6), in.ConsumeBool() ? 1.0 : fuzz_double(in)};
+    d.links.resize(in.ConsumeIntegralInRange<size_t>(0, 4));
+    for (auto& link : d.links)
+      link = {in.ConsumeBool() ? 1.0 : fuzz_double(in), in.ConsumeBool() ? 1.0 : fuzz_double(in),
+              in.ConsumeIntegralInRange<size_t>(0, 4), in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : d.terms.data()};
+    d.body = {d.links.size(), in.ConsumeIntegralInRange<int>(0, 15) == 0 ? nullptr : d.links.data(),
+              in.ConsumeIntegralInRange<int64_t>(-1, 4)};
+    info.body = &d.body;
+  }
   info.body_velocity_observable = in.ConsumeIntegralInRange<int64_t>(-3, 7);
   if (in.ConsumeBool()) {
     d.sign.resize(d.state_names.size());
@@ -206,10 +239,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     check_model(*model);
     const Eigen::VectorXd z = Eigen::VectorXd::Zero(model->state_dimension());
     const Eigen::VectorXd p = model->default_parameters();
-    (void)model->period(p);
+    if (model->kind() == ModelKind::forced) (void)model->period(p);
     (void)model->rhs(0.0, z, p);
     (void)model->jacobian_state(0.0, z, p);
+    (void)model->jacobian_parameters(0.0, z, p);
     (void)model->observables(0.0, z, p);
+    if (model->has_observables_jacobian()) (void)model->observables_jacobian_state(0.0, z, p);
   } catch (const PluginError& e) {
     (void)e.what();  // the table is refused, naming the field
   } catch (const ModelEvaluationError& e) {

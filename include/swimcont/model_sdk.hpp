@@ -1,30 +1,34 @@
-// swimcont model SDK: write a model as one C++ class, export it with SWIMCONT_EXPORT_MODEL.
+// swimcont model SDK (model interface version 2): write a model as one C++ class, export it
+// with SWIMCONT_EXPORT_MODEL. docs/plugin-guide.md walks through it.
 //
-// As in Ceres' AutoDiffCostFunction, the user writes one scalar-templated right-hand side
-// and the SDK derives exact Jacobians by automatic differentiation (Eigen's AutoDiffScalar);
-// analytic Jacobians, where the class provides them, take precedence. Throwing from any
-// member means "cannot evaluate here": the message reaches swimcont through last_error.
+// The class's constructor declares what the model is on an sdk::Declaration: its states,
+// parameters and observables by name, each declaration returning the index (a StateId,
+// ParameterId, ObservableId) that the right-hand side reads with p[omega], so no index list is
+// kept in sync by hand. As in Ceres' AutoDiffCostFunction, the user writes one scalar-templated
+// right-hand side and the SDK derives exact Jacobians by automatic differentiation (Eigen's
+// AutoDiffScalar); a class may instead answer the whole evaluation itself (evaluate), or give an
+// analytic df/dz (jacobian_state). Throwing from any member means "cannot evaluate here": the
+// message reaches swimcont through last_error.
 //
 //   struct Duffing {
 //     static constexpr const char* name = "duffing";
 //     static constexpr const char* description = "x'' + c x' + k x + b x^3 = A cos(omega t)";
-//     explicit Duffing(const std::vector<int64_t>& options) {}
-//     swimcont::sdk::ModelDescription describe() const;              // states, parameters, ...
+//     static std::vector<swimcont::sdk::Option> options();           // optional
+//     explicit Duffing(swimcont::sdk::Declaration& d)
+//         : x(d.state({.name = "x"})), v(d.state({.name = "v"})),
+//           omega(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0,
+//                              .bounds = swimcont::sdk::Bounds::lower_open, .doc = "forcing frequency"})),
+//           ... {
+//       d.forced(omega);                   // or d.autonomous()
+//       d.symmetry({-1.0, -1.0});          // optional
+//     }
 //     template <class S> void rhs(const S& t, const S* z, const S* p, S* f) const;
 //     template <class S> void observables(const S& t, const S* z, const S* p, S* g) const;  // optional
-//     static std::vector<swimcont::sdk::Option> options();           // optional
 //     // optional analytic overrides, plain doubles, column-major outputs:
 //     void jacobian_state(double t, const double* z, const double* p, double* dfdz) const;
-//     void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const;
-//     void jacobian_time(double t, const double* z, const double* p, double* dfdt) const;
-//     // optional: all at once, sharing work; a null output pointer means "not needed"
-//     void evaluate(double t, const double* z, const double* p, double* f, double* dfdz,
-//                   double* dfdp, double* dfdt) const;
-//     // optional: the same with only the column df/dp[parameter] (what continuation needs);
-//     // without it the SDK takes the column from jacobian_parameters, or differentiates in
-//     // that one parameter only
-//     void evaluate_parameter(double t, const double* z, const double* p, int64_t parameter,
-//                             double* f, double* dfdz, double* dfdp_column, double* dfdt) const;
+//     void evaluate(const swimcont_evaluation& e) const;   // everything asked for, null = not needed
+//     swimcont::sdk::StateId x, v;
+//     swimcont::sdk::ParameterId omega, ...;
 //   };
 //   SWIMCONT_EXPORT_MODEL(Duffing)
 #pragma once
@@ -41,44 +45,172 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace swimcont::sdk {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
+// Which ends of a parameter's range are open (swimcont_bound_flags).
+enum class Bounds : uint32_t {
+  closed = SWIMCONT_BOUNDS_CLOSED,
+  lower_open = SWIMCONT_LOWER_OPEN,
+  upper_open = SWIMCONT_UPPER_OPEN,
+  open = SWIMCONT_LOWER_OPEN | SWIMCONT_UPPER_OPEN
+};
+
+// A structural option (integer, fixed per instance), declared by the static options().
 struct Option {
   std::string name;
   int64_t default_value = 0;
-  std::string doc;
+  std::string doc{};
   int64_t min_value = std::numeric_limits<int64_t>::min();
   int64_t max_value = std::numeric_limits<int64_t>::max();
 };
 
+// A state; angle_period > 0 makes it an angle state (identified modulo angle_period, 2 pi for
+// an angle).
+struct State {
+  std::string name;
+  double angle_period = 0.0;
+};
+
+// A continuous parameter: default, range [lower, upper] (ends open as `bounds` says), unit, doc.
 struct Parameter {
   std::string name;
   double default_value = 0.0;
-  std::string doc;
   double lower = -kInfinity;
   double upper = kInfinity;
-  bool lower_open = false;
-  bool upper_open = false;
+  Bounds bounds = Bounds::closed;
+  std::string unit{};
+  std::string doc{};
 };
 
 struct Observable {
   std::string name;
-  std::string doc;
+  std::string doc{};
 };
 
-struct ModelDescription {
-  std::vector<std::string> state_names;
-  std::vector<Parameter> parameters;
-  std::vector<Observable> observables;
-  std::string frequency_parameter = "omega";
-  std::string body_velocity_observable;  // first of (v_x, v_y, angular rate), or empty
-  std::vector<double> symmetry_sign;     // S of f(S z, t + T/2) = S f(z, t); empty if none
+// The index of a declared state, parameter or observable: p[omega] reads the parameter.
+template <class Tag>
+struct Index {
+  int value = -1;
+  constexpr operator std::size_t() const { return static_cast<std::size_t>(value); }
+  constexpr bool valid() const { return value >= 0; }
+};
+using StateId = Index<struct StateTag>;
+using ParameterId = Index<struct ParameterTag>;
+using ObservableId = Index<struct ObservableTag>;
+
+// coefficient * z[state] in a link angle.
+struct AngleTerm {
+  StateId state;
+  double coefficient = 1.0;
+};
+
+// One link of the body (swimcont_body_link): absolute angle = pose * theta + sum of the terms.
+struct BodyLink {
+  double length = 1.0;
+  double pose = 1.0;
+  std::vector<AngleTerm> terms{};
+};
+
+// What a model class declares in its constructor.
+class Declaration {
+ public:
+  Declaration(const std::vector<Option>& options, const std::vector<int64_t>& values)
+      : options_(options), values_(values) {}
+
+  // The value of a structural option, by name; throws for a name options() does not declare.
+  int64_t option(std::string_view name) const {
+    for (size_t i = 0; i < options_.size(); ++i)
+      if (options_[i].name == name) return values_.at(i);
+    throw std::invalid_argument("option '" + std::string(name) + "' is not declared by options()");
+  }
+
+  StateId state(State s) {
+    states_.push_back(std::move(s));
+    return StateId{static_cast<int>(states_.size()) - 1};
+  }
+  ParameterId parameter(Parameter p) {
+    parameters_.push_back(std::move(p));
+    return ParameterId{static_cast<int>(parameters_.size()) - 1};
+  }
+  ObservableId observable(Observable o) {
+    observables_.push_back(std::move(o));
+    return ObservableId{static_cast<int>(observables_.size()) - 1};
+  }
+
+  // Forced by p[frequency] (period 2 pi / omega), or autonomous; one of the two is required.
+  void forced(ParameterId frequency) {
+    kind_ = SWIMCONT_MODEL_FORCED;
+    frequency_ = frequency;
+  }
+  void autonomous() {
+    kind_ = SWIMCONT_MODEL_AUTONOMOUS;
+    frequency_ = ParameterId{};
+  }
+  // The state that is the body orientation theta (pose measures start from it).
+  void orientation(StateId s) { orientation_ = s; }
+  // The first of three consecutive observables (v_x, v_y, angular rate) in body coordinates.
+  void body_velocity(ObservableId first) { body_velocity_ = first; }
+  // S of f(S z, t + T/2) = S f(z, t): one sign per state.
+  void symmetry(std::vector<double> sign) { symmetry_ = std::move(sign); }
+  // The body for figures: links head first, the pose origin at the centre of links[reference].
+  void body(std::vector<BodyLink> links, int reference) {
+    body_ = std::move(links);
+    reference_link_ = reference;
+  }
+  // The class's evaluate fills dgdz (set automatically for templated observables).
+  void provides_observables_jacobian() { observables_jacobian_ = true; }
+
+  // Look-up by name of what was declared; throws naming the unknown name.
+  ParameterId parameter_index(std::string_view name) const {
+    return ParameterId{find(parameters_, name, "parameter")};
+  }
+  StateId state_index(std::string_view name) const { return StateId{find(states_, name, "state")}; }
+  ObservableId observable_index(std::string_view name) const {
+    return ObservableId{find(observables_, name, "observable")};
+  }
+
+  const std::vector<State>& states() const { return states_; }
+  const std::vector<Parameter>& parameters() const { return parameters_; }
+  const std::vector<Observable>& observables() const { return observables_; }
+  uint32_t kind() const { return kind_; }
+  ParameterId frequency() const { return frequency_; }
+  StateId orientation() const { return orientation_; }
+  ObservableId body_velocity() const { return body_velocity_; }
+  const std::vector<double>& symmetry() const { return symmetry_; }
+  const std::vector<BodyLink>& body() const { return body_; }
+  int reference_link() const { return reference_link_; }
+  bool observables_jacobian() const { return observables_jacobian_; }
+
+ private:
+  template <class T>
+  static int find(const std::vector<T>& list, std::string_view name, const char* what) {
+    for (size_t i = 0; i < list.size(); ++i)
+      if (list[i].name == name) return static_cast<int>(i);
+    throw std::invalid_argument(std::string(what) + " '" + std::string(name) + "' is not declared");
+  }
+
+  const std::vector<Option>& options_;
+  std::vector<int64_t> values_;
+  std::vector<State> states_;
+  std::vector<Parameter> parameters_;
+  std::vector<Observable> observables_;
+  uint32_t kind_ = 0;
+  ParameterId frequency_;
+  StateId orientation_;
+  ObservableId body_velocity_;
+  std::vector<double> symmetry_;
+  std::vector<BodyLink> body_;
+  int reference_link_ = -1;
+  bool observables_jacobian_ = false;
 };
 
 namespace detail {
@@ -88,43 +220,80 @@ using ADScalar = Eigen::AutoDiffScalar<Eigen::VectorXd>;
 inline thread_local std::string last_error_message;
 
 template <class M>
+concept TemplatedRhs = requires(const M& m, const ADScalar& t, const ADScalar* z, ADScalar* f) {
+  m.rhs(t, z, z, f);
+};
+template <class M>
+concept TemplatedObservables = requires(const M& m, const ADScalar& t, const ADScalar* z, ADScalar* g) {
+  m.observables(t, z, z, g);
+};
+template <class M>
+concept OwnEvaluate = requires(const M& m, const swimcont_evaluation& e) { m.evaluate(e); };
+template <class M>
+concept AnalyticStateJacobian = requires(const M& m, double t, const double* z, double* out) {
+  m.jacobian_state(t, z, z, out);
+};
+
+template <class M>
 struct Instance {
+  Declaration declaration;
   M model;
-  ModelDescription description;
+  std::vector<std::string> state_name_storage;
   std::vector<const char*> state_names;
   std::vector<swimcont_parameter_info> parameters;
   std::vector<swimcont_observable_info> observables;
+  std::vector<swimcont_angle_state> angle_states;
+  std::vector<std::vector<swimcont_angle_term>> link_terms;
+  std::vector<swimcont_body_link> links;
+  swimcont_body_geometry body{};
   swimcont_model_info info{};
 
-  explicit Instance(const std::vector<int64_t>& options) : model(options), description(model.describe()) {
-    for (const auto& s : description.state_names) state_names.push_back(s.c_str());
-    for (const auto& p : description.parameters)
-      parameters.push_back({p.name.c_str(), p.doc.c_str(), p.default_value, p.lower, p.upper,
-                            p.lower_open ? 1 : 0, p.upper_open ? 1 : 0});
-    for (const auto& o : description.observables) observables.push_back({o.name.c_str(), o.doc.c_str()});
+  Instance(const std::vector<Option>& options, const std::vector<int64_t>& values)
+      : declaration(options, values), model(declaration) {
+    static_assert(OwnEvaluate<M> || TemplatedRhs<M>,
+                  "a model class needs a scalar-templated rhs or its own evaluate(const swimcont_evaluation&)");
+    const Declaration& d = declaration;
+    for (size_t i = 0; i < d.states().size(); ++i) {
+      state_names.push_back(d.states()[i].name.c_str());
+      if (d.states()[i].angle_period != 0.0)
+        angle_states.push_back({static_cast<int64_t>(i), d.states()[i].angle_period});
+    }
+    for (const auto& p : d.parameters())
+      parameters.push_back({p.name.c_str(), p.default_value, p.lower, p.upper, static_cast<uint32_t>(p.bounds),
+                            p.unit.c_str(), p.doc.c_str()});
+    for (const auto& o : d.observables()) observables.push_back({o.name.c_str(), o.doc.c_str()});
+    if (d.kind() == 0) throw std::invalid_argument("the model declares neither forced(frequency) nor autonomous()");
+    if (!d.symmetry().empty() && d.symmetry().size() != d.states().size())
+      throw std::invalid_argument("symmetry() needs one sign per state: " + std::to_string(d.symmetry().size()) +
+                                  " signs for " + std::to_string(d.states().size()) + " states");
+    info.kind = d.kind();
+    info.flags = (d.observables_jacobian() || (!OwnEvaluate<M> && TemplatedObservables<M>))
+                     ? SWIMCONT_MODEL_HAS_OBSERVABLES_JACOBIAN
+                     : SWIMCONT_MODEL_NO_FLAGS;
     info.state_dimension = state_names.size();
     info.state_names = state_names.data();
     info.parameter_count = parameters.size();
     info.parameters = parameters.data();
     info.observable_count = observables.size();
     info.observables = observables.data();
-    info.frequency_parameter = index_of_parameter(description.frequency_parameter);
-    info.body_velocity_observable = index_of_observable(description.body_velocity_observable);
-    if (!description.symmetry_sign.empty() && description.symmetry_sign.size() != state_names.size())
-      throw std::invalid_argument("symmetry_sign must have one entry per state");
-    info.symmetry_sign = description.symmetry_sign.empty() ? nullptr : description.symmetry_sign.data();
-  }
-
-  int64_t index_of_parameter(const std::string& name) const {
-    for (size_t i = 0; i < description.parameters.size(); ++i)
-      if (description.parameters[i].name == name) return static_cast<int64_t>(i);
-    throw std::invalid_argument("frequency parameter '" + name + "' is not a parameter of the model");
-  }
-  int64_t index_of_observable(const std::string& name) const {
-    if (name.empty()) return -1;
-    for (size_t i = 0; i < description.observables.size(); ++i)
-      if (description.observables[i].name == name) return static_cast<int64_t>(i);
-    throw std::invalid_argument("body velocity observable '" + name + "' is not an observable");
+    info.frequency_parameter = d.frequency().value;
+    info.angle_state_count = angle_states.size();
+    info.angle_states = angle_states.data();
+    info.orientation_state = d.orientation().value;
+    info.body_velocity_observable = d.body_velocity().value;
+    info.symmetry_sign = d.symmetry().empty() ? nullptr : d.symmetry().data();
+    if (!d.body().empty()) {
+      for (const auto& link : d.body()) {
+        std::vector<swimcont_angle_term> terms;
+        for (const auto& term : link.terms) terms.push_back({term.state.value, term.coefficient});
+        link_terms.push_back(std::move(terms));
+      }
+      for (size_t i = 0; i < d.body().size(); ++i)
+        links.push_back({d.body()[i].length, d.body()[i].pose, link_terms[i].size(),
+                         link_terms[i].empty() ? nullptr : link_terms[i].data()});
+      body = {links.size(), links.data(), d.reference_link()};
+      info.body = &body;
+    }
   }
 };
 
@@ -147,44 +316,56 @@ int guarded(F&& body) noexcept {
   return SWIMCONT_FAILED;
 }
 
-// Which of (t, z, p) carries the derivative seeds.
-enum class Seed { time, state, parameters };
-
-template <class M>
-void autodiff_jacobian(const Instance<M>& inst, Seed seed, double t, const double* z, const double* p,
-                       double* out) {
-  const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
-  const auto np = static_cast<Eigen::Index>(inst.info.parameter_count);
-  const Eigen::Index m = seed == Seed::time ? 1 : (seed == Seed::state ? n : np);
-  std::vector<ADScalar> zs(n), ps(np), fs(n);
-  ADScalar ts(t, Eigen::VectorXd::Zero(m));
-  if (seed == Seed::time) ts.derivatives()(0) = 1.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    zs[i] = ADScalar(z[i], Eigen::VectorXd::Zero(m));
-    if (seed == Seed::state) zs[i].derivatives()(i) = 1.0;
-  }
-  for (Eigen::Index i = 0; i < np; ++i) {
-    ps[i] = ADScalar(p[i], Eigen::VectorXd::Zero(m));
-    if (seed == Seed::parameters) ps[i].derivatives()(i) = 1.0;
-  }
-  inst.model.rhs(ts, zs.data(), ps.data(), fs.data());
-  for (Eigen::Index j = 0; j < m; ++j)
-    for (Eigen::Index i = 0; i < n; ++i)
-      out[i + j * n] = fs[i].derivatives().size() > j ? fs[i].derivatives()(j) : 0.0;
+inline double derivative(const ADScalar& x, Eigen::Index j) {
+  return x.derivatives().size() > j ? x.derivatives()(j) : 0.0;
 }
 
-// df/dp[k] alone: automatic differentiation with one seed.
+// The derivatives an evaluation asks for, by automatic differentiation of the templated rhs
+// in one pass: the seeds are the states (unless the class has an analytic df/dz), then the
+// asked parameter columns, then t.
 template <class M>
-void autodiff_parameter_column(const Instance<M>& inst, double t, const double* z, const double* p, int64_t k,
-                               double* out) {
+void autodiff_derivatives(const Instance<M>& inst, const swimcont_evaluation& e, bool states) {
   const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
   const auto np = static_cast<Eigen::Index>(inst.info.parameter_count);
+  const Eigen::Index nz = states ? n : 0;
+  const Eigen::Index nc = e.dfdp ? static_cast<Eigen::Index>(e.parameter_column_count) : 0;
+  const Eigen::Index nt = e.dfdt ? 1 : 0;
+  const Eigen::Index m = nz + nc + nt;
+  if (m == 0) return;
   std::vector<ADScalar> zs(n), ps(np), fs(n);
-  ADScalar ts(t, Eigen::VectorXd::Zero(1));
-  for (Eigen::Index i = 0; i < n; ++i) zs[i] = ADScalar(z[i], Eigen::VectorXd::Zero(1));
-  for (Eigen::Index i = 0; i < np; ++i) ps[i] = ADScalar(p[i], Eigen::VectorXd::Constant(1, i == k ? 1.0 : 0.0));
+  ADScalar ts(e.t, Eigen::VectorXd::Zero(m));
+  if (nt) ts.derivatives()(nz + nc) = 1.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    zs[i] = ADScalar(e.z[i], Eigen::VectorXd::Zero(m));
+    if (i < nz) zs[i].derivatives()(i) = 1.0;
+  }
+  for (Eigen::Index i = 0; i < np; ++i) ps[i] = ADScalar(e.p[i], Eigen::VectorXd::Zero(m));
+  for (Eigen::Index j = 0; j < nc; ++j) {
+    const int64_t k = e.parameter_columns[j];
+    if (k < 0 || k >= np) throw std::out_of_range("parameter column index " + std::to_string(k) + " out of range");
+    ps[k].derivatives()(nz + j) = 1.0;
+  }
   inst.model.rhs(ts, zs.data(), ps.data(), fs.data());
-  for (Eigen::Index i = 0; i < n; ++i) out[i] = fs[i].derivatives().size() > 0 ? fs[i].derivatives()(0) : 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < nz; ++j) e.dfdz[i + j * n] = derivative(fs[i], j);
+    for (Eigen::Index j = 0; j < nc; ++j) e.dfdp[i + j * n] = derivative(fs[i], nz + j);
+    if (nt) e.dfdt[i] = derivative(fs[i], nz + nc);
+  }
+}
+
+// dg/dz by automatic differentiation of the templated observables.
+template <class M>
+void autodiff_observables_jacobian(const Instance<M>& inst, const swimcont_evaluation& e) {
+  const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
+  const auto np = static_cast<Eigen::Index>(inst.info.parameter_count);
+  const auto ng = static_cast<Eigen::Index>(inst.info.observable_count);
+  std::vector<ADScalar> zs(n), ps(np), gs(ng);
+  const ADScalar ts(e.t, Eigen::VectorXd::Zero(n));
+  for (Eigen::Index i = 0; i < n; ++i) zs[i] = ADScalar(e.z[i], Eigen::VectorXd::Unit(n, i));
+  for (Eigen::Index i = 0; i < np; ++i) ps[i] = ADScalar(e.p[i], Eigen::VectorXd::Zero(n));
+  inst.model.observables(ts, zs.data(), ps.data(), gs.data());
+  for (Eigen::Index i = 0; i < ng; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) e.dgdz[i + j * ng] = derivative(gs[i], j);
 }
 
 template <class M>
@@ -209,7 +390,7 @@ struct Table {
   static swimcont_model_instance* create(const int64_t* values, char* error, size_t error_size) {
     try {
       std::vector<int64_t> opts(values, values + options().size());
-      return reinterpret_cast<swimcont_model_instance*>(new Instance<M>(opts));
+      return reinterpret_cast<swimcont_model_instance*>(new Instance<M>(options(), opts));
     } catch (const std::exception& e) {
       if (error && error_size) std::snprintf(error, error_size, "%s", e.what());
     } catch (...) {
@@ -219,86 +400,36 @@ struct Table {
   }
   static void destroy(swimcont_model_instance* instance) { delete reinterpret_cast<Instance<M>*>(instance); }
   static const swimcont_model_info* info(const swimcont_model_instance* instance) { return &self<M>(instance).info; }
-
-  static int rhs(const swimcont_model_instance* i, double t, const double* z, const double* p, double* f) {
-    return guarded([&] { self<M>(i).model.rhs(t, z, p, f); });
-  }
-  static int jacobian_state(const swimcont_model_instance* i, double t, const double* z, const double* p,
-                            double* out) {
-    return guarded([&] {
-      const auto& inst = self<M>(i);
-      if constexpr (requires { inst.model.jacobian_state(t, z, p, out); }) inst.model.jacobian_state(t, z, p, out);
-      else autodiff_jacobian(inst, Seed::state, t, z, p, out);
-    });
-  }
-  static int jacobian_parameters(const swimcont_model_instance* i, double t, const double* z, const double* p,
-                                 double* out) {
-    return guarded([&] {
-      const auto& inst = self<M>(i);
-      if constexpr (requires { inst.model.jacobian_parameters(t, z, p, out); })
-        inst.model.jacobian_parameters(t, z, p, out);
-      else autodiff_jacobian(inst, Seed::parameters, t, z, p, out);
-    });
-  }
-  static int jacobian_time(const swimcont_model_instance* i, double t, const double* z, const double* p,
-                           double* out) {
-    return guarded([&] {
-      const auto& inst = self<M>(i);
-      if constexpr (requires { inst.model.jacobian_time(t, z, p, out); }) inst.model.jacobian_time(t, z, p, out);
-      else autodiff_jacobian(inst, Seed::time, t, z, p, out);
-    });
-  }
-  static int observables(const swimcont_model_instance* i, double t, const double* z, const double* p,
-                         double* g) {
-    return guarded([&] {
-      const auto& inst = self<M>(i);
-      if constexpr (requires { inst.model.observables(t, z, p, g); }) inst.model.observables(t, z, p, g);
-    });
-  }
   static const char* last_error(const swimcont_model_instance*) { return last_error_message.c_str(); }
-  // Combined evaluation: the class's own `evaluate` when it has one, else the pieces above.
-  static int evaluate(const swimcont_model_instance* i, double t, const double* z, const double* p, double* f,
-                      double* dfdz, double* dfdp, double* dfdt) {
-    const auto& inst = self<M>(i);
-    if constexpr (requires { inst.model.evaluate(t, z, p, f, dfdz, dfdp, dfdt); }) {
-      return guarded([&] { inst.model.evaluate(t, z, p, f, dfdz, dfdp, dfdt); });
-    } else {
-      int status = SWIMCONT_OK;
-      if (f) status |= rhs(i, t, z, p, f);
-      if (dfdz && status == SWIMCONT_OK) status |= jacobian_state(i, t, z, p, dfdz);
-      if (dfdp && status == SWIMCONT_OK) status |= jacobian_parameters(i, t, z, p, dfdp);
-      if (dfdt && status == SWIMCONT_OK) status |= jacobian_time(i, t, z, p, dfdt);
-      return status;
-    }
-  }
 
-  // One parameter column with the rest: the class's own `evaluate_parameter`, else `evaluate`
-  // without df/dp and the column from the analytic jacobian_parameters, or by differentiation
-  // in that parameter alone.
-  static int evaluate_parameter(const swimcont_model_instance* i, double t, const double* z, const double* p,
-                                int64_t k, double* f, double* dfdz, double* dfdp_column, double* dfdt) {
-    const auto& inst = self<M>(i);
-    if (k < 0 || k >= static_cast<int64_t>(inst.info.parameter_count)) {
-      last_error_message = "evaluate_parameter: parameter index " + std::to_string(k) + " out of range";
-      return SWIMCONT_FAILED;
-    }
-    if constexpr (requires { inst.model.evaluate_parameter(t, z, p, k, f, dfdz, dfdp_column, dfdt); }) {
-      return guarded([&] { inst.model.evaluate_parameter(t, z, p, k, f, dfdz, dfdp_column, dfdt); });
-    } else {
-      const int status = evaluate(i, t, z, p, f, dfdz, nullptr, dfdt);
-      if (status != SWIMCONT_OK || !dfdp_column) return status;
-      return guarded([&] {
-        if constexpr (requires { inst.model.jacobian_parameters(t, z, p, dfdp_column); }) {
-          const size_t n = inst.info.state_dimension;
-          std::vector<double> all(n * inst.info.parameter_count);
-          inst.model.jacobian_parameters(t, z, p, all.data());
-          std::copy(all.begin() + static_cast<std::ptrdiff_t>(n * k), all.begin() + static_cast<std::ptrdiff_t>(n * (k + 1)),
-                    dfdp_column);
-        } else {
-          autodiff_parameter_column(inst, t, z, p, k, dfdp_column);
+  // The one evaluation: the class's own evaluate when it has one; else f and g from the double
+  // rhs and observables, df/dz from the analytic jacobian_state when given, and the other
+  // derivatives by automatic differentiation.
+  static int evaluate(const swimcont_model_instance* i, const swimcont_evaluation* e) {
+    return guarded([&] {
+      const auto& inst = self<M>(i);
+      if (e->dfdp && e->parameter_column_count > 0 && !e->parameter_columns)
+        throw std::invalid_argument("evaluate: dfdp asked for with parameter_columns NULL");
+      if constexpr (OwnEvaluate<M>) {
+        inst.model.evaluate(*e);
+      } else {
+        if (e->f) inst.model.rhs(e->t, e->z, e->p, e->f);
+        if (e->g && inst.info.observable_count > 0) {
+          if constexpr (requires { inst.model.observables(e->t, e->z, e->p, e->g); })
+            inst.model.observables(e->t, e->z, e->p, e->g);
         }
-      });
-    }
+        bool states_by_autodiff = e->dfdz != nullptr;
+        if constexpr (AnalyticStateJacobian<M>) {
+          if (e->dfdz) inst.model.jacobian_state(e->t, e->z, e->p, e->dfdz);
+          states_by_autodiff = false;
+        }
+        autodiff_derivatives(inst, *e, states_by_autodiff);
+        if (e->dgdz && inst.info.observable_count > 0) {
+          if constexpr (TemplatedObservables<M>) autodiff_observables_jacobian(inst, *e);
+          else throw std::logic_error("dg/dz asked for, but the observables are not scalar-templated");
+        }
+      }
+    });
   }
 
   static const swimcont_model_table* table() {
@@ -313,15 +444,8 @@ struct Table {
       tab.create = &create;
       tab.destroy = &destroy;
       tab.info = &info;
-      tab.rhs = &rhs;
-      tab.jacobian_state = &jacobian_state;
-      tab.jacobian_parameters = &jacobian_parameters;
-      tab.jacobian_time = &jacobian_time;
-      tab.observables = &Table::observables;
-      tab.observables_jacobian_state = nullptr;
-      tab.last_error = &last_error;
       tab.evaluate = &evaluate;
-      tab.evaluate_parameter = &evaluate_parameter;
+      tab.last_error = &last_error;
       return tab;
     }();
     return &t;

@@ -14,27 +14,30 @@ using swimcont::sdk::kInfinity;
 struct Oscillator {
   static constexpr const char* description = "linear oscillator (a broken plugin, for tests)";
 
-  explicit Oscillator(const std::vector<int64_t>&) {}
-
-  swimcont::sdk::ModelDescription describe() const {
-    swimcont::sdk::ModelDescription d;
-    d.state_names = {"x", "v"};
-    d.parameters = {{"omega", 1.0, "forcing frequency", 0.0, kInfinity, true, false},
-                    {"c", 0.3, "damping"},
-                    {"k", 2.0, "stiffness"},
-                    {"A", 1.0, "forcing amplitude"},
-                    {"nan_above", kInfinity, "the right-hand side is NaN for omega above this"}};
-    d.symmetry_sign = {-1.0, -1.0};
-    return d;
+  explicit Oscillator(swimcont::sdk::Declaration& d)
+      : x(d.state({.name = "x"})),
+        v(d.state({.name = "v"})),
+        omega(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0,
+                           .bounds = swimcont::sdk::Bounds::lower_open, .doc = "forcing frequency"})),
+        c(d.parameter({.name = "c", .default_value = 0.3, .doc = "damping"})),
+        k(d.parameter({.name = "k", .default_value = 2.0, .doc = "stiffness"})),
+        A(d.parameter({.name = "A", .default_value = 1.0, .doc = "forcing amplitude"})),
+        nan_above(d.parameter({.name = "nan_above", .default_value = kInfinity,
+                               .doc = "the right-hand side is NaN for omega above this"})) {
+    d.forced(omega);
+    d.symmetry({-1.0, -1.0});
   }
 
   template <class S>
   void rhs(const S& t, const S* z, const S* p, S* f) const {
     using std::cos;
-    f[0] = z[1];
-    f[1] = p[3] * cos(p[0] * t) - p[1] * z[1] - p[2] * z[0];
-    if (p[0] > p[4]) f[1] = f[1] * std::numeric_limits<double>::quiet_NaN();
+    f[x] = z[v];
+    f[v] = p[A] * cos(p[omega] * t) - p[c] * z[v] - p[k] * z[x];
+    if (p[omega] > p[nan_above]) f[v] = f[v] * std::numeric_limits<double>::quiet_NaN();
   }
+
+  swimcont::sdk::StateId x, v;
+  swimcont::sdk::ParameterId omega, c, k, A, nan_above;
 };
 
 }  // namespace broken

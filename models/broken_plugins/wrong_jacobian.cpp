@@ -10,9 +10,9 @@ struct WrongJacobian : broken::Oscillator {
   // Column-major n x n (include/swimcont/model_sdk.hpp): dfdz[1] is d f[v] / d x.
   void jacobian_state(double, const double*, const double* p, double* dfdz) const {
     dfdz[0] = 0.0;
-    dfdz[1] = +p[2];  // wrong: -k
+    dfdz[1] = +p[k];  // wrong: -k
     dfdz[2] = 1.0;
-    dfdz[3] = -p[1];
+    dfdz[3] = -p[c];
   }
 };
 }  // namespace

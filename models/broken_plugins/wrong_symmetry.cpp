@@ -6,12 +6,7 @@
 namespace {
 struct WrongSymmetry : broken::Oscillator {
   static constexpr const char* name = "wrong_symmetry";
-  using broken::Oscillator::Oscillator;
-  swimcont::sdk::ModelDescription describe() const {
-    auto d = broken::Oscillator::describe();
-    d.symmetry_sign = {-1.0, 1.0};
-    return d;
-  }
+  explicit WrongSymmetry(swimcont::sdk::Declaration& d) : broken::Oscillator(d) { d.symmetry({-1.0, 1.0}); }
 };
 }  // namespace
 

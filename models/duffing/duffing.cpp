@@ -7,39 +7,40 @@
 
 namespace {
 
-using swimcont::sdk::kInfinity;
+namespace sdk = swimcont::sdk;
 
 struct Duffing {
   static constexpr const char* name = "duffing";
   static constexpr const char* description = "forced Duffing oscillator x'' + c x' + k x + b x^3 = A cos(omega t)";
 
-  explicit Duffing(const std::vector<int64_t>&) {}
-
-  swimcont::sdk::ModelDescription describe() const {
-    swimcont::sdk::ModelDescription d;
-    d.state_names = {"x", "v"};
-    d.parameters = {{"omega", 1.0, "forcing frequency", 0.0, kInfinity, true, false},
-                    {"c", 0.2, "damping"},
-                    {"k", 1.0, "linear stiffness"},
-                    {"b", 0.1, "cubic stiffness"},
-                    {"A", 0.5, "forcing amplitude"}};
-    d.observables = {{"energy", "x^2/2 + v^2/2"}};
-    d.symmetry_sign = {-1.0, -1.0};
-    return d;
+  explicit Duffing(sdk::Declaration& d)
+      : x(d.state({.name = "x"})),
+        v(d.state({.name = "v"})),
+        omega(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open,
+                           .doc = "forcing frequency"})),
+        c(d.parameter({.name = "c", .default_value = 0.2, .doc = "damping"})),
+        k(d.parameter({.name = "k", .default_value = 1.0, .doc = "linear stiffness"})),
+        b(d.parameter({.name = "b", .default_value = 0.1, .doc = "cubic stiffness"})),
+        A(d.parameter({.name = "A", .default_value = 0.5, .doc = "forcing amplitude"})) {
+    d.observable({.name = "energy", .doc = "x^2/2 + v^2/2"});
+    d.forced(omega);
+    d.symmetry({-1.0, -1.0});
   }
 
   template <class S>
   void rhs(const S& t, const S* z, const S* p, S* f) const {
     using std::cos;
-    const S& omega = p[0];
-    f[0] = z[1];
-    f[1] = p[4] * cos(omega * t) - p[1] * z[1] - p[2] * z[0] - p[3] * z[0] * z[0] * z[0];
+    f[x] = z[v];
+    f[v] = p[A] * cos(p[omega] * t) - p[c] * z[v] - p[k] * z[x] - p[b] * z[x] * z[x] * z[x];
   }
 
   template <class S>
-  void observables(const S& t, const S* z, const S* p, S* g) const {
-    g[0] = 0.5 * (z[0] * z[0] + z[1] * z[1]);
+  void observables(const S&, const S* z, const S*, S* g) const {
+    g[0] = 0.5 * (z[x] * z[x] + z[v] * z[v]);
   }
+
+  sdk::StateId x, v;
+  sdk::ParameterId omega, c, k, b, A;
 };
 
 }  // namespace

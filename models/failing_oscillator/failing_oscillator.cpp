@@ -9,33 +9,36 @@
 
 namespace {
 
-using swimcont::sdk::kInfinity;
+namespace sdk = swimcont::sdk;
 
 struct FailingOscillator {
   static constexpr const char* name = "failing_oscillator";
   static constexpr const char* description = "linear oscillator that refuses omega > fail_above (for tests)";
 
-  explicit FailingOscillator(const std::vector<int64_t>&) {}
-
-  swimcont::sdk::ModelDescription describe() const {
-    swimcont::sdk::ModelDescription d;
-    d.state_names = {"x", "v"};
-    d.parameters = {{"omega", 1.0, "forcing frequency", 0.0, kInfinity, true, false},
-                    {"c", 0.3, "damping"},
-                    {"k", 2.0, "stiffness"},
-                    {"A", 1.0, "forcing amplitude"},
-                    {"fail_above", kInfinity, "evaluations throw for omega above this"}};
-    d.symmetry_sign = {-1.0, -1.0};
-    return d;
+  explicit FailingOscillator(sdk::Declaration& d)
+      : x(d.state({.name = "x"})),
+        v(d.state({.name = "v"})),
+        omega(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open,
+                           .doc = "forcing frequency"})),
+        c(d.parameter({.name = "c", .default_value = 0.3, .doc = "damping"})),
+        k(d.parameter({.name = "k", .default_value = 2.0, .doc = "stiffness"})),
+        A(d.parameter({.name = "A", .default_value = 1.0, .doc = "forcing amplitude"})),
+        fail_above(d.parameter({.name = "fail_above", .default_value = sdk::kInfinity,
+                                .doc = "evaluations throw for omega above this"})) {
+    d.forced(omega);
+    d.symmetry({-1.0, -1.0});
   }
 
   template <class S>
   void rhs(const S& t, const S* z, const S* p, S* f) const {
     using std::cos;
-    if (p[0] > p[4]) throw std::domain_error("omega is beyond fail_above: the model cannot be evaluated here");
-    f[0] = z[1];
-    f[1] = p[3] * cos(p[0] * t) - p[1] * z[1] - p[2] * z[0];
+    if (p[omega] > p[fail_above]) throw std::domain_error("omega is beyond fail_above: the model cannot be evaluated here");
+    f[x] = z[v];
+    f[v] = p[A] * cos(p[omega] * t) - p[c] * z[v] - p[k] * z[x];
   }
+
+  sdk::StateId x, v;
+  sdk::ParameterId omega, c, k, A, fail_above;
 };
 
 }  // namespace

@@ -8,37 +8,39 @@
 
 namespace {
 
-using swimcont::sdk::kInfinity;
+namespace sdk = swimcont::sdk;
 
 struct LinearOscillator {
   static constexpr const char* name = "linear_oscillator";
   static constexpr const char* description = "forced damped linear oscillator x'' + c x' + k x = A cos(omega t)";
 
-  explicit LinearOscillator(const std::vector<int64_t>&) {}
-
-  swimcont::sdk::ModelDescription describe() const {
-    swimcont::sdk::ModelDescription d;
-    d.state_names = {"x", "v"};
-    d.parameters = {{"omega", 1.0, "forcing frequency", 0.0, kInfinity, true, false},
-                    {"c", 0.3, "damping"},
-                    {"k", 2.0, "stiffness"},
-                    {"A", 1.0, "forcing amplitude"}};
-    d.observables = {{"x", "displacement"}};
-    d.symmetry_sign = {-1.0, -1.0};
-    return d;
+  explicit LinearOscillator(sdk::Declaration& d)
+      : x(d.state({.name = "x"})),
+        v(d.state({.name = "v"})),
+        omega(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open,
+                           .doc = "forcing frequency"})),
+        c(d.parameter({.name = "c", .default_value = 0.3, .doc = "damping"})),
+        k(d.parameter({.name = "k", .default_value = 2.0, .doc = "stiffness"})),
+        A(d.parameter({.name = "A", .default_value = 1.0, .doc = "forcing amplitude"})) {
+    d.observable({.name = "x", .doc = "displacement"});
+    d.forced(omega);
+    d.symmetry({-1.0, -1.0});
   }
 
   template <class S>
   void rhs(const S& t, const S* z, const S* p, S* f) const {
     using std::cos;
-    f[0] = z[1];
-    f[1] = p[3] * cos(p[0] * t) - p[1] * z[1] - p[2] * z[0];
+    f[x] = z[v];
+    f[v] = p[A] * cos(p[omega] * t) - p[c] * z[v] - p[k] * z[x];
   }
 
   template <class S>
-  void observables(const S& t, const S* z, const S* p, S* g) const {
-    g[0] = z[0];
+  void observables(const S&, const S* z, const S*, S* g) const {
+    g[0] = z[x];
   }
+
+  sdk::StateId x, v;
+  sdk::ParameterId omega, c, k, A;
 };
 
 }  // namespace

@@ -2,19 +2,21 @@
 // Structural options: links (N), body_link (reference link of the body frame).
 // State phi_1..phi_{N-1}; parameters omega, drag_ratio, psi, A_i, k_i, gamma_i;
 // observables: body velocity (v_x, v_y, thetadot) of the reference link and input power.
-// Jacobians are analytic (the SDK's automatic differentiation is not used), and the combined
-// evaluations (evaluate, evaluate_parameter) share one velocity solve. See docs/model.md.
+// Jacobians are analytic (the SDK's automatic differentiation is not used), and the one
+// evaluation shares one velocity solve between its outputs. See docs/model.md.
 #include "nlink_swimmer.hpp"
 
 #include <swimcont/model_sdk.hpp>
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace {
 
-using swimcont::sdk::kInfinity;
+namespace sdk = swimcont::sdk;
 namespace nlink = swimcont::nlink;
 
 // Small paper sizes get fixed-size Eigen types (faster); every other N the dynamic one.
@@ -36,62 +38,98 @@ struct NLinkModel {
       "N-link swimmer in Stokes flow, joints driven by torque A_i sin(omega t + gamma_i - (i-1) psi) and "
       "torsion springs k_i";
 
-  static std::vector<swimcont::sdk::Option> options() {
+  static std::vector<sdk::Option> options() {
     return {{"links", 3, "number of links N (joints N-1)", 2, 64},
             {"body_link", 0, "reference link of the body frame, 1 = head; 0 = middle link for odd N, head for even N",
              0, 64}};
   }
 
-  explicit NLinkModel(const std::vector<int64_t>& options)
-      : links(static_cast<int>(options.at(0))), swimmer(make_swimmer(links, static_cast<int>(options.at(1)))) {}
-
-  swimcont::sdk::ModelDescription describe() const {
-    swimcont::sdk::ModelDescription d;
+  // The parameters are declared by name in the order of nlink::ParameterLayout, the index
+  // list the swimmer's analytic code reads (nlink_swimmer.hpp); each declared index is checked
+  // against it here, so the two cannot drift apart unnoticed.
+  explicit NLinkModel(sdk::Declaration& d)
+      : links(static_cast<int>(d.option("links"))),
+        swimmer(make_swimmer(links, static_cast<int>(d.option("body_link")))) {
     const int joints = links - 1;
-    for (int i = 1; i <= joints; ++i) d.state_names.push_back("phi_" + std::to_string(i));
-    d.parameters = {{"omega", 1.0, "forcing frequency (period 2 pi / omega)", 0.0, kInfinity, true, false},
-                    {"drag_ratio", 2.0, "normal to tangential drag coefficient c_n / c_t", 0.0, kInfinity, true, false},
-                    {"psi", 0.0, "phase lag between consecutive joints: joint i is forced at -(i-1) psi"}};
+    const nlink::ParameterLayout layout{joints};
+    std::vector<sdk::StateId> phi;
+    for (int i = 1; i <= joints; ++i) phi.push_back(d.state({.name = "phi_" + std::to_string(i)}));
+    auto declare = [&](int expected, sdk::Parameter parameter) {
+      const std::string name = parameter.name;
+      const sdk::ParameterId id = d.parameter(std::move(parameter));
+      if (id.value != expected)
+        throw std::logic_error("nlink: parameter '" + name + "' declared at index " + std::to_string(id.value) +
+                               ", but the swimmer reads it at " + std::to_string(expected));
+      return id;
+    };
+    const sdk::ParameterId omega =
+        declare(layout.omega, {.name = "omega", .default_value = 1.0, .lower = 0.0, .bounds = sdk::Bounds::lower_open,
+                               .doc = "forcing frequency (period 2 pi / omega)"});
+    declare(layout.drag_ratio, {.name = "drag_ratio", .default_value = 2.0, .lower = 0.0,
+                                .bounds = sdk::Bounds::lower_open, .doc = "normal to tangential drag coefficient c_n / c_t"});
+    declare(layout.psi, {.name = "psi", .default_value = 0.0, .unit = "rad",
+                         .doc = "phase lag between consecutive joints: joint i is forced at -(i-1) psi"});
     for (int i = 1; i <= joints; ++i)
-      d.parameters.push_back({"A_" + std::to_string(i), 0.0, "torque amplitude at joint " + std::to_string(i)});
+      declare(layout.amplitude(i - 1),
+              {.name = "A_" + std::to_string(i), .default_value = 0.0, .doc = "torque amplitude at joint " + std::to_string(i)});
     for (int i = 1; i <= joints; ++i)
-      d.parameters.push_back({"k_" + std::to_string(i), 1.0, "torsion spring stiffness at joint " + std::to_string(i),
-                              0.0, kInfinity, false, false});
+      declare(layout.stiffness(i - 1), {.name = "k_" + std::to_string(i), .default_value = 1.0, .lower = 0.0,
+                                        .doc = "torsion spring stiffness at joint " + std::to_string(i)});
     for (int i = 1; i <= joints; ++i)
-      d.parameters.push_back({"gamma_" + std::to_string(i), 0.0, "torque phase at joint " + std::to_string(i)});
-    d.observables = {{"body_velocity_x", "v_x: velocity of the reference link centre along its axis (body frame)"},
-                     {"body_velocity_y", "v_y: velocity of the reference link centre normal to its axis (body frame)"},
-                     {"body_angular_velocity", "thetadot: angular velocity of the reference link"},
-                     {"input_power", "tau . phidot, equal to the viscous dissipation"}};
-    d.frequency_parameter = "omega";
-    d.body_velocity_observable = "body_velocity_x";
-    d.symmetry_sign.assign(joints, -1.0);  // f(-z, t + T/2) = -f(z, t), docs/theory.md section 5
-    return d;
+      declare(layout.phase(i - 1), {.name = "gamma_" + std::to_string(i), .default_value = 0.0, .unit = "rad",
+                                    .doc = "torque phase at joint " + std::to_string(i)});
+    const sdk::ObservableId velocity = d.observable(
+        {.name = "body_velocity_x", .doc = "v_x: velocity of the reference link centre along its axis (body frame)"});
+    d.observable({.name = "body_velocity_y", .doc = "v_y: velocity of the reference link centre normal to its axis (body frame)"});
+    d.observable({.name = "body_angular_velocity", .doc = "thetadot: angular velocity of the reference link"});
+    d.observable({.name = "input_power", .doc = "tau . phidot, equal to the viscous dissipation"});
+    d.forced(omega);
+    d.body_velocity(velocity);
+    d.symmetry(std::vector<double>(joints, -1.0));  // f(-z, t + T/2) = -f(z, t), docs/theory.md section 5
+    // The body for figures (docs/model.md): links of length 1 from the head, link i at angle
+    // theta + beta_i, beta_i the sum of the joint angles between the reference link r and link i
+    // (phi_j = theta_{j+1} - theta_j): +phi_j for r <= j < i, -phi_j for i <= j < r.
+    const int r = std::visit([](const auto& s) { return s.reference_link(); }, swimmer) - 1;
+    std::vector<sdk::BodyLink> body(links);
+    for (int i = 0; i < links; ++i) {
+      for (int j = r; j < i; ++j) body[i].terms.push_back({phi[j], 1.0});
+      for (int j = i; j < r; ++j) body[i].terms.push_back({phi[j], -1.0});
+    }
+    d.body(std::move(body), r);
   }
 
-  void rhs(double t, const double* z, const double* p, double* f) const {
-    std::visit([&](const auto& s) { s.rhs(t, z, p, f); }, swimmer);
+  // Everything asked for in one call, sharing one velocity solve (collocation calls this at
+  // every point): the swimmer's evaluate gives f, df/dz, df/dt and either the whole df/dp or
+  // one of its columns.
+  void evaluate(const swimcont_evaluation& e) const {
+    std::visit([&](const auto& s) { evaluate_with(s, e); }, swimmer);
   }
-  void observables(double t, const double* z, const double* p, double* g) const {
-    std::visit([&](const auto& s) { s.observables(t, z, p, g); }, swimmer);
-  }
-  void jacobian_state(double t, const double* z, const double* p, double* out) const {
-    std::visit([&](const auto& s) { s.jacobian_state(t, z, p, out); }, swimmer);
-  }
-  void jacobian_parameters(double t, const double* z, const double* p, double* out) const {
-    std::visit([&](const auto& s) { s.jacobian_parameters(t, z, p, out); }, swimmer);
-  }
-  void jacobian_time(double t, const double* z, const double* p, double* out) const {
-    std::visit([&](const auto& s) { s.jacobian_time(t, z, p, out); }, swimmer);
-  }
-  // The combined evaluations share one velocity solve (collocation calls them at every point).
-  void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, double* dfdp, double* dfdt) const {
-    std::visit([&](const auto& s) { s.evaluate(t, z, p, f, dfdz, -1, dfdp, dfdt); }, swimmer);
-  }
-  void evaluate_parameter(double t, const double* z, const double* p, int64_t parameter, double* f, double* dfdz,
-                          double* dfdp_column, double* dfdt) const {
-    std::visit([&](const auto& s) { s.evaluate(t, z, p, f, dfdz, static_cast<int>(parameter), dfdp_column, dfdt); },
-               swimmer);
+
+  template <class Swimmer>
+  void evaluate_with(const Swimmer& s, const swimcont_evaluation& e) const {
+    const int n = links - 1;
+    const auto count = static_cast<int>(e.parameter_column_count);
+    const double* z = e.z;
+    const double* p = e.p;
+    bool whole = e.dfdp && count == nlink::ParameterLayout{n}.count();
+    for (int j = 0; whole && j < count; ++j) whole = e.parameter_columns[j] == j;
+    if (!e.f && !e.dfdz && !e.dfdp && !e.dfdt) {
+      // observables alone: one velocity solve, in s.observables below
+    } else if (!e.dfdp || count == 0) {
+      s.evaluate(e.t, z, p, e.f, e.dfdz, -1, nullptr, e.dfdt);
+    } else if (whole) {
+      s.evaluate(e.t, z, p, e.f, e.dfdz, -1, e.dfdp, e.dfdt);
+    } else {
+      for (int j = 0; j < count; ++j) {
+        const int64_t k = e.parameter_columns[j];
+        if (k < 0 || k >= nlink::ParameterLayout{n}.count())
+          throw std::out_of_range("parameter column index " + std::to_string(k) + " out of range");
+        s.evaluate(e.t, z, p, j == 0 ? e.f : nullptr, j == 0 ? e.dfdz : nullptr, static_cast<int>(k), e.dfdp + j * n,
+                   j == 0 ? e.dfdt : nullptr);
+      }
+    }
+    if (e.g) s.observables(e.t, z, p, e.g);
+    if (e.dgdz) throw std::logic_error("nlink gives no observables Jacobian dg/dz");
   }
 
   int links;
