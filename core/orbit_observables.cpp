@@ -155,7 +155,11 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
   Eigen::VectorXd obs_mean = Eigen::VectorXd::Zero(ng);
   Eigen::VectorXcd harmonic = Eigen::VectorXcd::Zero(n);
-  double theta = 0.0, theta_integral = 0.0, x = 0.0, y = 0.0;
+  // The pose angle starts from the orientation state when the model declares one (its body
+  // orientation is then a state: docs/plugin-guide.md), else from 0 (docs/theory.md section 9).
+  const int orientation = model.orientation_state();
+  double theta = orientation >= 0 ? u[orientation] : 0.0, theta_integral = 0.0, x = 0.0, y = 0.0;
+  const double theta_start = theta;
   Eigen::VectorXd g(ng), z(n), rate(ncol), theta_c(ncol);
   const Eigen::MatrixXd& basis = mesh.basis_at_gauss();  // (gauss point, node)
   std::vector<Eigen::VectorXd> nodes(ncol + 1);
@@ -217,8 +221,8 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
     add("d", d);
     add("V_bar", d / T);
     add("theta_bar", theta_bar);
-    add("delta_theta", theta);
-    add("kappa", theta / d);
+    add("delta_theta", theta - theta_start);
+    add("kappa", (theta - theta_start) / d);
   }
   for (int i = 0; i < n; ++i) add("mean_" + model.state_names()[i], mean[i]);
   for (int i = 0; i < n; ++i) add("amplitude_" + model.state_names()[i], out.amplitude_state[i]);

@@ -173,6 +173,9 @@ SimulationResult simulate(const Model& model, const Eigen::VectorXd& parameters,
 
   Eigen::VectorXd y = Eigen::VectorXd::Zero(layout.size);
   y.head(n) = initial_state;
+  // The pose angle starts from the orientation state when the model declares one (as
+  // measure_orbit does, core/orbit_observables.cpp), so both report the same theta_bar.
+  if (pose && model.orientation_state() >= 0) y[layout.pose_at + 2] = initial_state[model.orientation_state()];
   auto pose_of = [&](const Eigen::VectorXd& v) -> Eigen::Vector3d {
     return pose ? Eigen::Vector3d(v.segment<3>(layout.pose_at)) : Eigen::Vector3d::Zero();
   };

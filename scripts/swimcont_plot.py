@@ -228,17 +228,39 @@ def state_names_of(manifest, fallback):
     return list(names) if names else list(fallback)
 
 
-def swimmer_links(manifest, state_names):
-    """(N, body link 1-based) for the nlink plugin, None for other models."""
-    model = model_description(manifest)
-    if model.get("plugin") != "nlink":
+class Body:
+    """The swimmer's links as the model describes them (the manifest's model.body, written from
+    the plugin's body geometry, docs/plugin-guide.md): lengths, head first, and each link's
+    absolute angle pose * theta + sum of coefficient * state; the pose (x, y) is the centre of
+    the reference link."""
+
+    def __init__(self, links, reference, state_names):
+        self.lengths = np.array([float(link["length"]) for link in links])
+        self.pose = np.array([float(link.get("pose", 1.0)) for link in links])
+        # Angle coefficients as a (links x states) matrix over the trajectory's state columns.
+        self.coefficients = np.zeros((len(links), len(state_names)))
+        for i, link in enumerate(links):
+            for name, coefficient in (link.get("angle") or {}).items():
+                if name not in state_names:
+                    raise DataError("manifest.json", None, "model.body.links[%d].angle names the state '%s', "
+                                    "which the trajectory lacks" % (i, name))
+                self.coefficients[i, state_names.index(name)] += float(coefficient)
+        self.reference = int(reference)
+        if not 0 <= self.reference < len(links):
+            raise DataError("manifest.json", None, "model.body.reference_link %d is not a link (0 to %d)"
+                            % (self.reference, len(links) - 1))
+
+    def total_length(self):
+        return float(self.lengths.sum())
+
+
+def swimmer_body(manifest, state_names):
+    """The Body of the run's model, or None when the manifest describes none (an old manifest,
+    or a model that is no swimmer): then there are no sketches."""
+    body = model_description(manifest).get("body")
+    if not isinstance(body, dict) or not body.get("links"):
         return None
-    options = model.get("options") or {}
-    n = int(options.get("links", len(state_names) + 1))
-    body = int(options.get("body_link", 0) or 0)
-    if body == 0:  # docs/model.md: middle link for odd N, head for even N
-        body = (n + 1) // 2 if n % 2 == 1 else 1
-    return n, body
+    return Body(body["links"], body.get("reference_link", 0), list(state_names))
 
 
 # --- Names as the paper writes them -------------------------------------------------------------
@@ -343,26 +365,20 @@ def panel_letter(ax, index):
 
 # --- The swimmer's shape ------------------------------------------------------------------------
 
-def swimmer_points(phi, x, y, theta, links, body_link, length=1.0):
-    """Joint and tip positions, head tip first (docs/model.md: links numbered from the head,
-    phi_i = theta_{i+1} - theta_i, t_i points towards the head, the pose is that of the body
-    link's centre and axis)."""
-    n, r = links, body_link - 1
-    beta = np.zeros(n)
-    for i in range(r + 1, n):
-        beta[i] = beta[i - 1] + phi[i - 1]
-    for i in range(r - 1, -1, -1):
-        beta[i] = beta[i + 1] - phi[i]
-    angle = theta + beta
+def swimmer_points(z, x, y, theta, body):
+    """Joint and tip positions, head tip first: link i at its absolute angle, axis pointing
+    towards the head, joined end to end, the reference link's centre at the pose (x, y)."""
+    n, r, length = len(body.lengths), body.reference, body.lengths
+    angle = body.pose * theta + body.coefficients @ np.asarray(z, dtype=float)
     axis = np.stack([np.cos(angle), np.sin(angle)], axis=1)
     centre = np.zeros((n, 2))
     centre[r] = (x, y)
     for i in range(r + 1, n):
-        centre[i] = centre[i - 1] - 0.5 * length * (axis[i - 1] + axis[i])
+        centre[i] = centre[i - 1] - 0.5 * (length[i - 1] * axis[i - 1] + length[i] * axis[i])
     for i in range(r - 1, -1, -1):
-        centre[i] = centre[i + 1] + 0.5 * length * (axis[i + 1] + axis[i])
-    head_tip = centre[0] + 0.5 * length * axis[0]
-    rest = centre - 0.5 * length * axis  # tail end of link i = joint i (and the tail tip last)
+        centre[i] = centre[i + 1] + 0.5 * (length[i + 1] * axis[i + 1] + length[i] * axis[i])
+    head_tip = centre[0] + 0.5 * length[0] * axis[0]
+    rest = centre - 0.5 * length[:, None] * axis  # tail end of link i = joint i (and the tail tip last)
     return np.vstack([head_tip, rest])
 
 
@@ -415,7 +431,7 @@ def plot_simulate(folder, manifest, writer, options):
     last_label = "periodic orbit (last period)" if converged else "last period (not converged)"
     everything = decimated(np.arange(len(t)), 20000)
     title = run_title(folder, manifest)
-    swimmer = swimmer_links(manifest, states)
+    swimmer = swimmer_body(manifest, states)
 
     # Joint angles (and the body angle) against time: the paper's Figs. 2a-b, 10a, 14.
     panels = states if len(states) <= 3 else [None]
@@ -444,7 +460,8 @@ def plot_simulate(folder, manifest, writer, options):
         ax = axes[-1]
         ax.plot(t[everything], pose[everything, 2], color="0.3", lw=1.0)
         ax.plot(t[last], pose[last, 2], color=MAROON, lw=1.8)
-        ax.set_ylabel(r"angle $\theta$ of link %d (rad)" % swimmer[1] if swimmer else r"body angle $\theta$ (rad)")
+        ax.set_ylabel(r"angle $\theta$ of link %d (rad)" % (swimmer.reference + 1) if swimmer
+                      else r"body angle $\theta$ (rad)")
         panel_letter(ax, rows - 1)
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("time $t$")
@@ -481,7 +498,6 @@ def plot_simulate(folder, manifest, writer, options):
 
 
 def plot_trajectory(t, z, pose, swimmer, everything, last, last_label, summary, writer, title, count=8):
-    links, body_link = swimmer
     fig, ax = plt.subplots(figsize=(7.2, 6.4))
     ax.plot(pose[everything, 0], pose[everything, 1], color="0.55", lw=1.0, label="body link centre")
     ax.plot(pose[last, 0], pose[last, 1], color=MAROON, lw=2.0, label=last_label)
@@ -493,10 +509,10 @@ def plot_trajectory(t, z, pose, swimmer, everything, last, last_label, summary, 
     arc = np.concatenate([[0.0], np.cumsum(step)])
     picks = np.unique(np.searchsorted(arc, np.linspace(0, arc[-1], count)).clip(0, len(t) - 1))
     extent = max(np.ptp(pose[:, 0]), np.ptp(pose[:, 1]), 1e-12)
-    scale = min(1.0, 0.12 * extent / links)
+    scale = min(1.0, 0.12 * extent / swimmer.total_length())
     colour_map, norm = plt.get_cmap("viridis"), matplotlib.colors.Normalize(t[0], t[-1])
     for i in picks:
-        shape = swimmer_points(z[i], pose[i, 0], pose[i, 1], pose[i, 2], links, body_link)
+        shape = swimmer_points(z[i], pose[i, 0], pose[i, 1], pose[i, 2], swimmer)
         shape = pose[i, :2] + scale * (shape - pose[i, :2])  # scaled about the body link centre
         draw_swimmer(ax, shape, colour_map(norm(t[i])), linewidth=1.8, alpha=0.9)
     colour_bar = fig.colorbar(matplotlib.cm.ScalarMappable(norm=norm, cmap=colour_map), ax=ax, shrink=0.8, pad=0.02)
@@ -520,7 +536,6 @@ def plot_trajectory(t, z, pose, swimmer, everything, last, last_label, summary, 
 
 def sketch_shapes_along(ax, orbit, swimmer, count=8):
     """Small swimmer shapes (body frame, body link horizontal) beside points of the orbit."""
-    links, body_link = swimmer
     span = max(np.ptp(orbit[:, 0]), np.ptp(orbit[:, 1]), 1e-9)
     scale = 0.06 * span  # sketch size: a fraction of the orbit's extent
     centre = orbit.mean(axis=0)[:2]
@@ -530,7 +545,7 @@ def sketch_shapes_along(ax, orbit, swimmer, count=8):
         outward = p - centre
         norm = np.hypot(*outward)
         offset = outward / norm * 0.1 * span if norm > 0 else np.zeros(2)
-        shape = swimmer_points(orbit[i], 0.0, 0.0, 0.0, links, body_link) * scale
+        shape = swimmer_points(orbit[i], 0.0, 0.0, 0.0, swimmer) * scale
         shape -= shape.mean(axis=0)
         where = p + offset
         ax.plot([p[0], where[0]], [p[1], where[1]], ":", color="0.5", lw=0.7, zorder=2)
@@ -544,13 +559,12 @@ def animate_stroke(t, z, pose, swimmer, period, writer, title):
     if importlib.util.find_spec("PIL") is None:  # PillowWriter needs it
         warn("no animation: Python's PIL is missing (sudo apt-get install python3-pil)")
         return
-    links, body_link = swimmer
     # The last (up to) two periods, at most 80 frames (a GIF of a few hundred kB).
     window = np.arange(len(t))
     if period:
         window = np.nonzero(t >= t[-1] - 2 * period * (1 + 1e-9))[0]
     frames = decimated(window, 80)
-    shapes = [swimmer_points(z[i], *pose[i], links, body_link) for i in frames]
+    shapes = [swimmer_points(z[i], *pose[i], swimmer) for i in frames]
     every = np.vstack(shapes)
     low, high = every.min(axis=0), every.max(axis=0)
     middle, half = (low + high) / 2, max(high - low) / 2 + 0.3
@@ -585,8 +599,9 @@ def animate_stroke(t, z, pose, swimmer, period, writer, title):
 def run_title(folder, manifest):
     model = model_description(manifest)
     name = model.get("plugin", "model")
-    links = (model.get("options") or {}).get("links")
-    what = "%s (N = %s)" % (name, links) if links and name == "nlink" else name
+    body = model.get("body")
+    links = len(body.get("links") or []) if isinstance(body, dict) else 0
+    what = "%s (N = %d)" % (name, links) if links else name
     return "%s: %s, swimcont %s" % (os.path.basename(os.path.normpath(folder)), what, manifest["command"])
 
 
@@ -608,7 +623,7 @@ class Branches:
         if parameter is None:
             raise ValueError("branches.csv names no free parameter")
         self.parameter = parameter
-        self.swimmer = model_description(manifest).get("plugin") == "nlink"
+        self.swimmer = isinstance(model_description(manifest).get("body"), dict)
         self.scale = config.get("scale", "linear")
         self.columns = {}
         for n in names:
@@ -939,7 +954,7 @@ def plot_optimise(folder, manifest, writer, options):
     bounds = summary.get("bounds") or {}
     first_metric = names.index(objective)
     variables = names[2:first_metric]
-    swimmer = model_description(manifest).get("plugin") == "nlink"
+    swimmer = isinstance(model_description(manifest).get("body"), dict)
     it = numbers(columns["iteration"])
     title = run_title(folder, manifest)
     if len(it) == 0:
