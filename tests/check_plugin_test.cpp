@@ -88,6 +88,9 @@ INSTANTIATE_TEST_SUITE_P(CheckPlugin, ShippedModelTest,
                                                      {"check-plugin", "--options", "links=6,body_link=2", "nlink"},
                                                      false,
                                                      "body geometry: 6 links"},
+                                           GoodModel{"magnetic_3_links", {"check-plugin", "magnetic"}, true,
+                                                     "kind: forced; angle states: theta_1 (period 2 pi); orientation "
+                                                     "state: theta_1; body geometry: 3 links"},
                                            GoodModel{"duffing", {"check-plugin", "duffing"}, true,
                                                      "kind: forced; angle states: none; orientation state: none; "
                                                      "body geometry: none"},

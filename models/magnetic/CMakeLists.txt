@@ -1,0 +1,1 @@
+swimcont_add_model(swimcont_model_magnetic NAME magnetic SOURCES magnetic_plugin.cpp)
