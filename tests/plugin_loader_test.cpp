@@ -531,6 +531,31 @@ TEST_F(PluginLoaderCli, ACopiedBinaryDoesNotSearchTheBuildPluginFolder) {
   EXPECT_EQ(by_env.status, 0) << by_env.err;
 }
 
+// An autonomous model loads and is reported as such; `simulate` refuses it at the key that
+// chose it (exit 2), and `check-plugin` checks it without a period (all checks pass).
+TEST_F(PluginLoaderCli, AnAutonomousModelLoadsButTheCommandsRefuseIt) {
+  const PluginLoader loader({swimcont_test::test_plugin_dir()});
+  const auto model = PluginLoader::instantiate(loader.open("autonomous_oscillator"), {});
+  EXPECT_EQ(model->kind(), ModelKind::autonomous);
+  EXPECT_EQ(model->frequency_parameter(), -1);
+  write("autonomous.yaml", "model:\n  plugin: autonomous_oscillator\noutput: out\n");
+  const std::vector<std::pair<std::string, std::string>> env = {
+      {"SWIMCONT_PLUGIN_PATH", swimcont_test::test_plugin_dir().string()}};
+  const swimcont_test::RunResult r = run({"simulate", "autonomous.yaml"}, env);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(swimcont_test::contains(r.err, "autonomous.yaml:2:11: key 'model.plugin': model 'autonomous_oscillator' is "
+                                             "autonomous (no forcing frequency): the commands support forced models "
+                                             "only for now"))
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out"));
+  const swimcont_test::RunResult check = run({"check-plugin", "autonomous_oscillator"}, env);
+  EXPECT_EQ(check.status, 0) << check.out << check.err;
+  EXPECT_TRUE(swimcont_test::contains(check.out, "kind: autonomous")) << check.out;
+  EXPECT_TRUE(swimcont_test::contains(check.out, "points: t uniform in [0, 2 pi) (autonomous: no period)")) << check.out;
+  EXPECT_TRUE(swimcont_test::contains(check.out, "f(t, S z, p) = S f(t, z, p), S = (-1, -1)")) << check.out;
+  EXPECT_TRUE(swimcont_test::contains(check.out, "result: PASS (7 checks)")) << check.out;
+}
+
 TEST_F(PluginLoaderCli, ABrokenPluginTableExitsThreeNamingTheField) {
   write("broken.yaml", "model:\n  plugin: null_state_names\noutput: out\n");
   const swimcont_test::RunResult r = run({"simulate", "broken.yaml"}, {{"SWIMCONT_PLUGIN_PATH", swimcont_test::test_plugin_dir().string()}});

@@ -5,7 +5,7 @@
 # <build>/test_plugins, off the default plugin search path (so `--explain` and "did you mean"
 # never offer them), and are never installed.
 set(SWIMCONT_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test_plugins)
-foreach(name wrong_abi abi_version_1 no_table nan_oscillator wrong_jacobian wrong_symmetry
+foreach(name wrong_abi abi_version_1 autonomous_oscillator no_table nan_oscillator wrong_jacobian wrong_symmetry
              null_state_names null_parameter_name duplicate_parameter_names zero_states default_outside_bounds)
   swimcont_add_model(swimcont_model_${name} NAME ${name} SOURCES ${name}.cpp TEST_ONLY)
   set_target_properties(swimcont_model_${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SWIMCONT_TEST_PLUGIN_DIR})
