@@ -2,7 +2,7 @@
 // collocation pays it at every collocation point: the nlink swimmer's state Jacobian, its
 // combined evaluation (f, df/dz, one df/dp column, df/dt, the continuation case) and the full
 // df/dp, and the same for the SDK's automatic differentiation on duffing. Median over batches.
-// Run: build/bench/model_evaluation_bench   (docs/benchmarks.md)
+// Run: build/bench/model_evaluation_bench   (results: docs/plugin-guide.md, "The one evaluation")
 #include "core/plugin_loader.hpp"
 
 #include <algorithm>

@@ -216,6 +216,12 @@ class Declaration {
 namespace detail {
 
 using ADScalar = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+// Up to kBoundedDirections derivative directions the derivative vector lives inside the scalar
+// (Eigen's fixed maximum size): no heap allocation per operation, which is most of the cost of
+// the dynamic one. Each direction's arithmetic is the same, so the results are identical.
+inline constexpr int kBoundedDirections = 16;
+using BoundedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kBoundedDirections, 1>;
+using BoundedADScalar = Eigen::AutoDiffScalar<BoundedVector>;
 
 inline thread_local std::string last_error_message;
 
@@ -316,30 +322,29 @@ int guarded(F&& body) noexcept {
   return SWIMCONT_FAILED;
 }
 
-inline double derivative(const ADScalar& x, Eigen::Index j) {
+template <class AD>
+double derivative(const AD& x, Eigen::Index j) {
   return x.derivatives().size() > j ? x.derivatives()(j) : 0.0;
 }
 
-// The derivatives an evaluation asks for, by automatic differentiation of the templated rhs
-// in one pass: the seeds are the states (unless the class has an analytic df/dz), then the
-// asked parameter columns, then t.
-template <class M>
-void autodiff_derivatives(const Instance<M>& inst, const swimcont_evaluation& e, bool states) {
+// autodiff_derivatives with the scalar type AD.
+template <class AD, class M>
+void autodiff_derivatives_with(const Instance<M>& inst, const swimcont_evaluation& e, bool states) {
+  using Vector = typename AD::DerType;
   const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
   const auto np = static_cast<Eigen::Index>(inst.info.parameter_count);
   const Eigen::Index nz = states ? n : 0;
   const Eigen::Index nc = e.dfdp ? static_cast<Eigen::Index>(e.parameter_column_count) : 0;
   const Eigen::Index nt = e.dfdt ? 1 : 0;
   const Eigen::Index m = nz + nc + nt;
-  if (m == 0) return;
-  std::vector<ADScalar> zs(n), ps(np), fs(n);
-  ADScalar ts(e.t, Eigen::VectorXd::Zero(m));
+  std::vector<AD> zs(n), ps(np), fs(n);
+  AD ts(e.t, Vector::Zero(m));
   if (nt) ts.derivatives()(nz + nc) = 1.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    zs[i] = ADScalar(e.z[i], Eigen::VectorXd::Zero(m));
+    zs[i] = AD(e.z[i], Vector::Zero(m));
     if (i < nz) zs[i].derivatives()(i) = 1.0;
   }
-  for (Eigen::Index i = 0; i < np; ++i) ps[i] = ADScalar(e.p[i], Eigen::VectorXd::Zero(m));
+  for (Eigen::Index i = 0; i < np; ++i) ps[i] = AD(e.p[i], Vector::Zero(m));
   for (Eigen::Index j = 0; j < nc; ++j) {
     const int64_t k = e.parameter_columns[j];
     if (k < 0 || k >= np) throw std::out_of_range("parameter column index " + std::to_string(k) + " out of range");
@@ -353,19 +358,39 @@ void autodiff_derivatives(const Instance<M>& inst, const swimcont_evaluation& e,
   }
 }
 
-// dg/dz by automatic differentiation of the templated observables.
+// The derivatives an evaluation asks for, by automatic differentiation of the templated rhs
+// in one pass: the seeds are the states (unless the class has an analytic df/dz), then the
+// asked parameter columns, then t; bounded derivative vectors when they fit.
 template <class M>
-void autodiff_observables_jacobian(const Instance<M>& inst, const swimcont_evaluation& e) {
+void autodiff_derivatives(const Instance<M>& inst, const swimcont_evaluation& e, bool states) {
+  const auto m = static_cast<Eigen::Index>((states ? inst.info.state_dimension : 0) +
+                                           (e.dfdp ? e.parameter_column_count : 0) + (e.dfdt ? 1 : 0));
+  if (m == 0) return;
+  if (m <= kBoundedDirections) autodiff_derivatives_with<BoundedADScalar>(inst, e, states);
+  else autodiff_derivatives_with<ADScalar>(inst, e, states);
+}
+
+// dg/dz by automatic differentiation of the templated observables.
+template <class AD, class M>
+void autodiff_observables_jacobian_with(const Instance<M>& inst, const swimcont_evaluation& e) {
+  using Vector = typename AD::DerType;
   const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
   const auto np = static_cast<Eigen::Index>(inst.info.parameter_count);
   const auto ng = static_cast<Eigen::Index>(inst.info.observable_count);
-  std::vector<ADScalar> zs(n), ps(np), gs(ng);
-  const ADScalar ts(e.t, Eigen::VectorXd::Zero(n));
-  for (Eigen::Index i = 0; i < n; ++i) zs[i] = ADScalar(e.z[i], Eigen::VectorXd::Unit(n, i));
-  for (Eigen::Index i = 0; i < np; ++i) ps[i] = ADScalar(e.p[i], Eigen::VectorXd::Zero(n));
+  std::vector<AD> zs(n), ps(np), gs(ng);
+  const AD ts(e.t, Vector::Zero(n));
+  for (Eigen::Index i = 0; i < n; ++i) zs[i] = AD(e.z[i], Vector::Unit(n, i));
+  for (Eigen::Index i = 0; i < np; ++i) ps[i] = AD(e.p[i], Vector::Zero(n));
   inst.model.observables(ts, zs.data(), ps.data(), gs.data());
   for (Eigen::Index i = 0; i < ng; ++i)
     for (Eigen::Index j = 0; j < n; ++j) e.dgdz[i + j * ng] = derivative(gs[i], j);
+}
+template <class M>
+void autodiff_observables_jacobian(const Instance<M>& inst, const swimcont_evaluation& e) {
+  if (inst.info.state_dimension <= static_cast<size_t>(kBoundedDirections))
+    autodiff_observables_jacobian_with<BoundedADScalar>(inst, e);
+  else
+    autodiff_observables_jacobian_with<ADScalar>(inst, e);
 }
 
 template <class M>
