@@ -152,8 +152,8 @@ void Model::call(const char* what, double t, const double* z, const double* p, c
   const swimcont_evaluation e{t, z, p, columns, column_count, f, dfdz, dfdp, dfdt, g, dgdz};
   const int status = table_->evaluate(instance_, &e);
   // A message names the output: "rhs" for f alone (what empty), "evaluate (jacobian_state)" for one of several.
-  if (status != SWIMCONT_OK || (!f && !dfdz && !dfdp && !dfdt && !g && !dgdz))
-    check(status, *what ? what : "evaluate", nullptr, t, z, p, nullptr, 0);
+  // A failure is reported by the first output asked for (as version 1 named its separate calls).
+  if (!f && !dfdz && !dfdp && !dfdt && !g && !dgdz) check(status, *what ? what : "evaluate", nullptr, t, z, p, nullptr, 0);
   if (f) check(status, what, "rhs", t, z, p, f, n_);
   if (dfdz) check(status, what, "jacobian_state", t, z, p, dfdz, n_ * n_);
   if (dfdp) check(status, what, "jacobian_parameters", t, z, p, dfdp, n_ * static_cast<int>(column_count));
