@@ -75,7 +75,9 @@ Eigen::VectorXd parameters_with(const Model& model, Eigen::VectorXd parameters,
     }
     parameters[index] = value;
   }
-  const double omega = parameters[model.frequency_parameter()];
+  // A forced model's frequency: the period is 2 pi / omega (an autonomous model has none).
+  const int frequency = model.frequency_parameter();
+  const double omega = frequency >= 0 ? parameters[frequency] : 1.0;
   if (violations.empty() && !(omega > 0.0 && std::isfinite(omega)))
     violations.push_back({"parameters." + names[static_cast<size_t>(model.frequency_parameter())],
                           "the forcing frequency must be positive and finite (the period is 2 pi / omega), got " +
