@@ -74,23 +74,6 @@ IntegratorOptions integrator_options(const ConfigSection& s) {
   return o;
 }
 
-namespace {
-
-std::string number_text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-std::string names_of_parameters(const Model& m) {
-  std::string out;
-  for (const auto& p : m.parameters()) out += (out.empty() ? "" : ", ") + p.name;
-  return out;
-}
-
-}  // namespace
-
 LoadedModel load_model(const ConfigSection& section, const std::optional<fs::path>& plugin_file,
                        const PluginLoader& loader) {
   // The section as a ModelSpec (entries in file order, so that the first mistake reported is the
