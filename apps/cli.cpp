@@ -17,6 +17,7 @@ struct ParsedOptions {
   std::string config, output, plugin_file, format = "text";
   bool force = false, explain = false, verbose = false, quiet = false;
   std::vector<std::pair<std::string, bool>> flags;
+  std::vector<std::pair<std::string, std::string>> values;
 };
 
 }  // namespace
@@ -53,7 +54,13 @@ int swimcont_main(int argc, const char* const* argv) {
                     "only this flag loads one from an explicit path)")
         ->check(non_empty);
     p.flags.reserve(c.flags.size());
+    p.values.reserve(c.flags.size());
     for (const auto& f : c.flags) {
+      if (f.takes_value) {
+        p.values.emplace_back(f.name, "");
+        sub->add_option("--" + f.name, p.values.back().second, f.doc)->check(non_empty);
+        continue;
+      }
       p.flags.emplace_back(f.name, false);
       sub->add_flag("--" + f.name, p.flags.back().second, f.doc);
     }
@@ -98,6 +105,8 @@ int swimcont_main(int argc, const char* const* argv) {
     line.verbosity = p.quiet ? Verbosity::quiet : p.verbose ? Verbosity::verbose : Verbosity::normal;
     for (const auto& [name, given] : p.flags)
       if (given) line.flags.insert(name);
+    for (const auto& [name, value] : p.values)
+      if (!value.empty()) line.values[name] = value;
     for (int a = 0; a < argc; ++a) line.arguments.emplace_back(argv[a]);
     return run_command(commands[i], line);
   }

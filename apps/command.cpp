@@ -4,6 +4,7 @@
 #include "apps/continue_command.hpp"
 #include "apps/optimise_command.hpp"
 #include "apps/simulate_command.hpp"
+#include "apps/sweep_command.hpp"
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -18,7 +19,7 @@ namespace swimcont::app {
 const std::vector<Command>& registered_commands() {
   // An explicit list rather than self-registering statics: the commands live in a static
   // library, whose unreferenced objects the linker would drop.
-  static const std::vector<Command> commands = {simulate_command(), continue_command(), optimise_command()};
+  static const std::vector<Command> commands = {simulate_command(), continue_command(), optimise_command(), sweep_command()};
   return commands;
 }
 

@@ -26,6 +26,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -59,12 +60,14 @@ struct CommandLine {
   std::string explain_format = "text";
   Verbosity verbosity = Verbosity::normal;
   std::set<std::string> flags;          // the command's extra flags that were given (without "--")
+  std::map<std::string, std::string> values;  // the command's extra options with a value (--jobs 4), as given
   std::vector<std::string> arguments;   // argv as given, for the manifest
 };
 
 struct CommandFlag {
   std::string name;  // without "--", e.g. "resume"
   std::string doc;
+  bool takes_value = false;  // --name VALUE (into CommandLine::values) rather than a switch
 };
 
 struct Command {

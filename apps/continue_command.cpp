@@ -1217,6 +1217,17 @@ std::shared_ptr<const OptionTable> continue_config_table() {
   return table;
 }
 
+DiagramSettings continue_diagram_settings(const PreparedRun& run) {
+  const ContinuePlan plan = read_plan(run);
+  DiagramSettings d;
+  d.continuation = plan.settings;
+  d.trace_up = plan.trace_up;
+  d.trace_down = plan.trace_down;
+  d.switch_at_pitchforks = plan.switch_pitchforks;
+  d.follow = plan.follow;
+  return d;
+}
+
 Command continue_command() {
   return Command{"continue",
                  "trace branches of periodic orbits in one parameter by pseudo-arclength continuation of the "

@@ -31,4 +31,8 @@ std::shared_ptr<const OptionTable> continue_section_table();
 std::shared_ptr<const OptionTable> continue_config_table();
 Command continue_command();
 
+// The diagram a `continue` section of run.root asks for, its keys checked against run.model at
+// FILE:LINE (the same reading as `swimcont continue`; `swimcont sweep` runs one per cell).
+DiagramSettings continue_diagram_settings(const PreparedRun& run);
+
 }  // namespace swimcont::app

@@ -358,6 +358,11 @@ std::shared_ptr<const OptionTable> optimise_config_table() {
   return table;
 }
 
+OptimiseSettings optimise_settings(const PreparedRun& run) {
+  const OptimisePlan plan = read_plan(run);
+  return {plan.problem, plan.options};
+}
+
 Command optimise_command() {
   return Command{"optimise",
                  "optimise a gait: the parameters (frequency, phase lag, amplitudes, ...) within bounds that maximise "

@@ -17,6 +17,7 @@
 
 #include "apps/command.hpp"
 #include "apps/options.hpp"
+#include "continuation/gait_optimisation.hpp"
 
 #include <memory>
 
@@ -25,5 +26,13 @@ namespace swimcont::app {
 std::shared_ptr<const OptionTable> optimise_section_table();
 std::shared_ptr<const OptionTable> optimise_config_table();
 Command optimise_command();
+
+// The problem and options an `optimise` section of run.root asks for, its keys checked against
+// run.model at FILE:LINE (the same reading as `swimcont optimise`; `swimcont sweep` uses it).
+struct OptimiseSettings {
+  GaitOptimisationProblem problem;
+  GaitOptimisationOptions options;
+};
+OptimiseSettings optimise_settings(const PreparedRun& run);
 
 }  // namespace swimcont::app

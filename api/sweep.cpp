@@ -1,0 +1,465 @@
+// The sweep engine (api/sweep.hpp): cells, one cell's job, the worker threads.
+#include "api/sweep.hpp"
+
+#include "core/orbit_observables.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+namespace swimcont {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The special point types whose counts a continue cell reports, and those whose values it lists.
+constexpr SpecialPointType kCountedTypes[] = {SpecialPointType::fold,   SpecialPointType::pitchfork,
+                                              SpecialPointType::period_doubling, SpecialPointType::torus,
+                                              SpecialPointType::zero,   SpecialPointType::extremum};
+constexpr SpecialPointType kListedTypes[] = {SpecialPointType::fold, SpecialPointType::pitchfork,
+                                             SpecialPointType::period_doubling, SpecialPointType::torus};
+
+std::vector<std::string> measure_columns(const Model& model) { return orbit_measure_names(model); }
+
+void add_measures(std::vector<double>& values, const Model& model, const OrbitMeasures& m) {
+  for (const auto& name : measure_columns(model)) values.push_back(m.has(name) ? m.get(name) : kNaN);
+}
+
+}  // namespace
+
+const char* to_string(SweepJobKind kind) {
+  switch (kind) {
+    case SweepJobKind::simulate: return "simulate";
+    case SweepJobKind::orbit: return "orbit";
+    case SweepJobKind::continuation: return "continue";
+    case SweepJobKind::optimise: return "optimise";
+  }
+  return "unknown";
+}
+
+const char* to_string(CellStatus status) { return status == CellStatus::completed ? "completed" : "failed"; }
+
+const char* to_string(CellFailure failure) {
+  switch (failure) {
+    case CellFailure::none: return "none";
+    case CellFailure::start_not_converged: return "start_not_converged";
+    case CellFailure::step_budget_exceeded: return "step_budget_exceeded";
+    case CellFailure::optimum_not_converged: return "optimum_not_converged";
+    case CellFailure::model_error: return "model_error";
+    case CellFailure::numerical_error: return "numerical_error";
+    case CellFailure::invalid_settings: return "invalid_settings";
+    case CellFailure::error: return "error";
+  }
+  return "error";
+}
+
+std::optional<CellFailure> parse_cell_failure(std::string_view text) {
+  for (CellFailure f : {CellFailure::none, CellFailure::start_not_converged, CellFailure::step_budget_exceeded,
+                        CellFailure::optimum_not_converged, CellFailure::model_error, CellFailure::numerical_error,
+                        CellFailure::invalid_settings, CellFailure::error})
+    if (text == to_string(f)) return f;
+  return std::nullopt;
+}
+
+// --- Cells ---------------------------------------------------------------------------------------
+
+std::vector<double> sweep_range(double lower, double upper, long count, SweepScale scale) {
+  if (count < 1) throw SettingsError("range", "needs a count of at least 1, got " + std::to_string(count));
+  if (!std::isfinite(lower) || !std::isfinite(upper)) throw SettingsError("range", "must be finite");
+  if (count > 1 && !(lower < upper)) throw SettingsError("range", "is empty: lower must be below upper");
+  if (scale == SweepScale::log && !(lower > 0)) throw SettingsError("range", "a log range must be positive");
+  std::vector<double> out;
+  out.reserve(static_cast<size_t>(count));
+  for (long i = 0; i < count; ++i) {
+    // The ends exactly as given; the points between by the same formula on every machine.
+    if (i == 0) {
+      out.push_back(lower);
+    } else if (i == count - 1) {
+      out.push_back(upper);
+    } else {
+      const double t = static_cast<double>(i) / static_cast<double>(count - 1);
+      out.push_back(scale == SweepScale::log ? std::exp(std::log(lower) + t * (std::log(upper) - std::log(lower)))
+                                             : lower + t * (upper - lower));
+    }
+  }
+  return out;
+}
+
+double sweep_cell_count(const std::vector<OuterParameter>& outer, SweepCombination combination) {
+  if (outer.empty()) return 0;
+  if (combination == SweepCombination::zip) return static_cast<double>(outer.front().values.size());
+  double n = 1;
+  for (const auto& p : outer) n *= static_cast<double>(p.values.size());
+  return n;
+}
+
+std::vector<SweepCell> sweep_cells(const std::vector<OuterParameter>& outer, SweepCombination combination) {
+  if (outer.empty()) throw SettingsError("parameters", "names no outer parameter");
+  for (const auto& p : outer)
+    if (p.values.empty()) throw SettingsError(p.name, "has no values");
+  std::vector<SweepCell> cells;
+  if (combination == SweepCombination::zip) {
+    for (const auto& p : outer)
+      if (p.values.size() != outer.front().values.size())
+        throw SettingsError(p.name, "has " + std::to_string(p.values.size()) + " values, but " + outer.front().name +
+                                        " has " + std::to_string(outer.front().values.size()) +
+                                        " (zip pairs the i-th values: the lists must have one length)");
+    for (size_t i = 0; i < outer.front().values.size(); ++i) {
+      SweepCell c;
+      c.index = static_cast<long>(i);
+      for (const auto& p : outer) c.values.push_back(p.values[i]);
+      cells.push_back(std::move(c));
+    }
+    return cells;
+  }
+  const long total = static_cast<long>(sweep_cell_count(outer, combination));
+  cells.reserve(static_cast<size_t>(total));
+  std::vector<size_t> at(outer.size(), 0);  // an odometer, the last parameter fastest
+  for (long k = 0; k < total; ++k) {
+    SweepCell c;
+    c.index = k;
+    for (size_t i = 0; i < outer.size(); ++i) c.values.push_back(outer[i].values[at[i]]);
+    cells.push_back(std::move(c));
+    for (size_t i = outer.size(); i-- > 0;) {
+      if (++at[i] < outer[i].values.size()) break;
+      at[i] = 0;
+    }
+  }
+  return cells;
+}
+
+Eigen::VectorXd cell_parameters(Eigen::VectorXd parameters, const std::vector<int>& outer, const SweepCell& cell) {
+  for (size_t i = 0; i < outer.size(); ++i) parameters[outer[i]] = cell.values[i];
+  return parameters;
+}
+
+// --- Columns -------------------------------------------------------------------------------------
+
+std::vector<std::string> sweep_columns(const Model& model, const SweepJob& job) {
+  std::vector<std::string> c;
+  switch (job.kind) {
+    case SweepJobKind::simulate:
+      c = {"converged", "periods_run", "map_change"};
+      if (has_planar_body_velocity(model))
+        for (const char* n : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"}) c.emplace_back(n);
+      for (const auto& s : model.state_names()) c.push_back("mean_" + s);
+      for (const auto& s : model.state_names()) c.push_back("amplitude_" + s);
+      break;
+    case SweepJobKind::orbit:
+      c = {"symmetric", "norm"};
+      for (const auto& n : measure_columns(model)) c.push_back(n);
+      c.emplace_back("max_multiplier");
+      c.emplace_back("stable");
+      break;
+    case SweepJobKind::continuation:
+      c = {"branches", "points", "stopped_early"};
+      for (SpecialPointType t : kCountedTypes) c.push_back(std::string(to_string(t)) + "s");
+      if (job.diagram.follow) c.emplace_back("curves");
+      break;
+    case SweepJobKind::optimise:
+      c = {"converged", "objective"};
+      for (const auto& v : job.problem.variables) c.push_back(v.parameter);
+      c.emplace_back("stable");
+      c.emplace_back("max_multiplier");
+      for (const auto& n : measure_columns(model)) c.push_back(n);
+      break;
+  }
+  return c;
+}
+
+std::vector<std::string> sweep_list_columns(const Model& model, const SweepJob& job) {
+  std::vector<std::string> c;
+  if (job.kind == SweepJobKind::continuation)
+    for (SpecialPointType t : kListedTypes) c.push_back(std::string(to_string(t)) + "_" + job.diagram.continuation.parameter);
+  return c;
+}
+
+// --- One cell ------------------------------------------------------------------------------------
+
+namespace {
+
+std::mutex& optimiser_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+// The start orbit of a cell, or the failure why not.
+std::optional<Orbit> start_of(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
+  const OrbitSolution s = solve_orbit(model, parameters, job.start);
+  if (s.converged()) return s.orbit;
+  r.status = CellStatus::failed;
+  r.failure = s.status == OrbitStatus::step_budget_exceeded ? CellFailure::step_budget_exceeded
+                                                            : CellFailure::start_not_converged;
+  r.message = s.message;
+  return std::nullopt;
+}
+
+void run_simulate(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
+  SimulationOptions options = job.simulation;
+  options.keep_all_periods = false;
+  const Eigen::VectorXd z0 =
+      job.initial_state.size() ? job.initial_state : Eigen::VectorXd::Zero(model.state_dimension());
+  const SimulationResult s = simulate(model, parameters, z0, options);
+  const PeriodRecord& last = s.periods.back();
+  r.values = {s.converged ? 1.0 : 0.0, static_cast<double>(last.index), last.map_change};
+  if (has_planar_body_velocity(model))
+    for (double v : {last.d, last.V_bar, last.theta_bar, last.delta_theta, last.kappa}) r.values.push_back(v);
+  for (Eigen::Index i = 0; i < last.state_mean.size(); ++i) r.values.push_back(last.state_mean[i]);
+  for (Eigen::Index i = 0; i < last.state_amplitude.size(); ++i) r.values.push_back(last.state_amplitude[i]);
+  r.status = CellStatus::completed;
+  r.failure = CellFailure::none;
+  if (!s.converged && options.until_converged)
+    r.message = "not converged within " + std::to_string(last.index) + " periods";
+}
+
+void run_orbit(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
+  const std::optional<Orbit> orbit = start_of(model, parameters, job, r);
+  if (!orbit) return;
+  const OrbitMeasures m = measures_of(*orbit);
+  const FloquetMultipliers mu = multipliers_of(*orbit);
+  r.values = {orbit->system->symmetry() == OrbitSymmetry::half_period ? 1.0 : 0.0, orbit_norm(*orbit->system, orbit->u)};
+  add_measures(r.values, model, m);
+  r.values.push_back(mu.largest_modulus());
+  r.values.push_back(mu.stable(ContinuationSettings{}.stability_tolerance) ? 1.0 : 0.0);
+  r.status = CellStatus::completed;
+  r.failure = CellFailure::none;
+}
+
+void run_continue(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
+  const std::optional<Orbit> start = start_of(model, parameters, job, r);
+  if (!start) return;
+  const Diagram d = continue_diagram(model, *start, job.diagram);
+  const int free = model.parameter_index(job.diagram.continuation.parameter);
+  double points = 0, early = 0;
+  for (const Branch& b : d.branches) {
+    points += static_cast<double>(b.points.size());
+    if (!is_regular_end(b.stop)) ++early;
+  }
+  r.values = {static_cast<double>(d.branches.size()), points, early};
+  // A pitchfork is counted once: where an asymmetric branch ends on the symmetric one is the
+  // same bifurcation seen from the other side.
+  auto counted = [](const SpecialPoint* p) { return !p->meets_symmetric_branch; };
+  for (SpecialPointType t : kCountedTypes) {
+    const auto points_of_type = d.special_points(t);
+    r.values.push_back(static_cast<double>(std::count_if(points_of_type.begin(), points_of_type.end(), counted)));
+  }
+  if (job.diagram.follow) r.values.push_back(static_cast<double>(d.curves.size()));
+  for (SpecialPointType t : kListedTypes) {
+    std::vector<double> at;
+    for (const SpecialPoint* p : d.special_points(t))
+      if (counted(p)) at.push_back(p->point.p[free]);
+    std::sort(at.begin(), at.end());
+    r.lists.push_back(std::move(at));
+  }
+  r.status = CellStatus::completed;
+  r.failure = CellFailure::none;
+  if (early > 0) {
+    for (const Branch& b : d.branches)
+      if (!is_regular_end(b.stop)) {
+        r.message = "branch " + std::to_string(b.id) + " stopped early: " + b.stop_message;
+        break;
+      }
+  }
+}
+
+void run_optimise(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
+  const std::optional<Orbit> start = start_of(model, parameters, job, r);
+  if (!start) return;
+  GaitOptimum best;
+  {
+    const std::lock_guard<std::mutex> lock(optimiser_mutex());  // Ipopt 3.11 + MUMPS: one at a time
+    best = optimise(*start, job.problem, job.optimisation);
+  }
+  r.values = {best.converged ? 1.0 : 0.0, best.objective};
+  for (Eigen::Index i = 0; i < best.variables.size(); ++i) r.values.push_back(best.variables[i]);
+  r.values.push_back(best.stable ? 1.0 : 0.0);
+  r.values.push_back(best.multipliers.largest_modulus());
+  add_measures(r.values, model, best.measures);
+  if (best.converged) {
+    r.status = CellStatus::completed;
+    r.failure = CellFailure::none;
+  } else {
+    r.status = CellStatus::failed;
+    r.failure = CellFailure::optimum_not_converged;
+    r.message = std::string(to_string(best.termination)) + ": " + best.message;
+  }
+}
+
+}  // namespace
+
+CellResult run_cell(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job) {
+  CellResult r;
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    switch (job.kind) {
+      case SweepJobKind::simulate: run_simulate(model, parameters, job, r); break;
+      case SweepJobKind::orbit: run_orbit(model, parameters, job, r); break;
+      case SweepJobKind::continuation: run_continue(model, parameters, job, r); break;
+      case SweepJobKind::optimise: run_optimise(model, parameters, job, r); break;
+    }
+  } catch (const StepBudgetExceeded& e) {
+    r = {CellStatus::failed, CellFailure::step_budget_exceeded, e.what(), {}, {}, 0.0};
+  } catch (const ModelEvaluationError& e) {
+    r = {CellStatus::failed, CellFailure::model_error, e.what(), {}, {}, 0.0};
+  } catch (const NumericalError& e) {
+    r = {CellStatus::failed, CellFailure::numerical_error, e.what(), {}, {}, 0.0};
+  } catch (const SettingsError& e) {
+    r = {CellStatus::failed, CellFailure::invalid_settings, e.what(), {}, {}, 0.0};
+  } catch (const std::exception& e) {
+    r = {CellStatus::failed, CellFailure::error, e.what(), {}, {}, 0.0};
+  }
+  // Every row has every column: what a failed cell has not computed is NaN.
+  const size_t columns = sweep_columns(model, job).size(), lists = sweep_list_columns(model, job).size();
+  r.values.resize(columns, kNaN);
+  r.lists.resize(lists);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return r;
+}
+
+// --- Bytes ---------------------------------------------------------------------------------------
+
+namespace {
+
+template <typename T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+template <typename T>
+T take(const std::string& in, size_t& at) {
+  if (at + sizeof(T) > in.size()) throw Error("a cell result's bytes end early");
+  T v;
+  std::memcpy(&v, in.data() + at, sizeof v);
+  at += sizeof v;
+  return v;
+}
+
+}  // namespace
+
+std::string serialise(const CellResult& r) {
+  std::string out;
+  put<int32_t>(out, static_cast<int32_t>(r.status));
+  put<int32_t>(out, static_cast<int32_t>(r.failure));
+  put<uint64_t>(out, r.message.size());
+  out += r.message;
+  put<uint64_t>(out, r.values.size());
+  for (double v : r.values) put(out, v);
+  put<uint64_t>(out, r.lists.size());
+  for (const auto& l : r.lists) {
+    put<uint64_t>(out, l.size());
+    for (double v : l) put(out, v);
+  }
+  put(out, r.seconds);
+  return out;
+}
+
+CellResult deserialise_cell_result(const std::string& in) {
+  size_t at = 0;
+  CellResult r;
+  const auto status = take<int32_t>(in, at), failure = take<int32_t>(in, at);
+  if (status < 0 || status > 1 || failure < 0 || failure > static_cast<int32_t>(CellFailure::error))
+    throw Error("a cell result's bytes hold an unknown status");
+  r.status = static_cast<CellStatus>(status);
+  r.failure = static_cast<CellFailure>(failure);
+  const auto length = take<uint64_t>(in, at);
+  if (at + length > in.size()) throw Error("a cell result's bytes end early");
+  r.message = in.substr(at, length);
+  at += length;
+  const auto n = take<uint64_t>(in, at);
+  if (n > in.size()) throw Error("a cell result's bytes end early");
+  for (uint64_t i = 0; i < n; ++i) r.values.push_back(take<double>(in, at));
+  const auto lists = take<uint64_t>(in, at);
+  if (lists > in.size()) throw Error("a cell result's bytes end early");
+  for (uint64_t k = 0; k < lists; ++k) {
+    const auto m = take<uint64_t>(in, at);
+    if (m > in.size()) throw Error("a cell result's bytes end early");
+    std::vector<double> l;
+    for (uint64_t i = 0; i < m; ++i) l.push_back(take<double>(in, at));
+    r.lists.push_back(std::move(l));
+  }
+  r.seconds = take<double>(in, at);
+  if (at != in.size()) throw Error("a cell result's bytes go on after its end");
+  return r;
+}
+
+// --- The pool ------------------------------------------------------------------------------------
+
+void run_cells(const std::vector<const Model*>& models, const SweepJob& job, const Eigen::VectorXd& parameters,
+               const std::vector<int>& outer, const std::vector<SweepCell>& cells, const std::vector<long>& pending,
+               const SweepControl& control) {
+  std::mutex mutex;
+  std::condition_variable finished_one;
+  size_t next = 0;  // into pending
+  std::deque<std::pair<long, CellResult>> done;
+  size_t running_threads = models.size();
+
+  auto stopping = [&] { return control.stop && control.stop->load(); };
+  // Under the mutex: the next cell to run, none when all are handed out or the sweep stops.
+  auto take_next = [&]() -> std::optional<long> {
+    if (stopping() || next >= pending.size()) return std::nullopt;
+    return pending[next++];
+  };
+
+  std::vector<std::thread> threads;
+  for (const Model* model : models)
+    threads.emplace_back([&, model] {
+      for (;;) {
+        std::optional<long> k;
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          k = take_next();
+        }
+        if (!k) break;
+        const SweepCell& cell = cells[static_cast<size_t>(*k)];
+        CellResult r = run_cell(*model, cell_parameters(parameters, outer, cell), job);
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          done.emplace_back(*k, std::move(r));
+        }
+        finished_one.notify_one();
+      }
+      {
+        const std::lock_guard<std::mutex> lock(mutex);
+        --running_threads;
+      }
+      finished_one.notify_one();
+    });
+
+  // The calling thread: hands finished cells to on_result and serves the remote workers.
+  for (;;) {
+    std::deque<std::pair<long, CellResult>> batch;
+    bool threads_done = false;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      const auto wait = control.remote ? std::chrono::milliseconds(1) : std::chrono::milliseconds(200);
+      finished_one.wait_for(lock, wait, [&] { return !done.empty() || running_threads == 0; });
+      batch.swap(done);
+      threads_done = running_threads == 0;
+    }
+    for (auto& [k, r] : batch)
+      if (control.on_result) control.on_result(k, r);
+    if (control.remote)
+      control.remote->poll(
+          [&]() -> std::optional<long> {
+            const std::lock_guard<std::mutex> lock(mutex);
+            return take_next();
+          },
+          [&](long k, CellResult r) {
+            if (control.on_result) control.on_result(k, r);
+          });
+    if (threads_done && (!control.remote || control.remote->finished())) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (done.empty()) break;
+    }
+  }
+  for (auto& t : threads) t.join();
+}
+
+}  // namespace swimcont
