@@ -41,6 +41,12 @@ find_library(COLAMD_LIBRARY colamd REQUIRED)
 find_library(BTF_LIBRARY btf REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_package(CLI11 CONFIG QUIET)
+# MPI (optional, Debian's libopenmpi-dev): when found, the swimcont_mpi executable, the MPI code
+# path of `swimcont sweep` (apps/mpi/main.cpp says why it is a separate executable).
+option(SWIMCONT_MPI "Build swimcont_mpi (the sweep across MPI ranks) when MPI is found" ON)
+if(SWIMCONT_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
 
 # The SDK: the model ABI and the C++ helper for writing models (installed, header only).
 add_library(swimcont_sdk INTERFACE)

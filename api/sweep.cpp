@@ -160,7 +160,7 @@ std::vector<std::string> sweep_columns(const Model& model, const SweepJob& job) 
       break;
     case SweepJobKind::continuation:
       c = {"branches", "points", "stopped_early"};
-      for (SpecialPointType t : kCountedTypes) c.push_back(std::string(to_string(t)) + "s");
+      for (const char* n : {"folds", "pitchforks", "period_doublings", "tori", "zeros", "extrema"}) c.emplace_back(n);
       if (job.diagram.follow) c.emplace_back("curves");
       break;
     case SweepJobKind::optimise:

@@ -23,6 +23,15 @@ target_compile_definitions(swimcont_app PUBLIC SWIMCONT_VERSION="${PROJECT_VERSI
 add_executable(swimcont main.cpp)
 target_link_libraries(swimcont PRIVATE swimcont_app)
 install(TARGETS swimcont RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The sweep across MPI ranks (apps/mpi/main.cpp, api/mpi/mpi_workers.cpp).
+if(MPI_CXX_FOUND)
+  add_executable(swimcont_mpi mpi/main.cpp ${PROJECT_SOURCE_DIR}/api/mpi/mpi_workers.cpp)
+  # MPI first: the sequential MUMPS under Ipopt defines MPI_Comm_rank and friends as stubs
+  # (rank 0 always), and the first library that defines a symbol wins.
+  target_link_libraries(swimcont_mpi PRIVATE MPI::MPI_CXX swimcont_app)
+  set_property(SOURCE sweep_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS SWIMCONT_HAVE_MPI)
+  install(TARGETS swimcont_mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 # CLI11 is header only; link its target when Debian's package provides one.
 if(TARGET CLI11::CLI11)
   target_link_libraries(swimcont_app PRIVATE CLI11::CLI11)

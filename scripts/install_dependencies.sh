@@ -13,11 +13,12 @@
 #   nlohmann-json3-dev                 JSON output
 #   libboost-dev                       Boost.Odeint time integration
 #   python3 python3-matplotlib         example checks and figures
+#   libopenmpi-dev openmpi-bin         MPI: swimcont_mpi, `swimcont sweep` across ranks (optional for the build)
 #   clang libclang-rt-dev              libFuzzer and its sanitizer runtimes (scripts/test.sh, stage fuzz)
 set -eu
 packages="build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev coinor-libipopt-dev libyaml-cpp-dev
 libspdlog-dev libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libboost-dev python3 python3-matplotlib
-clang libclang-rt-dev"
+libopenmpi-dev openmpi-bin clang libclang-rt-dev"
 
 missing=""
 for package in $packages; do
