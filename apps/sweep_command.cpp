@@ -177,13 +177,19 @@ SweepPlan read_plan(const PreparedRun& run, bool force) {
   std::vector<Entry> entries;
   for (const char* map : {"values", "linear", "log"})
     for (auto& e : sweep.map_entries(map)) entries.push_back({map, e});
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    return std::pair(a.entry.key_mark.line, a.entry.key_mark.column) < std::pair(b.entry.key_mark.line, b.entry.key_mark.column);
+  // Sorted by index: assigning a YAML::Node (as std::sort would) writes into the document.
+  std::vector<size_t> order(entries.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const YAML::Mark &x = entries[a].entry.key_mark, &y = entries[b].entry.key_mark;
+    return std::pair(x.line, x.column) < std::pair(y.line, y.column);
   });
   if (entries.empty())
     sweep.fail("values", "names no outer parameter: give at least one in values, linear or log, like linear: {omega: [0.5, 2, 4]}");
   std::set<std::string> seen;
-  for (const auto& [map, e] : entries) {
+  for (size_t i : order) {
+    const std::string& map = entries[i].map;
+    const ConfigSection::MapEntry& e = entries[i].entry;
     const std::string path = sweep.key_path(map) + "." + e.key;
     const auto it = std::find(names.begin(), names.end(), e.key);
     if (it == names.end())

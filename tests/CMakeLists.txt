@@ -32,3 +32,9 @@ add_test(NAME sdk_install
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/sdk_install ${Python3_EXECUTABLE})
 set_tests_properties(sdk_install PROPERTIES TIMEOUT 900)
+# The MPI test of `swimcont sweep` (tests/sweep_cli_test.cpp) runs swimcont_mpi under mpiexec.
+if(TARGET swimcont_mpi AND TARGET sweep_cli_test)
+  target_compile_definitions(sweep_cli_test PRIVATE SWIMCONT_MPI_EXECUTABLE="$<TARGET_FILE:swimcont_mpi>"
+                                                    SWIMCONT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(sweep_cli_test swimcont_mpi)
+endif()

@@ -1,0 +1,209 @@
+// `swimcont sweep` end to end (docs/user-guide.md, "swimcont sweep"): bad input gets one error at
+// FILE:LINE and exit 2 with no folder; a failing cell is recorded with its typed reason and the
+// sweep goes on; --jobs 1 and --jobs 3 give the same cells.csv (also on a small nlink grid); an
+// interrupted sweep resumes to the table of an uninterrupted one; the MPI build under
+// `mpirun --oversubscribe -n 3` gives the threaded run's table.
+#include "apps/folder_lock.hpp"
+#include "cli_helpers.hpp"
+
+#include <signal.h>
+
+#include <cstdlib>
+
+namespace swimcont_test {
+namespace {
+
+const std::string kDuffingModel = "model:\n  plugin: duffing\n  parameters: {omega: 1.0, c: 0.2, k: 1.0, b: 0.1, A: 0.5}\n";
+
+// Folds of the Duffing frequency response, one continuation in omega per A (about 0.3 s a cell).
+const std::string kFolds = kDuffingModel +
+                           "sweep:\n  job: continue\n  values: {A: [0.5, 1.0, 2.0]}\n"
+                           "continue:\n  parameter: omega\n  range: [0.5, 3.0]\n  start: {transient_periods: 30}\n"
+                           "  mesh: {ntst: 40, ncol: 4}\noutput: out\n";
+
+class SweepCli : public CliTest {
+ protected:
+  std::vector<std::vector<std::string>> table(const fs::path& folder) const {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(read_file(dir_ / folder / "cells.csv"));
+    std::string line;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::string cell;
+      std::istringstream l(line);
+      while (std::getline(l, cell, ',')) cells.push_back(cell);
+      if (!line.empty() && line.back() == ',') cells.emplace_back();
+      rows.push_back(cells);
+    }
+    return rows;
+  }
+  std::string column(const std::vector<std::vector<std::string>>& rows, size_t row, const std::string& name) const {
+    const auto& header = rows.at(0);
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return it == header.end() ? "" : rows.at(row).at(static_cast<size_t>(it - header.begin()));
+  }
+};
+
+TEST_F(SweepCli, BadInputGetsOneErrorAtItsKey) {
+  struct Case {
+    std::string sweep, location, problem;
+  };
+  const std::vector<Case> cases = {
+      {"sweep:\n  job: orbit\n  linear: {omgea: [0.5, 2, 3]}\n", "case.yaml:6:12: key 'sweep.linear.omgea'",
+       "did you mean 'omega'"},
+      {"sweep:\n  job: orbit\n  linear: {omega: [0.5, 2, 0]}\n", "case.yaml:6:19: key 'sweep.linear.omega'",
+       "count of at least 1"},
+      {"sweep:\n  job: orbit\n  log: {omega: [2, 0.5, 3]}\n", "case.yaml:6:16: key 'sweep.log.omega'", "is empty"},
+      {"sweep:\n  job: orbit\n  values: {A: []}\n", "case.yaml:6:15: key 'sweep.values.A'", "empty list"},
+      {"sweep:\n  job: orbit\n  linear: {omega: [0.5, 2, 100], A: [0.1, 1, 200]}\n  max_cells: 1000\n",
+       "case.yaml:7:14: key 'sweep.max_cells'", "20000 cells"},
+      {"sweep:\n  job: continue\n  values: {omega: [1, 2]}\ncontinue:\n  parameter: omega\n  range: [0.5, 3]\n",
+       "case.yaml:8:14: key 'continue.parameter'", "is an outer parameter"},
+      {"sweep:\n  job: orbit\n  values: {A: [1]}\nsimulate:\n  periods: 3\n", "case.yaml:8:3: key 'simulate'",
+       "not used: sweep.job is orbit"},
+      {"sweep:\n  job: orbits\n  values: {A: [1]}\n", "case.yaml:5:8: key 'sweep.job'", "one of"},
+  };
+  for (const Case& c : cases) {
+    write("case.yaml", kDuffingModel + c.sweep + "output: out\n");
+    const RunResult r = run({"sweep", "case.yaml"});
+    SCOPED_TRACE(c.sweep);
+    expect_one_config_error(r, 2, c.location, c.problem, dir_ / "out");
+  }
+}
+
+TEST_F(SweepCli, MoreCellsThanTheLimitRunWithForce) {
+  write("case.yaml", kDuffingModel + "sweep:\n  job: orbit\n  values: {A: [0.5, 1, 2]}\n  max_cells: 2\noutput: out\n");
+  EXPECT_EQ(run({"sweep", "case.yaml"}).status, 2);
+  const RunResult r = run({"sweep", "case.yaml", "--force", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(table("out").size(), 4u);  // header and three cells
+}
+
+TEST_F(SweepCli, AFolderInUseIsRefused) {
+  write("case.yaml", kDuffingModel + "sweep:\n  job: orbit\n  values: {A: [0.5]}\noutput: out\n");
+  fs::create_directories(dir_ / "out");
+  const auto lock = swimcont::app::FolderLock::acquire(dir_ / "out");
+  const RunResult r = run({"sweep", "case.yaml", "--force"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "error:")) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "cells.csv"));
+}
+
+// A model that cannot be evaluated above omega = 1.5: that cell fails with model_error, the
+// others complete, the sweep's status is still 0 and the manifest counts the failure.
+TEST_F(SweepCli, AFailingCellIsRecordedAndTheSweepGoesOn) {
+  write("case.yaml",
+        "model:\n  plugin: failing_oscillator\n  parameters: {fail_above: 1.5}\n"
+        "sweep:\n  job: orbit\n  values: {omega: [0.5, 1.0, 2.0]}\norbit:\n  start: {transient_periods: 10}\noutput: out\n");
+  const RunResult r = run({"sweep", "case.yaml", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = table("out");
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(column(rows, 1, "status"), "completed");
+  EXPECT_EQ(column(rows, 2, "status"), "completed");
+  EXPECT_EQ(column(rows, 3, "status"), "failed");
+  EXPECT_EQ(column(rows, 3, "failure"), "model_error");
+  EXPECT_EQ(column(rows, 3, "period"), "nan");
+  // The linear oscillator's orbit has period 2 pi / omega.
+  EXPECT_NEAR(std::stod(column(rows, 1, "period")), 2 * M_PI / 0.5, 1e-9);
+  const auto summary = read_json(dir_ / "out" / "cells" / "2" / "summary.json");
+  EXPECT_EQ(summary["failure"], "model_error");
+  EXPECT_TRUE(contains(summary["message"].get<std::string>(), "cannot be evaluated")) << summary.dump();
+  const auto manifest = read_json(dir_ / "out" / "manifest.json");
+  EXPECT_EQ(manifest["status"], "completed");
+  EXPECT_EQ(manifest["sweep"]["failed"], 1);
+  EXPECT_EQ(manifest["sweep"]["finished"], 3);
+}
+
+TEST_F(SweepCli, OneThreadAndThreeGiveTheSameTable) {
+  write("case.yaml", kFolds);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "one"}).status, 0);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "3", "-q", "-o", "three"}).status, 0);
+  EXPECT_EQ(read_file(dir_ / "one" / "cells.csv"), read_file(dir_ / "three" / "cells.csv"));
+  const auto rows = table("one");
+  ASSERT_EQ(rows.size(), 4u);
+  // A hardening Duffing oscillator: no fold at A = 0.5, two (the hysteresis loop) at A = 1 and 2,
+  // moving to higher omega with A (within the range [0.5, 3]).
+  EXPECT_EQ(column(rows, 1, "folds"), "0");
+  for (size_t row : {2u, 3u}) {
+    EXPECT_EQ(column(rows, row, "folds"), "2");
+    const std::string folds = column(rows, row, "fold_omega");
+    const double first = std::stod(folds.substr(0, folds.find(';'))), second = std::stod(folds.substr(folds.find(';') + 1));
+    EXPECT_GT(first, 1.0);
+    EXPECT_LT(first, second);
+    EXPECT_LT(second, 3.0);
+  }
+  EXPECT_GT(std::stod(column(rows, 3, "fold_omega")), std::stod(column(rows, 2, "fold_omega")));
+  EXPECT_EQ(run({"sweep", "case.yaml", "--jobs", "0", "-o", "zero"}).status, 2);
+}
+
+// A small grid of the three-link swimmer (case 4's model): the per-shape caches of each worker's
+// model do not change a number.
+TEST_F(SweepCli, NlinkGridIsTheSameOnOneThreadAndTwo) {
+  write("case.yaml",
+        "model:\n  plugin: nlink\n  options: {links: 3}\n"
+        "  parameters: {omega: 2, A_1: 0.5, A_2: 0, k_1: 0.01, k_2: 1}\n"
+        "sweep:\n  job: orbit\n  log: {omega: [0.5, 4, 2]}\n  values: {k_1: [0.01, 0.1]}\n"
+        "orbit:\n  start: {transient_periods: 5, symmetric: 'true'}\n  mesh: {ntst: 30}\noutput: out\n");
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "one"}).status, 0);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "two"}).status, 0);
+  EXPECT_EQ(read_file(dir_ / "one" / "cells.csv"), read_file(dir_ / "two" / "cells.csv"));
+  const auto rows = table("one");
+  ASSERT_EQ(rows.size(), 5u);
+  for (size_t row = 1; row < rows.size(); ++row) {
+    EXPECT_EQ(column(rows, row, "status"), "completed");
+    EXPECT_EQ(column(rows, row, "symmetric"), "1");
+    EXPECT_NE(column(rows, row, "V_bar"), "nan");
+  }
+}
+
+TEST_F(SweepCli, AnInterruptedSweepResumesToTheSameTable) {
+  write("case.yaml", kFolds);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "whole"}).status, 0);
+  const pid_t pid = start({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part"});
+  ASSERT_TRUE(wait_for_file(dir_ / "part" / "cells" / "0" / "summary.json", 60));
+  ::kill(pid, SIGINT);
+  const RunResult stopped = finish(pid);
+  EXPECT_EQ(stopped.status, 130) << stopped.err;
+  const auto manifest = read_json(dir_ / "part" / "manifest.json");
+  EXPECT_EQ(manifest["status"], "interrupted");
+  const long finished = manifest["sweep"]["finished"].get<long>();
+  EXPECT_GE(finished, 1);
+  EXPECT_LT(finished, 3);
+  EXPECT_TRUE(contains(read_file(dir_ / "part" / "cells.csv"), "not_run"));
+  const RunResult resumed = run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part", "--resume"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(read_file(dir_ / "part" / "cells.csv"), read_file(dir_ / "whole" / "cells.csv"));
+  EXPECT_EQ(read_json(dir_ / "part" / "manifest.json")["status"], "completed");
+  // Another file is not this sweep's.
+  write("other.yaml", kFolds + "");
+  std::string other = kFolds;
+  other.replace(other.find("[0.5, 1.0, 2.0]"), 15, "[0.5, 1.0]");
+  write("other.yaml", other);
+  EXPECT_EQ(run({"sweep", "other.yaml", "-q", "-o", "part", "--resume"}).status, 2);
+}
+
+TEST_F(SweepCli, MpiRanksGiveTheThreadedTable) {
+#ifndef SWIMCONT_MPI_EXECUTABLE
+  GTEST_SKIP() << "built without MPI (swimcont_mpi)";
+#else
+  write("case.yaml", kFolds);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "threads"}).status, 0);
+  const std::string command = "cd " + dir_.string() +
+                              " && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
+                              SWIMCONT_MPIEXEC + " --oversubscribe -n 3 " + SWIMCONT_MPI_EXECUTABLE +
+                              " sweep case.yaml -q -o ranks > mpi.log 2>&1";
+  const int status = std::system(command.c_str());
+  ASSERT_EQ(status, 0) << read_file(dir_ / "mpi.log");
+  EXPECT_EQ(read_file(dir_ / "threads" / "cells.csv"), read_file(dir_ / "ranks" / "cells.csv"));
+  EXPECT_EQ(read_json(dir_ / "ranks" / "manifest.json")["sweep"]["mpi_ranks"], 3);
+  // The threaded binary under a launcher of several processes refuses, with the way out.
+  const RunResult r = run({"sweep", "case.yaml", "-o", "refused"}, {{"OMPI_COMM_WORLD_SIZE", "3"}});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "swimcont_mpi")) << r.err;
+#endif
+}
+
+}  // namespace
+}  // namespace swimcont_test
