@@ -578,11 +578,15 @@ int run_sweep(const CommandLine& line) {
   worker_models.reserve(static_cast<size_t>(jobs));
   std::vector<const Model*> models;
   for (int i = 0; i < jobs; ++i) {
-    worker_models.push_back(i == 0 ? std::move(run.model) : load_model(run.root.section("model"), line.plugin_file));
+    if (i == 0) {
+      models.push_back(run.model.model.get());
+      continue;
+    }
+    worker_models.push_back(load_model(run.root.section("model"), line.plugin_file));
     models.push_back(worker_models.back().model.get());
   }
-  const Model& model = *models.front();
-  const Eigen::VectorXd base = worker_models.front().parameters;
+  const Model& model = *run.model.model;  // also with --jobs 0 (MPI: rank 0 only coordinates)
+  const Eigen::VectorXd base = run.model.parameters;
   spdlog::info("sweep: {} cells of `{}` on model '{}' ({} to run), {} worker thread(s){}, output {}", record.cells.size(),
                to_string(plan.job.kind), model.name(), pending.size(), jobs,
                mpi ? " and " + std::to_string(ranks - 1) + " MPI rank(s)" : "", run.output.string());

@@ -198,6 +198,11 @@ TEST_F(SweepCli, MpiRanksGiveTheThreadedTable) {
   ASSERT_EQ(status, 0) << read_file(dir_ / "mpi.log");
   EXPECT_EQ(read_file(dir_ / "threads" / "cells.csv"), read_file(dir_ / "ranks" / "cells.csv"));
   EXPECT_EQ(read_json(dir_ / "ranks" / "manifest.json")["sweep"]["mpi_ranks"], 3);
+  // Rank 0 only coordinating (--jobs 0): the two other ranks run every cell.
+  std::string coordinating = command;
+  coordinating.replace(coordinating.find("-o ranks"), 8, "--jobs 0 -o coordinated");
+  ASSERT_EQ(std::system(coordinating.c_str()), 0) << read_file(dir_ / "mpi.log");
+  EXPECT_EQ(read_file(dir_ / "threads" / "cells.csv"), read_file(dir_ / "coordinated" / "cells.csv"));
   // The threaded binary under a launcher of several processes refuses, with the way out.
   const RunResult r = run({"sweep", "case.yaml", "-o", "refused"}, {{"OMPI_COMM_WORLD_SIZE", "3"}});
   EXPECT_EQ(r.status, 2);
