@@ -84,9 +84,11 @@ std::vector<double> sweep_range(double lower, double upper, long count, SweepSca
     } else if (i == count - 1) {
       out.push_back(upper);
     } else {
-      const double t = static_cast<double>(i) / static_cast<double>(count - 1);
-      out.push_back(scale == SweepScale::log ? std::exp(std::log(lower) + t * (std::log(upper) - std::log(lower)))
-                                             : lower + t * (upper - lower));
+      // Multiplied before divided, and in decades: [1e-3, 1, 7] gives 0.01 exactly.
+      const double i_ = static_cast<double>(i), n = static_cast<double>(count - 1);
+      out.push_back(scale == SweepScale::log
+                        ? std::pow(10.0, std::log10(lower) + i_ * (std::log10(upper) - std::log10(lower)) / n)
+                        : lower + i_ * (upper - lower) / n);
     }
   }
   return out;

@@ -203,6 +203,20 @@ TEST_F(SweepCli, MpiRanksGiveTheThreadedTable) {
   coordinating.replace(coordinating.find("-o ranks"), 8, "--jobs 0 -o coordinated");
   ASSERT_EQ(std::system(coordinating.c_str()), 0) << read_file(dir_ / "mpi.log");
   EXPECT_EQ(read_file(dir_ / "threads" / "cells.csv"), read_file(dir_ / "coordinated" / "cells.csv"));
+  // Optimise cells (Ipopt with the sequential MUMPS, whose MPI stubs the MPI build links after
+  // Open MPI) on the ranks: the resonance per A, as on threads.
+  fs::copy_file(fs::path(SWIMCONT_SOURCE_DIR) / "examples" / "sweeps" / "duffing_resonance_optimise.yaml", dir_ / "opt.yaml");
+  ASSERT_EQ(run({"sweep", "opt.yaml", "--jobs", "2", "-q", "-o", "opt_threads"}).status, 0);
+  std::string optimise = command;
+  optimise.replace(optimise.find("case.yaml -q -o ranks"), 21, "opt.yaml -q -o opt_ranks");
+  ASSERT_EQ(std::system(optimise.c_str()), 0) << read_file(dir_ / "mpi.log");
+  EXPECT_EQ(read_file(dir_ / "opt_threads" / "cells.csv"), read_file(dir_ / "opt_ranks" / "cells.csv"));
+  const auto rows = table("opt_ranks");
+  ASSERT_EQ(rows.size(), 3u);
+  // A hardening spring: the resonance above omega = sqrt(k) = 1, higher for the larger A.
+  EXPECT_EQ(column(rows, 1, "converged"), "1");
+  EXPECT_GT(std::stod(column(rows, 1, "omega")), 1.0);
+  EXPECT_GT(std::stod(column(rows, 2, "omega")), std::stod(column(rows, 1, "omega")));
   // The threaded binary under a launcher of several processes refuses, with the way out.
   const RunResult r = run({"sweep", "case.yaml", "-o", "refused"}, {{"OMPI_COMM_WORLD_SIZE", "3"}});
   EXPECT_EQ(r.status, 2);

@@ -121,8 +121,8 @@ TEST(SweepEngine, ThreeThreadsGiveTheResultsOfOne) {
   }
 }
 
-// Once the stop flag is set no cell starts; the ones running finish and are reported (the one
-// thread may have started the second cell before the first was reported).
+// Once the stop flag is set no cell starts (the running ones finish: the CLI test of an
+// interrupted sweep checks those); a stop before the first cell runs none.
 TEST(SweepEngine, AStopStartsNoFurtherCell) {
   const LoadedModel m = duffing();
   SweepJob job;
@@ -131,17 +131,13 @@ TEST(SweepEngine, AStopStartsNoFurtherCell) {
   const std::vector<SweepCell> cells = sweep_cells({{"A", sweep_range(0.1, 1, 10, SweepScale::linear)}}, SweepCombination::grid);
   std::vector<long> all;
   for (const auto& c : cells) all.push_back(c.index);
-  std::atomic<bool> stop{false};
+  std::atomic<bool> stop{true};
   long reported = 0;
   SweepControl control;
   control.stop = &stop;
-  control.on_result = [&](long, const CellResult&) {
-    ++reported;
-    stop = true;
-  };
+  control.on_result = [&](long, const CellResult&) { ++reported; };
   run_cells({m.model.get()}, job, m.parameters, {m.model->parameter_index("A")}, cells, all, control);
-  EXPECT_GE(reported, 1);
-  EXPECT_LE(reported, 2);
+  EXPECT_EQ(reported, 0);
 }
 
 }  // namespace
