@@ -116,6 +116,26 @@ TEST_F(SweepCli, AFailingCellIsRecordedAndTheSweepGoesOn) {
   EXPECT_EQ(manifest["sweep"]["finished"], 3);
 }
 
+// The simulate job on the linear oscillator x'' + c x' + k x = A cos(omega t): each cell's last
+// period has the steady amplitude A / sqrt((k - omega^2)^2 + (c omega)^2), zipped over (omega, A).
+TEST_F(SweepCli, SimulateCellsGiveTheSteadyAmplitude) {
+  write("case.yaml",
+        "model:\n  plugin: linear_oscillator\n  parameters: {c: 0.3, k: 2.0}\n"
+        "sweep:\n  job: simulate\n  values: {omega: [0.5, 1.0, 2.0], A: [1.0, 0.5, 2.0]}\n  combine: zip\n"
+        "simulate:\n  periods: 400\n  tolerance: 1e-10\noutput: out\n");
+  const RunResult r = run({"sweep", "case.yaml", "-q"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = table("out");
+  ASSERT_EQ(rows.size(), 4u);
+  const double omegas[] = {0.5, 1.0, 2.0}, amplitudes[] = {1.0, 0.5, 2.0};
+  for (size_t i = 0; i < 3; ++i) {
+    const double w = omegas[i], expected = amplitudes[i] / std::hypot(2.0 - w * w, 0.3 * w);
+    EXPECT_EQ(column(rows, i + 1, "converged"), "1");
+    // The amplitude of the sampled period (max - min) / 2: within 1e-6 of the analytic one.
+    EXPECT_NEAR(std::stod(column(rows, i + 1, "amplitude_x")), expected, 1e-6 * expected) << "omega " << w;
+  }
+}
+
 TEST_F(SweepCli, OneThreadAndThreeGiveTheSameTable) {
   write("case.yaml", kFolds);
   ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "one"}).status, 0);
