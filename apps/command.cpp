@@ -70,6 +70,7 @@ static int explain(const Command& command, const CommandLine& line) {
     ValidationContext context;
     context.provided_elsewhere = {"output"};
     if (line.plugin_file) context.provided_elsewhere.insert("model.plugin");
+    if (command.extend_context) command.extend_context(*doc, context);
     const ConfigSection root = validate_config(doc, table, context);
     const LoadedModel loaded = load_model(root.section("model"), line.plugin_file);
     std::cout << "\n" << explain_model(loaded);

@@ -76,6 +76,8 @@ struct Command {
   std::function<std::shared_ptr<const OptionTable>()> config_table;  // root table of its YAML file
   std::vector<CommandFlag> flags;
   std::function<int(const CommandLine&)> run;  // returns the exit status; may throw (see run_command)
+  // Keys a particular file need not give (sweep: the required keys of the other jobs' sections).
+  std::function<void(const ConfigDocument&, ValidationContext&)> extend_context = {};
 };
 
 // Every command, in the order `swimcont --help` lists them.

@@ -305,6 +305,15 @@ SweepPlan read_plan(const PreparedRun& run, bool force) {
   return plan;
 }
 
+// The required keys of the sections of the jobs this file does not run are not required.
+void exempt_other_jobs(const ConfigDocument& document, ValidationContext& context) {
+  const std::string job = job_of(document);
+  for (const auto& kp : accepted_key_paths(*sweep_config_table()))
+    for (const char* other : kJobSections)
+      if (other != job && kp.path.starts_with(std::string(other) + ".") && kp.spec->required)
+        context.provided_elsewhere.insert(kp.path);
+}
+
 // The run as prepare_run makes it, with the sections of the other jobs exempt from their required keys.
 PreparedRun prepare_sweep(const Command& command, const CommandLine& line) {
   auto document = ConfigDocument::load(*line.config);
@@ -312,11 +321,7 @@ PreparedRun prepare_sweep(const Command& command, const CommandLine& line) {
   ValidationContext context;
   if (line.output) context.provided_elsewhere.insert("output");
   if (line.plugin_file) context.provided_elsewhere.insert("model.plugin");
-  const std::string job = job_of(*document);
-  for (const auto& kp : accepted_key_paths(*table))
-    for (const char* other : kJobSections)
-      if (other != job && kp.path.starts_with(std::string(other) + ".") && kp.spec->required)
-        context.provided_elsewhere.insert(kp.path);
+  exempt_other_jobs(*document, context);
   ConfigSection root = validate_config(document, table, context);
   LoadedModel model = load_model(root.section("model"), line.plugin_file);
   fs::path output = line.output ? *line.output : fs::path(root.string("output"));
@@ -659,7 +664,8 @@ Command sweep_command() {
                  sweep_config_table,
                  {{"resume", "run the cells an interrupted sweep left in its output folder (same CONFIG)"},
                   {"jobs", "worker threads (default: every core; under MPI: on rank 0, default 1)", true}},
-                 run_sweep};
+                 run_sweep,
+                 exempt_other_jobs};
 }
 
 }  // namespace swimcont::app

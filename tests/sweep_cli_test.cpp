@@ -72,6 +72,15 @@ TEST_F(SweepCli, BadInputGetsOneErrorAtItsKey) {
   }
 }
 
+// --explain with the file: the other jobs' sections need not give their required keys.
+TEST_F(SweepCli, ExplainWithTheFileListsTheModel) {
+  write("case.yaml", kDuffingModel + "sweep:\n  job: orbit\n  values: {A: [0.5]}\noutput: out\n");
+  const RunResult r = run({"sweep", "case.yaml", "--explain"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "sweep.linear")) << r.out;
+  EXPECT_TRUE(contains(r.out, "duffing")) << r.out;
+}
+
 TEST_F(SweepCli, MoreCellsThanTheLimitRunWithForce) {
   write("case.yaml", kDuffingModel + "sweep:\n  job: orbit\n  values: {A: [0.5, 1, 2]}\n  max_cells: 2\noutput: out\n");
   EXPECT_EQ(run({"sweep", "case.yaml"}).status, 2);
