@@ -940,35 +940,9 @@ class ContinueRunner {
 
 // --- Resume -------------------------------------------------------------------------------------
 
-// The first place where two JSON values differ, as a key path ("" when equal).
-std::string first_difference(const json& a, const json& b, const std::string& path = "") {
-  if (a.is_object() && b.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const std::string p = path.empty() ? it.key() : path + "." + it.key();
-      if (!b.contains(it.key())) return p;
-      if (auto d = first_difference(it.value(), b[it.key()], p); !d.empty()) return d;
-    }
-    for (auto it = b.begin(); it != b.end(); ++it)
-      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
-    return "";
-  }
-  return a == b ? "" : (path.empty() ? "(the whole configuration)" : path);
-}
-
 // The earlier run's manifest, if it may be resumed with this configuration; UsageError otherwise.
 json resumable_manifest(const PreparedRun& run) {
-  const fs::path file = run.output / "manifest.json";
-  std::ifstream in(file);
-  if (!in) throw UsageError("--resume: " + run.output.string() + " holds no run to resume (no manifest.json)");
-  json manifest;
-  try {
-    manifest = json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw UsageError("--resume: " + file.string() + " is not valid JSON: " + e.what());
-  }
-  if (manifest.value("command", "") != "continue")
-    throw UsageError("--resume: " + run.output.string() + " holds a run of `swimcont " + manifest.value("command", "?") +
-                     "`, not of `swimcont continue`");
+  json manifest = earlier_manifest(run.output, "continue");
   const std::string status_text = manifest.value("status", "");
   const std::optional<RunStatus> status = parse_run_status(status_text);
   if (!status)

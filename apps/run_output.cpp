@@ -184,4 +184,35 @@ bool RunManifest::write_final(OutputFolder& folder) noexcept {
   return false;
 }
 
+// The first place where two JSON values differ, as a key path ("" when equal).
+std::string first_difference(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b, const std::string& path) {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const std::string p = path.empty() ? it.key() : path + "." + it.key();
+      if (!b.contains(it.key())) return p;
+      if (auto d = first_difference(it.value(), b[it.key()], p); !d.empty()) return d;
+    }
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
+    return "";
+  }
+  return a == b ? "" : (path.empty() ? "(the whole configuration)" : path);
+}
+
+nlohmann::ordered_json earlier_manifest(const fs::path& folder, const std::string& command) {
+  const fs::path file = folder / "manifest.json";
+  std::ifstream in(file);
+  if (!in) throw UsageError("--resume: " + folder.string() + " holds no run to resume (no manifest.json)");
+  nlohmann::ordered_json manifest;
+  try {
+    manifest = nlohmann::ordered_json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw UsageError("--resume: " + file.string() + " is not valid JSON: " + e.what());
+  }
+  if (manifest.value("command", "") != command)
+    throw UsageError("--resume: " + folder.string() + " holds a run of `swimcont " + manifest.value("command", "?") +
+                     "`, not of `swimcont " + command + "`");
+  return manifest;
+}
+
 }  // namespace swimcont::app

@@ -104,4 +104,10 @@ class RunManifest {
   RunStatus status_ = RunStatus::running;
 };
 
+// --resume: the first place where two JSON values differ, as a key path ("" when equal), and the
+// manifest of an earlier run of `command` in folder (UsageError when there is none, it is not
+// JSON, or it is another command's run).
+std::string first_difference(const nlohmann::ordered_json& a, const nlohmann::ordered_json& b, const std::string& path = "");
+nlohmann::ordered_json earlier_manifest(const std::filesystem::path& folder, const std::string& command);
+
 }  // namespace swimcont::app

@@ -415,7 +415,10 @@ struct SweepRecord {
       for (size_t i = 0; i < plan.lists.size(); ++i) {
         std::string list;
         if (r)
-          for (double v : r->lists[i]) list += (list.empty() ? "" : ";") + number_text(v);
+          for (double v : r->lists[i]) {
+            if (!list.empty()) list += ';';  // appended, not "" + ...: GCC 12's -Wrestrict false positive
+            list += number_text(v);
+          }
         row.push_back(list);
       }
       out += csv_line(row);
@@ -448,34 +451,8 @@ json sweep_description(const SweepRecord& record, int jobs, int ranks) {
   return s;
 }
 
-// The first place where two JSON values differ, as a key path ("" when equal).
-std::string first_difference(const json& a, const json& b, const std::string& path = "") {
-  if (a.is_object() && b.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      const std::string p = path.empty() ? it.key() : path + "." + it.key();
-      if (!b.contains(it.key())) return p;
-      if (auto d = first_difference(it.value(), b[it.key()], p); !d.empty()) return d;
-    }
-    for (auto it = b.begin(); it != b.end(); ++it)
-      if (!a.contains(it.key())) return path.empty() ? it.key() : path + "." + it.key();
-    return "";
-  }
-  return a == b ? "" : (path.empty() ? "(the whole configuration)" : path);
-}
-
 json resumable_manifest(const PreparedRun& run) {
-  const fs::path file = run.output / "manifest.json";
-  std::ifstream in(file);
-  if (!in) throw UsageError("--resume: " + run.output.string() + " holds no sweep to resume (no manifest.json)");
-  json manifest;
-  try {
-    manifest = json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw UsageError("--resume: " + file.string() + " is not valid JSON: " + e.what());
-  }
-  if (manifest.value("command", "") != "sweep")
-    throw UsageError("--resume: " + run.output.string() + " holds a run of `swimcont " + manifest.value("command", "?") +
-                     "`, not of `swimcont sweep`");
+  json manifest = earlier_manifest(run.output, "sweep");
   json before = manifest.value("resolved_config", json::object()), now = run.root.resolved();
   before.erase("output");
   now.erase("output");
