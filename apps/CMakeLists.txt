@@ -31,6 +31,8 @@ if(MPI_CXX_FOUND)
   target_link_libraries(swimcont_mpi PRIVATE MPI::MPI_CXX swimcont_app)
   set_property(SOURCE sweep_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS SWIMCONT_HAVE_MPI)
   install(TARGETS swimcont_mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # Installed, so built by the quick start's target: `cmake --install` after it must find it.
+  add_dependencies(swimcont_installable swimcont_mpi)
 endif()
 # CLI11 is header only; link its target when Debian's package provides one.
 if(TARGET CLI11::CLI11)
