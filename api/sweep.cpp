@@ -60,6 +60,21 @@ const char* to_string(CellFailure failure) {
   return "error";
 }
 
+const char* to_string(CellStart start) {
+  switch (start) {
+    case CellStart::cold: return "cold";
+    case CellStart::warm: return "warm";
+    case CellStart::cold_fallback: return "cold_fallback";
+  }
+  return "cold";
+}
+
+std::optional<CellStart> parse_cell_start(std::string_view text) {
+  for (CellStart s : {CellStart::cold, CellStart::warm, CellStart::cold_fallback})
+    if (text == to_string(s)) return s;
+  return std::nullopt;
+}
+
 std::optional<CellFailure> parse_cell_failure(std::string_view text) {
   for (CellFailure f : {CellFailure::none, CellFailure::start_not_converged, CellFailure::step_budget_exceeded,
                         CellFailure::optimum_not_converged, CellFailure::model_error, CellFailure::numerical_error,
@@ -142,6 +157,22 @@ Eigen::VectorXd cell_parameters(Eigen::VectorXd parameters, const std::vector<in
   return parameters;
 }
 
+std::vector<long> warm_start_predecessors(const std::vector<SweepCell>& cells, const std::vector<OuterParameter>& outer,
+                                          SweepCombination combination, double max_step) {
+  std::vector<long> predecessor(cells.size(), -1);
+  if (outer.empty()) return predecessor;
+  auto near = [&](double a, double b) { return std::abs(a - b) <= max_step * std::max(std::abs(a), std::abs(b)); };
+  const size_t last = outer.size() - 1, row = outer.back().values.size();
+  for (size_t k = 1; k < cells.size(); ++k) {
+    // A grid's row: the cells of one value of every parameter but the last (the fastest).
+    if (combination == SweepCombination::grid && k % row == 0) continue;
+    bool small = true;
+    for (size_t i = 0; i <= last; ++i) small = small && near(cells[k].values[i], cells[k - 1].values[i]);
+    if (small) predecessor[k] = static_cast<long>(k - 1);
+  }
+  return predecessor;
+}
+
 // --- Columns -------------------------------------------------------------------------------------
 
 std::vector<std::string> sweep_columns(const Model& model, const SweepJob& job) {
@@ -192,10 +223,30 @@ std::mutex& optimiser_mutex() {
   return m;
 }
 
-// The start orbit of a cell, or the failure why not.
-std::optional<Orbit> start_of(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
+// The start orbit of a cell, or the failure why not. From the predecessor's start state when
+// given (warm), else, or when that does not converge, the job's own start.
+std::optional<Orbit> start_of(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job,
+                              const std::vector<double>* warm, CellResult& r) {
+  auto found = [&](const Orbit& orbit, CellStart how) {
+    r.start = how;
+    const Eigen::VectorXd z0 = orbit.system->evaluate(orbit.u, 0.0);
+    r.start_state.assign(z0.data(), z0.data() + z0.size());
+    return orbit;
+  };
+  r.start = CellStart::cold;
+  if (warm && !warm->empty()) {
+    OrbitSettings settings = job.start;
+    settings.initial_state = Eigen::Map<const Eigen::VectorXd>(warm->data(), static_cast<Eigen::Index>(warm->size()));
+    settings.transient_periods = job.warm_transient_periods;
+    try {
+      const OrbitSolution s = solve_orbit(model, parameters, settings);
+      if (s.converged()) return found(s.orbit, CellStart::warm);
+    } catch (const Error&) {  // the model failed from the warm start: the cell's own start decides
+    }
+    r.start = CellStart::cold_fallback;
+  }
   const OrbitSolution s = solve_orbit(model, parameters, job.start);
-  if (s.converged()) return s.orbit;
+  if (s.converged()) return found(s.orbit, r.start);
   r.status = CellStatus::failed;
   r.failure = s.status == OrbitStatus::step_budget_exceeded ? CellFailure::step_budget_exceeded
                                                             : CellFailure::start_not_converged;
@@ -221,8 +272,9 @@ void run_simulate(const Model& model, const Eigen::VectorXd& parameters, const S
     r.message = "not converged within " + std::to_string(last.index) + " periods";
 }
 
-void run_orbit(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
-  const std::optional<Orbit> orbit = start_of(model, parameters, job, r);
+void run_orbit(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job,
+               const std::vector<double>* warm, CellResult& r) {
+  const std::optional<Orbit> orbit = start_of(model, parameters, job, warm, r);
   if (!orbit) return;
   const OrbitMeasures m = measures_of(*orbit);
   const FloquetMultipliers mu = multipliers_of(*orbit);
@@ -234,8 +286,9 @@ void run_orbit(const Model& model, const Eigen::VectorXd& parameters, const Swee
   r.failure = CellFailure::none;
 }
 
-void run_continue(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
-  const std::optional<Orbit> start = start_of(model, parameters, job, r);
+void run_continue(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job,
+                  const std::vector<double>* warm, CellResult& r) {
+  const std::optional<Orbit> start = start_of(model, parameters, job, warm, r);
   if (!start) return;
   const Diagram d = continue_diagram(model, *start, job.diagram);
   const int free = model.parameter_index(job.diagram.continuation.parameter);
@@ -271,8 +324,9 @@ void run_continue(const Model& model, const Eigen::VectorXd& parameters, const S
   }
 }
 
-void run_optimise(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job, CellResult& r) {
-  const std::optional<Orbit> start = start_of(model, parameters, job, r);
+void run_optimise(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job,
+                  const std::vector<double>* warm, CellResult& r) {
+  const std::optional<Orbit> start = start_of(model, parameters, job, warm, r);
   if (!start) return;
   GaitOptimum best;
   {
@@ -296,26 +350,35 @@ void run_optimise(const Model& model, const Eigen::VectorXd& parameters, const S
 
 }  // namespace
 
-CellResult run_cell(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job) {
+CellResult run_cell(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job,
+                    const std::vector<double>* warm) {
   CellResult r;
   const auto started = std::chrono::steady_clock::now();
+  // A failure keeps how the start was found (and its state: the successor's warm start).
+  auto fail = [&r](CellFailure failure, const char* what) {
+    r.status = CellStatus::failed;
+    r.failure = failure;
+    r.message = what;
+    r.values.clear();
+    r.lists.clear();
+  };
   try {
     switch (job.kind) {
       case SweepJobKind::simulate: run_simulate(model, parameters, job, r); break;
-      case SweepJobKind::orbit: run_orbit(model, parameters, job, r); break;
-      case SweepJobKind::continuation: run_continue(model, parameters, job, r); break;
-      case SweepJobKind::optimise: run_optimise(model, parameters, job, r); break;
+      case SweepJobKind::orbit: run_orbit(model, parameters, job, warm, r); break;
+      case SweepJobKind::continuation: run_continue(model, parameters, job, warm, r); break;
+      case SweepJobKind::optimise: run_optimise(model, parameters, job, warm, r); break;
     }
   } catch (const StepBudgetExceeded& e) {
-    r = {CellStatus::failed, CellFailure::step_budget_exceeded, e.what(), {}, {}, 0.0};
+    fail(CellFailure::step_budget_exceeded, e.what());
   } catch (const ModelEvaluationError& e) {
-    r = {CellStatus::failed, CellFailure::model_error, e.what(), {}, {}, 0.0};
+    fail(CellFailure::model_error, e.what());
   } catch (const NumericalError& e) {
-    r = {CellStatus::failed, CellFailure::numerical_error, e.what(), {}, {}, 0.0};
+    fail(CellFailure::numerical_error, e.what());
   } catch (const SettingsError& e) {
-    r = {CellStatus::failed, CellFailure::invalid_settings, e.what(), {}, {}, 0.0};
+    fail(CellFailure::invalid_settings, e.what());
   } catch (const std::exception& e) {
-    r = {CellStatus::failed, CellFailure::error, e.what(), {}, {}, 0.0};
+    fail(CellFailure::error, e.what());
   }
   // Every row has every column: what a failed cell has not computed is NaN.
   const size_t columns = sweep_columns(model, job).size(), lists = sweep_list_columns(model, job).size();
@@ -359,6 +422,9 @@ std::string serialise(const CellResult& r) {
     for (double v : l) put(out, v);
   }
   put(out, r.seconds);
+  put<int32_t>(out, static_cast<int32_t>(r.start));
+  put<uint64_t>(out, r.start_state.size());
+  for (double v : r.start_state) put(out, v);
   return out;
 }
 
@@ -387,6 +453,12 @@ CellResult deserialise_cell_result(const std::string& in) {
     r.lists.push_back(std::move(l));
   }
   r.seconds = take<double>(in, at);
+  const auto start = take<int32_t>(in, at);
+  if (start < 0 || start > static_cast<int32_t>(CellStart::cold_fallback)) throw Error("a cell result's bytes hold an unknown start");
+  r.start = static_cast<CellStart>(start);
+  const auto states = take<uint64_t>(in, at);
+  if (states > in.size()) throw Error("a cell result's bytes end early");
+  for (uint64_t i = 0; i < states; ++i) r.start_state.push_back(take<double>(in, at));
   if (at != in.size()) throw Error("a cell result's bytes go on after its end");
   return r;
 }
@@ -397,35 +469,68 @@ void run_cells(const std::vector<const Model*>& models, const SweepJob& job, con
                const std::vector<int>& outer, const std::vector<SweepCell>& cells, const std::vector<long>& pending,
                const SweepControl& control) {
   std::mutex mutex;
-  std::condition_variable finished_one;
-  size_t next = 0;  // into pending
+  std::condition_variable finished_one, ready_one;  // to the calling thread; to waiting workers
   std::deque<std::pair<long, CellResult>> done;
   size_t running_threads = models.size();
 
+  // Per cell: in this run's pending list and not yet handed out; finished in this run (then its
+  // start state is in states); states of the cells finished before (control.finished_states).
+  const size_t n = cells.size();
+  std::vector<char> in_run(n, 0), waiting(n, 0), finished(n, 0);
+  for (long k : pending) in_run[static_cast<size_t>(k)] = waiting[static_cast<size_t>(k)] = 1;
+  std::vector<std::vector<double>> states(n);
+  size_t first = 0;  // into pending: every cell before it is handed out
+  auto predecessor = [&](long k) { return control.predecessor.empty() ? -1L : control.predecessor[static_cast<size_t>(k)]; };
   auto stopping = [&] { return control.stop && control.stop->load(); };
-  // Under the mutex: the next cell to run, none when all are handed out or the sweep stops.
-  auto take_next = [&]() -> std::optional<long> {
-    if (stopping() || next >= pending.size()) return std::nullopt;
-    return pending[next++];
+
+  // Under the mutex: the first pending cell whose predecessor has finished (deterministic: what a
+  // cell computes depends on its predecessor only, never on this order).
+  auto take_next = [&]() -> Handout {
+    if (stopping()) return {};
+    while (first < pending.size() && !waiting[static_cast<size_t>(pending[first])]) ++first;
+    if (first >= pending.size()) return {};
+    for (size_t i = first; i < pending.size(); ++i) {
+      const long k = pending[i];
+      if (!waiting[static_cast<size_t>(k)]) continue;
+      const long p = predecessor(k);
+      const bool before = p >= 0 && !in_run[static_cast<size_t>(p)];
+      if (p >= 0 && !finished[static_cast<size_t>(p)] && !before) continue;  // its predecessor runs
+      waiting[static_cast<size_t>(k)] = 0;
+      Handout h{Handout::Kind::run, {k, {}}};
+      if (p >= 0)
+        h.task.warm = before ? (static_cast<size_t>(p) < control.finished_states.size() ? control.finished_states[static_cast<size_t>(p)]
+                                                                                        : std::vector<double>{})
+                             : states[static_cast<size_t>(p)];
+      return h;
+    }
+    return {Handout::Kind::wait, {}};
+  };
+  // Under the mutex: a cell has finished (its successor may start).
+  auto record = [&](long k, const CellResult& r) {
+    finished[static_cast<size_t>(k)] = 1;
+    states[static_cast<size_t>(k)] = r.start_state;
   };
 
   std::vector<std::thread> threads;
   for (const Model* model : models)
     threads.emplace_back([&, model] {
       for (;;) {
-        std::optional<long> k;
+        Handout h;
         {
-          const std::lock_guard<std::mutex> lock(mutex);
-          k = take_next();
+          std::unique_lock<std::mutex> lock(mutex);
+          while ((h = take_next()).kind == Handout::Kind::wait) ready_one.wait_for(lock, std::chrono::milliseconds(100));
         }
-        if (!k) break;
-        const SweepCell& cell = cells[static_cast<size_t>(*k)];
-        CellResult r = run_cell(*model, cell_parameters(parameters, outer, cell), job);
+        if (h.kind == Handout::Kind::stop) break;
+        const long k = h.task.cell;
+        const SweepCell& cell = cells[static_cast<size_t>(k)];
+        CellResult r = run_cell(*model, cell_parameters(parameters, outer, cell), job, &h.task.warm);
         {
           const std::lock_guard<std::mutex> lock(mutex);
-          done.emplace_back(*k, std::move(r));
+          record(k, r);
+          done.emplace_back(k, std::move(r));
         }
         finished_one.notify_one();
+        ready_one.notify_all();
       }
       {
         const std::lock_guard<std::mutex> lock(mutex);
@@ -449,11 +554,16 @@ void run_cells(const std::vector<const Model*>& models, const SweepJob& job, con
       if (control.on_result) control.on_result(k, r);
     if (control.remote)
       control.remote->poll(
-          [&]() -> std::optional<long> {
+          [&]() -> Handout {
             const std::lock_guard<std::mutex> lock(mutex);
             return take_next();
           },
           [&](long k, CellResult r) {
+            {
+              const std::lock_guard<std::mutex> lock(mutex);
+              record(k, r);
+            }
+            ready_one.notify_all();
             if (control.on_result) control.on_result(k, r);
           });
     if (threads_done && (!control.remote || control.remote->finished())) {

@@ -69,9 +69,21 @@ struct SweepJob {
   // optimise
   GaitOptimisationProblem problem;
   GaitOptimisationOptions optimisation;
+  // orbit, continue, optimise with warm starts: the transient of a warm start, from the
+  // predecessor's orbit (few periods: it starts on a nearby orbit).
+  int warm_transient_periods = 1;
 };
 
 enum class CellStatus { completed, failed };
+
+// How a cell's start orbit was found (orbit, continue, optimise jobs).
+enum class CellStart {
+  cold,           // the job's own start: a transient from start.initial_state
+  warm,           // from the predecessor's orbit (warm starts, below)
+  cold_fallback,  // the warm start did not converge: the job's own start
+};
+const char* to_string(CellStart start);
+std::optional<CellStart> parse_cell_start(std::string_view text);
 const char* to_string(CellStatus status);
 
 // Why a cell failed (CellStatus::failed), typed.
@@ -95,6 +107,8 @@ struct CellResult {
   std::vector<double> values;              // one per sweep_columns(); NaN where none
   std::vector<std::vector<double>> lists;  // one per sweep_list_columns() (e.g. every pitchfork's value)
   double seconds = 0.0;                    // wall time of the cell (not in cells.csv: not reproducible)
+  CellStart start = CellStart::cold;
+  std::vector<double> start_state;         // z(0) of the start orbit (empty: none): a successor's warm start
 };
 
 // The names of a job's summary measures on this model, in the order of CellResult::values:
@@ -111,8 +125,22 @@ std::vector<std::string> sweep_columns(const Model& model, const SweepJob& job);
 std::vector<std::string> sweep_list_columns(const Model& model, const SweepJob& job);
 
 // Runs one cell: the job with `parameters` (every model parameter, the outer values set). Never
-// throws for a failure of the cell: it is the result's status and reason.
-CellResult run_cell(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job);
+// throws for a failure of the cell: it is the result's status and reason. warm: the start state
+// of the cell's predecessor (warm starts; null or empty: the job's own start).
+CellResult run_cell(const Model& model, const Eigen::VectorXd& parameters, const SweepJob& job,
+                    const std::vector<double>* warm = nullptr);
+
+// --- Warm starts -------------------------------------------------------------------------------
+// A cell of an orbit, continue or optimise job may start from the orbit of one fixed neighbour,
+// its predecessor: the previous cell along the last (fastest) outer parameter of a grid, the
+// previous cell of a zip, when every outer value changes by at most max_step relative to the
+// larger magnitude (|a - b| <= max_step max(|a|, |b|)). A cell waits for its predecessor, so a
+// grid's rows are chains run one after the other, and different rows in parallel. Since the
+// predecessor is fixed by the grid, never by which cell finished first, a cell's result is the
+// same on any number of threads or ranks and after --resume (docs/user-guide.md, "sweep").
+// -1 for a cell without one (the first of its row, or a step too large).
+std::vector<long> warm_start_predecessors(const std::vector<SweepCell>& cells, const std::vector<OuterParameter>& outer,
+                                          SweepCombination combination, double max_step);
 
 // --- Running many cells ------------------------------------------------------------------------
 
@@ -121,13 +149,25 @@ std::string serialise(const CellResult& result);
 CellResult deserialise_cell_result(const std::string& bytes);  // Error for bytes that are not one
 
 // Workers in other processes (the MPI ranks), polled by the thread that runs the sweep.
+// A cell handed to a worker: its index and the warm start state (empty: none).
+struct CellTask {
+  long cell = -1;
+  std::vector<double> warm;
+};
+// What a worker asking for work gets: a cell, nothing yet (every cell left waits for a running
+// predecessor: ask again later), or nothing more (stop).
+struct Handout {
+  enum class Kind { run, wait, stop } kind = Kind::stop;
+  CellTask task;
+};
+
 class RemoteWorkers {
  public:
   virtual ~RemoteWorkers() = default;
-  // Serves what has arrived: a remote worker asking for work gets next_cell() (none: stop), a
-  // finished cell goes to done(index, result). Does not block for long (about a millisecond).
-  virtual void poll(const std::function<std::optional<long>()>& next_cell,
-                    const std::function<void(long, CellResult)>& done) = 0;
+  // Serves what has arrived: a remote worker asking for work gets next_cell() (a wait: it is
+  // served again at a later poll), a finished cell goes to done(index, result). Does not block
+  // for long (about a millisecond).
+  virtual void poll(const std::function<Handout()>& next_cell, const std::function<void(long, CellResult)>& done) = 0;
   // True when no remote worker runs a cell or will ask for one (all told to stop).
   virtual bool finished() const = 0;
 };
@@ -138,12 +178,17 @@ struct SweepControl {
   // Each finished cell, on the calling thread, in the order they finish.
   std::function<void(long cell, const CellResult& result)> on_result;
   RemoteWorkers* remote = nullptr;
+  // Warm starts: each cell's predecessor (warm_start_predecessors; empty: none), and the start
+  // states of the cells finished before this run (--resume; empty: none).
+  std::vector<long> predecessor;
+  std::vector<std::vector<double>> finished_states;
 };
 
 // Runs the cells `pending` (indices into `cells`) on one thread per model in `models` (one Model
 // per worker, none shared) and on control.remote, if any. parameters: every model parameter;
 // outer[i] is the parameter index of the i-th outer parameter. Returns when every started cell
-// has finished. Optimise cells run one at a time within a process (Ipopt 3.11 with MUMPS is not
+// has finished. A cell with a predecessor starts once it has finished, from its start state.
+// Optimise cells run one at a time within a process (Ipopt 3.11 with MUMPS is not
 // thread-safe); the other jobs in parallel.
 void run_cells(const std::vector<const Model*>& models, const SweepJob& job, const Eigen::VectorXd& parameters,
                const std::vector<int>& outer, const std::vector<SweepCell>& cells, const std::vector<long>& pending,

@@ -81,7 +81,21 @@ std::shared_ptr<const OptionTable> sweep_section_table() {
                                     "i-th values together")
                .with_default("grid")
                .one_of({"grid", "zip"}));
-    t->add(integer_option("max_cells", "more cells than this are refused without --force").with_default("10000").at_least(1));
+    t->add(integer_option("max_cells", "more cells than this are refused without --force (the message gives the count "
+                                       "and the time estimated from one cell)")
+               .with_default("10000")
+               .at_least(1));
+    t->add(boolean_option("warm_start", "orbit, continue, optimise: a cell starts from the orbit of its predecessor (the "
+                                        "previous cell along the last outer parameter) when the step is small; the "
+                                        "table is the same for any --jobs, ranks or --resume")
+               .with_default("false"));
+    t->add(real_option("warm_start_max_step", "a warm start needs every outer value within this fraction of the larger "
+                                              "magnitude of the predecessor's: |a - b| <= step max(|a|, |b|)")
+               .with_default("0.5")
+               .greater_than(0));
+    t->add(integer_option("warm_start_transient_periods", "periods simulated from the predecessor's orbit before Newton")
+               .with_default("1")
+               .at_least(0));
     return t;
   }();
   return table;
@@ -115,6 +129,9 @@ struct SweepPlan {
   SweepCombination combination = SweepCombination::grid;
   double cell_count = 0;
   std::vector<std::string> columns, lists;
+  bool warm_start = false;
+  double warm_start_max_step = 0.5;
+  long max_cells = 0;
 };
 
 // The job named in the raw file (before validation): the other jobs' sections need not satisfy
@@ -157,7 +174,7 @@ void check_initial_state(const ConfigSection& section, const Model& model) {
                                       joined(model.state_names()) + ")");
 }
 
-SweepPlan read_plan(const PreparedRun& run, bool force) {
+SweepPlan read_plan(const PreparedRun& run) {
   const Model& model = *run.model.model;
   const ConfigSection sweep = run.root.section("sweep");
   SweepPlan plan;
@@ -235,9 +252,11 @@ SweepPlan read_plan(const PreparedRun& run, bool force) {
   if (plan.cell_count > kMaxCellsEver)
     sweep.fail("values", "the grid has " + short_number(plan.cell_count) + " cells, more than swimcont sweeps (" +
                              short_number(kMaxCellsEver) + ")");
-  if (plan.cell_count > static_cast<double>(sweep.integer("max_cells")) && !force)
-    sweep.fail("max_cells", "the grid has " + short_number(plan.cell_count) + " cells, more than max_cells = " +
-                                std::to_string(sweep.integer("max_cells")) + ": raise max_cells, or pass --force to run them");
+  plan.max_cells = static_cast<long>(sweep.integer("max_cells"));
+  plan.warm_start = sweep.boolean("warm_start");
+  plan.warm_start_max_step = sweep.real("warm_start_max_step");
+  if (plan.warm_start && job == "simulate")
+    sweep.fail("warm_start", "a simulate cell starts from its initial_state: warm starts are for orbit, continue and optimise");
 
   // The job's settings: the readers of the commands themselves, so a key means the same here.
   SweepJob& j = plan.job;
@@ -300,6 +319,7 @@ SweepPlan read_plan(const PreparedRun& run, bool force) {
   j.diagram.continuation.interrupt = nullptr;
   if (j.diagram.follow) j.diagram.follow->interrupt = nullptr;
   j.optimisation.interrupt = nullptr;
+  j.warm_transient_periods = static_cast<int>(std::min<int64_t>(sweep.integer("warm_start_transient_periods"), 1 << 20));
   plan.columns = sweep_columns(model, j);
   plan.lists = sweep_list_columns(model, j);
   return plan;
@@ -366,6 +386,12 @@ struct SweepRecord {
       l[plan.lists[i]] = values;
     }
     if (!plan.lists.empty()) j["lists"] = l;
+    if (plan.warm_start) {
+      j["start"] = to_string(r.start);
+      json z = json::array();
+      for (double v : r.start_state) z.push_back(exact_number(v));
+      j["start_state"] = z;  // the successor's warm start: exact, so --resume gives the same table
+    }
     j["seconds"] = r.seconds;
     return j;
   }
@@ -390,6 +416,12 @@ struct SweepRecord {
         for (const auto& v : j.at("lists").at(c)) l.push_back(number_of(v));
         r.lists.push_back(std::move(l));
       }
+      if (plan.warm_start) {
+        const auto start = parse_cell_start(j.at("start").get<std::string>());
+        if (!start) return std::nullopt;
+        r.start = *start;
+        for (const auto& v : j.at("start_state")) r.start_state.push_back(number_of(v));
+      }
       r.seconds = j.value("seconds", 0.0);
       return r;
     } catch (const std::exception&) {
@@ -402,6 +434,7 @@ struct SweepRecord {
     for (const auto& p : plan.outer) header.push_back(p.name);
     header.emplace_back("status");
     header.emplace_back("failure");
+    if (plan.warm_start) header.emplace_back("start");
     for (const auto& c : plan.columns) header.push_back(c);
     for (const auto& c : plan.lists) header.push_back(c);
     std::string out = csv_line(header);
@@ -411,6 +444,7 @@ struct SweepRecord {
       const auto& r = results[k];
       row.emplace_back(r ? to_string(r->status) : "not_run");
       row.emplace_back(r ? to_string(r->failure) : "");
+      if (plan.warm_start) row.emplace_back(r && plan.job.kind != SweepJobKind::simulate ? to_string(r->start) : "");
       for (size_t i = 0; i < plan.columns.size(); ++i) row.push_back(r ? number_text(r->values[i]) : "");
       for (size_t i = 0; i < plan.lists.size(); ++i) {
         std::string list;
@@ -446,6 +480,7 @@ json sweep_description(const SweepRecord& record, int jobs, int ranks) {
   s["columns"] = record.plan.columns;
   s["list_columns"] = record.plan.lists;
   s["cell_summaries"] = "cells/<k>/summary.json";
+  s["warm_start"] = record.plan.warm_start;
   s["threads"] = jobs;
   s["mpi_ranks"] = ranks;
   return s;
@@ -482,6 +517,28 @@ std::string duration_text(double seconds) {
   return buf;
 }
 
+// More cells than max_cells without --force: refused at sweep.max_cells with the count and the
+// time the sweep would take, estimated from its first cell (run here, on one thread, and timed).
+void refuse_large_grid(const PreparedRun& run, const SweepPlan& plan, int workers) {
+  spdlog::debug("sweep: {} cells, more than max_cells = {}: timing the first cell for an estimate", short_number(plan.cell_count),
+               plan.max_cells);
+  const std::vector<SweepCell> first = sweep_cells(
+      [&] {
+        std::vector<OuterParameter> one = plan.outer;
+        for (auto& p : one) p.values.resize(1);
+        return one;
+      }(),
+      plan.combination);
+  const CellResult r = run_cell(*run.model.model, cell_parameters(run.model.parameters, plan.outer_index, first.front()), plan.job);
+  const double total = r.seconds * plan.cell_count;
+  run.root.section("sweep").fail(
+      "max_cells", "the grid has " + short_number(plan.cell_count) + " cells, more than max_cells = " +
+                       std::to_string(plan.max_cells) + "; its first cell took " + short_number(r.seconds) +
+                       " s, so the sweep would take about " + duration_text(total / std::max(workers, 1)) + " on " +
+                       std::to_string(std::max(workers, 1)) + " worker(s) (" + duration_text(total) +
+                       " of cell time): raise max_cells, or pass --force to run them");
+}
+
 int run_sweep(const CommandLine& line) {
   const bool resume = line.flags.count("resume") > 0;
   if (resume && line.force) throw UsageError("--resume adds to an earlier sweep; --force would replace it: choose one");
@@ -515,7 +572,7 @@ int run_sweep(const CommandLine& line) {
     // The same file as rank 0, read quietly; a mistake is rank 0's to report.
     try {
       prepared.emplace(prepare_sweep(command, line));
-      plan_holder.emplace(read_plan(*prepared, line.force));
+      plan_holder.emplace(read_plan(*prepared));
     } catch (const std::exception& e) {
       g_distribution->setup_failed(e.what());
       return kExitUsage;
@@ -523,15 +580,23 @@ int run_sweep(const CommandLine& line) {
     const SweepPlan& plan = *plan_holder;
     const std::vector<SweepCell> cells = sweep_cells(plan.outer, plan.combination);
     const Model& model = *prepared->model.model;
-    g_distribution->serve([&](long k) {
-      if (k < 0 || k >= static_cast<long>(cells.size())) return CellResult{CellStatus::failed, CellFailure::error, "no such cell", {}, {}, 0.0};
-      return run_cell(model, cell_parameters(prepared->model.parameters, plan.outer_index, cells[static_cast<size_t>(k)]), plan.job);
+    g_distribution->serve([&](const CellTask& task) {
+      const long k = task.cell;
+      if (k < 0 || k >= static_cast<long>(cells.size())) {
+        CellResult none;
+        none.message = "no such cell";
+        return none;
+      }
+      return run_cell(model, cell_parameters(prepared->model.parameters, plan.outer_index, cells[static_cast<size_t>(k)]),
+                      plan.job, &task.warm);
     });
     return kExitSuccess;
   }
 
   PreparedRun run = prepare_sweep(command, line);
-  const SweepPlan plan = read_plan(run, line.force || resume);
+  const SweepPlan plan = read_plan(run);
+  if (plan.cell_count > static_cast<double>(plan.max_cells) && !line.force && !resume)
+    refuse_large_grid(run, plan, mpi ? jobs + g_distribution->size - 1 : jobs);
   if (!resume) check_output_folder(run.output, line.force, line.config);
   SweepRecord record{plan, sweep_cells(plan.outer, plan.combination), {}};
   record.results.resize(record.cells.size());
@@ -591,6 +656,12 @@ int run_sweep(const CommandLine& line) {
     SweepControl control;
     control.stop = interrupt_flag();
     control.remote = mpi ? g_distribution->coordinator : nullptr;
+    if (plan.warm_start) {
+      control.predecessor = warm_start_predecessors(record.cells, plan.outer, plan.combination, plan.warm_start_max_step);
+      control.finished_states.resize(record.cells.size());
+      for (size_t k = 0; k < record.cells.size(); ++k)
+        if (record.results[k]) control.finished_states[k] = record.results[k]->start_state;
+    }
     control.on_result = [&](long k, const CellResult& r) {
       record.results[static_cast<size_t>(k)] = r;
       ++done_now;

@@ -40,7 +40,7 @@ struct SweepDistribution {
   int rank = 0, size = 1;
   RemoteWorkers* coordinator = nullptr;  // rank 0
   // Rank > 0: asks rank 0 for cells and runs them with run_one until told to stop.
-  std::function<void(const std::function<CellResult(long)>& run_one)> serve;
+  std::function<void(const std::function<CellResult(const CellTask&)>& run_one)> serve;
   // Rank > 0 whose setup failed (the file, the plugin): rank 0 is told why and sends it no cell.
   std::function<void(const std::string& why)> setup_failed;
 };

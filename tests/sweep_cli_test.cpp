@@ -63,6 +63,10 @@ TEST_F(SweepCli, BadInputGetsOneErrorAtItsKey) {
       {"sweep:\n  job: orbit\n  values: {A: [1]}\nsimulate:\n  periods: 3\n", "case.yaml:8:3: key 'simulate'",
        "not used: sweep.job is orbit"},
       {"sweep:\n  job: orbits\n  values: {A: [1]}\n", "case.yaml:5:8: key 'sweep.job'", "one of"},
+      {"sweep:\n  job: simulate\n  values: {A: [1]}\n  warm_start: true\nsimulate:\n  periods: 3\n",
+       "case.yaml:7:15: key 'sweep.warm_start'", "warm starts are for orbit, continue and optimise"},
+      {"sweep:\n  job: orbit\n  values: {A: [1]}\n  warm_start_max_step: 0\n", "case.yaml:7:24: key 'sweep.warm_start_max_step'",
+       "greater than"},
   };
   for (const Case& c : cases) {
     write("case.yaml", kDuffingModel + c.sweep + "output: out\n");
@@ -87,6 +91,17 @@ TEST_F(SweepCli, MoreCellsThanTheLimitRunWithForce) {
   const RunResult r = run({"sweep", "case.yaml", "--force", "-q"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(table("out").size(), 4u);  // header and three cells
+}
+
+// The refusal of a large grid says how long it would take: its first cell is timed.
+TEST_F(SweepCli, ALargeGridIsRefusedWithItsEstimatedTime) {
+  write("case.yaml", kDuffingModel + "sweep:\n  job: orbit\n  linear: {A: [0.5, 2, 30], c: [0.1, 0.3, 40]}\n  max_cells: 1000\n"
+                                     "orbit:\n  start: {transient_periods: 10}\noutput: out\n");
+  const RunResult r = run({"sweep", "case.yaml", "--jobs", "2"});
+  expect_one_config_error(r, 2, "case.yaml:7:14: key 'sweep.max_cells'", "the grid has 1200 cells", dir_ / "out");
+  EXPECT_TRUE(contains(r.err, "its first cell took")) << r.err;
+  EXPECT_TRUE(contains(r.err, "on 2 worker(s)")) << r.err;
+  EXPECT_TRUE(contains(r.err, "--force")) << r.err;
 }
 
 TEST_F(SweepCli, AFolderInUseIsRefused) {
@@ -250,6 +265,44 @@ TEST_F(SweepCli, MpiRanksGiveTheThreadedTable) {
   const RunResult r = run({"sweep", "case.yaml", "-o", "refused"}, {{"OMPI_COMM_WORLD_SIZE", "3"}});
   EXPECT_EQ(r.status, 2);
   EXPECT_TRUE(contains(r.err, "swimcont_mpi")) << r.err;
+#endif
+}
+
+// Warm starts (sweep.warm_start): each cell after the first of its row starts from its
+// predecessor's orbit, so the table is the same on one thread, two, three MPI ranks and after an
+// interrupted sweep resumes (docs/user-guide.md, "Warm starts").
+TEST_F(SweepCli, WarmStartsGiveOneTableOnThreadsRanksAndAResume) {
+  std::string config = kFolds;
+  const std::string values = "values: {A: [0.5, 1.0, 2.0]}";
+  config.replace(config.find(values), values.size(), "values: {A: [0.5, 1.0], c: [0.2, 0.22, 0.24]}\n  warm_start: true");
+  write("case.yaml", config);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "one"}).status, 0);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "two"}).status, 0);
+  const std::string one = read_file(dir_ / "one" / "cells.csv");
+  EXPECT_EQ(one, read_file(dir_ / "two" / "cells.csv"));
+  const auto rows = table("one");
+  ASSERT_EQ(rows.size(), 7u);
+  for (size_t row = 1; row < rows.size(); ++row) {
+    EXPECT_EQ(column(rows, row, "status"), "completed");
+    // The first cell of each row (c = 0.2) has no predecessor; the others start warm.
+    EXPECT_EQ(column(rows, row, "start"), (row - 1) % 3 == 0 ? "cold" : "warm") << "row " << row;
+  }
+  // The same hysteresis as the cold starts find: two folds at A = 1.
+  EXPECT_EQ(column(rows, 4, "folds"), "2");
+  const pid_t pid = start({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part"});
+  ASSERT_TRUE(wait_for_file(dir_ / "part" / "cells" / "1" / "summary.json", 60));
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(finish(pid).status, 130);
+  EXPECT_LT(read_json(dir_ / "part" / "manifest.json")["sweep"]["finished"].get<long>(), 6);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "part", "--resume"}).status, 0);
+  EXPECT_EQ(one, read_file(dir_ / "part" / "cells.csv"));
+#ifdef SWIMCONT_MPI_EXECUTABLE
+  const std::string command = "cd " + dir_.string() +
+                              " && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
+                              SWIMCONT_MPIEXEC + " --oversubscribe -n 3 " + SWIMCONT_MPI_EXECUTABLE +
+                              " sweep case.yaml -q --jobs 0 -o ranks > mpi.log 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir_ / "mpi.log");
+  EXPECT_EQ(one, read_file(dir_ / "ranks" / "cells.csv"));
 #endif
 }
 

@@ -53,7 +53,7 @@ TEST(SweepCells, GridHasTheLastParameterFastestAndZipPairs) {
 
 TEST(SweepCells, AResultSurvivesItsBytesExactly) {
   CellResult r{CellStatus::failed, CellFailure::start_not_converged, "Newton, 3 iterations", {1.0 / 3.0, std::nan(""), -0.0, 1e-300},
-               {{}, {0.1, 0.2}}, 1.25};
+               {{}, {0.1, 0.2}}, 1.25, CellStart::cold, {}};
   const CellResult back = deserialise_cell_result(serialise(r));
   EXPECT_EQ(back.status, r.status);
   EXPECT_EQ(back.failure, r.failure);
@@ -64,6 +64,12 @@ TEST(SweepCells, AResultSurvivesItsBytesExactly) {
   EXPECT_TRUE(std::signbit(back.values[2]));
   EXPECT_EQ(back.lists, r.lists);
   EXPECT_EQ(back.seconds, 1.25);
+  EXPECT_EQ(back.start, CellStart::cold);
+  r.start = CellStart::cold_fallback;
+  r.start_state = {0.5, -1.0 / 7.0};
+  const CellResult warm = deserialise_cell_result(serialise(r));
+  EXPECT_EQ(warm.start, CellStart::cold_fallback);
+  EXPECT_EQ(warm.start_state, r.start_state);
   std::string cut = serialise(r);
   cut.pop_back();
   EXPECT_THROW(deserialise_cell_result(cut), Error);
@@ -138,6 +144,87 @@ TEST(SweepEngine, AStopStartsNoFurtherCell) {
   control.on_result = [&](long, const CellResult&) { ++reported; };
   run_cells({m.model.get()}, job, m.parameters, {m.model->parameter_index("A")}, cells, all, control);
   EXPECT_EQ(reported, 0);
+}
+
+// The predecessor of a cell: the previous one along the last outer parameter of a grid (never
+// across a row), the previous one of a zip, and none where a value changes by more than the step.
+TEST(SweepWarmStarts, PredecessorsFollowTheRowsOfTheGrid) {
+  const std::vector<OuterParameter> outer{{"a", {1, 2}}, {"b", {10, 12, 30}}};
+  const auto grid = sweep_cells(outer, SweepCombination::grid);
+  // b: 10 -> 12 changes by 2/12 (a warm start), 12 -> 30 by 18/30 (none at step 0.5).
+  EXPECT_EQ(warm_start_predecessors(grid, outer, SweepCombination::grid, 0.5), (std::vector<long>{-1, 0, -1, -1, 3, -1}));
+  EXPECT_EQ(warm_start_predecessors(grid, outer, SweepCombination::grid, 0.7), (std::vector<long>{-1, 0, 1, -1, 3, 4}));
+  const std::vector<OuterParameter> zipped{{"a", {1, 1.1, 5}}, {"b", {10, 11, 12}}};
+  EXPECT_EQ(warm_start_predecessors(sweep_cells(zipped, SweepCombination::zip), zipped, SweepCombination::zip, 0.5),
+            (std::vector<long>{-1, 0, -1}));
+}
+
+// Warm starts on one thread, on three (the cells of a row finish in other orders relative to the
+// other rows), and a second run of the last cells from the first run's start states (--resume):
+// bit for bit the same; every cell with a predecessor started warm.
+TEST(SweepWarmStarts, TheResultsDoNotDependOnTheThreadsOrAResume) {
+  std::vector<LoadedModel> loaded;
+  for (int i = 0; i < 3; ++i) loaded.push_back(duffing());
+  SweepJob job;
+  job.kind = SweepJobKind::orbit;
+  job.start.transient_periods = 30;
+  job.start.ntst = 30;
+  job.warm_transient_periods = 1;
+  // No fold at these A (a unique periodic orbit per cell: the warm and the cold start agree).
+  const std::vector<OuterParameter> outer{{"A", {0.25, 0.5}}, {"omega", sweep_range(0.6, 1.5, 4, SweepScale::linear)}};
+  const std::vector<SweepCell> cells = sweep_cells(outer, SweepCombination::grid);
+  const std::vector<int> index{loaded[0].model->parameter_index("A"), loaded[0].model->parameter_index("omega")};
+  const std::vector<long> predecessor = warm_start_predecessors(cells, outer, SweepCombination::grid, 0.5);
+  auto run_with = [&](size_t threads, const std::vector<long>& pending, const std::vector<std::vector<double>>& before) {
+    std::map<long, CellResult> results;
+    std::vector<const Model*> models;
+    for (size_t i = 0; i < threads; ++i) models.push_back(loaded[i].model.get());
+    SweepControl control;
+    control.predecessor = predecessor;
+    control.finished_states = before;
+    control.on_result = [&](long k, const CellResult& r) { results[k] = r; };
+    run_cells(models, job, loaded[0].parameters, index, cells, pending, control);
+    return results;
+  };
+  std::vector<long> all;
+  for (const auto& c : cells) all.push_back(c.index);
+  const auto one = run_with(1, all, {}), three = run_with(3, all, {});
+  // The resume: cells 0 to 4 finished before; 5 starts warm from 4's state, read back.
+  std::vector<std::vector<double>> before(cells.size());
+  for (long k = 0; k < 5; ++k) before[static_cast<size_t>(k)] = one.at(k).start_state;
+  const auto resumed = run_with(2, {5, 6, 7}, before);
+  ASSERT_EQ(one.size(), cells.size());
+  ASSERT_EQ(three.size(), cells.size());
+  ASSERT_EQ(resumed.size(), 3u);
+  int warm = 0;
+  for (const auto& [k, r] : one) {
+    EXPECT_EQ(r.status, CellStatus::completed) << k << ": " << r.message;
+    // A cell with a predecessor starts warm, or falls back to its own start (cold_fallback).
+    EXPECT_EQ(r.start == CellStart::cold, predecessor[static_cast<size_t>(k)] < 0) << "cell " << k;
+    warm += r.start == CellStart::warm;
+    EXPECT_EQ(r.start_state.size(), 2u);
+    EXPECT_EQ(r.values, three.at(k).values) << "cell " << k;
+    EXPECT_EQ(r.start_state, three.at(k).start_state) << "cell " << k;
+    EXPECT_EQ(r.start, three.at(k).start) << "cell " << k;
+    if (k >= 5) {
+      EXPECT_EQ(r.values, resumed.at(k).values) << "cell " << k;
+    }
+  }
+  EXPECT_GE(warm, 4);  // of the 6 with a predecessor
+  // A warm start lands on the cold start's orbit: the same measures to Newton's tolerance (not
+  // bit for bit: which is why the predecessor is fixed by the grid).
+  std::map<long, CellResult> cold;
+  SweepControl control;
+  control.on_result = [&](long k, const CellResult& r) { cold[k] = r; };
+  run_cells({loaded[0].model.get()}, job, loaded[0].parameters, index, cells, all, control);
+  for (const auto& [k, r] : cold) {
+    EXPECT_EQ(r.start, CellStart::cold);
+    ASSERT_EQ(r.values.size(), one.at(k).values.size());
+    for (size_t i = 0; i < r.values.size(); ++i)
+      if (std::isfinite(r.values[i])) {
+        EXPECT_NEAR(one.at(k).values[i], r.values[i], 1e-6 * (1 + std::abs(r.values[i]))) << k << " " << i;
+      }
+  }
 }
 
 }  // namespace

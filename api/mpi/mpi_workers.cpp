@@ -31,14 +31,28 @@ MpiCoordinator::MpiCoordinator(MPI_Comm comm) : comm_(comm) {
   stopped_[0] = true;  // rank 0 is this one
 }
 
-void MpiCoordinator::reply(int rank, long cell) {
-  const int64_t value = cell;
-  MPI_Send(&value, 1, MPI_INT64_T, rank, kToWorker, comm_);
-  if (cell < 0) stopped_[static_cast<size_t>(rank)] = true;
+void MpiCoordinator::reply(int rank, const Handout& handout) {
+  const bool run = handout.kind == Handout::Kind::run;
+  const int64_t cell = run ? handout.task.cell : -1;
+  std::string bytes(reinterpret_cast<const char*>(&cell), sizeof cell);
+  if (run) bytes.append(reinterpret_cast<const char*>(handout.task.warm.data()), handout.task.warm.size() * sizeof(double));
+  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, rank, kToWorker, comm_);
+  if (!run) stopped_[static_cast<size_t>(rank)] = true;
 }
 
-void MpiCoordinator::poll(const std::function<std::optional<long>()>& next_cell,
-                          const std::function<void(long, CellResult)>& done) {
+void MpiCoordinator::serve(int rank, const std::function<Handout()>& next_cell) {
+  const Handout h = next_cell();
+  if (h.kind == Handout::Kind::wait) asking_.push_back(rank);
+  else reply(rank, h);
+}
+
+void MpiCoordinator::poll(const std::function<Handout()>& next_cell, const std::function<void(long, CellResult)>& done) {
+  // The ranks that asked while no cell was ready, first (a finished cell may have readied one).
+  for (size_t i = asking_.size(); i-- > 0;) {
+    const int rank = asking_.front();
+    asking_.pop_front();
+    serve(rank, next_cell);
+  }
   // Serve every message there is; a blocking receive would spin a core (Open MPI polls), so the
   // caller waits on its own threads between polls instead.
   for (;;) {
@@ -59,12 +73,12 @@ void MpiCoordinator::poll(const std::function<std::optional<long>()>& next_cell,
       std::memcpy(&cell, bytes.data() + 1, sizeof cell);
       done(static_cast<long>(cell), deserialise_cell_result(bytes.substr(1 + sizeof cell)));
     }
-    const std::optional<long> next = next_cell();
-    reply(rank, next ? *next : -1);
+    serve(rank, next_cell);
   }
 }
 
 bool MpiCoordinator::finished() const {
+  if (!asking_.empty()) return false;
   for (bool s : stopped_)
     if (!s) return false;
   return true;
@@ -72,25 +86,44 @@ bool MpiCoordinator::finished() const {
 
 void MpiCoordinator::stop_all() {
   while (!finished()) {
-    poll([]() -> std::optional<long> { return std::nullopt; }, [](long, CellResult) {});
+    poll([] { return Handout{}; }, [](long, CellResult) {});
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 
-void mpi_serve_cells(MPI_Comm comm, const std::function<CellResult(long)>& run_one) {
+void mpi_serve_cells(MPI_Comm comm, const std::function<CellResult(const CellTask&)>& run_one) {
   std::string message = "R";
   for (;;) {
     send_bytes(comm, message);
+    // Iprobe and sleep, not a blocking receive (Open MPI's spins a core): the answer may wait
+    // for a predecessor running elsewhere (warm starts).
+    MPI_Status probed;
+    for (int flag = 0;;) {
+      MPI_Iprobe(0, kToWorker, comm, &flag, &probed);
+      if (flag) break;
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    int count = 0;
+    MPI_Get_count(&probed, MPI_BYTE, &count);
+    std::string bytes(static_cast<size_t>(count), '\0');
+    MPI_Recv(bytes.data(), count, MPI_BYTE, 0, kToWorker, comm, MPI_STATUS_IGNORE);
     int64_t cell = -1;
-    MPI_Recv(&cell, 1, MPI_INT64_T, 0, kToWorker, comm, MPI_STATUS_IGNORE);
+    if (bytes.size() < sizeof cell || (bytes.size() - sizeof cell) % sizeof(double) != 0) return;
+    std::memcpy(&cell, bytes.data(), sizeof cell);
     if (cell < 0) return;
-    const CellResult r = run_one(static_cast<long>(cell));
-    message = "D";
+    CellTask task{static_cast<long>(cell), std::vector<double>((bytes.size() - sizeof cell) / sizeof(double))};
+    std::memcpy(task.warm.data(), bytes.data() + sizeof cell, task.warm.size() * sizeof(double));
+    const CellResult r = run_one(task);
+    message.assign(1, 'D');  // not = "D": GCC 12's -Wrestrict false positive
     message.append(reinterpret_cast<const char*>(&cell), sizeof cell);
     message += serialise(r);
   }
 }
 
-void mpi_report_setup_failure(MPI_Comm comm, const std::string& why) { send_bytes(comm, "F" + why); }
+void mpi_report_setup_failure(MPI_Comm comm, const std::string& why) {
+  std::string message = "F";  // appended, not "F" + why: GCC 12's -Wrestrict false positive
+  message += why;
+  send_bytes(comm, message);
+}
 
 }  // namespace swimcont

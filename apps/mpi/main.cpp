@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       const int null = ::open("/dev/null", O_WRONLY);
       if (null >= 0) ::dup2(null, STDERR_FILENO);
     }
-    distribution.serve = [](const std::function<swimcont::CellResult(long)>& run_one) {
+    distribution.serve = [](const std::function<swimcont::CellResult(const swimcont::CellTask&)>& run_one) {
       swimcont::mpi_serve_cells(MPI_COMM_WORLD, run_one);
     };
     distribution.setup_failed = [](const std::string& why) { swimcont::mpi_report_setup_failure(MPI_COMM_WORLD, why); };
