@@ -4,13 +4,14 @@
   swimcont_sweep_plot.py FOLDER --points pitchfork_omega --outer k_1 [--logx] [--logy] [-o FILE]
       every value of a list column (the special points of `continue` cells, ';'-separated) against
       the cell's outer parameter: for case 4 in (omega, k_1), where the symmetric gait changes
-      stability (docs/paper-reproduction.md, "An atlas with swimcont sweep").
+      stability (docs/paper-reproduction.md, "Atlases with swimcont sweep").
   swimcont_sweep_plot.py FOLDER --map V_bar [--contour d=0] [--ridge V_bar] [--logx] [--logy] [-o FILE]
       a colour map of a measure over a grid of two outer parameters (the first on the y axis);
       --contour COLUMN=LEVEL (repeatable) draws where a column crosses a level (d = 0: direction
       reversal; max_multiplier = 1: the stability boundary), --ridge COLUMN marks in each row the
       x of the column's maximum (a parabola through the best cell and its neighbours, in log x
-      with --logx).
+      with --logx), --curves FILE overlays the curves of a `continue` run's pitchfork_curves.csv
+      (`follow` in the map's two parameters).
 Failed cells are left out (points) or shown blank (maps). Needs matplotlib (Debian's python3).
 """
 import argparse
@@ -77,7 +78,20 @@ def ridge_of(xs, row, logx):
     return math.exp(top) if logx else top
 
 
-def plot_map(rows, measure, ax, contours=(), ridge=None, logx=False):
+def plot_curves(path, names, ax):
+    """The pitchfork curves of a `continue` run with `follow` in the map's two parameters."""
+    with open(path, newline="") as f:
+        points = list(csv.DictReader(f))
+    if points and not all(n in points[0] for n in names):
+        sys.exit(f"--curves: {path} has no columns {', '.join(names)}")
+    curves = {}
+    for p in points:
+        curves.setdefault(p["curve"], []).append((float(p[names[1]]), float(p[names[0]])))
+    for i, c in enumerate(curves.values()):
+        ax.plot([x for x, _ in c], [y for _, y in c], "r-", lw=1.2, label="pitchfork curves (follow)" if i == 0 else None)
+
+
+def plot_map(rows, measure, ax, contours=(), ridge=None, logx=False, curves=None):
     names = outer_names(rows)
     if len(names) != 2:
         sys.exit(f"--map needs a grid of two outer parameters, this sweep has {len(names)}: {', '.join(names)}")
@@ -97,7 +111,9 @@ def plot_map(rows, measure, ax, contours=(), ridge=None, logx=False):
         ax.plot([x for x, _ in pts], [y for _, y in pts], "k^-", ms=4, label=f"max {ridge} per {names[0]}")
         for x, y in pts:
             print(f"ridge: {names[0]} = {y:.6g}: max {ridge} at {names[1]} = {x:.6g}")
-    if contours or ridge:
+    if curves:
+        plot_curves(curves, names, ax)
+    if contours or ridge or curves:
         ax.legend(loc="best", fontsize=7)
     plt.colorbar(mesh, ax=ax, label=measure)
     ax.set_xlabel(names[1])
@@ -113,6 +129,7 @@ def main(argv=None):
     what.add_argument("--map", help="a measure column of cells.csv, e.g. V_bar")
     p.add_argument("--contour", action="append", default=[], help="--map: COLUMN=LEVEL, e.g. d=0 (repeatable)")
     p.add_argument("--ridge", help="--map: mark each row's maximum of this column, e.g. V_bar")
+    p.add_argument("--curves", help="--map: a pitchfork_curves.csv to overlay (follow in the map's parameters)")
     p.add_argument("--outer", help="the outer parameter on the y axis (--points; default: the first)")
     p.add_argument("--logx", action="store_true")
     p.add_argument("--logy", action="store_true")
@@ -129,7 +146,7 @@ def main(argv=None):
         outer = a.outer or outer_names(rows)[0]
         n = plot_points(rows, a.points, outer, ax)
     else:
-        n = plot_map(rows, a.map, ax, a.contour, a.ridge, a.logx)
+        n = plot_map(rows, a.map, ax, a.contour, a.ridge, a.logx, a.curves)
     if a.logx:
         ax.set_xscale("log")
     if a.logy:

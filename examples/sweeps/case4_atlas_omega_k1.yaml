@@ -1,7 +1,7 @@
 # An atlas of case 4 (the paper's three-link swimmer, section 5.3) in (omega, k_1): in each cell
 # of a log grid of the first spring k_1 the continuation in omega over the paper's range, with its
 # symmetric pitchforks, where the symmetric gait loses stability (the boundary of Fig. 9).
-# docs/paper-reproduction.md, "An atlas with swimcont sweep".
+# docs/paper-reproduction.md, "Atlases with swimcont sweep".
 model:
   plugin: nlink
   options: {links: 3}
