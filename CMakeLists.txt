@@ -101,6 +101,12 @@ if(SWIMCONT_BUILD_PYTHON)
   endif()
   # Where `cmake --install` puts the package: Debian's layout, <prefix>/lib/python3/dist-packages.
   set(SWIMCONT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "Install folder of the Python package")
+  # `swimcont plot` runs the package (apps/plot_command.cpp): the installed one relative to the
+  # binary, else the build tree's, else the one at the configured prefix.
+  set_property(SOURCE apps/plot_command.cpp DIRECTORY apps APPEND PROPERTY COMPILE_DEFINITIONS
+    SWIMCONT_PYTHON_BUILD_DIR="${CMAKE_BINARY_DIR}/python"
+    SWIMCONT_PYTHON_INSTALL_DIR="${SWIMCONT_PYTHON_INSTALL_DIR}"
+    SWIMCONT_PYTHON_INSTALL_FULL_DIR="${CMAKE_INSTALL_PREFIX}/${SWIMCONT_PYTHON_INSTALL_DIR}")
 endif()
 # The folder of the build-tree swimcont binary: the one location that trusts SWIMCONT_BUILD_PLUGIN_DIR
 # (for the loader's source only, so the rest of core does not depend on it).

@@ -38,11 +38,8 @@ endif()
 if(TARGET CLI11::CLI11)
   target_link_libraries(swimcont_app PRIVATE CLI11::CLI11)
 endif()
-# `swimcont plot` runs this script (apps/plot_command.hpp finds it at <prefix>/share/swimcont
-# beside bin/, else in the source tree, else at the configured prefix).
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/swimcont_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/swimcont)
-set_property(SOURCE plot_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-  SWIMCONT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/swimcont")
+# `swimcont plot` runs the Python package (python/); where it finds it is set beside the
+# package's option in the top-level CMakeLists.txt.
 
 if(SWIMCONT_FUZZ)
   add_executable(swimcont_config_fuzzer fuzz/config_fuzzer.cpp)

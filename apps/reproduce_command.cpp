@@ -131,38 +131,11 @@ bool make_fig9(const fs::path& out, const fs::path& figures, const fs::path& log
                p.value("criticality", std::string("unknown")) + "\n";
   }
   std::ofstream(folder / "stability_limit.csv") << csv;
-  // The paper's axes: omega (log) across, k_1 up; the symmetric orbit is unstable below the
-  // curve (the paper: stable above). The curve from pitchfork_curves.csv (its pieces joined in
-  // order of omega: one curve, followed both ways from a pitchfork), its tip from summary.json.
-  const std::string script =
-      "import csv, sys, json, collections, matplotlib\nmatplotlib.use('Agg')\nimport matplotlib.pyplot as plt\n"
-      "rows = list(csv.DictReader(open(sys.argv[1])))\n"
-      "by_k = collections.defaultdict(list)\n"
-      "for r in rows:\n"
-      "    by_k[float(r['k_1'])]  # every k_1 run, with or without pitchforks\n"
-      "    if r['omega_pitchfork'] != 'none': by_k[float(r['k_1'])].append(float(r['omega_pitchfork']))\n"
-      "curve = sorted((float(r['omega']), float(r['k_1'])) for r in csv.DictReader(open(sys.argv[3])))\n"
-      "summary = json.load(open(sys.argv[4]))\n"
-      "tips = [t for c in summary.get('pitchfork_curves', []) for t in c['turning_points']]\n"
-      "fig, ax = plt.subplots(figsize=(6.4, 4.6))\n"
-      "if curve:\n"
-      "    w = [c[0] for c in curve]; k = [c[1] for c in curve]\n"
-      "    ax.fill_between(w, 0, k, color='tab:red', alpha=0.12, lw=0, label='symmetric orbit unstable')\n"
-      "    ax.plot(w, k, '-', color='tab:blue', lw=1.8, label='pitchfork curve (continue ... follow: k_1)')\n"
-      "pts = [(x, kk) for kk, ws in by_k.items() for x in ws]\n"
-      "if pts: ax.plot([p[0] for p in pts], [p[1] for p in pts], 'o', mfc='none', color='k', ms=5,\n"
-      "                label='pitchforks of runs in omega at fixed k_1')\n"
-      "for t in tips: ax.plot(t['omega'], t['k_1'], '^', color='tab:red', ms=8, label='tip: k_1 = %.7f at omega = %.4f' % (t['k_1'], t['omega']))\n"
-      "ax.set_xscale('log'); ax.set_xlabel('$\\omega$'); ax.set_ylabel('$k_1$')\n"
-      "ax.set_title('Fig. 9: stability limit of the symmetric orbit\\n($A_1$ = 0.5, $A_2$ = 0, $k_2$ = 1)', fontsize=10)\n"
-      "ax.set_ylim(0, 0.0175); ax.legend(loc='upper right', fontsize=7); ax.grid(alpha=0.3); fig.tight_layout()\n"
-      "for ext in ('png', 'svg'): fig.savefig(sys.argv[2] + '.' + ext, dpi=150)\n";
-  const fs::path script_file = folder / "plot_fig9.py";
-  std::ofstream(script_file) << script;
-  return run_program({plot_python().string(), script_file.string(), (folder / "stability_limit.csv").string(),
-                      (figures / "fig9_stability_limit").string(), (curve_run / "pitchfork_curves.csv").string(),
-                      (curve_run / "summary.json").string()},
-                     log) == 0;
+  // The figure: swimcont.plot.paper (python/swimcont/plot/paper.py), the package `plot` runs.
+  std::vector<std::string> command = python_module_command("swimcont.plot.paper");
+  command.insert(command.end(), {"fig9", (folder / "stability_limit.csv").string(), curve_run.string(),
+                                 (figures / "fig9_stability_limit").string()});
+  return run_program(command, log) == 0;
 }
 
 }  // namespace

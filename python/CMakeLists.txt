@@ -17,25 +17,29 @@ target_compile_definitions(_swimcont PRIVATE
   SWIMCONT_BUILD_PLUGIN_DIR="${SWIMCONT_BUILD_PLUGIN_DIR}"
   SWIMCONT_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${SWIMCONT_PLUGIN_INSTALL_DIR}")
 
-# The pure-Python files, copied beside the extension at every build (copy_if_different), and
-# the figure code of `swimcont plot` (scripts/swimcont_plot.py), which swimcont.plot reuses.
-file(GLOB SWIMCONT_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/swimcont/*.py)
+# The pure-Python files (swimcont/*.py and the plotting package swimcont/plot/, which `swimcont
+# plot` runs), copied beside the extension at every build (copy_if_different).
+file(GLOB_RECURSE SWIMCONT_PYTHON_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/swimcont CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/swimcont/*.py)
 set(SWIMCONT_PYTHON_COPIES)
-foreach(source ${SWIMCONT_PYTHON_SOURCES} ${PROJECT_SOURCE_DIR}/scripts/swimcont_plot.py)
-  get_filename_component(name ${source} NAME)
+foreach(name ${SWIMCONT_PYTHON_SOURCES})
+  set(source ${CMAKE_CURRENT_SOURCE_DIR}/swimcont/${name})
   add_custom_command(OUTPUT ${SWIMCONT_PYTHON_PACKAGE_DIR}/${name}
     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source} ${SWIMCONT_PYTHON_PACKAGE_DIR}/${name}
     DEPENDS ${source} VERBATIM)
   list(APPEND SWIMCONT_PYTHON_COPIES ${SWIMCONT_PYTHON_PACKAGE_DIR}/${name})
+  get_filename_component(subfolder ${name} DIRECTORY)
+  install(FILES ${source} DESTINATION ${SWIMCONT_PYTHON_INSTALL_DIR}/swimcont/${subfolder})
 endforeach()
 add_custom_target(swimcont_python_package ALL DEPENDS ${SWIMCONT_PYTHON_COPIES})
 add_dependencies(_swimcont swimcont_python_package)
 add_custom_target(swimcont_python DEPENDS _swimcont swimcont_python_package)
 add_dependencies(swimcont_installable swimcont_python)
+# `swimcont plot` runs this package: the build tree's binary finds it here, an installed one
+# relative to itself (apps/plot_command.cpp).
+add_dependencies(swimcont swimcont_python)
 
 install(TARGETS _swimcont LIBRARY DESTINATION ${SWIMCONT_PYTHON_INSTALL_DIR}/swimcont)
-install(FILES ${SWIMCONT_PYTHON_SOURCES} ${PROJECT_SOURCE_DIR}/scripts/swimcont_plot.py
-        DESTINATION ${SWIMCONT_PYTHON_INSTALL_DIR}/swimcont)
 
 # The tests (pytest, Debian's python3-pytest) need the binary and the plugins they compare with.
 if(SWIMCONT_BUILD_TESTS)

@@ -7,6 +7,7 @@
 // (docs/python.md, "Interrupts").
 #include <swimcont/swimcont.hpp>
 
+#include "api/sweep.hpp"
 #include "continuation/continuation.hpp"
 #include "core/did_you_mean.hpp"
 #include "core/ode_integrator.hpp"
@@ -25,6 +26,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <thread>
 #include <filesystem>
 #include <optional>
 
@@ -522,6 +524,25 @@ PYBIND11_MODULE(_swimcont, m) {
       .def_property_readonly("measure_names", [](const LoadedModel& l) { return orbit_measure_names(*l.model); })
       .def_property_readonly("has_symmetry", [](const LoadedModel& l) { return l.model->symmetry_sign().has_value(); })
       .def_property_readonly("is_swimmer", [](const LoadedModel& l) { return has_planar_body_velocity(*l.model); })
+      // The body geometry for figures, in the shape of the manifest's model.body (apps/model_config.cpp):
+      // links head first with length, pose coefficient and angle terms by state name; None without one.
+      .def_property_readonly("body",
+                             [](const LoadedModel& l) -> py::object {
+                               const auto& body = l.model->body();
+                               if (!body) return py::none();
+                               py::list links;
+                               for (const auto& link : body->links) {
+                                 py::dict angle;
+                                 for (const auto& [state, coefficient] : link.terms) {
+                                   const py::str name(l.model->state_names()[static_cast<size_t>(state)]);
+                                   const double before = angle.contains(name) ? angle[name].cast<double>() : 0.0;
+                                   angle[name] = before + coefficient;
+                                 }
+                                 links.append(py::dict(py::arg("length") = link.length,
+                                                       py::arg("pose") = link.pose_coefficient, py::arg("angle") = angle));
+                               }
+                               return py::dict(py::arg("links") = links, py::arg("reference_link") = body->reference_link);
+                             })
       .def_property_readonly("frequency_parameter",
                              [](const LoadedModel& l) { return l.model->parameters()[l.model->frequency_parameter()].name; })
       .def("period", [](const LoadedModel& l, const Eigen::VectorXd& p) { return l.model->period(parameter_vector(l, p)); })
@@ -766,6 +787,140 @@ PYBIND11_MODULE(_swimcont, m) {
     cd["from_label"] = pitchfork.point.label;
     cd["direction"] = direction;
     return cd;
+  });
+
+  // Branch switching at a pitchfork of a symmetric branch (ContinuationRun::switch_at, as
+  // continue_diagram does after tracing): the two full-period branches, traced in a run of their
+  // own; the other pitchforks of the diagram are made known so that a branch reaching one ends
+  // there, as in the diagram's own run (docs/theory.md section 8).
+  m.def("switch_branches", [](const SpecialPointHandle& pitchfork, ContinuationSettings settings,
+                              const std::vector<SpecialPointHandle>& known, const py::object& callback) {
+    if (pitchfork.point.type != SpecialPointType::pitchfork)
+      throw SettingsError("point", std::string("is a ") + to_string(pitchfork.point.type) + ", not a pitchfork");
+    if (pitchfork.point.point.system->symmetry() != OrbitSymmetry::half_period)
+      throw SettingsError("point", "is a pitchfork of a full-period branch; switch at one of a symmetric branch");
+    const std::shared_ptr<LoadedModel> model = pitchfork.model;
+    Interruption interruption;
+    settings.interrupt = &interruption.flag;
+    const auto on_step = [&](const StepReport& r) {
+      py::gil_scoped_acquire acquire;
+      py::dict report;
+      report["branch"] = r.branch;
+      report["step"] = r.step;
+      report["parameter"] = r.parameter;
+      report["lower"] = settings.lower;
+      report["upper"] = settings.upper;
+      report["log_scale"] = settings.log_scale;
+      report["finished"] = r.finished != nullptr;
+      interruption.call(callback, report);
+    };
+    std::vector<Branch> branches;
+    {
+      Computing computing(*model);
+      ContinuationRun run(*model->model, pitchfork.point.point.p, settings, on_step);
+      for (const SpecialPointHandle& k : known)
+        if (k.point.label != pitchfork.point.label && k.point.type == SpecialPointType::pitchfork) run.add_known_pitchfork(k.point);
+      const std::vector<int> ids = run.switch_at(pitchfork.point);
+      for (const int id : ids)
+        for (const Branch& b : run.branches())
+          if (b.id == id) branches.push_back(b);
+    }
+    interruption.rethrow();
+    py::list out;
+    for (const Branch& b : branches) out.append(branch_dict(model, b));
+    py::dict d;
+    d["parameter"] = settings.parameter;
+    d["branches"] = out;
+    d["curves"] = py::list();
+    d["interrupted"] = interruption.flag.load();
+    d["keyboard_interrupt"] = interruption.keyboard;
+    return d;
+  });
+
+  // A sweep through the library's engine (api/sweep.hpp): every cell of the outer values (grid or
+  // zip) with the job (orbit or continue), on `jobs` worker threads with a model each.
+  m.def("sweep", [](const std::shared_ptr<LoadedModel>& model, const std::string& job_kind,
+                    const std::vector<std::pair<std::string, std::vector<double>>>& outer_values, bool zip,
+                    OrbitSettings start, std::optional<ContinuationSettings> continuation, bool trace_up,
+                    bool trace_down, bool switch_at_pitchforks, std::optional<PitchforkCurveSettings> follow,
+                    int jobs, const py::object& callback) {
+    const Model& mdl = *model->model;
+    SweepJob job;
+    if (job_kind == "orbit") job.kind = SweepJobKind::orbit;
+    else if (job_kind == "continue") job.kind = SweepJobKind::continuation;
+    else throw SettingsError("job", "is '" + job_kind + "'; swimcont.sweep runs 'orbit' or 'continue' cells");
+    job.start = std::move(start);
+    if (continuation) {
+      job.diagram.continuation = *continuation;
+      job.diagram.trace_up = trace_up;
+      job.diagram.trace_down = trace_down;
+      job.diagram.switch_at_pitchforks = switch_at_pitchforks;
+      job.diagram.follow = follow;
+    }
+    std::vector<OuterParameter> outer;
+    std::vector<int> outer_index;
+    for (const auto& [name, values] : outer_values) {
+      outer.push_back({name, values});
+      outer_index.push_back(mdl.parameter_index(name));
+    }
+    const std::vector<SweepCell> cells = sweep_cells(outer, zip ? SweepCombination::zip : SweepCombination::grid);
+    std::vector<long> pending(cells.size());
+    for (size_t k = 0; k < cells.size(); ++k) pending[k] = static_cast<long>(k);
+    const int workers = std::max(1, jobs > 0 ? jobs : static_cast<int>(std::thread::hardware_concurrency()));
+    std::vector<std::unique_ptr<Model>> clones;
+    std::vector<const Model*> models{&mdl};
+    for (int w = 1; w < workers && w < static_cast<int>(cells.size()); ++w) {
+      clones.push_back(mdl.clone());
+      models.push_back(clones.back().get());
+    }
+    Interruption interruption;
+    std::vector<std::optional<CellResult>> results(cells.size());
+    SweepControl control;
+    control.stop = &interruption.flag;
+    long finished = 0;
+    control.on_result = [&](long k, const CellResult& r) {
+      results[static_cast<size_t>(k)] = r;
+      ++finished;
+      py::gil_scoped_acquire acquire;
+      py::dict report;
+      report["cell"] = k;
+      report["done"] = finished;
+      report["cells"] = static_cast<long>(cells.size());
+      report["status"] = to_string(r.status);
+      interruption.call(callback, report);
+    };
+    {
+      Computing computing(*model);
+      run_cells(models, job, model->parameters, outer_index, cells, pending, control);
+    }
+    interruption.rethrow();
+    py::list rows;
+    for (size_t k = 0; k < cells.size(); ++k) {
+      py::dict row;
+      row["cell"] = static_cast<long>(k);
+      row["values"] = cells[k].values;
+      if (const auto& r = results[k]) {
+        row["status"] = to_string(r->status);
+        row["failure"] = r->status == CellStatus::failed ? to_string(r->failure) : "";
+        row["message"] = r->message;
+        row["measures"] = r->values;
+        row["lists"] = r->lists;
+      } else {
+        row["status"] = "not_run";
+      }
+      rows.append(row);
+    }
+    py::dict out;
+    std::vector<std::string> names;
+    for (const auto& o : outer) names.push_back(o.name);
+    out["outer"] = names;
+    out["columns"] = sweep_columns(mdl, job);
+    out["lists"] = sweep_list_columns(mdl, job);
+    out["job"] = to_string(job.kind);
+    out["cells"] = rows;
+    out["interrupted"] = interruption.flag.load();
+    out["keyboard_interrupt"] = interruption.keyboard;
+    return out;
   });
 
   // --- Optimisation

@@ -1,66 +1,31 @@
-#!/usr/bin/env python3
-"""Figures of a `swimcont sweep` output folder (docs/user-guide.md, "swimcont sweep").
+#!/usr/bin/python3
+"""One figure of a `swimcont sweep` output folder, drawn by swimcont.plot.atlas (the one plotting
+code; `swimcont plot FOLDER` draws every figure of the folder, docs/plotting.md, "Atlases").
 
   swimcont_sweep_plot.py FOLDER --points pitchfork_omega --outer k_1 [--logx] [--logy] [-o FILE]
-      every value of a list column (the special points of `continue` cells, ';'-separated) against
-      the cell's outer parameter: for case 4 in (omega, k_1), where the symmetric gait changes
-      stability (docs/paper-reproduction.md, "An atlas with swimcont sweep").
+      every value of a list column (the special points of `continue` cells) against the cell's
+      outer parameter (swimcont.plot.points).
   swimcont_sweep_plot.py FOLDER --map V_bar [--logx] [--logy] [-o FILE]
-      a colour map of a measure over a grid of two outer parameters (the first on the y axis).
-Failed cells are left out (points) or shown blank (maps). Needs matplotlib (Debian's python3).
+      the atlas map of a measure (swimcont.plot.atlas).
+The package swimcont is found on PYTHONPATH, else in build/python of this source tree.
 """
 import argparse
-import csv
-import math
 import os
+import pathlib
 import sys
 
-import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_cells(folder):
-    with open(os.path.join(folder, "cells.csv"), newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def outer_names(rows):
-    names = list(rows[0].keys())
-    return names[1:names.index("status")]
-
-
-def plot_points(rows, column, outer, ax):
-    xs, ys = [], []
-    for r in rows:
-        if r["status"] != "completed" or not r[column]:
-            continue
-        for v in r[column].split(";"):
-            xs.append(float(v))
-            ys.append(float(r[outer]))
-    ax.plot(xs, ys, "o", ms=4)
-    ax.set_xlabel(column.split("_", 1)[-1] if "_" in column else column)
-    ax.set_ylabel(outer)
-    ax.set_title(f"{column} of each cell")
-    return len(xs)
-
-
-def plot_map(rows, measure, ax):
-    names = outer_names(rows)
-    if len(names) != 2:
-        sys.exit(f"--map needs a grid of two outer parameters, this sweep has {len(names)}: {', '.join(names)}")
-    ys = sorted({float(r[names[0]]) for r in rows})
-    xs = sorted({float(r[names[1]]) for r in rows})
-    grid = [[math.nan] * len(xs) for _ in ys]
-    for r in rows:
-        if r["status"] == "completed" and r[measure] not in ("", "nan"):
-            grid[ys.index(float(r[names[0]]))][xs.index(float(r[names[1]]))] = float(r[measure])
-    mesh = ax.pcolormesh(xs, ys, grid, shading="nearest")
-    plt.colorbar(mesh, ax=ax, label=measure)
-    ax.set_xlabel(names[1])
-    ax.set_ylabel(names[0])
-    return len(rows)
+def import_swimcont():
+    try:
+        import swimcont
+    except ImportError:
+        sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "build" / "python"))
+        try:
+            import swimcont
+        except ImportError as error:
+            sys.exit(f"error: the Python package swimcont is not importable ({error}): build it "
+                     "(cmake --build build --target swimcont_python) or set PYTHONPATH to <build>/python")
+    return swimcont
 
 
 def main(argv=None):
@@ -68,32 +33,26 @@ def main(argv=None):
     p.add_argument("folder")
     what = p.add_mutually_exclusive_group(required=True)
     what.add_argument("--points", help="a list column of cells.csv, e.g. pitchfork_omega")
-    what.add_argument("--map", help="a measure column of cells.csv, e.g. V_bar")
+    what.add_argument("--map", help="a measure, e.g. V_bar")
     p.add_argument("--outer", help="the outer parameter on the y axis (--points; default: the first)")
     p.add_argument("--logx", action="store_true")
     p.add_argument("--logy", action="store_true")
     p.add_argument("-o", "--output", help="the figure's file (default: FOLDER/<column>.png)")
     a = p.parse_args(argv)
-    rows = read_cells(a.folder)
-    if not rows:
-        sys.exit("cells.csv has no cells")
-    fig, ax = plt.subplots(figsize=(5.5, 4))
-    column = a.points or a.map
-    if column not in rows[0]:
-        sys.exit(f"cells.csv has no column '{column}' (it has: {', '.join(rows[0].keys())})")
-    if a.points:
-        outer = a.outer or outer_names(rows)[0]
-        n = plot_points(rows, a.points, outer, ax)
-    else:
-        n = plot_map(rows, a.map, ax)
-    if a.logx:
-        ax.set_xscale("log")
-    if a.logy:
-        ax.set_yscale("log")
-    fig.tight_layout()
-    out = a.output or os.path.join(a.folder, column + ".png")
+    import matplotlib
+    matplotlib.use("Agg")
+    swimcont = import_swimcont()
+    sweep = swimcont.read(a.folder)
+    try:
+        if a.points:
+            fig = swimcont.plot.points(sweep, a.points, a.outer, logx=a.logx, logy=a.logy)
+        else:
+            fig = swimcont.plot.atlas(sweep, a.map, logx=a.logx or None, logy=a.logy or None)
+    except ValueError as error:
+        sys.exit(f"error: {error}")
+    out = a.output or os.path.join(a.folder, (a.points or a.map) + ".png")
     fig.savefig(out, dpi=120)
-    print(f"{out}: {n} points")
+    print(out)
 
 
 if __name__ == "__main__":

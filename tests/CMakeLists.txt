@@ -32,6 +32,14 @@ add_test(NAME sdk_install
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/sdk_install ${Python3_EXECUTABLE})
 set_tests_properties(sdk_install PROPERTIES TIMEOUT 900)
+# `swimcont plot` draws with the Python package (python/): its figure tests need it built; without
+# it (under SWIMCONT_SANITIZE) plot_test checks the message that says how to build it instead.
+if(SWIMCONT_BUILD_PYTHON)
+  foreach(name plot_test plot_body_geometry_test)
+    target_compile_definitions(${name} PRIVATE SWIMCONT_PLOT_PACKAGE_BUILT=1)
+    add_dependencies(${name} swimcont_python)
+  endforeach()
+endif()
 # The MPI test of `swimcont sweep` (tests/sweep_cli_test.cpp) runs swimcont_mpi under mpiexec.
 if(TARGET swimcont_mpi AND TARGET sweep_cli_test)
   target_compile_definitions(sweep_cli_test PRIVATE SWIMCONT_MPI_EXECUTABLE="$<TARGET_FILE:swimcont_mpi>"

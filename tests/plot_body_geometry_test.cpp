@@ -25,6 +25,7 @@ class PlotBodyGeometryTest : public swimcont_test::CliTest {
   }
 };
 
+#ifdef SWIMCONT_PLOT_PACKAGE_BUILT  // the figures need the Python package (tests/CMakeLists.txt)
 TEST_F(PlotBodyGeometryTest, TheMagneticSwimmerIsDrawnFromItsDeclaredBodyAndAnOldManifestGetsNoSketches) {
   write("magnetic.yaml",
         "model:\n  plugin: magnetic\n  options: {links: 3}\n"
@@ -53,5 +54,7 @@ TEST_F(PlotBodyGeometryTest, TheMagneticSwimmerIsDrawnFromItsDeclaredBodyAndAnOl
   EXPECT_TRUE(fs::is_regular_file(dir_ / "old" / "timeseries.png")) << without.out;
   EXPECT_FALSE(fs::exists(dir_ / "old" / "trajectory.png")) << without.out;
 }
+
+#endif
 
 }  // namespace

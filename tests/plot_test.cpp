@@ -1,6 +1,6 @@
 // `swimcont plot` end to end: the real swimcont binary (SWIMCONT_EXECUTABLE)
 // makes a small simulate and a small continue folder, then plots them headless (no DISPLAY; the
-// script uses matplotlib's Agg backend). Each figure must be a valid PNG (signature, IHDR
+// package swimcont.plot uses matplotlib's Agg backend). Each figure must be a valid PNG (signature, IHDR
 // chunk, a size no blank figure has) or SVG, listed on stdout; the errors (no folder, not a
 // swimcont folder, unknown --y column, matplotlib missing) must give their exit status and a
 // message that says what to do.
@@ -20,7 +20,7 @@ using swimcont_test::read_file;
 using swimcont_test::RunResult;
 namespace fs = std::filesystem;
 
-uint32_t big_endian_u32(const std::string& bytes, size_t at) {
+[[maybe_unused]] uint32_t big_endian_u32(const std::string& bytes, size_t at) {
   uint32_t v = 0;
   for (size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
   return v;
@@ -31,7 +31,7 @@ uint32_t big_endian_u32(const std::string& bytes, size_t at) {
 constexpr size_t kMinimumFigureBytes = 20000;
 
 // PNG signature, then the IHDR chunk first with the image size (PNG spec, section 5.2-5.3).
-void expect_valid_png(const fs::path& file, uint32_t min_width = 400, uint32_t min_height = 300) {
+[[maybe_unused]] void expect_valid_png(const fs::path& file, uint32_t min_width = 400, uint32_t min_height = 300) {
   ASSERT_TRUE(fs::is_regular_file(file)) << file;
   const std::string bytes = read_file(file);
   ASSERT_GE(bytes.size(), 33u) << file;
@@ -43,7 +43,7 @@ void expect_valid_png(const fs::path& file, uint32_t min_width = 400, uint32_t m
   EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND") << file << ": truncated";
 }
 
-void expect_valid_svg(const fs::path& file) {
+[[maybe_unused]] void expect_valid_svg(const fs::path& file) {
   ASSERT_TRUE(fs::is_regular_file(file)) << file;
   const std::string text = read_file(file);
   EXPECT_TRUE(text.starts_with("<?xml")) << file;
@@ -91,6 +91,9 @@ class PlotTest : public swimcont_test::CliTest {
   }
 };
 
+#ifdef SWIMCONT_PLOT_PACKAGE_BUILT
+// The figures are drawn by the Python package (swimcont.plot), built with the Python module:
+// these tests run where it is (not under SWIMCONT_SANITIZE; see the #else below).
 TEST_F(PlotTest, SimulateFolderGivesTimeSeriesPhasePortraitTrajectoryAndAnimation) {
   const fs::path folder = simulate_folder();
   ASSERT_TRUE(fs::is_regular_file(folder / "trajectory.csv"));
@@ -152,6 +155,8 @@ TEST_F(PlotTest, OptimiseFolderGivesTheOptimisationHistoryAndTheOptimalOrbit) {
   }
 }
 
+#endif  // SWIMCONT_PLOT_PACKAGE_BUILT
+
 TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
   // No such folder, and a folder that no swimcont run wrote: usage errors, before Python runs.
   RunResult r = run({"plot", (dir_ / "absent").string()});
@@ -180,7 +185,11 @@ TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
   // No folder argument, and a format matplotlib is not asked for.
   EXPECT_EQ(run({"plot"}).status, 2);
   EXPECT_EQ(run({"plot", (dir_ / "other").string(), "--format", "jpg"}).status, 2);
+}
 
+#ifdef SWIMCONT_PLOT_PACKAGE_BUILT
+TEST_F(PlotTest, PythonErrorsSayWhatToDo) {
+  RunResult r;
   const fs::path folder = simulate_folder();
   // matplotlib missing: a package named matplotlib that fails to import, first on PYTHONPATH.
   fs::create_directories(dir_ / "no_matplotlib" / "matplotlib");
@@ -202,7 +211,19 @@ TEST_F(PlotTest, ErrorsSayWhatIsWrongAndWhatToDo) {
   EXPECT_TRUE(contains(r.err, "no_such_column")) << r.err;
   EXPECT_TRUE(contains(r.err, "max_multiplier")) << r.err;
 }
+#else
+// Without the Python package (SWIMCONT_BUILD_PYTHON off, as under SWIMCONT_SANITIZE) plot says
+// which option builds it, after the folder checks above, and writes nothing.
+TEST_F(PlotTest, WithoutThePythonPackagePlotSaysHowToBuildIt) {
+  const fs::path folder = simulate_folder();
+  const RunResult r = run({"plot", folder.string()});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_TRUE(contains(r.err, "SWIMCONT_BUILD_PYTHON")) << r.err;
+  EXPECT_FALSE(fs::exists(folder / "figures"));
+}
+#endif  // SWIMCONT_PLOT_PACKAGE_BUILT
 
+#ifdef SWIMCONT_PLOT_PACKAGE_BUILT
 // `swimcont reproduce --only`: the chosen figures of the paper, each made from its shipped
 // example (Fig. 2: case 1 simulated; Fig. 6: the case-4 diagram with its pitchforks), listed
 // in index.md with every image it names present and a valid PNG; the others not made.
@@ -233,6 +254,8 @@ TEST_F(PlotTest, ReproduceMakesTheChosenFiguresWithTheirIndex) {
   EXPECT_EQ(summary["counts"]["pitchfork"], 2) << summary.dump(1);
 }
 
+#endif  // SWIMCONT_PLOT_PACKAGE_BUILT
+
 TEST_F(PlotTest, ReproduceRefusesAnUnknownFigure) {
   const RunResult r = run({"reproduce", "--output", (dir_ / "r").string(), "--only", "fig2,fig99"});
   EXPECT_EQ(r.status, 2) << r.err;
@@ -240,9 +263,12 @@ TEST_F(PlotTest, ReproduceRefusesAnUnknownFigure) {
   EXPECT_FALSE(fs::exists(dir_ / "r")) << "an output folder was made for a refused run";
 }
 
+#ifdef SWIMCONT_PLOT_PACKAGE_BUILT
 // Hostile or cut-short data files (written by hand here, as a crash, a disk full or an editor
 // could leave them): each gives one message "error: FILE:LINE: problem" naming the file and the
-// line, exit status 1 (scripts/swimcont_plot.py: unreadable data), and no Python traceback.
+// line, exit status 1 (unreadable data), and no Python traceback. branches.csv is read by the
+// library's output module (output/branch_table.hpp, through swimcont.read), the other files by
+// the package's strict readers (python/swimcont/_files.py).
 struct HostileFile {
   std::string name;
   std::string command;  // the manifest's command: simulate or continue
@@ -305,14 +331,14 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         HostileFile{"BranchesWithoutBranchColumn", "continue", "branches.csv",
                     "point,label,type,omega,norm\n0,1,start,1,0.5\n", "branches.csv:1",
-                    "no column 'branch' in the header (it has: point, label, type, omega, norm)"},
+                    "is not the header of a swimcont branch table (point,label,type,omega,norm)"},
         HostileFile{"BranchesCutShort", "continue", "branches.csv",
                     std::string(kBranchesHeader) + "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n1,1,,,1.1,0.6,0",
-                    "branches.csv:3", "7 cells, but the header has 13 columns (the file is cut short)"},
+                    "branches.csv:3", "has 7 cells, the header 13 (a truncated or edited file?)"},
         HostileFile{"BranchesWithTextInANumberColumn", "continue", "branches.csv",
                     std::string(kBranchesHeader) + "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n"
                                                    "1,1,,,one,0.6,0,0,0.6,1,2,0.1,symmetric\n",
-                    "branches.csv:3", "column 'omega': 'one' is not a number"},
+                    "branches.csv:3", "column omega: 'one' is not a number"},
         HostileFile{"SpecialPointsCutShort", "continue", "special_points.json",
                     "[\n  {\"label\": 1, \"type\": \"start\", \"branch\": 1},\n  {\"label\": 2, \"ty",
                     "special_points.json:3", "not valid JSON: "},
@@ -328,5 +354,6 @@ INSTANTIATE_TEST_SUITE_P(
         HostileFile{"SummaryNotAnObject", "simulate", "summary.json", "[1, 2]\n", "summary.json:1",
                     "expected a JSON object, got list"}),
     [](const auto& info) { return info.param.name; });
+#endif  // SWIMCONT_PLOT_PACKAGE_BUILT
 
 }  // namespace

@@ -19,11 +19,11 @@ from ._keywords import apply, renamed, set_field, unknown_keyword
 from .errors import (ModelEvaluationError, NumericalError, PluginError, PluginInstanceError, SettingsError,
                      StepBudgetExceeded, SwimcontError, UnknownNameError, Violation)
 from .results import (Branch, Diagram, GaitOptimum, Model, OptimisationTermination, Orbit, OrbitSolution,
-                      OrbitStatus, PitchforkCurve, SimulationStop, Simulation, SpecialPoint, SpecialPointTable,
-                      SpecialPointType, StopReason, Table)
+                      OrbitStatus, PitchforkCurve, Profile, RunInfo, SimulationStop, Simulation, SpecialPoint,
+                      SpecialPointTable, SpecialPointType, StopReason, Sweep, Table)
 
-__all__ = ["load_model", "simulate", "solve_orbit", "continuation", "follow_pitchfork", "optimise", "read",
-           "plot", "Model", "Orbit", "OrbitSolution", "Simulation", "Diagram", "Branch", "SpecialPoint",
+__all__ = ["load_model", "simulate", "solve_orbit", "continuation", "switch", "follow_pitchfork", "optimise",
+           "sweep", "read", "plot", "Model", "Profile", "RunInfo", "Sweep", "Orbit", "OrbitSolution", "Simulation", "Diagram", "Branch", "SpecialPoint",
            "PitchforkCurve", "GaitOptimum", "Table", "SpecialPointType", "StopReason", "OrbitStatus",
            "SimulationStop", "OptimisationTermination", "SwimcontError", "SettingsError", "UnknownNameError",
            "PluginError", "PluginInstanceError", "ModelEvaluationError", "NumericalError", "StepBudgetExceeded"]
@@ -136,7 +136,7 @@ def _simulation(model, out):
         trajectory = Table(cols)
     return Simulation(periods=Table(columns), period=out["period"], converged=out["converged"],
                       stop=SimulationStop(out["stop"]), final_state=out["final_state"],
-                      final_pose=out["final_pose"], state_names=states, trajectory=trajectory)
+                      final_pose=out["final_pose"], state_names=states, trajectory=trajectory, model=model)
 
 
 # --- Periodic orbits ---------------------------------------------------------------------------------
@@ -198,17 +198,36 @@ def continuation(start, *, progress=False, callback=None, **keywords):
     Ctrl-C stops after the current step and returns the diagram so far, interrupted=True."""
     orbit = _orbit_handle("continuation", start)
     model = orbit.model
+    settings, trace_up, trace_down, switch, follow = _continuation_settings("continuation", model, keywords)
+    lower, upper, log_scale = settings.lower, settings.upper, settings.log_scale
+    bar = _progress_callback(callback, progress, "continuation",
+                             lambda r: _progress_fraction(r, lower, upper, log_scale))
+    try:
+        out = _swimcont.continuation(orbit._handle, settings, bool(trace_up), bool(trace_down), bool(switch), follow, bar)
+    except SettingsError as e:
+        raise _settings_error("continuation", e, _continuation_keyword) from None
+    finally:
+        if hasattr(bar, "close"):
+            bar.close()
+    return _diagram(out, model)
+
+
+def _continuation_settings(function, model, keywords, parameter=None):
+    """(ContinuationSettings, trace_up, trace_down, switch, PitchforkCurveSettings or None) from the
+    keywords of continuation() (the library's defaults for the model where not given)."""
     settings = _swimcont.continuation_defaults(model._handle)
     fields = set(type(settings)._fields)
     for name in keywords:
         if name not in fields and name not in _CONTINUATION_EXTRAS:
-            raise unknown_keyword("continuation", name, fields | _CONTINUATION_EXTRAS)
+            raise unknown_keyword(function, name, fields | _CONTINUATION_EXTRAS)
     given = {k: v for k, v in keywords.items() if k in fields and k != "direction"}
+    if parameter is not None:
+        given.setdefault("parameter", parameter)
     direction = keywords.get("direction", "both")
     if "range" in keywords:
-        given["lower"], given["upper"] = _pair("continuation", "range", keywords["range"])
+        given["lower"], given["upper"] = _pair(function, "range", keywords["range"])
     if "scale" in keywords:
-        given["log_scale"] = _scale("continuation", "scale", keywords["scale"])
+        given["log_scale"] = _scale(function, "scale", keywords["scale"])
     if "zeros" in keywords:
         given["zero_observables"] = list(keywords["zeros"])
     if "extrema" in keywords:
@@ -225,8 +244,8 @@ def continuation(start, *, progress=False, callback=None, **keywords):
     trace_up = keywords.get("trace_up", trace_up)
     trace_down = keywords.get("trace_down", trace_down)
     switch = keywords.get("switch", keywords.get("switch_at_pitchforks", True))
-    apply("continuation", settings, given)
-    follow = _follow_settings("continuation", keywords.get("follow"), settings)
+    apply(function, settings, given)
+    follow = _follow_settings(function, keywords.get("follow"), settings)
     # Parameter names checked here, with "did you mean" (the library refuses them with a plain Error).
     names = [p.name for p in model.parameters]
     for keyword, name in (("parameter", settings.parameter), ("follow['parameter']", follow and follow.second)):
@@ -235,17 +254,37 @@ def continuation(start, *, progress=False, callback=None, **keywords):
                                    f"{_swimcont.did_you_mean(name, names)}",
                                    [Violation(keyword, f"model '{model.name}' has no parameter '{name}'",
                                               "unknown_name")])
+    return settings, trace_up, trace_down, switch, follow
+
+
+def switch(point, *, diagram=None, progress=False, callback=None, **keywords):
+    """The two full-period branches born at a pitchfork of a symmetric branch (branch switching,
+    ContinuationRun::switch_at; docs/theory.md section 8), traced in a run of their own:
+    switch(d.pitchforks()[0], diagram=d, range=(0.085, 10), scale="log", user_points=[2]).
+
+    point: a pitchfork (SpecialPoint) of a computed Diagram. diagram: that diagram, whose other
+    pitchforks a switched branch ends on, as in the diagram's own run. Keywords: those of
+    continuation() (the parameter is the point's branch's). Returns a Diagram of the new branches;
+    Ctrl-C stops after the current step and returns what was traced, interrupted=True."""
+    if not isinstance(point, SpecialPoint) or point._handle is None:
+        raise TypeError("switch(): point must be a SpecialPoint of a computed Diagram (not one read from a folder)")
+    model = point.orbit.model
+    settings, _, _, _, follow = _continuation_settings("switch", model, keywords, parameter=point.branch_parameter)
+    if follow is not None:
+        raise unknown_keyword("switch", "follow", set(type(settings)._fields))
+    known = [p._handle for p in (diagram.pitchforks() if diagram is not None else []) if p._handle is not None]
     lower, upper, log_scale = settings.lower, settings.upper, settings.log_scale
-    bar = _progress_callback(callback, progress, "continuation",
-                             lambda r: _progress_fraction(r, lower, upper, log_scale))
+    bar = _progress_callback(callback, progress, "switch", lambda r: _progress_fraction(r, lower, upper, log_scale))
     try:
-        out = _swimcont.continuation(orbit._handle, settings, bool(trace_up), bool(trace_down), bool(switch), follow, bar)
+        out = _swimcont.switch_branches(point._handle, settings, known, bar)
     except SettingsError as e:
-        raise _settings_error("continuation", e, _continuation_keyword) from None
+        raise _settings_error("switch", e, _continuation_keyword) from None
     finally:
         if hasattr(bar, "close"):
             bar.close()
-    return _diagram(out, model)
+    branches = [_branch(b, model) for b in out["branches"]]
+    return Diagram(parameter=out["parameter"], branches=branches, curves=[],
+                   complete=all(b.stop.is_regular_end for b in branches), interrupted=out["interrupted"], model=model)
 
 
 def _continuation_keyword(field):
@@ -460,6 +499,78 @@ def optimise(start, *, variables, objective=None, maximise=None, absolute=None, 
                        orbits_solved=out["orbits_solved"], history=Table(history),
                        orbit=Orbit(out["orbit"], orbit.model) if out["orbit"] is not None else None,
                        ipopt_status=out["ipopt_status"])
+
+
+# --- Sweeps ------------------------------------------------------------------------------------------
+
+def sweep(model, outer, *, job="orbit", zip=False, jobs=0, start=None, progress=False, callback=None, **keywords):
+    """Many independent jobs over outer parameter values through the library's sweep engine
+    (api/sweep.hpp; `swimcont sweep`, docs/user-guide.md): sweep(model, {"k_1": np.geomspace(1e-3, 0.1, 5)},
+    job="continue", start={"symmetry": "symmetric"}, parameter="omega", range=(0.085, 10), scale="log").
+
+    outer: {parameter: values}, combined as a grid (the first slowest) or, zip=True, pairwise.
+    job: "orbit" (keywords: those of solve_orbit) or "continue" (start: the solve_orbit keywords of
+    each cell's start orbit; keywords: those of continuation()). jobs: worker threads, one model
+    each (0: all cores). Returns a Sweep: .cells a Table as cells.csv (outer values, status,
+    failure, the job's summary measures; list columns as arrays), .to_dataframe(). progress=True
+    shows a tqdm bar of the cells; Ctrl-C starts no new cell and returns when the running ones
+    have finished (their cells "not_run")."""
+    if not isinstance(model, Model):
+        raise TypeError(f"sweep(): model must be a swimcont.Model, not {type(model).__name__}")
+    names = [p.name for p in model.parameters]
+    if not isinstance(outer, dict) or not outer:
+        raise TypeError("sweep(): outer takes {parameter: values}, with at least one parameter")
+    values = []
+    for name, v in outer.items():
+        if name not in names:
+            raise UnknownNameError(f"outer: model '{model.name}' has no parameter '{name}'"
+                                   f"{_swimcont.did_you_mean(name, names)}",
+                                   [Violation("outer", f"model '{model.name}' has no parameter '{name}'",
+                                              "unknown_name")])
+        values.append((name, [float(x) for x in np.atleast_1d(v)]))
+    if job not in ("orbit", "continue"):
+        raise SettingsError(f"job: is {job!r}; swimcont.sweep runs 'orbit' or 'continue' cells"
+                            f"{_swimcont.did_you_mean(str(job), ['orbit', 'continue'])}",
+                            [Violation("job", "must be 'orbit' or 'continue'", "invalid_value")])
+    orbit_keywords = dict(start or {}) if job == "continue" else dict(keywords)
+    orbit_settings = _swimcont.OrbitSettings()
+    fields = set(type(orbit_settings)._fields)
+    for name in orbit_keywords:
+        if name not in fields:
+            raise unknown_keyword("sweep" if job == "orbit" else "sweep(start=...)", name, fields)
+    if "initial_state" in orbit_keywords:
+        orbit_keywords["initial_state"] = np.asarray(orbit_keywords["initial_state"], dtype=float).ravel()
+    apply("sweep", orbit_settings, orbit_keywords, nested={"integrator": _swimcont.IntegratorOptions})
+    continuation_settings, trace_up, trace_down, switch_at, follow = None, True, True, True, None
+    if job == "continue":
+        continuation_settings, trace_up, trace_down, switch_at, follow = _continuation_settings("sweep", model,
+                                                                                                keywords)
+    report = _progress_callback(callback, progress, "sweep", lambda r: (r["done"], r["cells"]))
+    try:
+        out = _swimcont.sweep(model._handle, job, values, bool(zip), orbit_settings, continuation_settings,
+                              bool(trace_up), bool(trace_down), bool(switch_at), follow, int(jobs), report)
+    except SettingsError as e:
+        raise _settings_error("sweep", e, _continuation_keyword) from None
+    finally:
+        if hasattr(report, "close"):
+            report.close()
+    return _sweep_result(out)
+
+
+def _sweep_result(out):
+    rows, outer, measures, lists = out["cells"], list(out["outer"]), list(out["columns"]), list(out["lists"])
+    columns = {"cell": np.array([r["cell"] for r in rows], dtype=int)}
+    for i, name in enumerate(outer):
+        columns[name] = np.array([r["values"][i] for r in rows])
+    columns["status"] = np.array([r["status"] for r in rows], dtype=object)
+    columns["failure"] = np.array([r.get("failure", "") for r in rows], dtype=object)
+    for i, name in enumerate(measures):
+        columns[name] = np.array([r["measures"][i] if "measures" in r else np.nan for r in rows])
+    for i, name in enumerate(lists):
+        cells = [np.asarray(r["lists"][i]) if "lists" in r else np.zeros(0) for r in rows]
+        columns[name] = np.array(cells + [None], dtype=object)[:-1]
+    columns["message"] = np.array([r.get("message", "") for r in rows], dtype=object)
+    return Sweep(cells=Table(columns), outer=outer, job=out["job"], list_columns=lists)
 
 
 def keywords(function):

@@ -203,6 +203,8 @@ class Simulation:
     final_pose: np.ndarray
     state_names: list
     trajectory: Optional[Table] = None
+    run: Optional["RunInfo"] = field(default=None, repr=False)
+    model: Optional[Model] = field(default=None, repr=False)  # the live model (its body geometry)
 
     def last(self, name):
         """The last period's value of a column ("d", "V_bar", "mean_phi_1", ...)."""
@@ -236,6 +238,7 @@ class SpecialPoint:
     branch_parameter: str = ""  # the free parameter of its branch
     orbit: Optional[Orbit] = field(default=None, repr=False)
     _handle: object = field(default=None, repr=False)
+    profile: Optional["Profile"] = field(default=None, repr=False)  # a read point's orbit (profiles/)
 
 
 class Branch(Table):
@@ -307,6 +310,8 @@ class Diagram:
     complete: bool
     interrupted: bool = False
     model: Optional[Model] = field(default=None, repr=False)
+    run: Optional["RunInfo"] = field(default=None, repr=False)
+    profiles: dict = field(default_factory=dict, repr=False)  # {label: Profile}, read from profiles/
 
     @property
     def special_points(self):
@@ -370,3 +375,97 @@ class GaitOptimum:
     history: Table
     orbit: Optional[Orbit] = field(default=None, repr=False)
     ipopt_status: str = ""
+    run: Optional["RunInfo"] = field(default=None, repr=False)
+    profile: Optional["Profile"] = field(default=None, repr=False)  # the optimal orbit, read from profiles/
+
+
+class RunInfo:
+    """Where a read result comes from: the folder and its manifest.json (the model's description,
+    its body geometry for the swimmer sketches, the resolved configuration), and summary.json."""
+
+    def __init__(self, folder, manifest, summary=None):
+        self.folder, self.manifest, self.summary = folder, manifest, summary or {}
+
+    command = property(lambda self: self.manifest.get("command", ""))
+    model = property(lambda self: self.manifest.get("model") or {})
+    status = property(lambda self: self.manifest.get("status"))
+
+    @property
+    def body(self):
+        """The manifest's model.body (links head first: length, pose, angle terms), or None."""
+        body = self.model.get("body")
+        return body if isinstance(body, dict) and body.get("links") else None
+
+    @property
+    def state_names(self):
+        return list(self.model.get("state_names") or [])
+
+    def config(self, section):
+        """A section of the run's resolved configuration (its YAML with every default), or {}."""
+        return (self.manifest.get("resolved_config") or self.manifest.get("config") or {}).get(section) or {}
+
+    def __repr__(self):
+        return f"<swimcont.RunInfo {self.command} {self.folder}>"
+
+
+@dataclass
+class Profile:
+    """A labelled orbit as arrays: s in [0, 1] (the half period of a symmetric orbit), t, the states z."""
+    label: int
+    s: np.ndarray
+    t: np.ndarray
+    z: np.ndarray
+    state_names: list
+    period: Optional[float] = None
+
+    def whole_period(self):
+        """(t, z) over one whole period: a symmetric (half-period) profile is completed by
+        z(t + T/2) = -z(t) (docs/theory.md section 5)."""
+        t, z, period = self.t, self.z, self.period
+        if period and len(t) > 1 and abs(t[-1] - period / 2) < 1e-6 * period:
+            return np.concatenate([t, t[1:] + period / 2]), np.vstack([z, -z[1:]])
+        return t, z
+
+    @classmethod
+    def of_orbit(cls, orbit, label=0, samples=200):
+        """The Profile of a live Orbit (sampled over its whole period)."""
+        t, z = orbit.sample(samples)
+        return cls(label=label, s=t / orbit.period, t=t, z=z, state_names=orbit.model.state_names,
+                   period=orbit.period)
+
+    def to_dataframe(self):
+        return _pandas().DataFrame({"s": self.s, "t": self.t, **{n: self.z[:, i] for i, n in enumerate(self.state_names)}})
+
+
+@dataclass
+class Sweep:
+    """A sweep (swimcont sweep, swimcont.sweep): cells.csv as a Table, one row per cell: the outer
+    values, status, failure, the job's summary measures, and list columns (arrays per cell)."""
+    cells: Table
+    outer: list
+    job: str
+    list_columns: list
+    folder: Optional[str] = None
+    run: Optional[RunInfo] = field(default=None, repr=False)
+
+    def cell_folder(self, k):
+        """The output folder of cell k (cells/<k>/), or None for a sweep not read from a folder."""
+        import pathlib
+        return None if self.folder is None else pathlib.Path(self.folder) / "cells" / str(int(k))
+
+    def cell(self, k):
+        """The result of cell k read from its folder (a Diagram for continue cells), or None when it
+        saved none."""
+        from .read import read
+        where = self.cell_folder(k)
+        return read(where) if where is not None and (where / "manifest.json").is_file() else None
+
+    @property
+    def completed(self):
+        return np.asarray(self.cells["status"]) == "completed"
+
+    def to_dataframe(self):
+        return self.cells.to_dataframe()
+
+    def __repr__(self):
+        return f"<swimcont.Sweep {self.job} over {', '.join(self.outer)}: {len(self.cells)} cells>"

@@ -73,3 +73,20 @@ def test_keywords_exist_and_defaults_are_the_structs(source_dir):
             struct, field = STRUCTS[function], RENAMED.get((function, keyword), keyword)
         actual = getattr(struct(), field)
         assert actual == ast.literal_eval(default), f"{key}: the table says {default}, the struct {actual!r}"
+
+
+def test_every_function_has_its_section_with_an_example(source_dir):
+    """Each function of swimcont (its __all__) has a "### `name(...)`" section with a code block
+    that calls it; each function of swimcont.plot is called in the Plotting section's block."""
+    import inspect
+    text = (source_dir / "docs" / "python.md").read_text()
+    sections = {s.split("`")[1].split("(")[0]: s for s in text.split("\n### ")[1:] if s.startswith("`")}
+    functions = [n for n in swimcont.__all__ if inspect.isfunction(getattr(swimcont, n, None))]
+    assert functions
+    for name in functions:
+        assert name in sections, f"docs/python.md has no section for {name}()"
+        block = sections[name].split("```python\n")[1].split("```")[0]
+        assert f"swimcont.{name}(" in block, f"the example of {name}() does not call it"
+    plotting = text.split("### Plotting: `swimcont.plot`")[1].split("```python\n")[1].split("```")[0]
+    for name in swimcont.plot.__all__:
+        assert f"swimcont.plot.{name}(" in plotting, f"the Plotting example does not call swimcont.plot.{name}()"

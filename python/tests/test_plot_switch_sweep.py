@@ -1,0 +1,170 @@
+"""The package's plotting (swimcont.plot, the code `swimcont plot` runs), branch switching from
+Python, sweeps from Python, and read results with their labelled orbits:
+- the figure functions give their figures for live and read results (axes and artists counted
+  where cheap), `swimcont plot` on a sweep folder writes the atlas;
+- switch() at each pitchfork of the case-4 diagram gives the command line's switched branches;
+- read() of a continue folder carries the profiles/ files as arrays, exactly;
+- sweep() gives the command line's cells.csv for the same cells."""
+import os
+import subprocess
+
+import numpy as np
+import pytest
+from matplotlib.animation import FuncAnimation
+from matplotlib.figure import Figure
+import matplotlib.pyplot as plt
+
+import swimcont
+from conftest import SOURCE
+from test_results_match_cli import case1
+
+# Case 4 in omega for three springs k_1 around the tip of Fig. 9's boundary: the two smaller
+# have both pitchforks in range, k_1 = 0.02 none (docs/paper-reproduction.md); a coarse mesh.
+TINY_ATLAS = """model:
+  plugin: nlink
+  options: {links: 3}
+  parameters: {omega: 2, A_1: 0.5, A_2: 0, k_1: 0.01, k_2: 1}
+sweep:
+  job: continue
+  values: {k_1: [0.005, 0.01, 0.02]}
+continue:
+  parameter: omega
+  range: [1, 10]
+  scale: log
+  start: {symmetric: "true", transient_periods: 5}
+  mesh: {ntst: 20, ncol: 4}
+  step: {max: 0.5}
+output: atlas
+"""
+
+
+def cli(*args, cwd):
+    binary = os.environ.get("SWIMCONT_BINARY")
+    if not binary:
+        pytest.skip("SWIMCONT_BINARY is not set (run through ctest)")
+    return subprocess.run([binary, *map(str, args)], cwd=cwd, capture_output=True, text=True, timeout=300,
+                          env={**os.environ, "MPLBACKEND": "Agg", "DISPLAY": ""})
+
+
+@pytest.fixture(scope="module")
+def atlas_folder(tmp_path_factory):
+    where = tmp_path_factory.mktemp("atlas")
+    (where / "atlas.yaml").write_text(TINY_ATLAS)
+    r = cli("sweep", "atlas.yaml", "--jobs", "2", "--quiet", cwd=where)
+    assert r.returncode == 0, r.stderr
+    return where / "atlas"
+
+
+def test_figures_of_live_and_read_results(run_cli, diagram4):
+    sim = case1()
+    fig = swimcont.plot.time_series(sim)
+    assert isinstance(fig, Figure) and len(fig.axes) == 3  # phi_1, phi_2, theta
+    fig = swimcont.plot.phase_portrait(sim)
+    assert len(fig.axes[0].lines) > 8 * 3  # the orbit, and each of the 8 swimmer sketches' lines
+    fig = swimcont.plot.trajectory(sim)
+    assert len(fig.axes) == 2  # the path and the colour bar of the sketches' times
+    anim = swimcont.plot.stroke_animation(sim, frames=10)
+    assert isinstance(anim, FuncAnimation)
+    read_sim = swimcont.read(run_cli("simulate", "case1_simulate.yaml"))
+    assert len(swimcont.plot.trajectory(read_sim).axes) == 2  # the body geometry from the manifest
+    fig = swimcont.plot.profiles(diagram4)
+    assert sum(a.get_visible() for a in fig.axes) == len(swimcont.plot.diagram.labelled_orbits(diagram4))
+    read4 = swimcont.read(run_cli("continue", "case4_continue.yaml"))
+    fig = swimcont.plot.profiles(read4)
+    assert sum(a.get_visible() for a in fig.axes) == len(read4.profiles)
+    assert isinstance(swimcont.plot.orbits(read4), Figure)
+    opt = swimcont.read(run_cli("optimise", "case7_optimise.yaml"))
+    assert len(swimcont.plot.optimisation(opt).axes) == 4  # objective, variables, convergence, path
+    assert len(swimcont.plot.optimum(opt).axes) == 2
+    plt.close("all")
+
+
+def test_read_carries_the_labelled_orbits_of_profiles(run_cli):
+    folder = run_cli("continue", "case4_continue.yaml")
+    d = swimcont.read(folder)
+    files = sorted((folder / "profiles").glob("label_*.csv"))
+    assert files and len(d.profiles) == len(files)
+    for path in files:
+        label = int(path.stem.split("_")[1])
+        table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        p = d.profiles[label]
+        assert np.array_equal(p.s, table[:, 0]) and np.array_equal(p.t, table[:, 1])
+        assert np.array_equal(p.z, table[:, 2:])
+        assert p.state_names == path.read_text().splitlines()[0].split(",")[2:]
+    for point in d.special_points:
+        assert point.profile is d.profiles.get(point.label)
+    # A symmetric orbit's half period completed by z(t + T/2) = -z(t) to the whole period.
+    p = d.profiles[d.pitchforks()[0].label]
+    t, z = p.whole_period()
+    assert len(t) == 2 * len(p.t) - 1 and t[-1] == pytest.approx(p.period, rel=1e-12)
+    assert np.allclose(z[-1], z[0], atol=1e-8)  # periodic: z(T) = -z(T/2) = z(0)
+
+
+def test_switch_gives_the_command_lines_switched_branches(run_cli, diagram4):
+    read4 = swimcont.read(run_cli("continue", "case4_continue.yaml"))
+    for p in diagram4.pitchforks():
+        switched = swimcont.switch(p, diagram=diagram4, range=(0.085, 10), scale="log", user_points=[2])
+        assert len(switched.branches) == 2 and not switched.interrupted
+        cli_branches = [b for b in read4.branches if b.parent_label == p.label]
+        assert len(cli_branches) == 2
+        for mine, theirs in zip(switched.branches, cli_branches):
+            assert mine.stop is theirs.stop and len(mine) == len(theirs)
+            for column in ("parameter", "norm", "V_bar", "d", "max_multiplier", "stable"):
+                assert np.array_equal(mine[column], theirs[column]), (p.label, column)
+    with pytest.raises(swimcont.SettingsError, match="not a pitchfork"):
+        swimcont.switch(diagram4.special_points_of("user")[0], range=(0.085, 10))
+
+
+def test_sweep_from_python_gives_the_command_lines_cells(tmp_path):
+    r = cli("sweep", SOURCE / "examples" / "sweeps" / "duffing_orbit_grid.yaml", "--output", tmp_path / "grid",
+            "--jobs", "2", "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    read = swimcont.read(tmp_path / "grid")
+    model = swimcont.load_model("duffing", omega=1.0, c=0.2, k=1.0, b=0.1, A=0.5)
+    live = swimcont.sweep(model, {"A": [0.25, 0.5, 1.0], "omega": np.linspace(0.6, 1.5, 4)}, job="orbit",
+                          jobs=2, transient_periods=30, ntst=40, ncol=4)
+    assert live.outer == read.outer == ["A", "omega"] and live.job == read.job == "orbit"
+    for column in read.cells.columns:
+        if column in ("status", "failure"):
+            assert list(live.cells[column]) == list(read.cells[column]), column
+        else:
+            assert np.array_equal(live.cells[column], read.cells[column], equal_nan=True), column
+    assert live.to_dataframe().shape[0] == 12
+    with pytest.raises(swimcont.UnknownNameError, match="did you mean 'omega'"):
+        swimcont.sweep(model, {"omgea": [1.0]})
+
+
+def test_atlas_of_a_sweep_folder(atlas_folder, tmp_path):
+    sweep = swimcont.read(atlas_folder)
+    assert isinstance(sweep, swimcont.Sweep) and sweep.job == "continue" and sweep.outer == ["k_1"]
+    assert [len(v) for v in sweep.cells["pitchfork_omega"]] == [2, 2, 0]
+    fig = swimcont.plot.atlas(sweep, "V_bar")
+    ax = fig.axes[0]
+    assert len(fig.axes) == 2  # the map and its colour bar
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "pitchfork of a cell" in labels and "stability boundary" in labels
+    plt.close("all")
+    with pytest.raises(ValueError, match="no column 'V_bra'"):
+        swimcont.plot.atlas(sweep, "V_bra")
+    # `swimcont plot` on the folder: the atlas of the chosen measure and the pitchforks per k_1.
+    r = cli("plot", atlas_folder, "--measure", "max_multiplier", "--output", tmp_path / "f", "--format", "png",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    for name in ("atlas-max_multiplier.png", "pitchfork_omega.png"):
+        assert (tmp_path / "f" / name).stat().st_size > 20000, name
+    r = cli("plot", atlas_folder, "--measure", "no_such", "--output", tmp_path / "g", cwd=tmp_path)
+    assert r.returncode == 2 and "no_such" in r.stderr and not (tmp_path / "g").exists()
+
+
+def test_the_readme_reproduces_the_case4_diagram_and_figure_in_five_lines(tmp_path, monkeypatch):
+    text = (SOURCE / "README.md").read_text()
+    block = text.split("and the case-4 diagram and its figure are five lines")[1].split("```python\n")[1]
+    lines = block.split("```")[0].strip().splitlines()
+    assert len(lines) == 5
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec("\n".join(lines), namespace)
+    assert len(namespace["diagram"].pitchforks()) == 2
+    assert (tmp_path / "case4.png").stat().st_size > 20000
+    plt.close("all")
