@@ -279,15 +279,16 @@ struct HostileFile {
 };
 void PrintTo(const HostileFile& h, std::ostream* os) { *os << h.name; }
 
+// As `continue` writes them (label 0 where a point has none: the output module reads what it writes).
 const char* const kBranchesHeader =
     "branch,point,label,type,omega,norm,mean_x,mean_v,max_multiplier,stable,newton_iterations,step,formulation\n";
 const char* const kBranchesRows =
     "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n"
-    "1,1,,,1.1,0.6,0,0,0.6,1,2,0.1,symmetric\n"
+    "1,1,0,,1.1,0.6,0,0,0.6,1,2,0.1,symmetric\n"
     "1,2,2,fold,1.2,0.7,0,0,1.0,0,2,0.1,symmetric\n"
     "1,3,3,end,1.3,0.8,0,0,1.2,0,3,0.1,symmetric\n";
-const char* const kSpecialPoints =
-    "[\n  {\"label\": 1, \"type\": \"start\", \"branch\": 1},\n  {\"label\": 2, \"type\": \"fold\", \"branch\": 1}\n]\n";
+// A branch's start is no special point (it is labelled in branches.csv only).
+const char* const kSpecialPoints = "[\n  {\"label\": 2, \"type\": \"fold\", \"branch\": 1}\n]\n";
 const char* const kTrajectory = "t,x,v\n0,1,0\n0.5,0.8,-0.4\n1,0.4,-0.7\n1.5,0,-0.8\n2,-0.4,-0.7\n";
 
 class PlotHostileFile : public PlotTest, public ::testing::WithParamInterface<HostileFile> {
@@ -337,7 +338,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "branches.csv:3", "has 7 cells, the header 13 (a truncated or edited file?)"},
         HostileFile{"BranchesWithTextInANumberColumn", "continue", "branches.csv",
                     std::string(kBranchesHeader) + "1,0,1,start,1,0.5,0,0,0.5,1,0,0.1,symmetric\n"
-                                                   "1,1,,,one,0.6,0,0,0.6,1,2,0.1,symmetric\n",
+                                                   "1,1,0,,one,0.6,0,0,0.6,1,2,0.1,symmetric\n",
                     "branches.csv:3", "column omega: 'one' is not a number"},
         HostileFile{"SpecialPointsCutShort", "continue", "special_points.json",
                     "[\n  {\"label\": 1, \"type\": \"start\", \"branch\": 1},\n  {\"label\": 2, \"ty",

@@ -153,10 +153,13 @@ def _integers(texts):
         return None
 
 
-def numeric_columns(path, text_columns=()):
-    """{name: array} of a CSV file: integer columns as int arrays, the others as floats (checked,
-    DataError at the cell), the columns named in text_columns as object arrays of the text."""
+def numeric_columns(path, text_columns=(), required=()):
+    """(names, {name: array}) of a CSV file: integer columns as int arrays, the others as floats
+    (checked, DataError at the cell), the columns named in text_columns as object arrays of the
+    text; a required column the header lacks is a DataError naming the header."""
     names, columns = read_csv(path)
+    for name in required:
+        columns[name]  # noqa: B018  (Columns.__missing__ raises the DataError)
     out = {}
     for n in names:
         if n in text_columns:

@@ -105,7 +105,11 @@ def _read_diagram(folder, run):
     points = []
     for name in ("special_points.json", "user_points.json"):
         if (folder / name).is_file():
-            points += [_special_point(j, parameter) for j in read_points(folder / name)]
+            for k, j in enumerate(read_points(folder / name)):
+                if j["type"] not in SpecialPointType.__members__:
+                    raise DataError(folder / name, None, "point %d: type '%s' is not a special point type (%s)"
+                                    % (k, j["type"], ", ".join(SpecialPointType.__members__)))
+                points.append(_special_point(j, parameter))
     labelled = table["label"] > 0
     periods = dict(zip(table["label"][labelled].tolist(), table["period"][labelled].tolist())) \
         if "period" in table else {}
@@ -147,8 +151,7 @@ def _read_simulation(folder, run):
     states = run.state_names or summary.get("state_names") or []
     trajectory = None
     if (folder / "trajectory.csv").is_file():
-        names, columns = numeric_columns(folder / "trajectory.csv")
-        columns["t"]  # noqa: B018  (a DataError naming the header when the time column is missing)
+        names, columns = numeric_columns(folder / "trajectory.csv", required=["t"])
         trajectory = Table({n: columns[n] for n in names})
         if not states:
             states = [n for n in names if n not in ("t", "x", "y", "theta")]
@@ -221,7 +224,8 @@ def _read_sweep(folder, run):
     summary = _summary(folder)
     run.summary = summary
     lists = list(summary.get("list_columns") or [])
-    names, columns = numeric_columns(folder / "cells.csv", text_columns=["status", "failure"] + lists)
+    names, columns = numeric_columns(folder / "cells.csv", text_columns=["status", "failure"] + lists,
+                                     required=["cell", "status"])
     outer = names[1:names.index("status")]
     for name in lists:
         columns[name] = np.array([np.array([float(v) for v in text.split(";")]) if text else np.zeros(0)

@@ -10,7 +10,7 @@ import pytest
 import swimcont
 
 
-def test_installed_module_imports_and_finds_its_plugins(tmp_path):
+def test_installed_module_imports_and_finds_its_plugins(tmp_path, run_cli):
     build, cmake = os.environ.get("SWIMCONT_BUILD_DIR"), os.environ.get("CMAKE_COMMAND")
     if not build or not cmake:
         pytest.skip("SWIMCONT_BUILD_DIR / CMAKE_COMMAND are not set (run through ctest)")
@@ -26,6 +26,14 @@ def test_installed_module_imports_and_finds_its_plugins(tmp_path):
                          check=True, timeout=60).stdout.split()
     assert out[0].startswith(str(site))
     assert out[1].startswith(str(prefix / "lib" / "swimcont" / "plugins"))
+    # The installed `swimcont plot` runs the installed package (<prefix>/lib/python3/dist-packages
+    # beside <prefix>/bin), with no PYTHONPATH.
+    figures = tmp_path / "figures"
+    plot = subprocess.run([str(prefix / "bin" / "swimcont"), "plot", str(run_cli("simulate", "case1_simulate.yaml")),
+                           "--output", str(figures), "--format", "png", "--no-animation"],
+                          env={**env, "MPLBACKEND": "Agg"}, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert plot.returncode == 0, plot.stderr
+    assert sorted(p.name for p in figures.iterdir()) == ["phase_portrait.png", "timeseries.png", "trajectory.png"]
 
 
 def test_broken_plugins_raise_plugin_errors(test_plugin_dir):

@@ -38,6 +38,22 @@ output: atlas
 """
 
 
+# Case 1's swimmer (both torques, docs/model.md) on a 4 x 3 grid of the torque phase gamma_2 and
+# omega: the direction of swimming reverses with the sign of gamma_2 (d = 0 between).
+TINY_GRID = """model:
+  plugin: nlink
+  options: {links: 3}
+  parameters: {omega: 1, A_1: 0.5, A_2: 0.5, k_1: 1, k_2: 1, gamma_2: 1.5707963267948966}
+sweep:
+  job: orbit
+  values: {gamma_2: [-1, -0.3, 0.4, 1], omega: [0.8, 1.2, 1.6]}
+orbit:
+  start: {transient_periods: 20}
+  mesh: {ntst: 20, ncol: 4}
+output: grid
+"""
+
+
 def cli(*args, cwd):
     binary = os.environ.get("SWIMCONT_BINARY")
     if not binary:
@@ -68,7 +84,7 @@ def test_figures_of_live_and_read_results(run_cli, diagram4):
     read_sim = swimcont.read(run_cli("simulate", "case1_simulate.yaml"))
     assert len(swimcont.plot.trajectory(read_sim).axes) == 2  # the body geometry from the manifest
     fig = swimcont.plot.profiles(diagram4)
-    assert sum(a.get_visible() for a in fig.axes) == len(swimcont.plot.diagram.labelled_orbits(diagram4))
+    assert sum(a.get_visible() for a in fig.axes) == len(swimcont.plot.bifurcation.labelled_orbits(diagram4))
     read4 = swimcont.read(run_cli("continue", "case4_continue.yaml"))
     fig = swimcont.plot.profiles(read4)
     assert sum(a.get_visible() for a in fig.axes) == len(read4.profiles)
@@ -134,26 +150,50 @@ def test_sweep_from_python_gives_the_command_lines_cells(tmp_path):
         swimcont.sweep(model, {"omgea": [1.0]})
 
 
-def test_atlas_of_a_sweep_folder(atlas_folder, tmp_path):
+def test_atlas_of_continue_cells_and_swimcont_plot_on_the_folder(atlas_folder, tmp_path):
     sweep = swimcont.read(atlas_folder)
     assert isinstance(sweep, swimcont.Sweep) and sweep.job == "continue" and sweep.outer == ["k_1"]
     assert [len(v) for v in sweep.cells["pitchfork_omega"]] == [2, 2, 0]
-    fig = swimcont.plot.atlas(sweep, "V_bar")
+    fig = swimcont.plot.atlas(sweep)
     ax = fig.axes[0]
-    assert len(fig.axes) == 2  # the map and its colour bar
-    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    assert ax.get_xscale() == "log"  # continue.scale: log
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert "pitchfork of a cell" in labels and "stability boundary" in labels
+    assert labels == ["pitchforks of the cells", "from here on no special point in range"]
+    joined = [line for line in ax.lines if line.get_linestyle() == "-"]
+    assert len(joined) == 2  # each pitchfork from k_1 = 0.005 to 0.01
     plt.close("all")
-    with pytest.raises(ValueError, match="no column 'V_bra'"):
-        swimcont.plot.atlas(sweep, "V_bra")
-    # `swimcont plot` on the folder: the atlas of the chosen measure and the pitchforks per k_1.
-    r = cli("plot", atlas_folder, "--measure", "max_multiplier", "--output", tmp_path / "f", "--format", "png",
-            cwd=tmp_path)
+    # `swimcont plot` on the folder: the atlas and the pitchforks per k_1.
+    r = cli("plot", atlas_folder, "--output", tmp_path / "f", "--format", "png", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    for name in ("atlas-max_multiplier.png", "pitchfork_omega.png"):
+    for name in ("atlas.png", "pitchfork_omega.png"):
         assert (tmp_path / "f" / name).stat().st_size > 20000, name
-    r = cli("plot", atlas_folder, "--measure", "no_such", "--output", tmp_path / "g", cwd=tmp_path)
+    r = cli("plot", atlas_folder, "--measure", "V_bar", "--output", tmp_path / "g", cwd=tmp_path)
+    assert r.returncode == 2 and "special points" in r.stderr and not (tmp_path / "g").exists()
+
+
+def test_atlas_map_over_two_outer_parameters(tmp_path):
+    (tmp_path / "grid.yaml").write_text(TINY_GRID)
+    r = cli("sweep", "grid.yaml", "--jobs", "2", "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    grid = swimcont.read(tmp_path / "grid")
+    assert grid.outer == ["gamma_2", "omega"] and grid.completed.all()
+    d = grid.cells["d"]
+    assert (d[grid.cells["gamma_2"] < 0] < 0).all() and (d[grid.cells["gamma_2"] > 0] > 0).all()
+    fig = swimcont.plot.atlas(grid, "V_bar")
+    assert len(fig.axes) == 2  # the map and its colour bar
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "d = 0 (direction reversal)" in labels
+    # The steering curve where delta_theta changes sign over the grid, and only there.
+    theta = grid.cells["delta_theta"]
+    turns = theta.min() < -1e-9 * abs(theta).max() and theta.max() > 1e-9 * abs(theta).max()
+    assert (r"$\Delta\theta$ = 0 (steering)" in labels) == turns
+    plt.close("all")
+    with pytest.raises(ValueError, match="no measure 'V_bra'"):
+        swimcont.plot.atlas(grid, "V_bra")
+    r = cli("plot", tmp_path / "grid", "--measure", "d", "--format", "png", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "grid" / "figures" / "atlas-d.png").stat().st_size > 20000
+    r = cli("plot", tmp_path / "grid", "--measure", "no_such", "--output", tmp_path / "g", cwd=tmp_path)
     assert r.returncode == 2 and "no_such" in r.stderr and not (tmp_path / "g").exists()
 
 

@@ -8,16 +8,17 @@ draws it with these functions (swimcont.plot.figures), and a notebook calls them
     fig = swimcont.plot.time_series(simulation)
     fig = swimcont.plot.atlas(swimcont.read("out/atlas"), "V_bar")
 
-Modules: diagram (diagram, profiles, orbits, pitchfork_curves), simulation (time_series,
-phase_portrait, trajectory, stroke_animation), optimisation (optimisation, optimum), atlas
-(atlas, points), files (figures: every figure of a folder to files).
+Modules: bifurcation (diagram, profiles, orbits, pitchfork_curves), simulation (time_series,
+phase_portrait, trajectory, stroke_animation), gait (optimisation, optimum), sweep (atlas,
+points), files (figures: every figure of a folder to files), paper (the figures of `swimcont
+reproduce` that combine runs).
 """
 # The backend is the caller's (a notebook's inline one; matplotlib falls back to Agg without a
 # display); `swimcont plot` selects Agg (swimcont/_plot_command.py).
-from .atlas import atlas, points
-from .diagram import diagram, orbits, pitchfork_curves, profiles
+from .sweep import atlas, points
+from .bifurcation import diagram, orbits, pitchfork_curves, profiles
 from .files import figures
-from .optimisation import optimisation, optimum
+from .gait import optimisation, optimum
 from .simulation import phase_portrait, stroke_animation, time_series, trajectory
 
 __all__ = ["diagram", "profiles", "orbits", "pitchfork_curves", "time_series", "phase_portrait", "trajectory",

@@ -6,10 +6,10 @@ import os
 import matplotlib.pyplot as plt
 
 from ..read import read
-from . import atlas as _atlas
-from . import diagram as _diagram
-from . import optimisation as _optimisation
+from . import bifurcation as _diagram
+from . import gait as _optimisation
 from . import simulation as _simulation
+from . import sweep as _atlas
 
 
 class PlotUsageError(ValueError):
@@ -52,7 +52,8 @@ def figures(folder, output=None, *, formats=("png", "svg"), y=None, logx=None, m
     """Draws every figure of the output folder `folder` into `output` (default FOLDER/figures) and
     returns the paths written: simulate -> timeseries, phase_portrait, trajectory, stroke.gif;
     continue -> bifurcation-<y...>, profiles, orbits; optimise -> optimisation, optimum;
-    sweep -> atlas-<measure>, <list column> (e.g. pitchfork_omega). ValueError for a column or measure the run does not have."""
+    sweep -> atlas-<measure> (atlas for continue cells over one parameter), <list column> (e.g.
+    pitchfork_omega). ValueError for a column or measure the run does not have."""
     result = read(folder)
     command = result.run.command
     # Every check that reads the data comes before the figures folder is made.
@@ -67,11 +68,17 @@ def figures(folder, output=None, *, formats=("png", "svg"), y=None, logx=None, m
         if not ys:
             raise PlotUsageError("--y: nothing to plot; choose columns of branches.csv")
     elif command == "sweep":
-        measure = measure or _default_measure(result)
-        try:
-            _atlas.AtlasData(result, measure)
-        except ValueError as error:
-            raise PlotUsageError("--measure: %s" % error) from None
+        if _atlas.is_special_point_atlas(result):
+            if measure is not None:
+                raise PlotUsageError("--measure: the atlas of continue cells over one outer parameter draws their "
+                                     "special points, no measure (cells.csv holds no branch)")
+        else:
+            measure = measure or next((m for m in ("V_bar", "max_multiplier", "norm") if m in result.cells),
+                                      "max_multiplier")
+            try:
+                _atlas.check_measure(result, measure)
+            except ValueError as error:
+                raise PlotUsageError("--measure: %s" % error) from None
     writer = FigureWriter(output or os.path.join(str(folder), "figures"), formats, quiet)
     if command == "simulate":
         writer.save(_simulation.time_series(result), "timeseries")
@@ -94,21 +101,9 @@ def figures(folder, output=None, *, formats=("png", "svg"), y=None, logx=None, m
         writer.save(_optimisation.optimisation(result), "optimisation")
         writer.save(_optimisation.optimum(result), "optimum")
     elif command == "sweep":
-        writer.save(_atlas.atlas(result, measure, logx=logx), "atlas-" + measure)
+        writer.save(_atlas.atlas(result, measure, logx=logx), "atlas-" + measure if measure else "atlas")
         # Each list column (the special points of continue cells) against the first outer parameter.
         for column in result.list_columns:
             if any(len(v) for v in result.cells[column]):
                 writer.save(_atlas.points(result, column), column)
     return writer.written
-
-
-def _default_measure(sweep):
-    """V_bar where the cells have it (swimmers), else max_multiplier."""
-    if sweep.job != "continue":
-        return next((m for m in ("V_bar", "max_multiplier", "norm") if m in sweep.cells), "max_multiplier")
-    for k, done in zip(sweep.cells["cell"], sweep.completed):
-        if done:
-            d = sweep.cell(k)
-            if d is not None and d.branches:
-                return "V_bar" if "V_bar" in d.branches[0] else "max_multiplier"
-    return "max_multiplier"

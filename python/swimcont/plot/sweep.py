@@ -1,0 +1,249 @@
+"""Atlas figures of a sweep (swimcont sweep, swimcont.sweep; docs/plotting.md, "Atlases").
+
+- Two outer parameters (a grid): a map of a measure of cells.csv (V_bar, d, max_multiplier,
+  delta_theta, a count of special points, ...) over them, the first on the y axis, with the
+  stability region (the `stable` column: hatched where unstable, its boundary black) and the zero
+  curves d = 0 (direction reversal) and delta_theta = 0 (steering) where those change sign.
+- One outer parameter, continue cells: the special points of each cell (cells.csv's list columns
+  <type>_<parameter>) in (the continuation parameter, the outer one), the i-th point of equal
+  counts joined from cell to cell: for case 4 the pitchfork curve of Fig. 9 traced by the sweep.
+- One outer parameter, a value per cell: the measure against it.
+A cell folder holds its summary only (cells/<k>/summary.json), so the atlas is drawn from
+cells.csv; failed cells are left out (blank in a map)."""
+import numpy as np
+
+import matplotlib.pyplot as plt
+import matplotlib.tri as mtri
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+
+from ..results import Sweep
+from ._style import observable_label, parameter_label, title_of
+
+ZERO_CURVES = (("d", "tab:blue", "d = 0 (direction reversal)"),
+               ("delta_theta", "tab:green", r"$\Delta\theta$ = 0 (steering)"))
+BIFURCATION_LISTS = (("pitchfork", "o", "pitchfork"), ("fold", "s", "fold"),
+                     ("period_doubling", "D", "period doubling"), ("torus", "h", "torus"))
+
+
+def _check(sweep):
+    if not isinstance(sweep, Sweep):
+        raise TypeError(f"takes a swimcont.Sweep, not {type(sweep).__name__}")
+
+
+def is_special_point_atlas(sweep):
+    """One outer parameter and continue cells: the atlas of their special points (no measure)."""
+    return len(sweep.outer) == 1 and sweep.job == "continue"
+
+
+def check_measure(sweep, measure):
+    """ValueError when `measure` is no numeric column of cells.csv (or the sweep has no map)."""
+    _check(sweep)
+    if len(sweep.outer) > 2:
+        raise ValueError(f"an atlas needs one or two outer parameters; this sweep has {len(sweep.outer)}: "
+                         f"{', '.join(sweep.outer)}")
+    numeric = [n for n in sweep.cells.columns if n not in ("cell", "status", "failure", "message", *sweep.outer,
+                                                           *sweep.list_columns)]
+    if measure not in numeric:
+        raise ValueError(f"cells.csv has no measure '{measure}' (it has: {', '.join(numeric)})")
+
+
+def _log_axes(sweep, x_name, y_name):
+    """(log x, log y) as the run chose: an outer parameter of the sweep's `log` ranges, the
+    continuation parameter of continue.scale: log; None where the run does not say."""
+    if sweep.run is None:
+        return None, None
+    logs = sweep.run.config("sweep").get("log") or {}
+    scale = sweep.run.config("continue").get("scale")
+
+    def log_of(name):
+        if name in sweep.outer:
+            return name in logs
+        return scale == "log" if scale else None
+    return log_of(x_name), log_of(y_name)
+
+
+def _triangulation(x, y, logx, logy):
+    """A Delaunay triangulation in the axes' coordinates (the logarithm on a log axis)."""
+    tx = np.log10(x) if logx else x
+    ty = np.log10(y) if logy else y
+    return mtri.Triangulation(x, y, triangles=mtri.Triangulation(tx, ty).triangles)
+
+
+def _positive_spread(v):
+    v = v[np.isfinite(v)]
+    return len(v) > 1 and v.min() > 0 and v.max() / v.min() > 20
+
+
+def _changes_sign(v):
+    v = v[np.isfinite(v)]
+    if not len(v):
+        return False
+    tolerance = 1e-9 * np.max(np.abs(v))
+    return v.min() < -tolerance and v.max() > tolerance
+
+
+def atlas(sweep, measure=None, *, logx=None, logy=None, ax=None):
+    """The atlas of a sweep (see the module's description): a map of `measure` over two outer
+    parameters, the measure against one, or, for continue cells over one outer parameter, their
+    special points (`measure` not used). ValueError for a measure cells.csv does not have."""
+    _check(sweep)
+    if is_special_point_atlas(sweep):
+        return _special_points(sweep, logx, logy, ax)
+    check_measure(sweep, measure)
+    cells, done = sweep.cells, sweep.completed
+    column = {n: np.asarray(cells[n], dtype=float)[done] for n in cells.columns
+              if n not in ("status", "failure", "message", *sweep.list_columns)}
+    if len(sweep.outer) == 1:
+        return _line(sweep, column, measure, ax, logx)
+    y_name, x_name = sweep.outer
+    x, y, v = column[x_name], column[y_name], column[measure]
+    run_logx, run_logy = _log_axes(sweep, x_name, y_name)
+    logx = (run_logx if run_logx is not None else _positive_spread(x)) if logx is None else logx
+    logy = (run_logy if run_logy is not None else _positive_spread(y)) if logy is None else logy
+    fig, ax = _axes(ax)
+    finite = np.isfinite(v)
+    handles = []
+    if finite.sum() >= 3 and len(np.unique(x[finite])) > 1 and len(np.unique(y[finite])) > 1:
+        tri = _triangulation(x[finite], y[finite], logx, logy)
+        fill = ax.tricontourf(tri, v[finite], levels=14, cmap="viridis")
+        fig.colorbar(fill, ax=ax, label=observable_label(measure), shrink=0.9)
+        stable = column.get("stable")
+        if stable is not None and np.all(np.isfinite(stable[finite])) and 0 < np.mean(stable[finite]) < 1:
+            ax.tricontourf(tri, stable[finite], levels=[-0.5, 0.5], colors="none", hatches=["//"])
+            ax.tricontour(tri, stable[finite], levels=[0.5], colors="black", linewidths=1.2)
+            handles += [Patch(facecolor="none", edgecolor="0.2", hatch="//", label="unstable"),
+                        Line2D([0], [0], color="black", lw=1.2, label="stability boundary")]
+        for name, colour, label in ZERO_CURVES:
+            field = column.get(name)
+            if field is not None and np.all(np.isfinite(field[finite])) and _changes_sign(field[finite]):
+                ax.tricontour(tri, field[finite], levels=[0.0], colors=colour, linewidths=1.6, linestyles="--")
+                handles.append(Line2D([0], [0], color=colour, lw=1.6, ls="--", label=label))
+    else:
+        mesh = ax.scatter(x[finite], y[finite], c=v[finite], cmap="viridis", s=30)
+        fig.colorbar(mesh, ax=ax, label=observable_label(measure), shrink=0.9)
+    ax.plot(x, y, ".", color="0.5", ms=2, zorder=2)  # the cells
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(parameter_label(x_name))
+    ax.set_ylabel(parameter_label(y_name))
+    if handles:
+        ax.legend(handles=handles, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2,
+                  frameon=False)
+    ax.set_title("%s\n%s (%d of %d cells)" % (title_of(sweep, "sweep"), observable_label(measure), done.sum(),
+                                              len(done)), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _special_points(sweep, logx, logy, ax):
+    """The special points of continue cells over one outer parameter; the i-th of each type joined
+    across consecutive cells that have the same number of them."""
+    y_name = sweep.outer[0]
+    y = np.asarray(sweep.cells[y_name], dtype=float)
+    done = sweep.completed
+    fig, ax = _axes(ax)
+    handles, x_name, xs = [], None, []
+    for kind, marker, name in BIFURCATION_LISTS:
+        columns = [c for c in sweep.list_columns if c.startswith(kind + "_")]
+        for column in columns:
+            x_name = column[len(kind) + 1:]
+            values = [v if ok else np.zeros(0) for v, ok in zip(sweep.cells[column], done)]
+            px = np.concatenate(values) if values else np.zeros(0)
+            if not len(px):
+                continue
+            xs.append(px)
+            py = np.concatenate([np.full(len(v), yk) for v, yk in zip(values, y)])
+            ax.plot(px, py, ls="", marker=marker, ms=6, color="tab:red", mec="white", zorder=4)
+            # The i-th point of consecutive cells (in the outer value) joined, the line broken at a
+            # cell with fewer: where the type's points move with the outer parameter.
+            order = [k for k in np.argsort(y, kind="stable") if done[k]]
+            for i in range(max(len(v) for v in values)):
+                run = []
+                for k in order + [None]:
+                    if k is not None and len(values[k]) > i:
+                        run.append((values[k][i], y[k]))
+                        continue
+                    if len(run) > 1:
+                        ax.plot(*np.array(run).T, "-", color="tab:red", lw=1.2, alpha=0.7, zorder=3)
+                    run = []
+            handles.append(Line2D([0], [0], ls="-", marker=marker, color="tab:red", label=name + "s of the cells"))
+    if x_name is None:
+        raise ValueError("the continue cells list no special points (cells.csv has no <type>_<parameter> column)")
+    every = np.concatenate(xs) if xs else np.zeros(0)
+    run_logx, run_logy = _log_axes(sweep, x_name, y_name)
+    logx = (run_logx if run_logx is not None else _positive_spread(every)) if logx is None else logx
+    logy = (run_logy if run_logy is not None else _positive_spread(y)) if logy is None else logy
+    none = [yk for v, yk, ok in zip(sweep.cells[sweep.list_columns[0]], y, done) if ok and not len(v)]
+    if none:
+        ax.axhline(min(none), color="0.5", ls=":", lw=1.0)
+        handles.append(Line2D([0], [0], color="0.5", ls=":", label="from here on no special point in range"))
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.set_xlabel(parameter_label(x_name))
+    ax.set_ylabel(parameter_label(y_name))
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(handles=handles, fontsize=8, loc="best")
+    ax.set_title("%s\nspecial points of each continue cell (%d of %d cells)" % (
+        title_of(sweep, "sweep"), done.sum(), len(done)), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def _line(sweep, column, measure, ax, logx):
+    """One outer parameter and a value per cell: the measure against it (open where unstable)."""
+    fig, ax = _axes(ax)
+    name = sweep.outer[0]
+    x, v = column[name], column[measure]
+    ax.plot(x, v, "o-", color="C0", ms=4)
+    stable = column.get("stable")
+    if stable is not None and np.any(stable == 0):
+        ax.plot(x[stable == 0], v[stable == 0], "o", mfc="white", color="C0", ms=6, label="unstable")
+        ax.legend(fontsize=8)
+    if _positive_spread(x) if logx is None else logx:
+        ax.set_xscale("log")
+    ax.set_xlabel(parameter_label(name))
+    ax.set_ylabel(observable_label(measure))
+    ax.grid(alpha=0.3)
+    ax.set_title(title_of(sweep, "sweep"), fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def points(sweep, column, outer=None, *, logx=False, logy=False, ax=None):
+    """Every value of a list column of cells.csv (e.g. pitchfork_omega: the special points of each
+    continue cell) against the cell's outer parameter (default the first)."""
+    if column not in sweep.list_columns:
+        raise ValueError(f"cells.csv has no list column '{column}' (its list columns: "
+                         f"{', '.join(sweep.list_columns) or 'none'})")
+    outer = outer or sweep.outer[0]
+    xs, ys = [], []
+    for values, y, done in zip(sweep.cells[column], sweep.cells[outer], sweep.completed):
+        if done:
+            xs += list(values)
+            ys += [float(y)] * len(values)
+    fig, ax = _axes(ax, (5.5, 4))
+    ax.plot(xs, ys, "o", ms=4)
+    parameter = next((column[len(kind) + 1:] for kind, _, _ in BIFURCATION_LISTS if column.startswith(kind + "_")),
+                     column)
+    ax.set_xlabel(parameter_label(parameter))
+    ax.set_ylabel(parameter_label(outer))
+    ax.set_title(f"{column} of each cell")
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def _axes(ax, size=(6.6, 5.4)):
+    if ax is None:
+        fig, ax = plt.subplots(figsize=size)
+        return fig, ax
+    return ax.figure, ax
