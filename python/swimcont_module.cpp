@@ -901,7 +901,7 @@ PYBIND11_MODULE(_swimcont, m) {
       row["values"] = cells[k].values;
       if (const auto& r = results[k]) {
         row["status"] = to_string(r->status);
-        row["failure"] = r->status == CellStatus::failed ? to_string(r->failure) : "";
+        row["failure"] = to_string(r->failure);  // "none" for a completed cell, as cells.csv
         row["message"] = r->message;
         row["measures"] = r->values;
         row["lists"] = r->lists;

@@ -220,15 +220,14 @@ def _read_curves(folder):
 
 def _read_sweep(folder, run):
     """cells.csv as a Table (outer values and measures as numbers; status, failure and the list
-    columns as text), each cell's folder below cells/<k>/."""
-    summary = _summary(folder)
-    run.summary = summary
-    lists = list(summary.get("list_columns") or [])
+    columns, the manifest's sweep.list_columns, as text, a list column as an array per cell)."""
+    about = run.manifest.get("sweep") or {}
+    lists = list(about.get("list_columns") or [])
     names, columns = numeric_columns(folder / "cells.csv", text_columns=["status", "failure"] + lists,
                                      required=["cell", "status"])
     outer = names[1:names.index("status")]
     for name in lists:
         columns[name] = np.array([np.array([float(v) for v in text.split(";")]) if text else np.zeros(0)
                                   for text in columns[name]] + [None], dtype=object)[:-1]
-    job = (run.manifest.get("resolved_config") or {}).get("sweep", {}).get("job") or summary.get("job", "")
+    job = about.get("job") or run.config("sweep").get("job", "")
     return Sweep(cells=Table(columns), outer=outer, job=job, list_columns=lists, folder=str(folder), run=run)

@@ -18,18 +18,19 @@ import swimcont
 from conftest import SOURCE
 from test_results_match_cli import case1
 
-# Case 4 in omega for three springs k_1 around the tip of Fig. 9's boundary: the two smaller
-# have both pitchforks in range, k_1 = 0.02 none (docs/paper-reproduction.md); a coarse mesh.
+# Case 4 in omega on [0.3, 10] for four springs k_1 across Fig. 9's boundary: at k_1 = 0.004 the
+# lower pitchfork only in range, at 0.01 and 0.012 both, at 0.02 (beyond the tip at 0.0147,
+# docs/paper-reproduction.md) none; a coarse mesh.
 TINY_ATLAS = """model:
   plugin: nlink
   options: {links: 3}
   parameters: {omega: 2, A_1: 0.5, A_2: 0, k_1: 0.01, k_2: 1}
 sweep:
   job: continue
-  values: {k_1: [0.005, 0.01, 0.02]}
+  values: {k_1: [0.004, 0.01, 0.012, 0.02]}
 continue:
   parameter: omega
-  range: [1, 10]
+  range: [0.3, 10]
   scale: log
   start: {symmetric: "true", transient_periods: 5}
   mesh: {ntst: 20, ncol: 4}
@@ -109,16 +110,19 @@ def test_read_carries_the_labelled_orbits_of_profiles(run_cli):
         assert p.state_names == path.read_text().splitlines()[0].split(",")[2:]
     for point in d.special_points:
         assert point.profile is d.profiles.get(point.label)
-    # A symmetric orbit's half period completed by z(t + T/2) = -z(t) to the whole period.
+    # Over one whole period (the files hold it also for a symmetric orbit): periodic.
     p = d.profiles[d.pitchforks()[0].label]
     t, z = p.whole_period()
-    assert len(t) == 2 * len(p.t) - 1 and t[-1] == pytest.approx(p.period, rel=1e-12)
-    assert np.allclose(z[-1], z[0], atol=1e-8)  # periodic: z(T) = -z(T/2) = z(0)
+    assert t[-1] == pytest.approx(p.period, rel=1e-12) and np.allclose(z[-1], z[0], atol=1e-8)
 
 
 def test_switch_gives_the_command_lines_switched_branches(run_cli, diagram4):
     read4 = swimcont.read(run_cli("continue", "case4_continue.yaml"))
-    for p in diagram4.pitchforks():
+    # The command line switches at the pitchforks whose branches no earlier branch covers (in
+    # case 4 the first: the branches born there end on the second).
+    switched_at = {b.parent_label for b in read4.branches if b.parent_label > 0}
+    assert switched_at
+    for p in (q for q in diagram4.pitchforks() if q.label in switched_at):
         switched = swimcont.switch(p, diagram=diagram4, range=(0.085, 10), scale="log", user_points=[2])
         assert len(switched.branches) == 2 and not switched.interrupted
         cli_branches = [b for b in read4.branches if b.parent_label == p.label]
@@ -153,14 +157,14 @@ def test_sweep_from_python_gives_the_command_lines_cells(tmp_path):
 def test_atlas_of_continue_cells_and_swimcont_plot_on_the_folder(atlas_folder, tmp_path):
     sweep = swimcont.read(atlas_folder)
     assert isinstance(sweep, swimcont.Sweep) and sweep.job == "continue" and sweep.outer == ["k_1"]
-    assert [len(v) for v in sweep.cells["pitchfork_omega"]] == [2, 2, 0]
+    assert [len(v) for v in sweep.cells["pitchfork_omega"]] == [1, 2, 2, 0]
     fig = swimcont.plot.atlas(sweep)
     ax = fig.axes[0]
     assert ax.get_xscale() == "log"  # continue.scale: log
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels == ["pitchforks of the cells", "from here on no special point in range"]
     joined = [line for line in ax.lines if line.get_linestyle() == "-"]
-    assert len(joined) == 2  # each pitchfork from k_1 = 0.005 to 0.01
+    assert len(joined) == 2  # the lower pitchfork from k_1 = 0.004 to 0.012, the upper from 0.01
     plt.close("all")
     # `swimcont plot` on the folder: the atlas and the pitchforks per k_1.
     r = cli("plot", atlas_folder, "--output", tmp_path / "f", "--format", "png", cwd=tmp_path)
@@ -177,16 +181,13 @@ def test_atlas_map_over_two_outer_parameters(tmp_path):
     assert r.returncode == 0, r.stderr
     grid = swimcont.read(tmp_path / "grid")
     assert grid.outer == ["gamma_2", "omega"] and grid.completed.all()
-    d = grid.cells["d"]
-    assert (d[grid.cells["gamma_2"] < 0] < 0).all() and (d[grid.cells["gamma_2"] > 0] > 0).all()
+    # The swimmer swims one way for gamma_2 < 0 and the other for gamma_2 > 0; it does not turn.
+    assert (grid.cells["d"] * grid.cells["gamma_2"] < 0).all()
+    assert (abs(grid.cells["delta_theta"]) < 1e-14).all()
     fig = swimcont.plot.atlas(grid, "V_bar")
     assert len(fig.axes) == 2  # the map and its colour bar
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert "d = 0 (direction reversal)" in labels
-    # The steering curve where delta_theta changes sign over the grid, and only there.
-    theta = grid.cells["delta_theta"]
-    turns = theta.min() < -1e-9 * abs(theta).max() and theta.max() > 1e-9 * abs(theta).max()
-    assert (r"$\Delta\theta$ = 0 (steering)" in labels) == turns
+    assert labels == ["d = 0 (direction reversal)"]  # delta_theta's round-off draws no steering curve
     plt.close("all")
     with pytest.raises(ValueError, match="no measure 'V_bra'"):
         swimcont.plot.atlas(grid, "V_bra")

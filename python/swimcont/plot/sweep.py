@@ -75,12 +75,14 @@ def _positive_spread(v):
     return len(v) > 1 and v.min() > 0 and v.max() / v.min() > 20
 
 
+# d (link lengths) and delta_theta (rad) below this are zero: a gait that is symmetric has
+# delta_theta = 0 to round-off (1e-16), which is no steering curve.
+ZERO_TOLERANCE = 1e-10
+
+
 def _changes_sign(v):
     v = v[np.isfinite(v)]
-    if not len(v):
-        return False
-    tolerance = 1e-9 * np.max(np.abs(v))
-    return v.min() < -tolerance and v.max() > tolerance
+    return bool(len(v)) and v.min() < -ZERO_TOLERANCE and v.max() > ZERO_TOLERANCE
 
 
 def atlas(sweep, measure=None, *, logx=None, logy=None, ax=None):
