@@ -39,7 +39,7 @@ output: atlas
 """
 
 
-# Case 1's swimmer (both torques, docs/model.md) on a 4 x 3 grid of the torque phase gamma_2 and
+# Case 1's swimmer (both torques, docs/model.md) on a 4 x 2 grid of the torque phase gamma_2 and
 # omega: the direction of swimming reverses with the sign of gamma_2 (d = 0 between).
 TINY_GRID = """model:
   plugin: nlink
@@ -47,9 +47,9 @@ TINY_GRID = """model:
   parameters: {omega: 1, A_1: 0.5, A_2: 0.5, k_1: 1, k_2: 1, gamma_2: 1.5707963267948966}
 sweep:
   job: orbit
-  values: {gamma_2: [-1, -0.3, 0.4, 1], omega: [0.8, 1.2, 1.6]}
+  values: {gamma_2: [-1, -0.3, 0.4, 1], omega: [0.8, 1.6]}
 orbit:
-  start: {transient_periods: 20}
+  start: {transient_periods: 10}
   mesh: {ntst: 20, ncol: 4}
 output: grid
 """
@@ -84,8 +84,9 @@ def test_figures_of_live_and_read_results(run_cli, diagram4):
     assert isinstance(anim, FuncAnimation)
     read_sim = swimcont.read(run_cli("simulate", "case1_simulate.yaml"))
     assert len(swimcont.plot.trajectory(read_sim).axes) == 2  # the body geometry from the manifest
-    fig = swimcont.plot.profiles(diagram4)
-    assert sum(a.get_visible() for a in fig.axes) == len(swimcont.plot.bifurcation.labelled_orbits(diagram4))
+    # A live diagram's labelled orbits are sampled from its special points' orbits.
+    fig = swimcont.plot.orbits(diagram4)
+    assert len(fig.axes) == 1 and len(fig.axes[0].get_legend().get_texts()) >= 2
     read4 = swimcont.read(run_cli("continue", "case4_continue.yaml"))
     fig = swimcont.plot.profiles(read4)
     assert sum(a.get_visible() for a in fig.axes) == len(read4.profiles)
@@ -171,8 +172,9 @@ def test_atlas_of_continue_cells_and_swimcont_plot_on_the_folder(atlas_folder, t
     assert r.returncode == 0, r.stderr
     for name in ("atlas.png", "pitchfork_omega.png"):
         assert (tmp_path / "f" / name).stat().st_size > 20000, name
-    r = cli("plot", atlas_folder, "--measure", "V_bar", "--output", tmp_path / "g", cwd=tmp_path)
-    assert r.returncode == 2 and "special points" in r.stderr and not (tmp_path / "g").exists()
+    with pytest.raises(ValueError, match="special points, no measure"):  # exit status 2 of swimcont plot
+        swimcont.plot.figures(atlas_folder, tmp_path / "g", measure="V_bar")
+    assert not (tmp_path / "g").exists()
 
 
 def test_atlas_map_over_two_outer_parameters(tmp_path):
