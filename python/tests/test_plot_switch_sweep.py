@@ -163,7 +163,8 @@ def test_atlas_of_continue_cells_and_swimcont_plot_on_the_folder(atlas_folder, t
     ax = fig.axes[0]
     assert ax.get_xscale() == "log"  # continue.scale: log
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels == ["pitchforks of the cells", "from here on no special point in range"]
+    assert labels == ["pitchforks of the cells", "a cell with no special point in range"]
+    assert [line.get_ydata()[0] for line in ax.lines if line.get_linestyle() == ":"] == [0.02]
     joined = [line for line in ax.lines if line.get_linestyle() == "-"]
     assert len(joined) == 2  # the lower pitchfork from k_1 = 0.004 to 0.012, the upper from 0.01
     plt.close("all")

@@ -178,10 +178,12 @@ def _special_points(sweep, logx, logy, ax):
     run_logx, run_logy = _log_axes(sweep, x_name, y_name)
     logx = (run_logx if run_logx is not None else _positive_spread(every)) if logx is None else logx
     logy = (run_logy if run_logy is not None else _positive_spread(y)) if logy is None else logy
-    none = [yk for v, yk, ok in zip(sweep.cells[sweep.list_columns[0]], y, done) if ok and not len(v)]
+    # The cells without any special point in the continuation's range (beyond a boundary's tip).
+    none = [y[k] for k in range(len(y)) if done[k] and not any(len(sweep.cells[c][k]) for c in sweep.list_columns)]
+    for yk in none:
+        ax.axhline(yk, color="0.5", ls=":", lw=1.0)
     if none:
-        ax.axhline(min(none), color="0.5", ls=":", lw=1.0)
-        handles.append(Line2D([0], [0], color="0.5", ls=":", label="from here on no special point in range"))
+        handles.append(Line2D([0], [0], color="0.5", ls=":", label="a cell with no special point in range"))
     if logx:
         ax.set_xscale("log")
     if logy:
