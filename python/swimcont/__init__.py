@@ -570,7 +570,8 @@ def _sweep_result(out):
         cells = [np.asarray(r["lists"][i]) if "lists" in r else np.zeros(0) for r in rows]
         columns[name] = np.array(cells + [None], dtype=object)[:-1]
     columns["message"] = np.array([r.get("message", "") for r in rows], dtype=object)
-    return Sweep(cells=Table(columns), outer=outer, job=out["job"], list_columns=lists)
+    return Sweep(cells=Table(columns), outer=outer, job=out["job"], list_columns=lists,
+                 interrupted=bool(out["interrupted"]))
 
 
 def keywords(function):

@@ -447,6 +447,7 @@ class Sweep:
     list_columns: list
     folder: Optional[str] = None
     run: Optional[RunInfo] = field(default=None, repr=False)
+    interrupted: bool = False  # Ctrl-C: the cells not started are "not_run"
 
     def cell_folder(self, k):
         """The output folder of cell k (cells/<k>/), or None for a sweep not read from a folder."""
