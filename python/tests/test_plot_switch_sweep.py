@@ -19,7 +19,7 @@ from conftest import SOURCE
 from test_results_match_cli import case1
 
 # Case 4 in omega on [0.3, 10] for four springs k_1 across Fig. 9's boundary: at k_1 = 0.004 the
-# lower pitchfork only in range, at 0.01 and 0.012 both, at 0.02 (beyond the tip at 0.0147,
+# lower pitchfork only in range, at 0.01 and 0.012 both, at 0.02 (beyond the tip of the curve at 0.0140,
 # docs/paper-reproduction.md) none; a coarse mesh.
 TINY_ATLAS = """model:
   plugin: nlink
@@ -211,4 +211,22 @@ def test_the_readme_reproduces_the_case4_diagram_and_figure_in_five_lines(tmp_pa
     exec("\n".join(lines), namespace)
     assert len(namespace["diagram"].pitchforks()) == 2
     assert (tmp_path / "case4.png").stat().st_size > 20000
+    plt.close("all")
+
+
+def test_fig9_of_reproduce_from_the_package(run_cli, tmp_path):
+    """`swimcont reproduce`'s Fig. 9 (swimcont.plot.paper, which reproduce runs): the pitchfork
+    curve of examples/fig9_continue.yaml, its tip, and the pitchforks of runs at fixed k_1."""
+    from swimcont.plot import paper
+    folder = run_cli("continue", "fig9_continue.yaml")
+    limit = tmp_path / "stability_limit.csv"
+    limit.write_text("k_1,omega_pitchfork,criticality\n0.01,1.17,supercritical\n0.01,8.77,supercritical\n"
+                     "0.02,none,\n")
+    fig = paper.stability_limit(limit, folder)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert labels[:3] == ["symmetric orbit unstable", "pitchfork curve (continue ... follow: k_1)",
+                          "pitchforks of runs in omega at fixed k_1"]
+    assert any(label.startswith("tip: k_1 = 0.0140") for label in labels), labels
+    assert paper.main(["fig9", str(limit), str(folder), str(tmp_path / "fig9")]) == 0
+    assert (tmp_path / "fig9.png").stat().st_size > 20000 and (tmp_path / "fig9.svg").is_file()
     plt.close("all")
