@@ -218,12 +218,18 @@ def _read_curves(folder):
     return curves
 
 
+# The text columns of cells.csv (apps/sweep_command.cpp writes them): the cell's status, its
+# failure reason and how it started (cold, warm, cold_fallback); every other column is a number
+# or, for the manifest's sweep.list_columns, a ';'-separated list.
+SWEEP_TEXT_COLUMNS = ("status", "failure", "start")
+
+
 def _read_sweep(folder, run):
     """cells.csv as a Table (outer values and measures as numbers; status, failure and the list
     columns, the manifest's sweep.list_columns, as text, a list column as an array per cell)."""
     about = run.manifest.get("sweep") or {}
     lists = list(about.get("list_columns") or [])
-    names, columns = numeric_columns(folder / "cells.csv", text_columns=["status", "failure"] + lists,
+    names, columns = numeric_columns(folder / "cells.csv", text_columns=list(SWEEP_TEXT_COLUMNS) + lists,
                                      required=["cell", "status"])
     outer = names[1:names.index("status")]
     for name in lists:

@@ -17,6 +17,7 @@ import matplotlib.tri as mtri
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from ..read import SWEEP_TEXT_COLUMNS
 from ..results import Sweep
 from ._style import observable_label, parameter_label, title_of
 
@@ -42,7 +43,7 @@ def check_measure(sweep, measure):
     if len(sweep.outer) > 2:
         raise ValueError(f"an atlas needs one or two outer parameters; this sweep has {len(sweep.outer)}: "
                          f"{', '.join(sweep.outer)}")
-    numeric = [n for n in sweep.cells.columns if n not in ("cell", "status", "failure", "message", *sweep.outer,
+    numeric = [n for n in sweep.cells.columns if n not in ("cell", "message", *SWEEP_TEXT_COLUMNS, *sweep.outer,
                                                            *sweep.list_columns)]
     if measure not in numeric:
         raise ValueError(f"cells.csv has no measure '{measure}' (it has: {', '.join(numeric)})")
@@ -100,7 +101,7 @@ def atlas(sweep, measure=None, *, logx=None, logy=None, ax=None, contours=(), ri
     check_measure(sweep, measure)
     cells, done = sweep.cells, sweep.completed
     column = {n: np.asarray(cells[n], dtype=float)[done] for n in cells.columns
-              if n not in ("status", "failure", "message", *sweep.list_columns)}
+              if n not in ("message", *SWEEP_TEXT_COLUMNS, *sweep.list_columns)}
     if len(sweep.outer) == 1:
         return _line(sweep, column, measure, ax, logx)
     y_name, x_name = sweep.outer
@@ -126,7 +127,9 @@ def atlas(sweep, measure=None, *, logx=None, logy=None, ax=None, contours=(), ri
             if field is not None and np.all(np.isfinite(field[finite])) and _changes_sign(field[finite]):
                 ax.tricontour(tri, field[finite], levels=[0.0], colors=colour, linewidths=1.6, linestyles="--")
                 handles.append(Line2D([0], [0], color=colour, lw=1.6, ls="--", label=label))
-        for (name, level), colour in zip(contours, ("white", "tab:red", "black", "tab:purple")):
+        drawn = {name for name, _, _ in ZERO_CURVES}  # their level 0 is drawn above
+        asked = [(name, level) for name, level in contours if not (name in drawn and level == 0)]
+        for (name, level), colour in zip(asked, ("white", "tab:red", "black", "tab:purple")):
             check_measure(sweep, name)
             field = column[name][finite]
             if np.all(np.isfinite(field)) and _changes_sign(field - level):
