@@ -1,0 +1,19 @@
+// Branch switching at a symmetry-breaking pitchfork and the end of an asymmetric branch on the
+// symmetric one (internal to continuation/; docs/theory.md section 8). ContinuationRun::switch_at
+// and add_known_pitchfork are defined with these (branch_switching.cpp).
+#pragma once
+
+#include "continuation/continuation.hpp"
+#include "continuation/test_functions.hpp"
+
+namespace swimcont::detail {
+
+// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
+CollocationMesh doubled_mesh(const CollocationMesh& half);
+
+// An asymmetric branch whose step a -> b crosses the symmetric set next to a pitchfork already
+// located on a symmetric branch (Impl::symmetric_pitchforks) ends on that pitchfork's orbit:
+// true, with a moved onto the doubled mesh of its half period and `end` that orbit.
+bool end_at_known_pitchfork(ContinuationRun::Impl& impl, PointState& a, const PointState& b, PointState& end);
+
+}  // namespace swimcont::detail
