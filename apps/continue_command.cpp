@@ -1,6 +1,7 @@
 #include "apps/continue_command.hpp"
 
 #include "output/branch_table.hpp"
+#include "output/diagram_files.hpp"
 
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
@@ -60,25 +61,6 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
     out += s;
   }
   return out;
-}
-
-// --- Output of points -------------------------------------------------------------------------
-
-// The special point as special_points.json records it.
-json describe_special(const SpecialPoint& sp, const Model& model, const std::string& parameter) {
-  json j;
-  j["label"] = sp.label;
-  j["type"] = to_string(sp.type);
-  if (sp.type == SpecialPointType::zero || sp.type == SpecialPointType::extremum) j["observable"] = sp.observable;
-  j["branch"] = sp.branch;
-  j["parameters"] = {{parameter, sp.point.p[model.parameter_index(parameter)]}};
-  if (sp.stable_before) j["stable_before"] = *sp.stable_before;
-  if (sp.stable_after) j["stable_after"] = *sp.stable_after;
-  j["stable"] = sp.point.stable;
-  if (!sp.criticality.empty()) j["criticality"] = sp.criticality;
-  describe_orbit(j, sp.point.measures, sp.point.multipliers, *sp.point.system, sp.point.u);
-  if (!sp.note.empty()) j["note"] = sp.note;
-  return j;
 }
 
 // --- Settings -----------------------------------------------------------------------------------
@@ -295,17 +277,6 @@ StartOrbit start_orbit_of(const PreparedRun& run, const ContinuePlan& plan) {
 
 // --- The run's record: every branch, point and special point, merged job by job ----------------
 
-struct BranchRecord {
-  int id = 0;
-  std::string formulation;   // "symmetric" (half period) or "full"
-  std::string origin;        // "up" or "down" from the start, "switch+" or "switch-" at a pitchfork
-  int parent = -1, parent_label = -1;
-  std::vector<BranchRow> rows;  // its points, as branches.csv has them
-  StopReason stop = StopReason::none;
-  std::string stop_reason;  // in words (Branch::stop_message), as the files say it
-  std::vector<int> labels;
-};
-
 class RunRecord {
  public:
   RunRecord(const Model& model, std::string parameter)
@@ -372,7 +343,7 @@ class RunRecord {
       sp.point.label = sp.label;
       sp.branch = rec->id;
       sp.index += index_offset;
-      (sp.type == SpecialPointType::user ? users : specials).push_back(describe_special(sp, model_, parameter_));
+      (sp.type == SpecialPointType::user ? users : specials).push_back(special_point_json(sp, model_, parameter_));
     }
     rec->stop = b.stop;
     rec->stop_reason = b.stop_message;
@@ -454,101 +425,11 @@ class RunRecord {
     return out;
   }
 
-  // summary.json: the special points grouped by type (zeros and extrema also by observable),
-  // each group sorted by the free parameter; each branch's stop reason; the status.
+  // summary.json and the manifest's branches (output/diagram_files.hpp).
   json summary(const std::string& status) const {
-    std::vector<json> all;
-    for (const auto& list : {&specials, &users})
-      for (const auto& s : *list) all.push_back(s);
-    std::stable_sort(all.begin(), all.end(), [&](const json& a, const json& b) {
-      return a["parameters"][parameter_].get<double>() < b["parameters"][parameter_].get<double>();
-    });
-    json s;
-    s["parameter"] = parameter_;
-    s["status"] = status;
-    s["branches"] = branches.size();
-    json counts = json::object();
-    for (auto type : {SpecialPointType::fold, SpecialPointType::pitchfork, SpecialPointType::period_doubling,
-                      SpecialPointType::torus, SpecialPointType::zero, SpecialPointType::extremum,
-                      SpecialPointType::user, SpecialPointType::branch_point})
-      counts[to_string(type)] = 0;
-    json grouped = json::object();
-    for (const json& sp : all) {
-      const std::string type = sp["type"].get<std::string>();
-      counts[type] = counts[type].get<int>() + 1;
-      json e;
-      e["label"] = sp["label"];
-      e["branch"] = sp["branch"];
-      e[parameter_] = sp["parameters"][parameter_];
-      for (const char* key : {"criticality", "stable_before", "stable_after", "note", "d", "V_bar", "delta_theta",
-                              "kappa", "mean_phi", "initial_state", "formulation"})
-        if (sp.contains(key)) e[key] = sp[key];
-      if (type == "zero" || type == "extremum")
-        grouped[type][sp["observable"].get<std::string>()].push_back(e);
-      else
-        grouped[type].push_back(e);
-    }
-    s["counts"] = counts;
-    s.update(grouped);
-    json stops = json::array(), early = json::array();
-    for (const auto& b : branches) {
-      stops.push_back(b.stop_reason);
-      if (!is_regular_end(b.stop))
-        early.push_back({{"branch", b.id}, {"stop", to_string(b.stop)}, {"stop_reason", b.stop_reason}});
-    }
-    s["stop_reasons"] = stops;
-    s["stopped_early"] = early;
-    if (!curves.empty()) s["pitchfork_curves"] = curves;
-    // The last point of each branch, in branch order: where it ended and what the orbit is there.
-    json ends = json::array();
-    for (const auto& b : branches) {
-      if (b.rows.empty()) continue;
-      const BranchRow& row = b.rows.back();
-      const auto& names = table.measure_names;
-      auto cell = [&](const std::string& name) -> json {
-        if (std::find(names.begin(), names.end(), name) == names.end()) return nullptr;
-        return number_or_null(table.measure(row, name));
-      };
-      json e;
-      e["branch"] = b.id;
-      e["label"] = row.label;
-      e[parameter_] = row.parameter;
-      e["stable"] = row.stable;
-      e["stop_reason"] = b.stop_reason;
-      for (const char* name : {"d", "V_bar", "delta_theta", "kappa"})
-        if (std::find(names.begin(), names.end(), name) != names.end()) e[name] = cell(name);
-      json mean = json::array();
-      for (const auto& state : model_.state_names()) mean.push_back(cell("mean_" + state));
-      e["mean_phi"] = mean;
-      e["max_multiplier"] = number_or_null(row.max_multiplier);
-      e["formulation"] = b.formulation;
-      ends.push_back(e);
-    }
-    s["ends"] = ends;
-    return s;
+    return diagram_summary_json({model_, parameter_, table, branches, specials, users, curves}, status);
   }
-
-  json manifest_branches() const {
-    json out = json::array();
-    for (const auto& b : branches) {
-      json e;
-      e["id"] = b.id;
-      e["formulation"] = b.formulation;
-      e["origin"] = b.origin;
-      e["parent"] = b.parent > 0 ? json(b.parent) : json(nullptr);
-      e["parent_label"] = b.parent_label > 0 ? json(b.parent_label) : json(nullptr);
-      std::vector<int> children;
-      for (const auto& c : branches)
-        if (c.parent == b.id) children.push_back(c.id);
-      e["children"] = children;
-      e["points"] = b.rows.size();
-      e["stop"] = to_string(b.stop);
-      e["stop_reason"] = b.stop_reason;
-      e["labels"] = b.labels;
-      out.push_back(e);
-    }
-    return out;
-  }
+  json manifest_branches() const { return manifest_branches_json(branches); }
 
   // The record of an earlier run's folder (--resume). The manifest is written last after every
   // job, so it is the reference: rows and special points beyond what it lists (a run killed

@@ -16,26 +16,6 @@ namespace swimcont::app {
 
 using json = nlohmann::ordered_json;
 
-void describe_orbit(json& j, const OrbitMeasures& m, const FloquetMultipliers& multipliers,
-                    const CollocationSystem& system, const Eigen::VectorXd& u) {
-  for (const char* name : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"})
-    if (m.has(name)) j[name] = number_or_null(m.get(name));
-  j["mean_phi"] = to_vector(m.mean_state);
-  j["amplitude_phi"] = to_vector(m.amplitude_state);
-  j["period"] = m.get("period");
-  if (m.has("phase_difference")) j["phase_difference"] = m.get("phase_difference");
-  json others = json::object();
-  for (size_t i = 0; i < m.names.size(); ++i) others[m.names[i]] = number_or_null(m.values[i]);
-  j["measures"] = others;
-  j["max_multiplier"] = multipliers.largest_modulus();
-  json mult = json::array();
-  for (Eigen::Index i = 0; i < multipliers.values.size(); ++i)
-    mult.push_back({multipliers.values[i].real(), multipliers.values[i].imag()});
-  j["multipliers"] = mult;
-  j["formulation"] = formulation_name(system.symmetry());
-  j["initial_state"] = to_vector(system.evaluate(u, 0.0));
-}
-
 StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& model_section, const Model& model,
                             const Eigen::VectorXd& parameters, const std::set<std::string>& from_label) {
   const fs::path folder = start.string("run");

@@ -14,6 +14,7 @@
 #include "core/collocation.hpp"
 #include "core/model.hpp"
 #include "output/branch_table.hpp"  // formulation_name
+#include "output/diagram_files.hpp"  // describe_orbit
 #include "output/orbit_files.hpp"
 
 #include <swimcont/swimcont.hpp>
@@ -32,12 +33,7 @@ namespace swimcont::app {
 // A start orbit: the library's Orbit (include/swimcont/swimcont.hpp).
 using StartOrbit = swimcont::Orbit;
 
-// The orbit's measures (d, V_bar, theta_bar, delta_theta, kappa, mean_phi, amplitude_phi, period,
-// phase_difference, every measure by name), its multipliers (max_multiplier, multipliers as
-// [re, im]), formulation and initial_state, added to `out`: the keys special_points.json,
-// user_points.json and optimise's summary.json share.
-void describe_orbit(nlohmann::ordered_json& out, const OrbitMeasures& measures, const FloquetMultipliers& multipliers,
-                    const CollocationSystem& system, const Eigen::VectorXd& u);
+// describe_orbit (the orbit keys of special_points.json and summary.json): output/diagram_files.hpp.
 
 // The labelled orbits' files (profile_csv, profile_json, read_labelled_orbit): output/orbit_files.hpp.
 inline StartOrbit load_labelled_orbit(const std::filesystem::path& folder, int64_t label, const Model& model,

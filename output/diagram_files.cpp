@@ -1,0 +1,146 @@
+#include "output/diagram_files.hpp"
+
+#include "output/number_format.hpp"
+
+#include <algorithm>
+
+namespace swimcont {
+
+using json = nlohmann::ordered_json;
+
+void describe_orbit(json& j, const OrbitMeasures& m, const FloquetMultipliers& multipliers,
+                    const CollocationSystem& system, const Eigen::VectorXd& u) {
+  for (const char* name : {"d", "V_bar", "theta_bar", "delta_theta", "kappa"})
+    if (m.has(name)) j[name] = number_or_null(m.get(name));
+  j["mean_phi"] = to_vector(m.mean_state);
+  j["amplitude_phi"] = to_vector(m.amplitude_state);
+  j["period"] = m.get("period");
+  if (m.has("phase_difference")) j["phase_difference"] = m.get("phase_difference");
+  json others = json::object();
+  for (size_t i = 0; i < m.names.size(); ++i) others[m.names[i]] = number_or_null(m.values[i]);
+  j["measures"] = others;
+  j["max_multiplier"] = multipliers.largest_modulus();
+  json mult = json::array();
+  for (Eigen::Index i = 0; i < multipliers.values.size(); ++i)
+    mult.push_back({multipliers.values[i].real(), multipliers.values[i].imag()});
+  j["multipliers"] = mult;
+  j["formulation"] = formulation_name(system.symmetry());
+  j["initial_state"] = to_vector(system.evaluate(u, 0.0));
+}
+
+json special_point_json(const SpecialPoint& sp, const Model& model, const std::string& parameter) {
+  json j;
+  j["label"] = sp.label;
+  j["type"] = to_string(sp.type);
+  if (sp.type == SpecialPointType::zero || sp.type == SpecialPointType::extremum) j["observable"] = sp.observable;
+  j["branch"] = sp.branch;
+  j["parameters"] = {{parameter, sp.point.p[model.parameter_index(parameter)]}};
+  if (sp.stable_before) j["stable_before"] = *sp.stable_before;
+  if (sp.stable_after) j["stable_after"] = *sp.stable_after;
+  j["stable"] = sp.point.stable;
+  if (!sp.criticality.empty()) j["criticality"] = sp.criticality;
+  describe_orbit(j, sp.point.measures, sp.point.multipliers, *sp.point.system, sp.point.u);
+  if (!sp.note.empty()) j["note"] = sp.note;
+  return j;
+}
+
+// summary.json: the special points grouped by type (zeros and extrema also by observable),
+// each group sorted by the free parameter; each branch's stop reason; the status.
+json diagram_summary_json(const DiagramRecord& r, const std::string& status) {
+  const std::string& parameter = r.parameter;
+  const BranchTable& table = r.table;
+  const auto& branches = r.branches;
+  std::vector<json> all;
+  for (const auto& list : {&r.specials, &r.users})
+    for (const auto& s : *list) all.push_back(s);
+  std::stable_sort(all.begin(), all.end(), [&](const json& a, const json& b) {
+    return a["parameters"][parameter].get<double>() < b["parameters"][parameter].get<double>();
+  });
+  json s;
+  s["parameter"] = parameter;
+  s["status"] = status;
+  s["branches"] = branches.size();
+  json counts = json::object();
+  for (auto type : {SpecialPointType::fold, SpecialPointType::pitchfork, SpecialPointType::period_doubling,
+                    SpecialPointType::torus, SpecialPointType::zero, SpecialPointType::extremum,
+                    SpecialPointType::user, SpecialPointType::branch_point})
+    counts[to_string(type)] = 0;
+  json grouped = json::object();
+  for (const json& sp : all) {
+    const std::string type = sp["type"].get<std::string>();
+    counts[type] = counts[type].get<int>() + 1;
+    json e;
+    e["label"] = sp["label"];
+    e["branch"] = sp["branch"];
+    e[parameter] = sp["parameters"][parameter];
+    for (const char* key : {"criticality", "stable_before", "stable_after", "note", "d", "V_bar", "delta_theta",
+                            "kappa", "mean_phi", "initial_state", "formulation"})
+      if (sp.contains(key)) e[key] = sp[key];
+    if (type == "zero" || type == "extremum")
+      grouped[type][sp["observable"].get<std::string>()].push_back(e);
+    else
+      grouped[type].push_back(e);
+  }
+  s["counts"] = counts;
+  s.update(grouped);
+  json stops = json::array(), early = json::array();
+  for (const auto& b : branches) {
+    stops.push_back(b.stop_reason);
+    if (!is_regular_end(b.stop))
+      early.push_back({{"branch", b.id}, {"stop", to_string(b.stop)}, {"stop_reason", b.stop_reason}});
+  }
+  s["stop_reasons"] = stops;
+  s["stopped_early"] = early;
+  if (!r.curves.empty()) s["pitchfork_curves"] = r.curves;
+  // The last point of each branch, in branch order: where it ended and what the orbit is there.
+  json ends = json::array();
+  for (const auto& b : branches) {
+    if (b.rows.empty()) continue;
+    const BranchRow& row = b.rows.back();
+    const auto& names = table.measure_names;
+    auto cell = [&](const std::string& name) -> json {
+      if (std::find(names.begin(), names.end(), name) == names.end()) return nullptr;
+      return number_or_null(table.measure(row, name));
+    };
+    json e;
+    e["branch"] = b.id;
+    e["label"] = row.label;
+    e[parameter] = row.parameter;
+    e["stable"] = row.stable;
+    e["stop_reason"] = b.stop_reason;
+    for (const char* name : {"d", "V_bar", "delta_theta", "kappa"})
+      if (std::find(names.begin(), names.end(), name) != names.end()) e[name] = cell(name);
+    json mean = json::array();
+    for (const auto& state : r.model.state_names()) mean.push_back(cell("mean_" + state));
+    e["mean_phi"] = mean;
+    e["max_multiplier"] = number_or_null(row.max_multiplier);
+    e["formulation"] = b.formulation;
+    ends.push_back(e);
+  }
+  s["ends"] = ends;
+  return s;
+}
+
+json manifest_branches_json(const std::vector<BranchRecord>& branches) {
+  json out = json::array();
+  for (const auto& b : branches) {
+    json e;
+    e["id"] = b.id;
+    e["formulation"] = b.formulation;
+    e["origin"] = b.origin;
+    e["parent"] = b.parent > 0 ? json(b.parent) : json(nullptr);
+    e["parent_label"] = b.parent_label > 0 ? json(b.parent_label) : json(nullptr);
+    std::vector<int> children;
+    for (const auto& c : branches)
+      if (c.parent == b.id) children.push_back(c.id);
+    e["children"] = children;
+    e["points"] = b.rows.size();
+    e["stop"] = to_string(b.stop);
+    e["stop_reason"] = b.stop_reason;
+    e["labels"] = b.labels;
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace swimcont
