@@ -119,9 +119,21 @@ if(SWIMCONT_BUILD_PYTHON)
   add_subdirectory(python)  # after enable_testing(): it registers the Python tests
 endif()
 
-# Installation: binary, plugins, SDK headers and the CMake package.
+# Installation: binary, plugins, SDK headers, the library API (include/swimcont/swimcont.hpp,
+# the headers it includes, the static libraries behind it) and the CMake package: an out-of-tree
+# program does find_package(swimcont) and links swimcont::api (tests/external_api).
 install(DIRECTORY include/swimcont DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS swimcont_sdk EXPORT swimcontTargets)
+# The headers swimcont.hpp includes, directly or not (the internal ones of continuation/, such as
+# corrector.hpp or test_functions.hpp, stay out); the sdk install test compiles against them.
+set(SWIMCONT_API_CORE_HEADERS collocation.hpp collocation_mesh.hpp errors.hpp floquet.hpp model.hpp
+  ode_integrator.hpp orbit_observables.hpp plugin_loader.hpp simulation.hpp sparse_linear_solver.hpp)
+set(SWIMCONT_API_CONTINUATION_HEADERS branch.hpp continuation.hpp gait_optimisation.hpp pitchfork_curve.hpp)
+list(TRANSFORM SWIMCONT_API_CORE_HEADERS PREPEND core/)
+list(TRANSFORM SWIMCONT_API_CONTINUATION_HEADERS PREPEND continuation/)
+install(FILES ${SWIMCONT_API_CORE_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/core)
+install(FILES ${SWIMCONT_API_CONTINUATION_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/continuation)
+install(TARGETS swimcont_sdk swimcont_core swimcont_continuation swimcont_api EXPORT swimcontTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT swimcontTargets NAMESPACE swimcont:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/swimcontConfig.cmake.in

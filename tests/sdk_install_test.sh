@@ -8,7 +8,10 @@
 #      summary.json: converged, the symmetric orbit's zero mean, T = 2 pi / omega, and the same
 #      numbers as the in-tree duffing plugin (the same equations) to 1e-12,
 #   4. install the plugin into the prefix and run again without SWIMCONT_PLUGIN_PATH: the
-#      installed swimcont finds <prefix>/lib/swimcont/plugins by itself.
+#      installed swimcont finds <prefix>/lib/swimcont/plugins by itself,
+#   5. build tests/external_api (a program on the library API: load_model, solve_orbit,
+#      measures_of) against the installed package and check the d of case 1's orbit that it
+#      prints against examples/case1_simulate.expected.json (value and tolerance from there).
 # Usage: sdk_install_test.sh BUILD_DIR SOURCE_DIR WORK_DIR PYTHON
 set -eu
 build=$1 source=$2 work=$3 python=$4
@@ -20,7 +23,9 @@ echo "== install $build into $prefix"
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
 for f in bin/swimcont lib/swimcont/plugins/swimcont_model_nlink.so lib/swimcont/plugins/swimcont_model_duffing.so \
          lib/cmake/swimcont/swimcontConfig.cmake lib/cmake/swimcont/SwimcontPlugin.cmake \
-         include/swimcont/model_abi.h include/swimcont/model_sdk.hpp; do
+         include/swimcont/model_abi.h include/swimcont/model_sdk.hpp include/swimcont/swimcont.hpp \
+         include/swimcont/core/model.hpp include/swimcont/continuation/continuation.hpp \
+         lib/libswimcont_api.a lib/libswimcont_continuation.a lib/libswimcont_core.a; do
   if [ ! -e "$prefix/$f" ]; then echo "FAIL: the install lacks $f"; exit 1; fi
 done
 # Test-only models (swimcont_add_model TEST_ONLY: failing on purpose, broken on purpose) stay out.
@@ -108,5 +113,22 @@ manifest = json.load(open(f"{work}/run_installed/manifest.json"))
 expect(manifest["model"]["path"].startswith(f"{work}/prefix/lib/swimcont/plugins/"),
        f"found in the install prefix: {manifest['model']['path']}")
 sys.exit(1 if failures else 0)
+PY
+echo "== build tests/external_api against the installed library API"
+cmake -S "$source/tests/external_api" -B "$work/external_api" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Release > "$work/configure_api.log"
+cmake --build "$work/external_api" > "$work/build_api.log"
+SWIMCONT_PLUGIN_PATH="$prefix/lib/swimcont/plugins" "$work/external_api/case1_orbit" > "$work/case1_orbit.txt"
+cat "$work/case1_orbit.txt"
+"$python" - "$work/case1_orbit.txt" "$source/examples/case1_simulate.expected.json" <<'PY'
+import json, sys
+printed = open(sys.argv[1]).read().split()
+check = json.load(open(sys.argv[2]))["expect"]["summary.json"]["d"]
+if len(printed) != 3 or printed[:2] != ["d", "="]:
+    sys.exit(f"FAIL: case1_orbit printed {printed}, not 'd = <value>'")
+d, want, tol = float(printed[2]), check["value"], check["rel_tol"]
+ok = abs(d - want) <= tol * abs(want)
+print(("ok   " if ok else "FAIL ") + f"d of case 1 through the installed API: {d} (simulation: {want}, rel_tol {tol})")
+sys.exit(0 if ok else 1)
 PY
 echo "sdk install test passed"
