@@ -41,6 +41,23 @@ bool on_a_curve(const std::vector<FollowedCurve>& curves, const Eigen::VectorXd&
 
 }  // namespace
 
+std::vector<FollowedCurve> follow_pitchforks(const Model& model, const std::vector<SpecialPoint>& pitchforks,
+                                             const PitchforkCurveSettings& settings,
+                                             const PitchforkCurvesObserver& observer) {
+  const int first = model.parameter_index(settings.first), second = model.parameter_index(settings.second);
+  std::vector<FollowedCurve> curves;
+  for (const SpecialPoint& sp : pitchforks) {
+    if (on_a_curve(curves, sp.point.p, first, second)) continue;
+    for (int direction : {+1, -1}) {
+      if (settings.interrupt && settings.interrupt->load()) return curves;
+      if (observer.starting) observer.starting(sp, direction);
+      curves.push_back({sp.label, direction, follow_pitchfork(model, sp, settings, direction)});
+      if (observer.finished) observer.finished(curves.back());
+    }
+  }
+  return curves;
+}
+
 ContinuationSettings continuation_defaults(const Model& model) {
   ContinuationSettings s;
   if (has_planar_body_velocity(model)) {
@@ -117,14 +134,9 @@ Diagram continue_diagram(const Model& model, const Orbit& start, const DiagramSe
     f.first_upper = c.upper;
     f.first_log = c.log_scale;
     if (!f.interrupt) f.interrupt = c.interrupt;
-    const int first = model.parameter_index(f.first), second = model.parameter_index(f.second);
-    for (const SpecialPoint* sp : symmetric_pitchforks(out.branches)) {
-      if (on_a_curve(out.curves, sp->point.p, first, second)) continue;
-      for (int direction : {+1, -1}) {
-        if (f.interrupt && f.interrupt->load()) break;
-        out.curves.push_back({sp->label, direction, follow_pitchfork(model, *sp, f, direction)});
-      }
-    }
+    std::vector<SpecialPoint> pitchforks;
+    for (const SpecialPoint* sp : symmetric_pitchforks(out.branches)) pitchforks.push_back(*sp);
+    out.curves = follow_pitchforks(model, pitchforks, f);
   }
   return out;
 }

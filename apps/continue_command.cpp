@@ -594,77 +594,33 @@ class ContinueRunner {
     }
   }
 
-  // The pitchfork curves (plan.follow): every pitchfork of the symmetric branches, followed both
-  // ways in the second parameter, unless it lies on a curve already traced (the two pitchforks
-  // of a run in omega usually lie on one curve). Written to pitchfork_curves.csv; the summary
-  // gets each curve's extent.
+  // The pitchfork curves (plan.follow) from the pitchforks of the symmetric branches, through the
+  // library (follow_pitchforks: a pitchfork on a curve already traced is skipped). Written to
+  // pitchfork_curves.csv; the summary gets each curve's extent (output/diagram_files.hpp).
   void follow_pitchforks() {
     if (!plan_.follow) return;
     const PitchforkCurveSettings& f = *plan_.follow;
-    const int first = model_.parameter_index(f.first), second = model_.parameter_index(f.second);
-    std::vector<PitchforkCurve> curves;
-    std::vector<std::pair<int, int>> origins;  // (label, direction)
-    auto on_a_curve = [&](const Eigen::VectorXd& p) {
-      for (const auto& c : curves)
-        for (size_t i = 1; i < c.points.size(); ++i) {
-          const auto &a = c.points[i - 1].p, &b = c.points[i].p;
-          if ((a[second] - p[second]) * (b[second] - p[second]) > 0) continue;
-          const double t = a[second] == b[second] ? 0.0 : (p[second] - a[second]) / (b[second] - a[second]);
-          // Within 1 % of the chord between two curve points (their spacing makes the chord that
-          // far from the curve; two different curves that close are not to be expected).
-          if (std::abs(a[first] + t * (b[first] - a[first]) - p[first]) < 1e-2 * std::abs(p[first])) return true;
-        }
-      return false;
-    };
+    std::vector<SpecialPoint> pitchforks;
     for (int label : record_.symmetric_pitchforks()) {
-      if (interrupted()) break;
       const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-      if (on_a_curve(at.parameters)) continue;
-      SpecialPoint sp;
+      SpecialPoint& sp = pitchforks.emplace_back();
       sp.label = label;
       sp.type = SpecialPointType::pitchfork;
       sp.point.system = at.system;
       sp.point.u = at.u;
       sp.point.p = at.parameters;
-      for (int direction : {+1, -1}) {
-        spdlog::info("following pitchfork {} in {} and {} ({} {})", label, f.first, f.second, f.second,
-                     direction > 0 ? "increasing" : "decreasing");
-        curves.push_back(follow_pitchfork(model_, sp, f, direction));
-        origins.emplace_back(label, direction);
-        spdlog::info("  {} points: {}", curves.back().points.size(), curves.back().stop_reason);
-      }
     }
-    std::string csv = "curve,from_label,direction,point," + f.first + "," + f.second + ",test\n";
-    json described = json::array();
-    for (size_t c = 0; c < curves.size(); ++c) {
-      const auto& points = curves[c].points;
-      for (size_t i = 0; i < points.size(); ++i)
-        csv += std::to_string(c + 1) + "," + std::to_string(origins[c].first) + "," + std::to_string(origins[c].second) +
-               "," + std::to_string(i) + "," + number_text(points[i].p[first]) + "," +
-               number_text(points[i].p[second]) + "," + number_text(points[i].test) + "\n";
-      json d;
-      d["curve"] = c + 1;
-      d["from_label"] = origins[c].first;
-      d["direction"] = origins[c].second;
-      d["points"] = points.size();
-      d["stop_reason"] = curves[c].stop_reason;
-      if (!points.empty()) {
-        auto extreme = [&](bool largest) {
-          const auto it = std::max_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
-            return largest ? a.p[second] < b.p[second] : a.p[second] > b.p[second];
-          });
-          return json{{f.second, it->p[second]}, {f.first, it->p[first]}};
-        };
-        d["largest_" + f.second] = extreme(true);
-        d["smallest_" + f.second] = extreme(false);
-      }
-      json turns = json::array();  // the tip: where the two pitchforks of a run in `first` meet
-      for (const auto& p : curves[c].turning_points) turns.push_back({{f.second, p[second]}, {f.first, p[first]}});
-      d["turning_points"] = turns;
-      described.push_back(d);
-    }
-    folder_.write("pitchfork_curves.csv", csv);
-    record_.curves = described;
+    PitchforkCurvesObserver progress;
+    progress.starting = [&](const SpecialPoint& from, int direction) {
+      spdlog::info("following pitchfork {} in {} and {} ({} {})", from.label, f.first, f.second, f.second,
+                   direction > 0 ? "increasing" : "decreasing");
+    };
+    progress.finished = [](const FollowedCurve& c) {
+      spdlog::info("  {} points: {}", c.curve.points.size(), c.curve.stop_reason);
+    };
+    const std::vector<FollowedCurve> curves = swimcont::follow_pitchforks(model_, pitchforks, f, progress);
+    folder_.write("pitchfork_curves.csv", pitchfork_curves_csv(curves, model_, f));
+    record_.curves = pitchfork_curves_json(curves, model_, f);
   }
 
   // Writes the tables and puts the branches into the manifest, which is written after them

@@ -143,4 +143,48 @@ json manifest_branches_json(const std::vector<BranchRecord>& branches) {
   return out;
 }
 
+std::string pitchfork_curves_csv(const std::vector<FollowedCurve>& curves, const Model& model,
+                                 const PitchforkCurveSettings& f) {
+  const int first = model.parameter_index(f.first), second = model.parameter_index(f.second);
+  std::string csv = "curve,from_label,direction,point," + f.first + "," + f.second + ",test\n";
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const auto& points = curves[c].curve.points;
+    for (size_t i = 0; i < points.size(); ++i)
+      csv += std::to_string(c + 1) + "," + std::to_string(curves[c].from_label) + "," +
+             std::to_string(curves[c].direction) + "," + std::to_string(i) + "," + number_text(points[i].p[first]) +
+             "," + number_text(points[i].p[second]) + "," + number_text(points[i].test) + "\n";
+  }
+  return csv;
+}
+
+json pitchfork_curves_json(const std::vector<FollowedCurve>& curves, const Model& model,
+                           const PitchforkCurveSettings& f) {
+  const int first = model.parameter_index(f.first), second = model.parameter_index(f.second);
+  json described = json::array();
+  for (size_t c = 0; c < curves.size(); ++c) {
+    const auto& points = curves[c].curve.points;
+    json d;
+    d["curve"] = c + 1;
+    d["from_label"] = curves[c].from_label;
+    d["direction"] = curves[c].direction;
+    d["points"] = points.size();
+    d["stop_reason"] = curves[c].curve.stop_reason;
+    if (!points.empty()) {
+      auto extreme = [&](bool largest) {
+        const auto it = std::max_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
+          return largest ? a.p[second] < b.p[second] : a.p[second] > b.p[second];
+        });
+        return json{{f.second, it->p[second]}, {f.first, it->p[first]}};
+      };
+      d["largest_" + f.second] = extreme(true);
+      d["smallest_" + f.second] = extreme(false);
+    }
+    json turns = json::array();  // the tip: where the two pitchforks of a run in `first` meet
+    for (const auto& p : curves[c].curve.turning_points) turns.push_back({{f.second, p[second]}, {f.first, p[first]}});
+    d["turning_points"] = turns;
+    described.push_back(d);
+  }
+  return described;
+}
+
 }  // namespace swimcont

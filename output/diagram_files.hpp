@@ -12,6 +12,8 @@
 #include "core/orbit_observables.hpp"
 #include "output/branch_table.hpp"
 
+#include <swimcont/swimcont.hpp>  // FollowedCurve
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -59,5 +61,13 @@ nlohmann::ordered_json diagram_summary_json(const DiagramRecord& record, const s
 
 // manifest.json's "branches": id, formulation, origin, parent and children, points, stop, labels.
 nlohmann::ordered_json manifest_branches_json(const std::vector<BranchRecord>& branches);
+
+// pitchfork_curves.csv: curve, from_label, direction, point, the two parameters, the test value.
+std::string pitchfork_curves_csv(const std::vector<FollowedCurve>& curves, const Model& model,
+                                 const PitchforkCurveSettings& settings);
+// The curves as summary.json's "pitchfork_curves" gives them: each curve's start, points, stop
+// reason, extent in the second parameter and turning points.
+nlohmann::ordered_json pitchfork_curves_json(const std::vector<FollowedCurve>& curves, const Model& model,
+                                             const PitchforkCurveSettings& settings);
 
 }  // namespace swimcont

@@ -37,21 +37,20 @@ def functions(path):
                     while j >= 0 and not lines[j].strip():
                         j -= 1
                     head, start = (lines[j].rstrip(), j + 1) if j >= 0 else ("", number)
-                # A function: its signature ends the head, not inside another function.
-                k = start - 1
-                sig = head
-                while k > 0 and sig.strip() and not re.search(r"[;{}]", lines[k - 1]) and not SIGNATURE.search(sig):
+                # A function: its signature ends the head, not inside another function. A
+                # signature over several lines is walked back until its parentheses balance.
+                k, sig = start - 1, head
+                while k > 0 and sig.count("(") < sig.count(")"):
                     k -= 1
                     sig = lines[k] + " " + sig
                 in_function = any(s[2] for s in stack)
                 is_function = (not in_function and SIGNATURE.search(head.strip()) is not None
-                               and not SKIP.match(head) and "=" not in head.split("(")[0])
+                               and not SKIP.match(sig) and "=" not in sig.split("(")[0])
                 name = None
                 if is_function:
-                    m = re.search(r"([\w:~]+|operator\S+)\s*\(", " ".join(lines[max(0, start - 4):start]) + " " + head)
-                    found = re.findall(r"([\w:~]+)\s*\(", head)
-                    name = found[0] if found else (m.group(1) if m else "?")
-                    start = k + 1 if sig is not head else start
+                    found = re.findall(r"([\w:~]+|operator\S+?)\s*\(", sig)
+                    name = found[0] if found else "?"
+                    start = k + 1
                 stack.append((depth, start, name))
                 depth += 1
             elif ch == "}":

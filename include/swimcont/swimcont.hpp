@@ -164,6 +164,19 @@ struct FollowedCurve {
   PitchforkCurve curve;
 };
 
+// The pitchfork curves from each of `pitchforks` in turn (located on symmetric branches, in the
+// order given), both ways in settings.second, except from a pitchfork that lies on a curve
+// already traced (the two pitchforks of a run in settings.first usually lie on one curve).
+// Stops starting curves once settings.interrupt is set. `starting` and `finished` (optional)
+// are told around each curve, for progress.
+struct PitchforkCurvesObserver {
+  std::function<void(const SpecialPoint& from, int direction)> starting;
+  std::function<void(const FollowedCurve&)> finished;
+};
+std::vector<FollowedCurve> follow_pitchforks(const Model& model, const std::vector<SpecialPoint>& pitchforks,
+                                             const PitchforkCurveSettings& settings,
+                                             const PitchforkCurvesObserver& observer = {});
+
 // BifurcationKit's ContResult for a whole diagram: every branch (points with measures,
 // multipliers, stability; special points; the stop reason) and the pitchfork curves.
 struct Diagram {
