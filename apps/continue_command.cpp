@@ -1,6 +1,7 @@
 #include "apps/continue_command.hpp"
 
 #include "output/branch_table.hpp"
+#include "output/diagram_files.hpp"
 
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
@@ -60,25 +61,6 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
     out += s;
   }
   return out;
-}
-
-// --- Output of points -------------------------------------------------------------------------
-
-// The special point as special_points.json records it.
-json describe_special(const SpecialPoint& sp, const Model& model, const std::string& parameter) {
-  json j;
-  j["label"] = sp.label;
-  j["type"] = to_string(sp.type);
-  if (sp.type == SpecialPointType::zero || sp.type == SpecialPointType::extremum) j["observable"] = sp.observable;
-  j["branch"] = sp.branch;
-  j["parameters"] = {{parameter, sp.point.p[model.parameter_index(parameter)]}};
-  if (sp.stable_before) j["stable_before"] = *sp.stable_before;
-  if (sp.stable_after) j["stable_after"] = *sp.stable_after;
-  j["stable"] = sp.point.stable;
-  if (!sp.criticality.empty()) j["criticality"] = sp.criticality;
-  describe_orbit(j, sp.point.measures, sp.point.multipliers, *sp.point.system, sp.point.u);
-  if (!sp.note.empty()) j["note"] = sp.note;
-  return j;
 }
 
 // --- Settings -----------------------------------------------------------------------------------
@@ -295,17 +277,6 @@ StartOrbit start_orbit_of(const PreparedRun& run, const ContinuePlan& plan) {
 
 // --- The run's record: every branch, point and special point, merged job by job ----------------
 
-struct BranchRecord {
-  int id = 0;
-  std::string formulation;   // "symmetric" (half period) or "full"
-  std::string origin;        // "up" or "down" from the start, "switch+" or "switch-" at a pitchfork
-  int parent = -1, parent_label = -1;
-  std::vector<BranchRow> rows;  // its points, as branches.csv has them
-  StopReason stop = StopReason::none;
-  std::string stop_reason;  // in words (Branch::stop_message), as the files say it
-  std::vector<int> labels;
-};
-
 class RunRecord {
  public:
   RunRecord(const Model& model, std::string parameter)
@@ -372,7 +343,7 @@ class RunRecord {
       sp.point.label = sp.label;
       sp.branch = rec->id;
       sp.index += index_offset;
-      (sp.type == SpecialPointType::user ? users : specials).push_back(describe_special(sp, model_, parameter_));
+      (sp.type == SpecialPointType::user ? users : specials).push_back(special_point_json(sp, model_, parameter_));
     }
     rec->stop = b.stop;
     rec->stop_reason = b.stop_message;
@@ -454,101 +425,11 @@ class RunRecord {
     return out;
   }
 
-  // summary.json: the special points grouped by type (zeros and extrema also by observable),
-  // each group sorted by the free parameter; each branch's stop reason; the status.
+  // summary.json and the manifest's branches (output/diagram_files.hpp).
   json summary(const std::string& status) const {
-    std::vector<json> all;
-    for (const auto& list : {&specials, &users})
-      for (const auto& s : *list) all.push_back(s);
-    std::stable_sort(all.begin(), all.end(), [&](const json& a, const json& b) {
-      return a["parameters"][parameter_].get<double>() < b["parameters"][parameter_].get<double>();
-    });
-    json s;
-    s["parameter"] = parameter_;
-    s["status"] = status;
-    s["branches"] = branches.size();
-    json counts = json::object();
-    for (auto type : {SpecialPointType::fold, SpecialPointType::pitchfork, SpecialPointType::period_doubling,
-                      SpecialPointType::torus, SpecialPointType::zero, SpecialPointType::extremum,
-                      SpecialPointType::user, SpecialPointType::branch_point})
-      counts[to_string(type)] = 0;
-    json grouped = json::object();
-    for (const json& sp : all) {
-      const std::string type = sp["type"].get<std::string>();
-      counts[type] = counts[type].get<int>() + 1;
-      json e;
-      e["label"] = sp["label"];
-      e["branch"] = sp["branch"];
-      e[parameter_] = sp["parameters"][parameter_];
-      for (const char* key : {"criticality", "stable_before", "stable_after", "note", "d", "V_bar", "delta_theta",
-                              "kappa", "mean_phi", "initial_state", "formulation"})
-        if (sp.contains(key)) e[key] = sp[key];
-      if (type == "zero" || type == "extremum")
-        grouped[type][sp["observable"].get<std::string>()].push_back(e);
-      else
-        grouped[type].push_back(e);
-    }
-    s["counts"] = counts;
-    s.update(grouped);
-    json stops = json::array(), early = json::array();
-    for (const auto& b : branches) {
-      stops.push_back(b.stop_reason);
-      if (!is_regular_end(b.stop))
-        early.push_back({{"branch", b.id}, {"stop", to_string(b.stop)}, {"stop_reason", b.stop_reason}});
-    }
-    s["stop_reasons"] = stops;
-    s["stopped_early"] = early;
-    if (!curves.empty()) s["pitchfork_curves"] = curves;
-    // The last point of each branch, in branch order: where it ended and what the orbit is there.
-    json ends = json::array();
-    for (const auto& b : branches) {
-      if (b.rows.empty()) continue;
-      const BranchRow& row = b.rows.back();
-      const auto& names = table.measure_names;
-      auto cell = [&](const std::string& name) -> json {
-        if (std::find(names.begin(), names.end(), name) == names.end()) return nullptr;
-        return number_or_null(table.measure(row, name));
-      };
-      json e;
-      e["branch"] = b.id;
-      e["label"] = row.label;
-      e[parameter_] = row.parameter;
-      e["stable"] = row.stable;
-      e["stop_reason"] = b.stop_reason;
-      for (const char* name : {"d", "V_bar", "delta_theta", "kappa"})
-        if (std::find(names.begin(), names.end(), name) != names.end()) e[name] = cell(name);
-      json mean = json::array();
-      for (const auto& state : model_.state_names()) mean.push_back(cell("mean_" + state));
-      e["mean_phi"] = mean;
-      e["max_multiplier"] = number_or_null(row.max_multiplier);
-      e["formulation"] = b.formulation;
-      ends.push_back(e);
-    }
-    s["ends"] = ends;
-    return s;
+    return diagram_summary_json({model_, parameter_, table, branches, specials, users, curves}, status);
   }
-
-  json manifest_branches() const {
-    json out = json::array();
-    for (const auto& b : branches) {
-      json e;
-      e["id"] = b.id;
-      e["formulation"] = b.formulation;
-      e["origin"] = b.origin;
-      e["parent"] = b.parent > 0 ? json(b.parent) : json(nullptr);
-      e["parent_label"] = b.parent_label > 0 ? json(b.parent_label) : json(nullptr);
-      std::vector<int> children;
-      for (const auto& c : branches)
-        if (c.parent == b.id) children.push_back(c.id);
-      e["children"] = children;
-      e["points"] = b.rows.size();
-      e["stop"] = to_string(b.stop);
-      e["stop_reason"] = b.stop_reason;
-      e["labels"] = b.labels;
-      out.push_back(e);
-    }
-    return out;
-  }
+  json manifest_branches() const { return manifest_branches_json(branches); }
 
   // The record of an earlier run's folder (--resume). The manifest is written last after every
   // job, so it is the reference: rows and special points beyond what it lists (a run killed
@@ -713,77 +594,33 @@ class ContinueRunner {
     }
   }
 
-  // The pitchfork curves (plan.follow): every pitchfork of the symmetric branches, followed both
-  // ways in the second parameter, unless it lies on a curve already traced (the two pitchforks
-  // of a run in omega usually lie on one curve). Written to pitchfork_curves.csv; the summary
-  // gets each curve's extent.
+  // The pitchfork curves (plan.follow) from the pitchforks of the symmetric branches, through the
+  // library (follow_pitchforks: a pitchfork on a curve already traced is skipped). Written to
+  // pitchfork_curves.csv; the summary gets each curve's extent (output/diagram_files.hpp).
   void follow_pitchforks() {
     if (!plan_.follow) return;
     const PitchforkCurveSettings& f = *plan_.follow;
-    const int first = model_.parameter_index(f.first), second = model_.parameter_index(f.second);
-    std::vector<PitchforkCurve> curves;
-    std::vector<std::pair<int, int>> origins;  // (label, direction)
-    auto on_a_curve = [&](const Eigen::VectorXd& p) {
-      for (const auto& c : curves)
-        for (size_t i = 1; i < c.points.size(); ++i) {
-          const auto &a = c.points[i - 1].p, &b = c.points[i].p;
-          if ((a[second] - p[second]) * (b[second] - p[second]) > 0) continue;
-          const double t = a[second] == b[second] ? 0.0 : (p[second] - a[second]) / (b[second] - a[second]);
-          // Within 1 % of the chord between two curve points (their spacing makes the chord that
-          // far from the curve; two different curves that close are not to be expected).
-          if (std::abs(a[first] + t * (b[first] - a[first]) - p[first]) < 1e-2 * std::abs(p[first])) return true;
-        }
-      return false;
-    };
+    std::vector<SpecialPoint> pitchforks;
     for (int label : record_.symmetric_pitchforks()) {
-      if (interrupted()) break;
       const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-      if (on_a_curve(at.parameters)) continue;
-      SpecialPoint sp;
+      SpecialPoint& sp = pitchforks.emplace_back();
       sp.label = label;
       sp.type = SpecialPointType::pitchfork;
       sp.point.system = at.system;
       sp.point.u = at.u;
       sp.point.p = at.parameters;
-      for (int direction : {+1, -1}) {
-        spdlog::info("following pitchfork {} in {} and {} ({} {})", label, f.first, f.second, f.second,
-                     direction > 0 ? "increasing" : "decreasing");
-        curves.push_back(follow_pitchfork(model_, sp, f, direction));
-        origins.emplace_back(label, direction);
-        spdlog::info("  {} points: {}", curves.back().points.size(), curves.back().stop_reason);
-      }
     }
-    std::string csv = "curve,from_label,direction,point," + f.first + "," + f.second + ",test\n";
-    json described = json::array();
-    for (size_t c = 0; c < curves.size(); ++c) {
-      const auto& points = curves[c].points;
-      for (size_t i = 0; i < points.size(); ++i)
-        csv += std::to_string(c + 1) + "," + std::to_string(origins[c].first) + "," + std::to_string(origins[c].second) +
-               "," + std::to_string(i) + "," + number_text(points[i].p[first]) + "," +
-               number_text(points[i].p[second]) + "," + number_text(points[i].test) + "\n";
-      json d;
-      d["curve"] = c + 1;
-      d["from_label"] = origins[c].first;
-      d["direction"] = origins[c].second;
-      d["points"] = points.size();
-      d["stop_reason"] = curves[c].stop_reason;
-      if (!points.empty()) {
-        auto extreme = [&](bool largest) {
-          const auto it = std::max_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {
-            return largest ? a.p[second] < b.p[second] : a.p[second] > b.p[second];
-          });
-          return json{{f.second, it->p[second]}, {f.first, it->p[first]}};
-        };
-        d["largest_" + f.second] = extreme(true);
-        d["smallest_" + f.second] = extreme(false);
-      }
-      json turns = json::array();  // the tip: where the two pitchforks of a run in `first` meet
-      for (const auto& p : curves[c].turning_points) turns.push_back({{f.second, p[second]}, {f.first, p[first]}});
-      d["turning_points"] = turns;
-      described.push_back(d);
-    }
-    folder_.write("pitchfork_curves.csv", csv);
-    record_.curves = described;
+    PitchforkCurvesObserver progress;
+    progress.starting = [&](const SpecialPoint& from, int direction) {
+      spdlog::info("following pitchfork {} in {} and {} ({} {})", from.label, f.first, f.second, f.second,
+                   direction > 0 ? "increasing" : "decreasing");
+    };
+    progress.finished = [](const FollowedCurve& c) {
+      spdlog::info("  {} points: {}", c.curve.points.size(), c.curve.stop_reason);
+    };
+    const std::vector<FollowedCurve> curves = swimcont::follow_pitchforks(model_, pitchforks, f, progress);
+    folder_.write("pitchfork_curves.csv", pitchfork_curves_csv(curves, model_, f));
+    record_.curves = pitchfork_curves_json(curves, model_, f);
   }
 
   // Writes the tables and puts the branches into the manifest, which is written after them
