@@ -32,6 +32,20 @@ std::vector<SettingsViolation> OrbitSettings::validate() const {
   return out;
 }
 
+namespace {
+// The winding over one period of the trajectory through z0 at t = 0 (docs/theory.md section 12):
+// nonzero on an angle state of a rotating gait, whose collocation is then z(1) = z(0) + 2 pi k.
+Eigen::VectorXi winding_over_period(const Model& model, const Eigen::VectorXd& p, const Eigen::VectorXd& z0,
+                                    const IntegratorOptions& options) {
+  if (model.angle_states().empty()) return Eigen::VectorXi::Zero(model.state_dimension());
+  OdeSystem rhs = [&](double t, const double* y, double* dy) { model.rhs(t, y, p.data(), dy); };
+  Eigen::VectorXd z = z0;
+  if (integrate(rhs, z, {0.0, model.period(p)}, nullptr, options) == IntegrationOutcome::interrupted)
+    throw IntegrationInterrupted("the start transient was interrupted");
+  return winding_between(model, z0, z);
+}
+}  // namespace
+
 OrbitSolution solve_orbit(const Model& model, const Eigen::VectorXd& parameters, const OrbitSettings& settings) {
   std::vector<SettingsViolation> violations = settings.validate();
   const int n = model.state_dimension();
@@ -63,6 +77,10 @@ OrbitSolution solve_orbit(const Model& model, const Eigen::VectorXd& parameters,
     Eigen::VectorXd u;
     try {
       u = orbit_from_initial_state(*system, parameters, z0, settings.transient_periods, transient);
+      // A rotating gait: the same node values, the end node shifted by the winding.
+      if (!half)
+        if (const Eigen::VectorXi k = winding_over_period(model, parameters, u.head(n), transient); k.any())
+          system = std::make_shared<CollocationSystem>(model, system->mesh(), symmetry, k);
     } catch (const StepBudgetExceeded& e) {
       out.status = OrbitStatus::step_budget_exceeded;
       out.message = e.what();

@@ -304,6 +304,13 @@ nlohmann::ordered_json simulation_summary(const Model& model, const PeriodRecord
   s["stop_reason"] = stop_reason;
   s["map_change"] = last.map_change;
   s["tolerance"] = tolerance;
+  if (!model.angle_states().empty()) {
+    // Whole turns of each angle state over the last period (nonzero: a rotating orbit).
+    nlohmann::ordered_json winding = nlohmann::ordered_json::object();
+    for (const AngleState& a : model.angle_states())
+      winding[model.state_names()[static_cast<size_t>(a.state)]] = last.winding[a.state];
+    s["winding_per_period"] = winding;
+  }
   s["initial_state_of_last_period"] = to_vector(last.state_start);
   s["final_state"] = to_vector(last.state_end);
   s["t_end"] = last.t_end;

@@ -36,7 +36,8 @@ constexpr StopReason kStopReasons[] = {StopReason::none,           StopReason::r
                                        StopReason::meets_symmetric_branch, StopReason::max_points,
                                        StopReason::step_below_minimum, StopReason::start_not_converged,
                                        StopReason::singular_start, StopReason::interrupted,
-                                       StopReason::error,          StopReason::not_continued};
+                                       StopReason::error,          StopReason::closes_modulo_2pi,
+                                       StopReason::not_continued};
 
 void set_stop(Branch& branch, StopReason reason, std::string message) {
   branch.stop = reason;
@@ -55,6 +56,7 @@ const char* to_string(StopReason reason) {
     case StopReason::singular_start: return "singular_start";
     case StopReason::interrupted: return "interrupted";
     case StopReason::error: return "error";
+    case StopReason::closes_modulo_2pi: return "closes_modulo_2pi";
     case StopReason::not_continued: return "not_continued";
   }
   return "?";
@@ -67,7 +69,8 @@ std::optional<StopReason> parse_stop_reason(std::string_view text) {
 }
 
 bool is_regular_end(StopReason reason) {
-  return reason == StopReason::range_end || reason == StopReason::meets_symmetric_branch;
+  return reason == StopReason::range_end || reason == StopReason::meets_symmetric_branch ||
+         reason == StopReason::closes_modulo_2pi;
 }
 
 double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u) {
@@ -779,6 +782,8 @@ class BranchTracer {
       set_stop(branch_, StopReason::range_end,
                std::string("reached the ") + (bound == settings_.upper ? "upper" : "lower") + " bound of " +
                    settings_.parameter);
+    } else if (!skip_detection_ && closes_modulo_angles(current)) {
+      at_end = true;
     }
 
     return at_end;
@@ -936,7 +941,8 @@ class BranchTracer {
       const int ntst = impl_.mesh_intervals_needed(previous_.point.u);
       if (ntst > 0) {
         auto adapted = std::make_shared<CollocationSystem>(
-            impl_.model, adapt_mesh(*impl_.system, previous_.point.u, ntst), impl_.system->symmetry());
+            impl_.model, adapt_mesh(*impl_.system, previous_.point.u, ntst), impl_.system->symmetry(),
+            impl_.system->winding());
         previous_.point.tangent = tangent_;
         if (impl_.move_node(adapted, previous_)) {
           tangent_ = previous_.point.tangent;
@@ -1047,6 +1053,54 @@ class BranchTracer {
 
   bool in_range(double l) const { return l >= settings_.lower && l <= settings_.upper; }
 
+  // True (and the stop set) when the branch has come back to its start shifted by m_i P_i in
+  // angle state i (docs/theory.md section 12): z and z + P_i e_i are one orbit, so in the lift the
+  // branch would repeat itself for ever, shifted lap by lap. The shift m is the drift of the
+  // states' means since the start, rounded; the branch has closed when the chord from the previous
+  // point to this one passes within a fifth of its length of the shifted start (continuation norm).
+  bool closes_modulo_angles(const Node& current) {
+    const std::vector<AngleState>& angles = impl_.model.angle_states();
+    if (angles.empty() || branch_.points.empty()) return false;
+    const BranchPoint& first = branch_.points.front();
+    const Eigen::VectorXd& mean_now = current.point.measures.mean_state;
+    const Eigen::VectorXd& mean_start = first.measures.mean_state;
+    if (mean_now.size() != mean_start.size() || mean_now.size() == 0) return false;
+    const CollocationSystem& system = *current.point.system;
+    const int n = system.state_dimension();
+    Eigen::VectorXd shift = Eigen::VectorXd::Zero(n);
+    for (const AngleState& a : angles) shift[a.state] = std::round((mean_now[a.state] - mean_start[a.state]) / a.period) * a.period;
+    if (!(shift.array() != 0.0).any()) return false;
+    if (shifted_start_system_ != current.point.system) {  // the start on this mesh (once per mesh)
+      start_on_mesh_ = first.system->transfer(first.u, system);
+      shifted_start_system_ = current.point.system;
+    }
+    const int N = system.size();
+    if (previous_.point.u.size() != N) return false;
+    Eigen::VectorXd target(N + 1), chord(N + 1), from_previous(N + 1);
+    for (int q = 0; q < N; q += n) target.segment(q, n) = start_on_mesh_.segment(q, n) + shift;
+    target[N] = first.p[impl_.k];
+    chord << current.point.u - previous_.point.u, current.lambda - previous_.lambda;
+    from_previous << target.head(N) - previous_.point.u, target[N] - previous_.lambda;
+    const double length2 = impl_.weighted(chord).dot(chord);
+    if (!(length2 > 0.0)) return false;
+    const double along = impl_.weighted(chord).dot(from_previous) / length2;
+    const Eigen::VectorXd off = from_previous - along * chord;
+    if (along < -0.2 || along > 1.2 || impl_.norm(off) > 0.2 * std::sqrt(length2)) return false;
+    std::string by;
+    for (const AngleState& a : angles)
+      if (shift[a.state] != 0.0) {
+        char text[96];
+        std::snprintf(text, sizeof text, "%s%+g x %g in %s", by.empty() ? "" : ", ", shift[a.state] / a.period,
+                      a.period, impl_.model.state_names()[static_cast<size_t>(a.state)].c_str());
+        by += text;
+      }
+    char where[128];
+    std::snprintf(where, sizeof where, " (%s = %.10g)", settings_.parameter.c_str(), current.lambda);
+    set_stop(branch_, StopReason::closes_modulo_2pi,
+             "the branch closes modulo 2 pi: back at its start orbit shifted by " + by + where);
+    return true;
+  }
+
   ContinuationRun::Impl& impl_;
   const ContinuationSettings& settings_;
   Branch& branch_;
@@ -1058,6 +1112,9 @@ class BranchTracer {
   Eigen::VectorXd tangent_;
   double ds_ = 0.0;
   bool skip_detection_ = false;
+  // closes_modulo_angles: the branch's first orbit transferred to the mesh of start_on_mesh_'s system.
+  std::shared_ptr<const CollocationSystem> shifted_start_system_;
+  Eigen::VectorXd start_on_mesh_;
   int accepted_since_adapt_ = 0;
 };
 

@@ -619,7 +619,7 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
     const MeshErrorEstimate e = estimate_mesh_error(*sys, orbit);
     if (e.relative_error <= options.mesh_tolerance || sys->mesh().ntst() >= options.max_ntst) return false;
     const int ntst = refined_ntst(*sys, e.relative_error, options.mesh_tolerance, options.max_ntst);
-    auto finer = std::make_shared<CollocationSystem>(model, adapt_mesh(*sys, orbit, ntst), sys->symmetry());
+    auto finer = std::make_shared<CollocationSystem>(model, adapt_mesh(*sys, orbit, ntst), sys->symmetry(), sys->winding());
     Eigen::VectorXd moved = sys->transfer(orbit, *finer);
     if (!solve_collocation(*finer, p, moved, options.newton).converged) return false;
     sys = finer;

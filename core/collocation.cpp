@@ -13,7 +13,34 @@
 
 namespace swimcont {
 
-CollocationSystem::CollocationSystem(const Model& model, CollocationMesh mesh, OrbitSymmetry symmetry)
+Eigen::VectorXd winding_offset(const Model& model, const Eigen::VectorXi& winding) {
+  const int n = model.state_dimension();
+  Eigen::VectorXd offset = Eigen::VectorXd::Zero(n);
+  if (winding.size() == 0) return offset;
+  if (winding.size() != n)
+    throw Error("a winding needs one entry per state of model '" + model.name() + "' (" + std::to_string(n) +
+                "), got " + std::to_string(winding.size()));
+  std::vector<bool> is_angle(static_cast<size_t>(n), false);
+  for (const AngleState& a : model.angle_states()) {
+    is_angle[static_cast<size_t>(a.state)] = true;
+    offset[a.state] = winding[a.state] * a.period;
+  }
+  for (int i = 0; i < n; ++i)
+    if (winding[i] != 0 && !is_angle[static_cast<size_t>(i)])
+      throw Error("a winding in state '" + model.state_names()[static_cast<size_t>(i)] + "' of model '" +
+                  model.name() + "', which is not an angle state");
+  return offset;
+}
+
+Eigen::VectorXi winding_between(const Model& model, const Eigen::VectorXd& z_start, const Eigen::VectorXd& z_end) {
+  Eigen::VectorXi k = Eigen::VectorXi::Zero(model.state_dimension());
+  for (const AngleState& a : model.angle_states())
+    k[a.state] = static_cast<int>(std::lround((z_end[a.state] - z_start[a.state]) / a.period));
+  return k;
+}
+
+CollocationSystem::CollocationSystem(const Model& model, CollocationMesh mesh, OrbitSymmetry symmetry,
+                                     const Eigen::VectorXi& winding)
     : model_(&model), mesh_(std::move(mesh)), symmetry_(symmetry) {
   n_ = model.state_dimension();
   parameter_count_ = model.parameter_count();
@@ -29,6 +56,10 @@ CollocationSystem::CollocationSystem(const Model& model, CollocationMesh mesh, O
   } else if (std::abs(mesh_.span() - 1.0) > 1e-14) {
     throw Error("a full-period orbit needs a mesh on [0, 1] (got span " + std::to_string(mesh_.span()) + ")");
   }
+  winding_ = winding.size() ? winding : Eigen::VectorXi::Zero(n_);
+  boundary_offset_ = winding_offset(model, winding_);
+  if (winding_.any() && symmetry_ == OrbitSymmetry::half_period)
+    throw Error("a rotating orbit (nonzero winding) cannot be computed on half a period");
 
   // Inner-product weights: exact quadrature of the piecewise interpolant; the end node of
   // interval j is node 0 of interval j + 1 (for the last one, B z(0), and B is a signature).
@@ -114,7 +145,7 @@ const double* CollocationSystem::node_pointer(const Eigen::VectorXd& u, int j, i
   const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
   if (l < ncol) return u.data() + n_ * (j * ncol + l);
   if (j + 1 < ntst) return u.data() + n_ * (j + 1) * ncol;
-  for (int i = 0; i < n_; ++i) wrapped[i] = boundary_sign_[i] * u[i];
+  for (int i = 0; i < n_; ++i) wrapped[i] = boundary_sign_[i] * u[i] + boundary_offset_[i];
   return wrapped;
 }
 
@@ -409,9 +440,11 @@ Eigen::MatrixXd CollocationSystem::period_map_jacobian(const Eigen::SparseMatrix
 }
 
 namespace {
-// s reduced to [0, 1) by periodicity, and for half_period to [0, 1/2) with a flag for the image half.
-double reduce_time(double s, double span, bool& image) {
-  double r = s - std::floor(s);
+// s reduced to [0, 1) by periodicity (laps: the whole periods removed, for the winding), and for
+// half_period to [0, 1/2) with a flag for the image half.
+double reduce_time(double s, double span, bool& image, double& laps) {
+  laps = std::floor(s);
+  double r = s - laps;
   image = false;
   if (span < 1.0 && r >= span) {
     r -= span;
@@ -429,7 +462,7 @@ Eigen::VectorXd CollocationSystem::combine_nodes(const Eigen::VectorXd& u, int j
   for (int l = 0; l <= ncol; ++l) {
     const double w = weight[l];
     if (l == ncol && j + 1 == ntst) {
-      for (int i = 0; i < n_; ++i) z[i] += w * boundary_sign_[i] * u[i];
+      for (int i = 0; i < n_; ++i) z[i] += w * (boundary_sign_[i] * u[i] + boundary_offset_[i]);
       continue;
     }
     const double* node = u.data() + n_ * (l == ncol ? (j + 1) * ncol : j * ncol + l);
@@ -441,20 +474,23 @@ Eigen::VectorXd CollocationSystem::combine_nodes(const Eigen::VectorXd& u, int j
 Eigen::VectorXd CollocationSystem::evaluate(const Eigen::VectorXd& u, double s) const {
   if (u.size() != size_) throw Error("collocation evaluate: u has the wrong length");
   bool image = false;
-  const double r = reduce_time(s, mesh_.span(), image);
+  double laps = 0.0;
+  const double r = reduce_time(s, mesh_.span(), image, laps);
   double sigma = 0.0;
   const int j = mesh_.locate(r, sigma);
   double b[kMaxNodes];
   mesh_.basis(sigma, b);
   Eigen::VectorXd z = combine_nodes(u, j, b);
   if (image) z.array() *= boundary_sign_.array();
+  if (laps != 0.0) z += laps * boundary_offset_;  // zero on a half-period orbit
   return z;
 }
 
 Eigen::VectorXd CollocationSystem::evaluate_derivative(const Eigen::VectorXd& u, double s) const {
   if (u.size() != size_) throw Error("collocation evaluate_derivative: u has the wrong length");
   bool image = false;
-  const double r = reduce_time(s, mesh_.span(), image);
+  double laps = 0.0;
+  const double r = reduce_time(s, mesh_.span(), image, laps);
   double sigma = 0.0;
   const int j = mesh_.locate(r, sigma);
   double b[kMaxNodes];
@@ -491,6 +527,23 @@ std::vector<double> CollocationSystem::node_times() const {
   return times;
 }
 
+double distance_modulo_angles(const CollocationSystem& a, const Eigen::VectorXd& ua, const CollocationSystem& b,
+                              const Eigen::VectorXd& ub, int samples) {
+  if (&a.model() != &b.model() && a.model().name() != b.model().name())
+    throw Error("distance_modulo_angles: orbits of two different models");
+  const int n = a.state_dimension();
+  if (b.state_dimension() != n || samples < 1) throw Error("distance_modulo_angles: the orbits do not match");
+  Eigen::MatrixXd difference(n, samples);
+  for (int q = 0; q < samples; ++q) {
+    const double s = static_cast<double>(q) / samples;
+    difference.col(q) = a.evaluate(ua, s) - b.evaluate(ub, s);
+  }
+  const Eigen::VectorXd mean = difference.rowwise().mean();
+  for (const AngleState& angle : a.model().angle_states())
+    difference.row(angle.state).array() -= std::round(mean[angle.state] / angle.period) * angle.period;
+  return difference.cwiseAbs().maxCoeff();
+}
+
 MeshErrorEstimate estimate_mesh_error(const CollocationSystem& system, const Eigen::VectorXd& u) {
   const CollocationMesh& mesh = system.mesh();
   const int old_ntst = mesh.ntst(), ncol = mesh.ncol(), n = system.state_dimension();
@@ -511,7 +564,7 @@ MeshErrorEstimate estimate_mesh_error(const CollocationSystem& system, const Eig
   auto node = [&](int j, int l) -> Eigen::VectorXd {
     if (l < ncol) return u.segment(n * (j * ncol + l), n);
     if (j + 1 < old_ntst) return u.segment(n * (j + 1) * ncol, n);
-    return sign.cwiseProduct(u.head(n));
+    return Eigen::VectorXd(sign.cwiseProduct(u.head(n)) + system.boundary_offset());
   };
   // The NCOL-th derivative in s, constant on each interval.
   Eigen::MatrixXd derivative(n, old_ntst);

@@ -5,6 +5,11 @@
 // sign) for a symmetric orbit z(t + T/2) = S z(t) computed on half a period (docs/theory.md section 5).
 // Forced: no phase condition; the system is square, n * NTST * NCOL equations and unknowns.
 //
+// Rotating orbits (docs/theory.md section 12): a full-period orbit may wind in the model's angle
+// states, z(1) = z(0) + c with c_i = k_i P_i for angle state i of period P_i (2 pi for an angle)
+// and the winding k an integer vector (zero off the angle states). The offset is a constant, so
+// only the wrapped end node changes: the Jacobian and the monodromy keep their form.
+//
 // Unknown layout: for interval j = 0..NTST-1 and node l = 0..NCOL-1, the n values of z at
 // node l of interval j, at offset n * (j * NCOL + l). The right end of the last interval is
 // not stored: it is B times the first node (periodicity by construction).
@@ -30,6 +35,14 @@ namespace swimcont {
 
 class IntervalExecutor;  // core/thread_pool.hpp
 
+// The offset c of a rotating orbit, z(T) = z(0) + c, of winding k (empty: zero): c_i = k_i P_i on
+// the model's angle states (period P_i). Throws Error for a winding of the wrong length or one
+// that is nonzero on a state that is not an angle state (docs/theory.md section 12).
+Eigen::VectorXd winding_offset(const Model& model, const Eigen::VectorXi& winding);
+// The winding of a trajectory over one period: k_i = round((z_i(T) - z_i(0)) / P_i) on the angle
+// states, 0 elsewhere (a state that is not an angle state does not wind).
+Eigen::VectorXi winding_between(const Model& model, const Eigen::VectorXd& z_start, const Eigen::VectorXd& z_end);
+
 enum class OrbitSymmetry {
   none,         // full period, z(1) = z(0)
   half_period,  // symmetric orbit on [0, 1/2], z(1/2) = S z(0)
@@ -37,14 +50,21 @@ enum class OrbitSymmetry {
 
 class CollocationSystem {
  public:
-  // Throws Error if half_period is asked of a model without symmetry.
-  CollocationSystem(const Model& model, CollocationMesh mesh, OrbitSymmetry symmetry);
+  // Throws Error if half_period is asked of a model without symmetry, or for a winding (empty:
+  // zero) that is not of length n, is nonzero on a state that is not an angle state, or is
+  // nonzero on a half-period orbit (z(1/2) = S z(0) with S = -1 on an angle leaves it no winding).
+  CollocationSystem(const Model& model, CollocationMesh mesh, OrbitSymmetry symmetry,
+                    const Eigen::VectorXi& winding = {});
 
   const Model& model() const { return *model_; }
   const CollocationMesh& mesh() const { return mesh_; }
   OrbitSymmetry symmetry() const { return symmetry_; }
   int state_dimension() const { return n_; }
   int size() const { return size_; }  // unknowns = equations
+  // The winding k (length n): z(1) = z(0) + boundary_offset(), boundary_offset_i = k_i P_i.
+  const Eigen::VectorXi& winding() const { return winding_; }
+  const Eigen::VectorXd& boundary_offset() const { return boundary_offset_; }
+  bool rotating() const { return winding_.any(); }
 
   // The per-interval work of linearise, period_map_jacobian and measure_orbit's quadrature (and
   // the condensation solver's local eliminations) runs on this executor's threads, each with its
@@ -99,7 +119,8 @@ class CollocationSystem {
     return value_positions_[(j * (ncol + 1) + l) * n_ + k] + (bordered ? n_ * node + k : 0);
   }
 
-  // The orbit at normalised time s in [0, 1] (beyond the span, by the symmetry: z(s + 1/2) = S z(s)).
+  // The orbit at normalised time s in [0, 1] (beyond the span, by the symmetry: z(s + 1/2) = S z(s),
+  // and by the winding: z(s + 1) = z(s) + boundary_offset()).
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u, double s) const;
   // Its derivative dz/ds.
   Eigen::VectorXd evaluate_derivative(const Eigen::VectorXd& u, double s) const;
@@ -121,8 +142,10 @@ class CollocationSystem {
   int n_ = 0;
   int size_ = 0;
   Eigen::VectorXd boundary_sign_;  // diagonal of B
+  Eigen::VectorXi winding_;
+  Eigen::VectorXd boundary_offset_;  // z(span) = B z(0) + boundary_offset_
   Eigen::VectorXd weights_;
-  // The node values of interval j (l = 0..ncol); the right end of the last interval is B z(0).
+  // The node values of interval j (l = 0..ncol); the right end of the last interval is B z(0) + offset.
   const double* node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const;
   // Node values of interval j combined with weights (ncol + 1 of them).
   Eigen::VectorXd combine_nodes(const Eigen::VectorXd& u, int j, const double* weight) const;
@@ -161,6 +184,13 @@ class CollocationSystem {
                           int free_parameter, double* values, bool bordered, bool summed, double* border_column,
                           Eigen::VectorXd& residual) const;
 };
+
+// The distance of two orbits of one model modulo its angle states (docs/theory.md section 12):
+// max over `samples` times s of |z_a(s) - z_b(s) - m P| (max norm), with m_i the whole number of
+// periods P_i between the two orbits' sample means in angle state i (0 elsewhere). The case-3
+// gaits about phi_1 = pi and -pi are one orbit (distance ~0) once phi_1 is an angle state.
+double distance_modulo_angles(const CollocationSystem& a, const Eigen::VectorXd& ua, const CollocationSystem& b,
+                              const Eigen::VectorXd& ub, int samples = 64);
 
 // AUTO-07p's error estimate of the solution u of `system` (see adapt_mesh), per mesh interval.
 struct MeshErrorEstimate {

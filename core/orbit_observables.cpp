@@ -69,13 +69,14 @@ Eigen::MatrixXd gauss_integration_matrix(const Eigen::VectorXd& gauss, const Eig
   return a;
 }
 
-// Node l of interval j as a vector (the end node of the last interval is B z(0)).
+// Node l of interval j as a vector (the end node of the last interval is B z(0) plus the winding's
+// offset: a rotating orbit's states are measured on its continuous lift over one lap).
 Eigen::VectorXd node_value(const CollocationSystem& system, const Eigen::VectorXd& u, int j, int l,
                            const Eigen::VectorXd& boundary) {
   const int n = system.state_dimension(), ncol = system.mesh().ncol(), ntst = system.mesh().ntst();
   if (l < ncol) return u.segment(n * (j * ncol + l), n);
   if (j + 1 < ntst) return u.segment(n * (j + 1) * ncol, n);
-  return boundary.cwiseProduct(u.head(n));
+  return boundary.cwiseProduct(u.head(n)) + system.boundary_offset();
 }
 
 // Range of each component of the piecewise polynomial over the span: sampled, then refined

@@ -20,6 +20,9 @@ ShootingResult shoot_periodic_orbit(const Model& model, const Eigen::VectorXd& p
     sign = *model.symmetry_sign();
     duration *= 0.5;
   }
+  const Eigen::VectorXd offset = winding_offset(model, options.winding);
+  if ((offset.array() != 0.0).any() && symmetry == OrbitSymmetry::half_period)
+    throw Error("shooting: a rotating orbit (nonzero winding) cannot be computed on half a period");
   // The period map P(z0) = B z(duration; z0) and its Jacobian B dz(duration)/dz0.
   auto map = [&](const Eigen::VectorXd& z0, Eigen::VectorXd& image, Eigen::MatrixXd& jacobian) {
     Flow flow = integrate_flow(model, p, z0, 0.0, duration, true, options.integrator);
@@ -34,7 +37,7 @@ ShootingResult shoot_periodic_orbit(const Model& model, const Eigen::VectorXd& p
     map(z, image, jacobian);
     result.initial_state = z;
     result.map_jacobian = jacobian;
-    const Eigen::VectorXd defect = image - z;
+    const Eigen::VectorXd defect = image - offset - z;
     if (!defect.allFinite()) return result;
     const double scale = 1.0 + z.lpNorm<Eigen::Infinity>();
     if (defect.lpNorm<Eigen::Infinity>() <= options.tolerance * scale) {

@@ -1,5 +1,7 @@
 #include "core/simulation.hpp"
 
+#include "core/collocation.hpp"  // winding_between, winding_offset
+
 #include "core/errors.hpp"
 
 #include <algorithm>
@@ -215,7 +217,8 @@ SimulationResult simulate(const Model& model, const Eigen::VectorXd& parameters,
                            std::to_string(samples + 1) + " samples in period " + std::to_string(k));
 
     rec.state_end = y.head(n);
-    rec.map_change = (rec.state_end - rec.state_start).cwiseAbs().maxCoeff();
+    rec.winding = winding_between(model, rec.state_start, rec.state_end);
+    rec.map_change = (rec.state_end - rec.state_start - winding_offset(model, rec.winding)).cwiseAbs().maxCoeff();
     rec.state_mean = y.segment(layout.state_integral_at, n) / T;
     rec.state_amplitude = extrema.amplitude();
     rec.observable_mean = y.segment(layout.observable_integral_at, ng) / T;

@@ -44,7 +44,10 @@ struct PeriodRecord {
   long index = 0;  // 1 for the first period
   double t_start = 0.0, t_end = 0.0;
   Eigen::VectorXd state_start, state_end;
-  double map_change = 0.0;  // max |state_end - state_start|
+  // Whole turns of each angle state over the period, round((end - start) / P_i) (0 for the other
+  // states): a rotating orbit's winding once settled (docs/theory.md section 12).
+  Eigen::VectorXi winding;
+  double map_change = 0.0;  // max |state_end - state_start - winding offset| (z and z + P_i e_i are one point)
   Eigen::VectorXd state_mean, state_amplitude;  // mean (exact quadrature) and (max - min) / 2
   Eigen::VectorXd observable_mean;
   // Locomotion measures; NaN when the model has no body velocity (kappa also NaN when d = 0).

@@ -15,7 +15,7 @@ foreach(source ${SWIMCONT_TEST_SOURCES})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 # Every model plugin must be built before tests run.
-foreach(plugin swimcont_model_nlink swimcont_model_magnetic swimcont_model_duffing swimcont_model_linear_oscillator swimcont_model_failing_oscillator
+foreach(plugin swimcont_model_nlink swimcont_model_magnetic swimcont_model_duffing swimcont_model_linear_oscillator swimcont_model_failing_oscillator swimcont_model_phase_oscillator
                swimcont_model_wrong_abi swimcont_model_abi_version_1 swimcont_model_autonomous_oscillator swimcont_model_no_table swimcont_model_nan_oscillator
                swimcont_model_null_state_names swimcont_model_null_parameter_name
                swimcont_model_duplicate_parameter_names swimcont_model_zero_states swimcont_model_default_outside_bounds

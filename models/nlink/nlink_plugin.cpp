@@ -41,7 +41,11 @@ struct NLinkModel {
   static std::vector<sdk::Option> options() {
     return {{"links", 3, "number of links N (joints N-1)", 2, 64},
             {"body_link", 0, "reference link of the body frame, 1 = head; 0 = middle link for odd N, head for even N",
-             0, 64}};
+             0, 64},
+            {"free_joint", 0,
+             "a joint with no spring, 0 = none: its k_i is fixed at 0 and its angle phi_i is an angle state "
+             "(docs/model.md, angle states)",
+             0, 63}};
   }
 
   // The parameters are declared by name in the order of nlink::ParameterLayout, the index
@@ -52,8 +56,15 @@ struct NLinkModel {
         swimmer(make_swimmer(links, static_cast<int>(d.option("body_link")))) {
     const int joints = links - 1;
     const nlink::ParameterLayout layout{joints};
+    // Only a joint without spring has a 2 pi-periodic right-hand side in its angle (H(phi) is,
+    // the torque -k_i phi_i is not): that angle alone is declared an angle state (docs/model.md).
+    const int free_joint = static_cast<int>(d.option("free_joint"));
+    if (free_joint > joints)
+      throw std::invalid_argument("nlink: free_joint = " + std::to_string(free_joint) + ", but there are only " +
+                                  std::to_string(joints) + " joints");
     std::vector<sdk::StateId> phi;
-    for (int i = 1; i <= joints; ++i) phi.push_back(d.state({.name = "phi_" + std::to_string(i)}));
+    for (int i = 1; i <= joints; ++i)
+      phi.push_back(d.state({.name = "phi_" + std::to_string(i), .angle_period = i == free_joint ? sdk::kTwoPi : 0.0}));
     auto declare = [&](int expected, sdk::Parameter parameter) {
       const std::string name = parameter.name;
       const sdk::ParameterId id = d.parameter(std::move(parameter));
@@ -73,8 +84,12 @@ struct NLinkModel {
       declare(layout.amplitude(i - 1),
               {.name = "A_" + std::to_string(i), .default_value = 0.0, .doc = "torque amplitude at joint " + std::to_string(i)});
     for (int i = 1; i <= joints; ++i)
-      declare(layout.stiffness(i - 1), {.name = "k_" + std::to_string(i), .default_value = 1.0, .lower = 0.0,
-                                        .doc = "torsion spring stiffness at joint " + std::to_string(i)});
+      declare(layout.stiffness(i - 1),
+              i == free_joint ? sdk::Parameter{.name = "k_" + std::to_string(i), .default_value = 0.0, .lower = 0.0,
+                                               .upper = 0.0, .doc = "no spring at joint " + std::to_string(i) +
+                                                                        " (option free_joint): fixed at 0"}
+                              : sdk::Parameter{.name = "k_" + std::to_string(i), .default_value = 1.0, .lower = 0.0,
+                                               .doc = "torsion spring stiffness at joint " + std::to_string(i)});
     for (int i = 1; i <= joints; ++i)
       declare(layout.phase(i - 1), {.name = "gamma_" + std::to_string(i), .default_value = 0.0, .unit = "rad",
                                     .doc = "torque phase at joint " + std::to_string(i)});
