@@ -50,7 +50,7 @@ Eigen::VectorXi winding_one() { return (Eigen::VectorXi(2) << 1, 0).finished(); 
 TEST(RotatingOrbit, CollocationConvergesToTheLockedOrbit) {
   auto model = load_model("phase_oscillator");
   const Locked locked;
-  const CollocationSystem system(*model, CollocationMesh(20, 4, 1.0), OrbitSymmetry::none, winding_one());
+  const CollocationSystem system(*model, CollocationMesh(40, 4, 1.0), OrbitSymmetry::none, winding_one());
   EXPECT_TRUE(system.rotating());
   EXPECT_DOUBLE_EQ(system.boundary_offset()[0], 2.0 * kPi);
   // A guess off the orbit (phase and filter perturbed), as a simulation would give.
@@ -142,7 +142,7 @@ TEST(RotatingOrbit, MultipliersMatchTheVariationalEquationsAndTheClosedForm) {
 TEST(RotatingOrbit, MeasuresAreThoseOfTheLapOnTheLift) {
   auto model = load_model("phase_oscillator");
   const Locked locked;
-  const CollocationSystem system(*model, CollocationMesh(20, 4, 1.0), OrbitSymmetry::none, winding_one());
+  const CollocationSystem system(*model, CollocationMesh(40, 4, 1.0), OrbitSymmetry::none, winding_one());
   Eigen::VectorXd u = system.discretise([&](double s) { return locked.z(s * locked.period()); });
   ASSERT_TRUE(solve_collocation(system, locked.p(), u).converged);
   const OrbitMeasures m = measure_orbit(system, u, locked.p());
