@@ -35,7 +35,8 @@ constexpr StopReason kStopReasons[] = {StopReason::none,           StopReason::r
                                        StopReason::meets_symmetric_branch, StopReason::max_points,
                                        StopReason::step_below_minimum, StopReason::start_not_converged,
                                        StopReason::singular_start, StopReason::interrupted,
-                                       StopReason::error,          StopReason::not_continued};
+                                       StopReason::error,          StopReason::closes_modulo_2pi,
+                                       StopReason::not_continued};
 
 }  // namespace
 
@@ -50,6 +51,7 @@ const char* to_string(StopReason reason) {
     case StopReason::singular_start: return "singular_start";
     case StopReason::interrupted: return "interrupted";
     case StopReason::error: return "error";
+    case StopReason::closes_modulo_2pi: return "closes_modulo_2pi";
     case StopReason::not_continued: return "not_continued";
   }
   return "?";
@@ -62,7 +64,8 @@ std::optional<StopReason> parse_stop_reason(std::string_view text) {
 }
 
 bool is_regular_end(StopReason reason) {
-  return reason == StopReason::range_end || reason == StopReason::meets_symmetric_branch;
+  return reason == StopReason::range_end || reason == StopReason::meets_symmetric_branch ||
+         reason == StopReason::closes_modulo_2pi;
 }
 
 double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u) {

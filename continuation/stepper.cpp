@@ -170,7 +170,9 @@ class BranchTracer {
 
   // Where the branch ends on this step, with current moved onto that end exactly and the stop
   // reason set: each end check in turn (a new kind of end is one more check here).
-  bool branch_end(PointState& current) { return ends_on_known_pitchfork(current) || ends_on_range_bound(current); }
+  bool branch_end(PointState& current) {
+    return ends_on_known_pitchfork(current) || ends_on_range_bound(current) || closes_modulo_angles(current);
+  }
 
   // An asymmetric branch reaching the symmetric one at a pitchfork located there before
   // (end_at_known_pitchfork, branch_switching.hpp).
@@ -261,7 +263,8 @@ class BranchTracer {
       const int ntst = impl_.mesh_intervals_needed(previous_.point.u);
       if (ntst > 0) {
         auto adapted = std::make_shared<CollocationSystem>(
-            impl_.model, adapt_mesh(*impl_.system, previous_.point.u, ntst), impl_.system->symmetry());
+            impl_.model, adapt_mesh(*impl_.system, previous_.point.u, ntst), impl_.system->symmetry(),
+            impl_.system->winding());
         previous_.point.tangent = tangent_;
         if (impl_.move_node(adapted, previous_)) {
           tangent_ = previous_.point.tangent;
@@ -289,6 +292,56 @@ class BranchTracer {
 
   bool in_range(double l) const { return l >= settings_.lower && l <= settings_.upper; }
 
+  // True (and the stop set) when the branch has come back to its start shifted by m_i P_i in
+  // angle state i (docs/theory.md section 12): z and z + P_i e_i are one orbit, so in the lift the
+  // branch would repeat itself for ever, shifted lap by lap. The shift m is the drift of the
+  // states' means since the start, rounded; the branch has closed when the chord from the previous
+  // point to this one passes within a fifth of its length of the shifted start (continuation norm).
+  bool closes_modulo_angles(const PointState& current) {
+    if (skip_detection_) return false;
+    const std::vector<AngleState>& angles = impl_.model.angle_states();
+    if (angles.empty() || branch_.points.empty()) return false;
+    const BranchPoint& first = branch_.points.front();
+    const Eigen::VectorXd& mean_now = current.point.measures.mean_state;
+    const Eigen::VectorXd& mean_start = first.measures.mean_state;
+    if (mean_now.size() != mean_start.size() || mean_now.size() == 0) return false;
+    const CollocationSystem& system = *current.point.system;
+    const int n = system.state_dimension();
+    Eigen::VectorXd shift = Eigen::VectorXd::Zero(n);
+    for (const AngleState& a : angles)
+      shift[a.state] = std::round((mean_now[a.state] - mean_start[a.state]) / a.period) * a.period;
+    if (!(shift.array() != 0.0).any()) return false;
+    if (shifted_start_system_ != current.point.system) {  // the start on this mesh (once per mesh)
+      start_on_mesh_ = first.system->transfer(first.u, system);
+      shifted_start_system_ = current.point.system;
+    }
+    const int N = system.size();
+    if (previous_.point.u.size() != N) return false;
+    Eigen::VectorXd target(N + 1), chord(N + 1), from_previous(N + 1);
+    for (int q = 0; q < N; q += n) target.segment(q, n) = start_on_mesh_.segment(q, n) + shift;
+    target[N] = first.p[impl_.k];
+    chord << current.point.u - previous_.point.u, current.lambda - previous_.lambda;
+    from_previous << target.head(N) - previous_.point.u, target[N] - previous_.lambda;
+    const double length2 = impl_.weighted(chord).dot(chord);
+    if (!(length2 > 0.0)) return false;
+    const double along = impl_.weighted(chord).dot(from_previous) / length2;
+    const Eigen::VectorXd off = from_previous - along * chord;
+    if (along < -0.2 || along > 1.2 || impl_.norm(off) > 0.2 * std::sqrt(length2)) return false;
+    std::string by;
+    for (const AngleState& a : angles)
+      if (shift[a.state] != 0.0) {
+        char text[96];
+        std::snprintf(text, sizeof text, "%s%+g x %g in %s", by.empty() ? "" : ", ", shift[a.state] / a.period,
+                      a.period, impl_.model.state_names()[static_cast<size_t>(a.state)].c_str());
+        by += text;
+      }
+    char where[128];
+    std::snprintf(where, sizeof where, " (%s = %.10g)", settings_.parameter.c_str(), current.lambda);
+    set_stop(branch_, StopReason::closes_modulo_2pi,
+             "the branch closes modulo 2 pi: back at its start orbit shifted by " + by + where);
+    return true;
+  }
+
   ContinuationRun::Impl& impl_;
   const ContinuationSettings& settings_;
   Branch& branch_;
@@ -301,6 +354,9 @@ class BranchTracer {
   double ds_ = 0.0;
   bool skip_detection_ = false;
   int accepted_since_adapt_ = 0;
+  // closes_modulo_angles: the branch's first orbit transferred to the mesh of shifted_start_system_.
+  std::shared_ptr<const CollocationSystem> shifted_start_system_;
+  Eigen::VectorXd start_on_mesh_;
   EventLocator locator_;
   std::vector<std::unique_ptr<TestFunction>> tests_;  // this branch's, in location order
 };

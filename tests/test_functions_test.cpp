@@ -64,9 +64,8 @@ TEST(TestFunctions, EachCrossesOnItsOwnSignChange) {
   const auto tests = test_functions(settings, false);
   const TestFunction &fold = *tests[0], &branch = *tests[1], &doubling = *tests[2], &torus = *tests[3],
                      &user = *tests[6];
-  TestInputs a{.fold = 1.0, .branch = 1.0, .doubling = 1.0, .unstable_pairs = 0, .pair_distance = -0.1};
-  a.zeros = {kNaN};
-  a.extrema = {kNaN};
+  TestInputs a{.fold = 1.0, .branch = 1.0, .doubling = 1.0, .unstable_pairs = 0, .pair_distance = -0.1,
+               .pair_angle = kNaN, .zeros = {kNaN}, .extrema = {kNaN}};
 
   auto crossed = [&](const TestFunction& test, const PointState& x, const PointState& y) {
     return test.crossed(StepContext{x, y, system, settings, 1});
