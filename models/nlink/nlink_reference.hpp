@@ -29,21 +29,22 @@ std::vector<LinkPose<S>> link_poses(int links, int r, const S* q) {
   using std::cos;
   using std::sin;
   const double toward_head = -kAxisSign;  // +1: t_i points to the head end
+  const S half(0.5 * toward_head);  // in S: a complex S takes no double factors
   std::vector<LinkPose<S>> pose(links);
   pose[r] = {q[0], q[1], q[2]};
   // Tailwards: link i+1 hangs from the tail end of link i, turned by phi_i.
   for (int i = r; i + 1 < links; ++i) {
-    const S tail_x = pose[i].x - 0.5 * toward_head * cos(pose[i].angle);
-    const S tail_y = pose[i].y - 0.5 * toward_head * sin(pose[i].angle);
+    const S tail_x = pose[i].x - half * cos(pose[i].angle);
+    const S tail_y = pose[i].y - half * sin(pose[i].angle);
     const S angle = pose[i].angle + q[3 + i];
-    pose[i + 1] = {tail_x - 0.5 * toward_head * cos(angle), tail_y - 0.5 * toward_head * sin(angle), angle};
+    pose[i + 1] = {tail_x - half * cos(angle), tail_y - half * sin(angle), angle};
   }
   // Headwards: link i-1 hangs from the head end of link i, turned by -phi_{i-1}.
   for (int i = r; i > 0; --i) {
-    const S head_x = pose[i].x + 0.5 * toward_head * cos(pose[i].angle);
-    const S head_y = pose[i].y + 0.5 * toward_head * sin(pose[i].angle);
+    const S head_x = pose[i].x + half * cos(pose[i].angle);
+    const S head_y = pose[i].y + half * sin(pose[i].angle);
     const S angle = pose[i].angle - q[3 + i - 1];
-    pose[i - 1] = {head_x + 0.5 * toward_head * cos(angle), head_y + 0.5 * toward_head * sin(angle), angle};
+    pose[i - 1] = {head_x + half * cos(angle), head_y + half * sin(angle), angle};
   }
   return pose;
 }
@@ -105,6 +106,85 @@ inline double dissipation(int links, int r, const Eigen::VectorXd& q, const Eige
     sum += g.dot(link_drag(pose[i].angle, drag_ratio) * g);
   }
   return sum;
+}
+
+}  // namespace swimcont::nlink::reference
+
+namespace swimcont::nlink::reference {
+
+// The body-frame resistance problem in any scalar type S (long double for a more accurate
+// truth than double, std::complex<long double> for complex-step derivatives): the link poses
+// from the chain walk above (base at the origin, angle 0), each link's velocity map written
+// out from them (u_i = v + thetadot J rho_i + sum over joints k behind link i, seen from r, of
+// +-phidot_k J (rho_i - P_k), P_k the joint's end point), R = sum_i J_i^T diag(C_i, c_n/12) J_i,
+// and R xi = (0, tau) solved by a symmetric elimination without pivoting or conjugation (R is
+// positive definite), so that complex steps pass through it analytically. O(N^3), for tests.
+template <class S>
+std::vector<S> body_velocity(int links, int r, const std::vector<S>& phi, const std::vector<S>& tau, const S& drag_ratio) {
+  using std::cos;
+  using std::sin;
+  const int m = links + 2;
+  std::vector<S> q(m, S(0));
+  for (int k = 0; k + 1 < links; ++k) q[3 + k] = phi[k];
+  const auto pose = link_poses<S>(links, r, q.data());
+  const double toward_head = -kAxisSign;
+  // Joint k joins links k and k+1: the tail end of link k.
+  std::vector<S> px(links - 1), py(links - 1);
+  for (int k = 0; k + 1 < links; ++k) {
+    px[k] = pose[k].x - S(0.5 * toward_head) * cos(pose[k].angle);
+    py[k] = pose[k].y - S(0.5 * toward_head) * sin(pose[k].angle);
+  }
+  std::vector<S> R(m * m, S(0));
+  std::vector<S> Jx(m), Jy(m), Jw(m);
+  for (int i = 0; i < links; ++i) {
+    std::fill(Jx.begin(), Jx.end(), S(0));
+    std::fill(Jy.begin(), Jy.end(), S(0));
+    std::fill(Jw.begin(), Jw.end(), S(0));
+    Jx[0] = S(1);
+    Jy[1] = S(1);
+    Jx[2] = -pose[i].y;
+    Jy[2] = pose[i].x;
+    Jw[2] = S(1);
+    for (int k = 0; k + 1 < links; ++k) {
+      // Link i turns with joint k when it lies beyond k seen from r: +1 tailwards, -1 headwards.
+      const double turn = (k >= r && i > k) ? 1.0 : (k < r && i <= k) ? -1.0 : 0.0;
+      if (turn == 0.0) continue;
+      Jx[3 + k] = S(-turn) * (pose[i].y - py[k]);
+      Jy[3 + k] = S(turn) * (pose[i].x - px[k]);
+      Jw[3 + k] = S(turn);
+    }
+    const S c = cos(pose[i].angle), s = sin(pose[i].angle);
+    const S cxx = c * c + drag_ratio * s * s, cxy = (S(1) - drag_ratio) * c * s, cyy = s * s + drag_ratio * c * c;
+    const S cw = drag_ratio / S(12);
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b)
+        R[a * m + b] += Jx[a] * (cxx * Jx[b] + cxy * Jy[b]) + Jy[a] * (cxy * Jx[b] + cyy * Jy[b]) + Jw[a] * cw * Jw[b];
+  }
+  std::vector<S> x(m, S(0));
+  for (int k = 0; k + 1 < links; ++k) x[3 + k] = tau[k];
+  for (int j = 0; j < m; ++j) {  // symmetric Gaussian elimination
+    for (int i = j + 1; i < m; ++i) {
+      const S factor = R[i * m + j] / R[j * m + j];
+      for (int l = j; l < m; ++l) R[i * m + l] -= factor * R[j * m + l];
+      x[i] -= factor * x[j];
+    }
+  }
+  for (int j = m - 1; j >= 0; --j) {
+    for (int l = j + 1; l < m; ++l) x[j] -= R[j * m + l] * x[l];
+    x[j] /= R[j * m + j];
+  }
+  return x;
+}
+
+// Joint torques of nlink::joint_torques in the scalar S (only the spring term depends on phi).
+template <class S>
+std::vector<S> torques(int joints, double t, const std::vector<S>& phi, const double* p) {
+  const ParameterLayout at{joints};
+  std::vector<S> tau(joints);
+  for (int j = 0; j < joints; ++j)
+    tau[j] = S(p[at.amplitude(j)] * std::sin(p[at.omega] * t + p[at.phase(j)] - j * p[at.psi])) -
+             S(p[at.stiffness(j)]) * phi[j];
+  return tau;
 }
 
 }  // namespace swimcont::nlink::reference

@@ -23,6 +23,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -67,12 +68,21 @@ inline void joint_torques(int joints, double t, const double* phi, const double*
              p[at.stiffness(j)] * phi[j];
 }
 
-// The swimmer for a fixed number of links. FixedLinks = Eigen::Dynamic works for any N;
-// a compile-time N gives fixed-size Eigen types (no loops over runtime sizes, for small N).
+// The swimmer for a fixed number of links, by the recursive formulation of docs/model.md,
+// "Long chains: the recursive formulation": the resistance problem R(phi) xi = Q of a chain
+// is solved by two sweeps along the chain (articulated drags inwards from both ends to the
+// reference link, velocities outwards), O(N) per right-hand side; the Jacobians are N + 2
+// more right-hand sides of the same sweeps, O(N^2) for df/dphi. The dense formulation
+// (assembled R, Cholesky, O(N^3)) is kept as the reference in nlink_dense_reference.hpp.
 //
-// Evaluations share a cache keyed on (phi, drag_ratio): the resistance matrix, its Cholesky
-// factor and its inverse columns are computed once per shape, so rhs followed by the
-// Jacobians at the same point (as integrators and Newton do) assembles R only once.
+// Spatial vectors (eq. L1) live in the body frame, referred to its origin (the reference
+// link's centre), ordered like xi: a twist (v_x, v_y, w) is the velocity of the body point
+// at the origin and the angular rate, a wrench (F_x, F_y, M) a force and its moment about the
+// origin. FixedLinks = Eigen::Dynamic works for any N; a compile-time N fixes the loop counts.
+//
+// Evaluations share a cache keyed on (phi, drag_ratio): the link drags and the sweeps'
+// shape-only part (articulated drags and pivots) are computed once per shape, so rhs followed
+// by the Jacobians at the same point (as integrators and Newton do) pays for them once.
 // The cache makes an instance single-threaded; use one instance per thread.
 template <int FixedLinks = Eigen::Dynamic>
 class NLinkSwimmer {
@@ -86,16 +96,12 @@ class NLinkSwimmer {
   using JointVector = Eigen::Matrix<double, kJoints, 1>;
   using GeneralizedVector = Eigen::Matrix<double, kGeneralized, 1>;
   using ResistanceMatrix = Eigen::Matrix<double, kGeneralized, kGeneralized>;
-  using LinkMatrix = Eigen::Matrix<double, kLinks, kGeneralized>;  // one row per link, one column per xi
-  using GeneralizedJointMatrix = Eigen::Matrix<double, kGeneralized, kJoints>;
-  using LinkJointMatrix = Eigen::Matrix<double, kLinks, kJoints>;
-  using JointMatrix = Eigen::Matrix<double, kJoints, kJoints>;
   using Points = Eigen::Matrix<double, 2, kLinks>;
 
   // links: N >= 2; body_link: 1-based reference link, 0 = auto (resolve_body_link).
   NLinkSwimmer(int links, int body_link_option)
       : n_links_(links), n_joints_(links - 1), n_gen_(links + 2),
-        reference_(resolve_body_link(links, body_link_option) - 1), cholesky_(links + 2) {
+        reference_(resolve_body_link(links, body_link_option) - 1) {
     if (!kDynamic && links != FixedLinks)
       throw std::invalid_argument("NLinkSwimmer<" + std::to_string(FixedLinks) + "> built with " +
                                   std::to_string(links) + " links");
@@ -104,30 +110,21 @@ class NLinkSwimmer {
     normal_.resize(2, n_links_);
     centre_.resize(2, n_links_);
     joint_.resize(2, n_joints_);
-    jt_.resize(n_links_, n_gen_);
-    jn_.resize(n_links_, n_gen_);
-    jw_.setZero(n_links_, n_gen_);
-    rotational_.resize(n_gen_, n_gen_);
-    resistance_.resize(n_gen_, n_gen_);
-    inverse_columns_.resize(n_gen_, n_joints_);
+    drag_.resize(n_links_);
+    composite_.resize(n_joints_);
+    axis_.resize(3, n_joints_);
+    articulated_axis_.resize(3, n_joints_);
+    composite_axis_.resize(3, n_joints_);
+    inverse_pivot_.resize(n_joints_);
+    twist_.resize(3, n_links_);
+    subtree_wrench_.resize(3, n_joints_);
     torque_.resize(n_joints_);
-    rhs_.resize(n_gen_);
     xi_.resize(n_gen_);
-    ut_.resize(n_links_);
-    un_.resize(n_links_);
-    w_.resize(n_links_);
-    et_.resize(n_links_, n_joints_);
-    en_.resize(n_links_, n_joints_);
-    drag_derivative_.resize(n_gen_, n_joints_);
-    work_.resize(n_gen_);
-    unit_.resize(n_gen_);
+    resistance_.resize(n_gen_, n_gen_);
+    const int most_columns = 2 * n_joints_ + 3;  // df/dz, the whole df/dp (H and drag_ratio), df/dt
+    rows_.resize(static_cast<size_t>(n_gen_) * most_columns);
+    for (auto* w : {&tail_, &head_, &moving_}) w->resize(3 * static_cast<size_t>(most_columns));
     cached_phi_.assign(n_joints_, std::nan(""));
-    // Angular rates w_i = thetadot + sum_k sigma_ik phidot_k do not depend on the shape.
-    for (int i = 0; i < n_links_; ++i) {
-      jw_(i, 2) = 1.0;
-      for (int k = 0; k < n_joints_; ++k) jw_(i, 3 + k) = sigma(i, k);
-    }
-    rotational_.noalias() = jw_.transpose() * jw_;
   }
 
   int links() const { return n_links_; }
@@ -154,9 +151,23 @@ class NLinkSwimmer {
     }
   }
 
-  // The resistance matrix R(phi) of Q = -R xi, xi = (v_x, v_y, thetadot, phidot) (N+2).
+  // The resistance matrix R(phi) of Q = -R xi, xi = (v_x, v_y, thetadot, phidot) (N+2), from
+  // the composite drags (eq. L3): O(N^2), for tests and for readers; the sweeps never form it.
   const ResistanceMatrix& resistance(const double* phi, double drag_ratio) const {
     prepare(phi, drag_ratio);
+    const int J = joints_count(), r = reference_;
+    resistance_.setZero();
+    resistance_.template topLeftCorner<3, 3>() = total_drag_;
+    for (int k = 0; k < J; ++k) {
+      resistance_.col(3 + k).template head<3>() = composite_axis_.col(k);
+      resistance_.row(3 + k).template head<3>() = composite_axis_.col(k).transpose();
+      for (int l = 0; l < J; ++l) {
+        if ((k >= r) != (l >= r)) continue;  // opposite sides of r move no link in common
+        const bool l_farther = k >= r ? l >= k : l <= k;
+        resistance_(3 + k, 3 + l) =
+            l_farther ? axis_.col(k).dot(composite_axis_.col(l)) : axis_.col(l).dot(composite_axis_.col(k));
+      }
+    }
     return resistance_;
   }
 
@@ -181,125 +192,117 @@ class NLinkSwimmer {
     g[3] = torque_.dot(xi_.tail(n_joints_));
   }
 
-  // df/dphi, column-major (N-1) x (N-1). From R xi = (0, tau):
-  //   dR_k xi + R dxi_k = (0, dtau_k)  =>  dphidot/dphi_k = H dtau_k - X^T (dR_k xi),
-  // with X = R^{-1} (0; I) (so H is X's lower block). dR_k xi = A_k + B_k: A_k from the
-  // changed drag of each link (its orientation and velocity), B_k from the changed lever
-  // arms of the generalised forces; both exact, O(N^3) in all.
+  // df/dphi, column-major (N-1) x (N-1): the phidot rows of R^{-1} ((0, dtau_k) - dR_k xi)
+  // (eq. L6-L8), all columns in one pair of sweeps.
   void jacobian_state(double t, const double* z, const double* p, double* dfdz) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
-    state_jacobian(p, dfdz);
+    evaluate(t, z, p, nullptr, dfdz, -1, nullptr, nullptr);
   }
 
   // df/dp, column-major (N-1) x (3 + 3(N-1)): torque parameters through H dtau/dp,
-  // drag_ratio through -X^T (dR/dc_n) xi.
+  // drag_ratio through -R^{-1} (dR/dc_n) xi (eq. L9).
   void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
-    parameter_jacobian(t, z, p, dfdp);
+    evaluate(t, z, p, nullptr, nullptr, -1, dfdp, nullptr);
   }
 
   // df/dt = H dtau/dt.
   void jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
-    time_derivative(t, p, dfdt);
+    evaluate(t, z, p, nullptr, nullptr, -1, nullptr, dfdt);
   }
 
   // Everything Newton and continuation need at one point, sharing the velocity solve and
-  // R^-1: f, df/dz, df/dp and df/dt, each skipped when its pointer is null. df/dp is the full
-  // (N-1) x (3 + 3(N-1)) matrix for parameter < 0, else only its column `parameter`.
+  // the sweeps: f, df/dz, df/dp and df/dt, each skipped when its pointer is null. df/dp is the
+  // full (N-1) x (3 + 3(N-1)) matrix for parameter < 0, else only its column `parameter`.
+  // Every derivative asked for is a column of one multi-column solve.
   void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, int parameter, double* dfdp,
                 double* dfdt) const {
+    const ParameterLayout at{n_joints_};
+    if (dfdp && parameter >= at.count())
+      throw std::out_of_range("nlink: parameter column " + std::to_string(parameter) + " out of range");
     solve_velocity(t, z, p);
     if (f)
       for (int k = 0; k < n_joints_; ++k) f[k] = xi_[3 + k];
     if (!dfdz && !dfdp && !dfdt) return;
-    prepare_inverse();
-    if (dfdz) state_jacobian(p, dfdz);
-    if (dfdp && parameter < 0) parameter_jacobian(t, z, p, dfdp);
-    if (dfdp && parameter >= 0) parameter_column(t, z, p, parameter, dfdp);
-    if (dfdt) time_derivative(t, p, dfdt);
+    link_motion();
+    const int J = joints_count();
+    const bool whole = dfdp && parameter < 0;
+    int cols = 0;
+    const int state_col = cols;
+    if (dfdz) cols += J;
+    const int inverse_col = cols;  // H = the phidot rows of R^{-1} (0; I), then the drag_ratio column
+    if (whole) cols += J + 1;
+    const int parameter_col = cols;
+    if (dfdp && !whole) cols += 1;
+    const int time_col = cols;
+    if (dfdt) cols += 1;
+    double* q = rows_.data();
+    std::fill(q, q + static_cast<size_t>(n_gen_) * cols, 0.0);
+    auto Q = [&](int row, int col) -> double& { return q[static_cast<size_t>(row) * cols + col]; };
+    const double omega = p[at.omega];
+    auto argument = [&](int j) { return omega * t + p[at.phase(j)] - j * p[at.psi]; };
+    auto a_cos = [&](int j) { return p[at.amplitude(j)] * std::cos(argument(j)); };
+    if (dfdz) state_columns(p, q, cols, state_col);
+    if (whole) {
+      for (int j = 0; j < J; ++j) Q(3 + j, inverse_col + j) = 1.0;
+      drag_ratio_column(q, cols, inverse_col + J);
+    }
+    if (dfdp && !whole) {
+      if (parameter == at.drag_ratio) {
+        drag_ratio_column(q, cols, parameter_col);
+      } else {
+        // dtau/dp: every joint for omega and psi, one joint for the per-joint parameters.
+        for (int j = 0; j < J; ++j) {
+          double& entry = Q(3 + j, parameter_col);
+          if (parameter == at.omega) entry = a_cos(j) * t;
+          else if (parameter == at.psi) entry = -j * a_cos(j);
+          else if (parameter == at.amplitude(j)) entry = std::sin(argument(j));
+          else if (parameter == at.stiffness(j)) entry = -z[j];
+          else if (parameter == at.phase(j)) entry = a_cos(j);
+        }
+      }
+    }
+    if (dfdt)
+      for (int j = 0; j < J; ++j) Q(3 + j, time_col) = a_cos(j) * omega;
+    solve_rows(q, cols);
+    if (dfdz)
+      for (int m = 0; m < J; ++m)
+        for (int i = 0; i < J; ++i) dfdz[i + m * J] = Q(3 + i, state_col + m);
+    if (dfdp && !whole)
+      for (int i = 0; i < J; ++i) dfdp[i] = Q(3 + i, parameter_col);
+    if (dfdt)
+      for (int i = 0; i < J; ++i) dfdt[i] = Q(3 + i, time_col);
+    if (whole) {
+      Eigen::Map<Eigen::MatrixXd> out(dfdp, J, at.count());
+      out.setZero();
+      auto H = [&](int i, int j) { return Q(3 + i, inverse_col + j); };  // symmetric
+      for (int j = 0; j < J; ++j) {
+        const double c = a_cos(j), s = std::sin(argument(j));
+        for (int i = 0; i < J; ++i) {
+          const double h = H(i, j);
+          out(i, at.omega) += h * c * t;
+          out(i, at.psi) += h * (-j * c);
+          out(i, at.amplitude(j)) = h * s;
+          out(i, at.stiffness(j)) = h * (-z[j]);
+          out(i, at.phase(j)) = h * c;
+        }
+      }
+      for (int i = 0; i < J; ++i) out(i, at.drag_ratio) = Q(3 + i, inverse_col + J);
+    }
   }
 
  private:
-  // The Jacobians once solve_velocity and prepare_inverse have run at the point.
-  void state_jacobian(const double* p, double* dfdz) const {
-    drag_derivative_.setZero();  // holds dR_k xi, column k
-    accumulate_shape_derivative(p[ParameterLayout::drag_ratio]);
-    Eigen::Map<Eigen::Matrix<double, kJoints, kJoints>> out(dfdz, n_joints_, n_joints_);
-    out.noalias() = -inverse_columns_.transpose() * drag_derivative_;
-    const ParameterLayout at{n_joints_};
-    for (int k = 0; k < n_joints_; ++k) out.col(k) -= p[at.stiffness(k)] * inverse_columns_.col(k).tail(n_joints_);
+  int links_count() const {
+    if constexpr (kDynamic) return n_links_;
+    else return FixedLinks;
   }
-
-  void parameter_jacobian(double t, const double* z, const double* p, double* dfdp) const {
-    const ParameterLayout at{n_joints_};
-    Eigen::Map<Eigen::MatrixXd> out(dfdp, n_joints_, at.count());
-    out.setZero();
-    const auto H = inverse_columns_.bottomRows(n_joints_);  // symmetric
-    const double omega = p[at.omega];
-    for (int j = 0; j < n_joints_; ++j) {
-      const double argument = omega * t + p[at.phase(j)] - j * p[at.psi];
-      const double a_cos = p[at.amplitude(j)] * std::cos(argument);
-      // dtau_j/dp is nonzero in joint j only for the per-joint parameters.
-      out.col(at.omega) += H.col(j) * (a_cos * t);
-      out.col(at.psi) += H.col(j) * (-j * a_cos);
-      out.col(at.amplitude(j)) = H.col(j) * std::sin(argument);
-      out.col(at.stiffness(j)) = H.col(j) * (-z[j]);
-      out.col(at.phase(j)) = H.col(j) * a_cos;
-    }
-    // dR/dc_n xi = Jn^T (Jn xi) + (1/12) Jw^T (Jw xi).
-    work_.noalias() = jn_.transpose() * un_;
-    work_.noalias() += (1.0 / 12.0) * (jw_.transpose() * w_);
-    out.col(at.drag_ratio).noalias() = -inverse_columns_.transpose() * work_;
-  }
-
-  // Column `parameter` of parameter_jacobian alone (the same terms, one column).
-  void parameter_column(double t, const double* z, const double* p, int parameter, double* column) const {
-    const ParameterLayout at{n_joints_};
-    Eigen::Map<Eigen::Matrix<double, kJoints, 1>> out(column, n_joints_);
-    const auto H = inverse_columns_.bottomRows(n_joints_);
-    const double omega = p[at.omega];
-    auto a_cos = [&](int j) { return p[at.amplitude(j)] * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]); };
-    if (parameter == at.drag_ratio) {
-      work_.noalias() = jn_.transpose() * un_;
-      work_.noalias() += (1.0 / 12.0) * (jw_.transpose() * w_);
-      out.noalias() = -inverse_columns_.transpose() * work_;
-      return;
-    }
-    out.setZero();
-    if (parameter == at.omega || parameter == at.psi) {
-      for (int j = 0; j < n_joints_; ++j) out += H.col(j) * (parameter == at.omega ? a_cos(j) * t : -j * a_cos(j));
-      return;
-    }
-    for (int j = 0; j < n_joints_; ++j) {
-      if (parameter == at.amplitude(j)) out = H.col(j) * std::sin(omega * t + p[at.phase(j)] - j * p[at.psi]);
-      else if (parameter == at.stiffness(j)) out = H.col(j) * (-z[j]);
-      else if (parameter == at.phase(j)) out = H.col(j) * a_cos(j);
-    }
-  }
-
-  void time_derivative(double t, const double* p, double* dfdt) const {
-    const ParameterLayout at{n_joints_};
-    const double omega = p[at.omega];
-    Eigen::Map<Eigen::Matrix<double, kJoints, 1>> out(dfdt, n_joints_);
-    out.setZero();
-    for (int j = 0; j < n_joints_; ++j)
-      out += inverse_columns_.col(j).tail(n_joints_) *
-             (p[at.amplitude(j)] * omega * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]));
-  }
-
-  static double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
+  int joints_count() const { return links_count() - 1; }
 
   // Link angles, axes, centres and joint positions in the body frame.
   void update_shape(const double* phi) const {
-    const int r = reference_;
+    const int r = reference_, N = links_count();
     beta_[r] = 0.0;
-    for (int i = r + 1; i < n_links_; ++i) beta_[i] = beta_[i - 1] + phi[i - 1];
+    for (int i = r + 1; i < N; ++i) beta_[i] = beta_[i - 1] + phi[i - 1];
     for (int i = r - 1; i >= 0; --i) beta_[i] = beta_[i + 1] - phi[i];
-    for (int i = 0; i < n_links_; ++i) {
+    for (int i = 0; i < N; ++i) {
       const double c = std::cos(beta_[i]), s = std::sin(beta_[i]);
       tangent_(0, i) = c;
       tangent_(1, i) = s;
@@ -309,133 +312,229 @@ class NLinkSwimmer {
     // Joint k sits at the kAxisSign end of link k: P_k = rho_k + (kAxisSign / 2) t_k = rho_{k+1} - (kAxisSign / 2) t_{k+1}.
     const double half = 0.5 * kAxisSign;
     centre_.col(r).setZero();
-    for (int i = r + 1; i < n_links_; ++i) centre_.col(i) = centre_.col(i - 1) + half * (tangent_.col(i - 1) + tangent_.col(i));
+    for (int i = r + 1; i < N; ++i) centre_.col(i) = centre_.col(i - 1) + half * (tangent_.col(i - 1) + tangent_.col(i));
     for (int i = r - 1; i >= 0; --i) centre_.col(i) = centre_.col(i + 1) - half * (tangent_.col(i) + tangent_.col(i + 1));
-    for (int k = 0; k < n_joints_; ++k) joint_.col(k) = centre_.col(k) + half * tangent_.col(k);
+    for (int k = 0; k + 1 < N; ++k) joint_.col(k) = centre_.col(k) + half * tangent_.col(k);
   }
 
-  // Geometry, R and its Cholesky factor for (phi, c_n), unless cached.
+  // Link i's drag referred to the origin (eq. L2): D_i = [C_i, C_i a_i; a_i^T C_i, c_n/12 + a_i^T C_i a_i],
+  // C_i = c_t t_i t_i^T + c_n n_i n_i^T, a_i = J rho_i (l = c_t = 1).
+  Eigen::Matrix3d link_drag(int i, double cn) const {
+    const Eigen::Vector2d t = tangent_.col(i), n = normal_.col(i);
+    const Eigen::Vector2d a(-centre_(1, i), centre_(0, i));
+    const Eigen::Matrix2d C = t * t.transpose() + cn * (n * n.transpose());
+    const Eigen::Vector2d Ca = C * a;
+    Eigen::Matrix3d D;
+    D.template topLeftCorner<2, 2>() = C;
+    D.template topRightCorner<2, 1>() = Ca;
+    D.template bottomLeftCorner<1, 2>() = Ca.transpose();
+    D(2, 2) = cn / 12.0 + a.dot(Ca);
+    return D;
+  }
+
+  // Joint k's pivot of the inward sweep (eq. L4): U_k = A s_k, 1/(s_k . U_k), E_k = C s_k with
+  // A the articulated and C the composite drag beyond joint k; returns what joint k passes on.
+  Eigen::Matrix3d pivot(int k, const Eigen::Matrix3d& articulated, const Eigen::Matrix3d& composite,
+                        double drag_ratio) const {
+    const Eigen::Vector3d s = axis_.col(k);
+    const Eigen::Vector3d u = articulated * s;
+    const double d = s.dot(u);
+    if (!(d > 0.0))
+      throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
+                               std::to_string(drag_ratio) + ")");
+    articulated_axis_.col(k) = u;
+    inverse_pivot_[k] = 1.0 / d;
+    composite_[k] = composite;
+    composite_axis_.col(k) = composite * s;
+    return articulated - (u * u.transpose()) / d;
+  }
+
+  // Geometry, link drags and the shape-only part of the sweeps for (phi, c_n), unless cached.
   void prepare(const double* phi, double drag_ratio) const {
     bool same = drag_ratio == cached_drag_ratio_;
     for (int k = 0; k < n_joints_ && same; ++k) same = phi[k] == cached_phi_[k];
     if (same) return;
+    cached_drag_ratio_ = std::nan("");  // invalid until complete (a throw below leaves no stale cache)
     update_shape(phi);
-    // Rows of the link velocity maps, tangential and normal components:
-    //   u_i = v + thetadot J rho_i + sum_k sigma_ik phidot_k J (rho_i - P_k), t.(J a) = a x t.
-    for (int i = 0; i < n_links_; ++i) {
-      const double tx = tangent_(0, i), ty = tangent_(1, i), nx = normal_(0, i), ny = normal_(1, i);
-      const double rx = centre_(0, i), ry = centre_(1, i);
-      jt_(i, 0) = tx;
-      jt_(i, 1) = ty;
-      jt_(i, 2) = cross(rx, ry, tx, ty);
-      jn_(i, 0) = nx;
-      jn_(i, 1) = ny;
-      jn_(i, 2) = cross(rx, ry, nx, ny);
-      for (int k = 0; k < n_joints_; ++k) {
-        if (!is_distal(i, k)) {
-          jt_(i, 3 + k) = 0.0;
-          jn_(i, 3 + k) = 0.0;
-          continue;
+    const int N = links_count(), r = reference_;
+    for (int i = 0; i < N; ++i) drag_[i] = link_drag(i, drag_ratio);
+    // Joint k's twist per unit phidot_k: the turn of its far side about P_k (eq. L1).
+    for (int k = 0; k + 1 < N; ++k) {
+      const double s = joint_sign(k);
+      axis_(0, k) = s * joint_(1, k);
+      axis_(1, k) = -s * joint_(0, k);
+      axis_(2, k) = s;
+    }
+    Eigen::Matrix3d base = drag_[r];
+    total_drag_ = drag_[r];
+    if (r + 1 < N) {  // tail side, from the tail end inwards
+      Eigen::Matrix3d articulated = drag_[N - 1], composite = drag_[N - 1];
+      for (int k = N - 2; k >= r; --k) {
+        const Eigen::Matrix3d passed = pivot(k, articulated, composite, drag_ratio);
+        if (k > r) {
+          articulated = drag_[k] + passed;
+          composite += drag_[k];
+        } else {
+          base += passed;
+          total_drag_ += composite;
         }
-        const double s = joint_sign(k), dx = rx - joint_(0, k), dy = ry - joint_(1, k);
-        jt_(i, 3 + k) = s * cross(dx, dy, tx, ty);
-        jn_(i, 3 + k) = s * cross(dx, dy, nx, ny);
       }
     }
-    // R = sum_i J_i^T diag(c_t t t^T + c_n n n^T, c_n / 12) J_i  (paper eq. 1, l = c_t = 1).
-    const double cn = drag_ratio;
-    resistance_.noalias() = jt_.transpose() * jt_;
-    resistance_.noalias() += cn * (jn_.transpose() * jn_);
-    resistance_ += (cn / 12.0) * rotational_;
-    cholesky_.compute(resistance_);
-    if (cholesky_.info() != Eigen::Success)
+    if (r > 0) {  // head side, from the head end inwards
+      Eigen::Matrix3d articulated = drag_[0], composite = drag_[0];
+      for (int k = 0; k < r; ++k) {
+        const Eigen::Matrix3d passed = pivot(k, articulated, composite, drag_ratio);
+        if (k + 1 < r) {
+          articulated = drag_[k + 1] + passed;
+          composite += drag_[k + 1];
+        } else {
+          base += passed;
+          total_drag_ += composite;
+        }
+      }
+    }
+    const Eigen::LLT<Eigen::Matrix3d> base_factor(base);
+    if (base_factor.info() != Eigen::Success)
       throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
                                std::to_string(drag_ratio) + ")");
+    base_inverse_ = base_factor.solve(Eigen::Matrix3d::Identity());
     for (int k = 0; k < n_joints_; ++k) cached_phi_[k] = phi[k];
     cached_drag_ratio_ = drag_ratio;
-    inverse_valid_ = false;
   }
 
-  // X = R^{-1} (0; I): its lower block is H (eq. 4), its upper block G H (eq. 3).
-  void prepare_inverse() const {
-    if (inverse_valid_) return;
-    if constexpr (kDynamic) {
-      inverse_columns_.setZero();
-      inverse_columns_.bottomRows(n_joints_).setIdentity();
-      cholesky_.solveInPlace(inverse_columns_);  // blocked: the better choice for many links
-    } else {
-      // Column by column: Eigen's matrix triangular solve has a blocking overhead that costs
-      // more than the arithmetic at these fixed small sizes (measured: ~1 us per call for N = 3).
-      for (int k = 0; k < n_joints_; ++k) {
-        unit_.setZero();
-        unit_[3 + k] = 1.0;
-        cholesky_.solveInPlace(unit_);
-        inverse_columns_.col(k) = unit_;
+  // Solves R X = Q for `cols` right-hand sides stored by rows in q (row i at q + i cols) and
+  // overwrites Q with X (eq. L4-L5): inwards from both ends, each joint's generalised force
+  // net of its far side's bias becomes u_k and the bias passes on; the reference link's
+  // twist from its 3 x 3 articulated drag; outwards, phidot_k = u_k - U_k . V / d_k and the
+  // twist V moves on by s_k phidot_k. O(N cols); the inner loops run over the columns.
+  void solve_rows(double* q, int cols) const {
+    const int N = links_count(), r = reference_;
+    double* tail[3] = {tail_.data(), tail_.data() + cols, tail_.data() + 2 * cols};
+    double* head[3] = {head_.data(), head_.data() + cols, head_.data() + 2 * cols};
+    double* moving[3] = {moving_.data(), moving_.data() + cols, moving_.data() + 2 * cols};
+    std::fill(tail_.begin(), tail_.begin() + 3 * cols, 0.0);
+    std::fill(head_.begin(), head_.begin() + 3 * cols, 0.0);
+    auto inward = [&](int k, double* const* bias) {
+      double* row = q + static_cast<size_t>(3 + k) * cols;
+      const double s0 = axis_(0, k), s1 = axis_(1, k), s2 = axis_(2, k);
+      const double u0 = articulated_axis_(0, k), u1 = articulated_axis_(1, k), u2 = articulated_axis_(2, k);
+      const double inv = inverse_pivot_[k];
+      double *b0 = bias[0], *b1 = bias[1], *b2 = bias[2];
+      for (int c = 0; c < cols; ++c) {
+        const double u = (row[c] - s0 * b0[c] - s1 * b1[c] - s2 * b2[c]) * inv;
+        row[c] = u;
+        b0[c] += u0 * u;
+        b1[c] += u1 * u;
+        b2[c] += u2 * u;
       }
+    };
+    for (int k = N - 2; k >= r; --k) inward(k, tail);
+    for (int k = 0; k < r; ++k) inward(k, head);
+    double *x0 = q, *x1 = q + cols, *x2 = q + 2 * cols;
+    for (int c = 0; c < cols; ++c) {
+      const Eigen::Vector3d b(x0[c] - tail[0][c] - head[0][c], x1[c] - tail[1][c] - head[1][c],
+                              x2[c] - tail[2][c] - head[2][c]);
+      const Eigen::Vector3d v = base_inverse_ * b;
+      x0[c] = v[0];
+      x1[c] = v[1];
+      x2[c] = v[2];
     }
-    inverse_valid_ = true;
+    auto outward = [&](int k) {
+      double* row = q + static_cast<size_t>(3 + k) * cols;
+      const double s0 = axis_(0, k), s1 = axis_(1, k), s2 = axis_(2, k);
+      const double u0 = articulated_axis_(0, k), u1 = articulated_axis_(1, k), u2 = articulated_axis_(2, k);
+      const double inv = inverse_pivot_[k];
+      double *v0 = moving[0], *v1 = moving[1], *v2 = moving[2];
+      for (int c = 0; c < cols; ++c) {
+        const double rate = row[c] - inv * (u0 * v0[c] + u1 * v1[c] + u2 * v2[c]);
+        row[c] = rate;
+        v0[c] += s0 * rate;
+        v1[c] += s1 * rate;
+        v2[c] += s2 * rate;
+      }
+    };
+    auto start_at_reference = [&] {
+      for (int a = 0; a < 3; ++a) std::copy(q + a * cols, q + (a + 1) * cols, moving[a]);
+    };
+    start_at_reference();
+    for (int k = r; k + 1 < N; ++k) outward(k);
+    start_at_reference();
+    for (int k = r - 1; k >= 0; --k) outward(k);
   }
 
   void solve_velocity(double t, const double* phi, const double* p) const {
     prepare(phi, p[ParameterLayout::drag_ratio]);
     joint_torques(n_joints_, t, phi, p, torque_.data());
-    rhs_.head(3).setZero();
-    rhs_.tail(n_joints_) = torque_;
-    xi_ = cholesky_.solve(rhs_);
-    ut_.noalias() = jt_ * xi_;
-    un_.noalias() = jn_ * xi_;
-    w_.noalias() = jw_ * xi_;
+    double* q = rows_.data();
+    q[0] = q[1] = q[2] = 0.0;
+    for (int k = 0; k < n_joints_; ++k) q[3 + k] = torque_[k];
+    solve_rows(q, 1);
+    for (int i = 0; i < n_gen_; ++i) xi_[i] = q[i];
   }
 
-  // Adds dR_k xi (k = 0..N-2) to drag_derivative_ (needs solve_velocity first).
-  void accumulate_shape_derivative(double cn) const {
-    const double ct = 1.0, half = 0.5 * kAxisSign;
-    // A_k = sum_{i distal to k} s_k J_i^T (J h_i - C_i J U_k): the drag on link i changes as
-    // it turns (dC_i) and as its velocity turns (du_i = sigma_ik J (u_i - U_k)); h_i = C_i u_i
-    // is the resistive force and U_k the velocity of joint point P_k (a point of link k).
-    // In (t_i, n_i) components: t.(J h) = -c_n un, n.(J h) = c_t ut, t.(C J U) = -c_t n.U,
-    // n.(C J U) = c_n t.U.
-    for (int k = 0; k < n_joints_; ++k) {
-      const double ux = ut_[k] * tangent_(0, k) + un_[k] * normal_(0, k) + w_[k] * half * normal_(0, k);
-      const double uy = ut_[k] * tangent_(1, k) + un_[k] * normal_(1, k) + w_[k] * half * normal_(1, k);
-      const double s = joint_sign(k);
-      for (int i = 0; i < n_links_; ++i) {
-        if (!is_distal(i, k)) {
-          et_(i, k) = 0.0;
-          en_(i, k) = 0.0;
-          continue;
-        }
-        const double t_dot_u = tangent_(0, i) * ux + tangent_(1, i) * uy;
-        const double n_dot_u = normal_(0, i) * ux + normal_(1, i) * uy;
-        et_(i, k) = s * (-cn * un_[i] + ct * n_dot_u);
-        en_(i, k) = s * (ct * ut_[i] - cn * t_dot_u);
+  // After solve_velocity: every link's twist V_i (eq. L1) and the wrench F_k the links beyond
+  // joint k exert on the fluid, sum of D_i V_i (the Jacobians' ingredients, eq. L7).
+  void link_motion() const {
+    const int N = links_count(), r = reference_;
+    twist_.col(r) = xi_.template head<3>();
+    for (int k = r; k + 1 < N; ++k) twist_.col(k + 1) = twist_.col(k) + axis_.col(k) * xi_[3 + k];
+    for (int k = r - 1; k >= 0; --k) twist_.col(k) = twist_.col(k + 1) + axis_.col(k) * xi_[3 + k];
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int k = N - 2; k >= r; --k) subtree_wrench_.col(k) = sum += drag_[k + 1] * twist_.col(k + 1);
+    sum.setZero();
+    for (int k = 0; k < r; ++k) subtree_wrench_.col(k) = sum += drag_[k] * twist_.col(k);
+  }
+
+  // Columns state_col + m (m = 0..N-2) of Q: (0, dtau/dphi_m) - dR/dphi_m xi (eq. L7-L8). With
+  // c = s_m, V the twist of joint m's near link and F, C the wrench and composite drag of its far
+  // side: b = c x V, a = c x* F - C b; the base rows get -a, joint k on m's side of r gets
+  // E_k . b when it is m or farther, -s_k . a when nearer; the spring adds -k_m on the diagonal.
+  void state_columns(const double* p, double* q, int cols, int state_col) const {
+    const int J = joints_count(), r = reference_;
+    const ParameterLayout at{n_joints_};
+    for (int m = 0; m < J; ++m) {
+      const Eigen::Vector3d c = axis_.col(m), v = twist_.col(m >= r ? m : m + 1), F = subtree_wrench_.col(m);
+      const double bx = -c[2] * v[1] + v[2] * c[1], by = c[2] * v[0] - v[2] * c[0];
+      const Eigen::Matrix3d& C = composite_[m];
+      const Eigen::Vector3d a(-c[2] * F[1] - C(0, 0) * bx - C(0, 1) * by, c[2] * F[0] - C(1, 0) * bx - C(1, 1) * by,
+                              -c[1] * F[0] + c[0] * F[1] - C(2, 0) * bx - C(2, 1) * by);
+      const int col = state_col + m;
+      for (int i = 0; i < 3; ++i) q[static_cast<size_t>(i) * cols + col] = -a[i];
+      // Joints on m's side of r: k from m outwards (farther or m), and the ones between r and m.
+      const bool tail_side = m >= r;
+      const int first = tail_side ? r : 0, last = tail_side ? J - 1 : r - 1;
+      for (int k = first; k <= last; ++k) {
+        const bool farther = tail_side ? k >= m : k <= m;
+        q[static_cast<size_t>(3 + k) * cols + col] =
+            farther ? composite_axis_(0, k) * bx + composite_axis_(1, k) * by : -axis_.col(k).dot(a);
       }
+      q[static_cast<size_t>(3 + m) * cols + col] -= p[at.stiffness(m)];
     }
-    drag_derivative_.noalias() += jt_.transpose() * et_;
-    drag_derivative_.noalias() += jn_.transpose() * en_;
-    // B_k = sum_i (dJ_i/dphi_k)^T h_i: with W_k = sum_{i distal to k} (rho_i - P_k) . h_i,
-    // row theta gets -s_k W_k, row phi_l gets -W_m with m the farther of (k, l) from the
-    // reference link when both lie on the same side, 0 otherwise.
-    double* moment = work_.data();  // W_k, k < N-1 <= N+2 entries
-    for (int k = 0; k < n_joints_; ++k) {
-      double sum = 0.0;
-      for (int i = 0; i < n_links_; ++i) {
-        if (!is_distal(i, k)) continue;
-        const double hx = ct * ut_[i] * tangent_(0, i) + cn * un_[i] * normal_(0, i);
-        const double hy = ct * ut_[i] * tangent_(1, i) + cn * un_[i] * normal_(1, i);
-        sum += (centre_(0, i) - joint_(0, k)) * hx + (centre_(1, i) - joint_(1, k)) * hy;
-      }
-      moment[k] = sum;
+  }
+
+  // Column `col` of Q: -(dR/dc_n) xi (eq. L9), from each link's g_i = dD_i/dc_n V_i =
+  // (n (n . u), w/12 + (a . n)(n . u)), u = v + w a the velocity of its centre.
+  void drag_ratio_column(double* q, int cols, int col) const {
+    const int N = links_count(), r = reference_;
+    auto g = [&](int i) {
+      const Eigen::Vector3d V = twist_.col(i);
+      const Eigen::Vector2d n = normal_.col(i), a(-centre_(1, i), centre_(0, i));
+      const double normal_speed = n.dot(V.template head<2>() + V[2] * a);
+      return Eigen::Vector3d(n[0] * normal_speed, n[1] * normal_speed, V[2] / 12.0 + a.dot(n) * normal_speed);
+    };
+    Eigen::Vector3d total = g(r), sum = Eigen::Vector3d::Zero();
+    for (int k = N - 2; k >= r; --k) {
+      sum += g(k + 1);
+      q[static_cast<size_t>(3 + k) * cols + col] = -axis_.col(k).dot(sum);
     }
-    const int r = reference_;
-    for (int k = 0; k < n_joints_; ++k) {
-      drag_derivative_(2, k) -= joint_sign(k) * moment[k];
-      for (int l = 0; l < n_joints_; ++l) {
-        const bool tail_side = k >= r && l >= r, head_side = k < r && l < r;
-        if (tail_side) drag_derivative_(3 + l, k) -= moment[std::max(k, l)];
-        else if (head_side) drag_derivative_(3 + l, k) -= moment[std::min(k, l)];
-      }
+    total += sum;
+    sum.setZero();
+    for (int k = 0; k < r; ++k) {
+      sum += g(k);
+      q[static_cast<size_t>(3 + k) * cols + col] = -axis_.col(k).dot(sum);
     }
+    total += sum;
+    for (int i = 0; i < 3; ++i) q[static_cast<size_t>(i) * cols + col] = -total[i];
   }
 
   int n_links_, n_joints_, n_gen_, reference_;
@@ -444,17 +543,19 @@ class NLinkSwimmer {
   mutable LinkVector beta_;
   mutable Points tangent_, normal_, centre_;
   mutable Eigen::Matrix<double, 2, kJoints> joint_;
-  mutable LinkMatrix jt_, jn_, jw_;
-  mutable ResistanceMatrix rotational_, resistance_;
-  mutable Eigen::LLT<ResistanceMatrix> cholesky_;
-  mutable GeneralizedJointMatrix inverse_columns_, drag_derivative_;
+  mutable std::vector<Eigen::Matrix3d> drag_;       // D_i, link i's drag at the origin (eq. L2)
+  mutable std::vector<Eigen::Matrix3d> composite_;  // C_k: sum of D_i beyond joint k
+  mutable Eigen::Matrix3d total_drag_, base_inverse_;  // sum of all D_i; the inverse articulated drag at r
+  mutable Eigen::Matrix<double, 3, kJoints> axis_, articulated_axis_, composite_axis_;  // s_k, U_k, E_k
+  mutable JointVector inverse_pivot_;                                                  // 1 / (s_k . U_k)
+  mutable Eigen::Matrix<double, 3, kLinks> twist_;                                     // V_i
+  mutable Eigen::Matrix<double, 3, kJoints> subtree_wrench_;                           // F_k
   mutable JointVector torque_;
-  mutable GeneralizedVector rhs_, xi_, work_, unit_;
-  mutable LinkVector ut_, un_, w_;
-  mutable LinkJointMatrix et_, en_;
+  mutable GeneralizedVector xi_;
+  mutable ResistanceMatrix resistance_;
+  mutable std::vector<double> rows_, tail_, head_, moving_;  // the sweeps' columns
   mutable std::vector<double> cached_phi_;
   mutable double cached_drag_ratio_ = std::nan("");
-  mutable bool inverse_valid_ = false;
 };
 
 }  // namespace swimcont::nlink
