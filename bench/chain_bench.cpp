@@ -1,16 +1,18 @@
 // Per-evaluation cost of the N-link swimmer against the number of links, for the recursive
 // formulation (models/nlink/nlink_swimmer.hpp, the plugin's) and the dense one it replaced
-// (models/nlink/nlink_dense_reference.hpp): rhs, f + df/dz, and continuation's request
+// (models/nlink/nlink_dense.hpp): rhs, f + df/dz, and continuation's request
 // f + df/dz + df/domega + df/dt, called on the swimmer class directly (no plugin interface).
 //
 //   chain_bench [--links 3,6,12,24,48,96] [--formulation recursive,dense] [--calls K]
+//               [--request rhs|jacobian|continuation]
 //
-// Prints CPU ns per call, the median of 11 batches. For load-independent numbers run it under
+// Prints CPU ns per call, the median of 11 batches; with --request, one batch of K calls of that
+// request alone and nothing else (for callgrind). For load-independent numbers run it under
 // callgrind and count only the calls (the batches are in run_calls, kept out of line):
 //   valgrind --tool=callgrind --toggle-collect='*run_calls*' build/bench/chain_bench --links 48
-//       --formulation recursive --calls 200   (one line)
+//       --formulation recursive --calls 200 --request jacobian   (one line)
 // and divide the instructions of each run_calls by its calls (docs/benchmarks.md, "Long chains").
-#include "models/nlink/nlink_dense_reference.hpp"
+#include "models/nlink/nlink_dense.hpp"
 #include "models/nlink/nlink_swimmer.hpp"
 
 #include <Eigen/Core>
@@ -91,10 +93,16 @@ Work work_for(int links) {
   return w;
 }
 
+int only_request = -1;
+
 template <class Swimmer>
 void bench(const char* formulation, int links, int calls) {
   const Swimmer s(links, 1);  // body link 1, as the links benchmark of continuation_bench
   Work w = work_for(links);
+  if (only_request >= 0) {
+    run_calls(s, static_cast<Request>(only_request), w, calls);
+    return;
+  }
   // Fewer calls for the slow ones, so that every row takes about the same time.
   const int scaled = std::max(5, calls / std::max(1, links * links / 36));
   std::printf("| %d | %s |", links, formulation);
@@ -119,6 +127,7 @@ int main(int argc, char** argv) {
   std::vector<int> links{3, 6, 12, 24, 48, 96};
   std::vector<std::string> formulations{"recursive", "dense"};
   int calls = 20000;
+  int only = -1;  // --request: the index of one Request
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--links") {
@@ -126,6 +135,12 @@ int main(int argc, char** argv) {
       for (const auto& item : split(value)) links.push_back(std::atoi(item.c_str()));
     } else if (key == "--formulation") {
       formulations = split(value);
+    } else if (key == "--request") {
+      only = value == "rhs" ? 0 : value == "jacobian" ? 1 : value == "continuation" ? 2 : -2;
+      if (only == -2) {
+        std::fprintf(stderr, "chain_bench: unknown request %s (rhs, jacobian, continuation)\n", value.c_str());
+        return 2;
+      }
     } else if (key == "--calls") {
       calls = std::atoi(value.c_str());
     } else {
@@ -133,10 +148,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("| N | formulation | CPU ns: %s | %s | %s |\n|---|---|---|---|---|\n", request_name(Request::rhs),
+  only_request = only;
+  if (only < 0) std::printf("| N | formulation | CPU ns: %s | %s | %s |\n|---|---|---|---|---|\n", request_name(Request::rhs),
               request_name(Request::state_jacobian), request_name(Request::continuation));
   using swimcont::nlink::NLinkSwimmer;
-  using swimcont::nlink::reference::DenseNLinkSwimmer;
+  using swimcont::nlink::DenseNLinkSwimmer;
   for (int n : links)
     for (const auto& formulation : formulations) {
       // The plugin's instances: fixed sizes for 3 and 6 links (nlink_plugin.cpp), dynamic otherwise.

@@ -24,6 +24,8 @@
 //   continuation_bench threads [--repeat R] [--ntst 50,200] [--links 12,24]
 //       wall time per step with 1 and 2 threads, runs alternating, and the speed-up.
 //   --threads T (any mode): threads of the runs (default 1).
+//   --chain-ntst M, --chain-steps S (links, threads): the N-link branches' NTST (default 50) and
+//       number of steps (default 20; 5 for N >= 24 in threads).
 //   continuation_bench all   (everything above)
 //
 // Every measurement is repeated R times (default 5) and the minimum kept: the machine may be
@@ -89,6 +91,8 @@ std::unique_ptr<Model> load_swimmer(int links) {
 // parameter, range, scale and user points: ContinuationSettings{}, the defaults the command's
 // option table reads, with the swimmer's default zeros and extrema.
 int bench_threads = 1;  // --threads (1 by default: the CPU times above are single-threaded)
+int chain_ntst = 50;    // --chain-ntst: the mesh of the N-link branches (links and threads modes)
+int chain_steps = 0;    // --chain-steps: steps of the N-link branches (0: 20, and 5 for N >= 24 in threads)
 
 ContinuationSettings app_defaults(double lower, double upper, bool log_scale, const std::string& solver) {
   ContinuationSettings s;
@@ -353,11 +357,11 @@ void bench_threads_speedup(const std::vector<int>& meshes, const std::vector<int
     Eigen::VectorXd p = model->default_parameters();
     p[model->parameter_index("A_1")] = 1.0;
     p[model->parameter_index("omega")] = 1.0;
-    const StartOrbit start = symmetric_start(*model, p, 50, 20);
+    const StartOrbit start = symmetric_start(*model, p, chain_ntst, 20);
     ContinuationSettings settings = app_defaults(0.05, 50.0, true, "condensation");
-    settings.max_points = n_links >= 24 ? 6 : 21;
+    settings.max_points = chain_steps > 0 ? chain_steps + 1 : n_links >= 24 ? 6 : 21;
     settings.mesh_tolerance = 0.0;
-    measure("N = " + std::to_string(n_links) + ", NTST 50", *model, p, settings, start);
+    measure("N = " + std::to_string(n_links) + ", NTST " + std::to_string(chain_ntst), *model, p, settings, start);
   }
   std::printf("\n");
 }
@@ -366,7 +370,7 @@ void bench_threads_speedup(const std::vector<int>& meshes, const std::vector<int
 
 void bench_links(const std::vector<std::string>& solvers, const std::vector<int>& links, int repeat) {
   std::printf("## time per step vs number of links: symmetric branch, A_1 = 1, k_i = 1, omega 1 -> up, "
-              "20 steps, NTST 50, NCOL 4 (minimum of %d runs)\n\n", repeat);
+              "%d steps, NTST %d, NCOL 4 (minimum of %d runs)\n\n", chain_steps > 0 ? chain_steps : 20, chain_ntst, repeat);
   std::printf("| N | states | unknowns |");
   for (const auto& s : solvers) std::printf(" %s CPU ms/step |", s.c_str());
   std::printf("\n|---|---|---|");
@@ -377,12 +381,12 @@ void bench_links(const std::vector<std::string>& solvers, const std::vector<int>
     Eigen::VectorXd p = model->default_parameters();
     p[model->parameter_index("A_1")] = 1.0;
     p[model->parameter_index("omega")] = 1.0;
-    const StartOrbit start = symmetric_start(*model, p, 50, 20);
+    const StartOrbit start = symmetric_start(*model, p, chain_ntst, 20);
     std::printf("| %d | %d | %d |", n_links, model->state_dimension(), start.system->size() + 1);
     for (const auto& solver : solvers) {
       ContinuationSettings settings = app_defaults(0.05, 50.0, true, solver);
-      settings.max_points = 21;
-      settings.mesh_tolerance = 0.0;  // NTST 50 throughout
+      settings.max_points = chain_steps > 0 ? chain_steps + 1 : 21;
+      settings.mesh_tolerance = 0.0;  // NTST fixed throughout
       int steps = 0;
       const int runs = n_links >= 24 ? std::min(repeat, 2) : repeat;  // the big ones take seconds
       const Elapsed best = time_one_branch(*model, p, settings, start, runs, steps);
@@ -490,6 +494,8 @@ int main(int argc, char** argv) {
     else if (key == "--repeat") repeat = std::atoi(value.c_str());
     else if (key == "--solvers") solvers = split(value);
     else if (key == "--threads") bench_threads = std::atoi(value.c_str());
+    else if (key == "--chain-ntst") chain_ntst = std::atoi(value.c_str());
+    else if (key == "--chain-steps") chain_steps = std::atoi(value.c_str());
     else if (key == "--ntst" || key == "--links") {
       std::vector<int> list;
       for (const auto& v : split(value)) list.push_back(std::atoi(v.c_str()));

@@ -5,10 +5,10 @@
 //    a truth about 1000x more accurate than double at these condition numbers;
 //  - complex-step derivatives of that long-double solve (exact to rounding: no difference
 //    quotient) for df/dphi;
-//  - the dense double formulation the plugin used before (nlink_dense_reference.hpp), which
+//  - the dense double formulation (nlink_dense.hpp, the plugin's for N <= 3), which
 //    carries an error of about cond(R) x 1e-16 of its own;
 //  - central differences of the recursive rhs itself for df/dphi, df/dp and df/dt.
-#include "models/nlink/nlink_dense_reference.hpp"
+#include "models/nlink/nlink_dense.hpp"
 #include "models/nlink/nlink_reference.hpp"
 #include "models/nlink/nlink_swimmer.hpp"
 
@@ -149,7 +149,7 @@ TEST(NLinkLongChain, AgreesWithTheDenseFormulation) {
   for (const Chain& c : chains()) {
     SCOPED_TRACE(c.name());
     const nlink::NLinkSwimmer<> swimmer(c.links, c.body_link);
-    const ref::DenseNLinkSwimmer<> dense(c.links, c.body_link);
+    const nlink::DenseNLinkSwimmer<> dense(c.links, c.body_link);
     const Point x = random_point(c.links, rng);
     const Eigen::MatrixXd R = dense.resistance(x.z.data(), x.p[nlink::ParameterLayout::drag_ratio]);
     const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(R).singularValues();

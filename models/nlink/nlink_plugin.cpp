@@ -4,6 +4,7 @@
 // observables: body velocity (v_x, v_y, thetadot) of the reference link and input power.
 // Jacobians are analytic (the SDK's automatic differentiation is not used), and the one
 // evaluation shares one velocity solve between its outputs. See docs/model.md.
+#include "nlink_dense.hpp"
 #include "nlink_swimmer.hpp"
 
 #include <swimcont/model_sdk.hpp>
@@ -19,8 +20,11 @@ namespace {
 namespace sdk = swimcont::sdk;
 namespace nlink = swimcont::nlink;
 
-// Small paper sizes get fixed-size Eigen types (faster); every other N the dynamic one.
-using SwimmerVariant = std::variant<nlink::NLinkSwimmer<2>, nlink::NLinkSwimmer<3>, nlink::NLinkSwimmer<6>,
+// Small paper sizes get fixed-size Eigen types (faster); every other N the dynamic one. N = 2
+// and 3 take the dense formulation (a fixed 5 x 5 Cholesky: about 25 % fewer instructions per
+// evaluation than the recursive sweeps there), N >= 4 the recursive one (docs/model.md, "Long
+// chains"); tests/nlink_long_chain_test.cpp holds the two to each other.
+using SwimmerVariant = std::variant<nlink::DenseNLinkSwimmer<2>, nlink::DenseNLinkSwimmer<3>, nlink::NLinkSwimmer<6>,
                                     nlink::NLinkSwimmer<Eigen::Dynamic>>;
 
 SwimmerVariant make_swimmer(int links, int body_link) {

@@ -73,7 +73,7 @@ inline void joint_torques(int joints, double t, const double* phi, const double*
 // is solved by two sweeps along the chain (articulated drags inwards from both ends to the
 // reference link, velocities outwards), O(N) per right-hand side; the Jacobians are N + 2
 // more right-hand sides of the same sweeps, O(N^2) for df/dphi. The dense formulation
-// (assembled R, Cholesky, O(N^3)) is kept as the reference in nlink_dense_reference.hpp.
+// (assembled R, Cholesky, O(N^3)) is kept in nlink_dense.hpp: the reference, and the plugin's for N <= 3.
 //
 // Spatial vectors (eq. L1) live in the body frame, referred to its origin (the reference
 // link's centre), ordered like xi: a twist (v_x, v_y, w) is the velocity of the body point

@@ -1,8 +1,10 @@
-// The dense formulation of the N-link swimmer, kept as the reference for the recursive one of
-// nlink_swimmer.hpp (tests and bench/ only): the (N+2)-square resistance matrix R(phi) assembled
-// from the link velocity maps, factorised by Cholesky, xi = R^{-1}(0, tau), and the exact
-// Jacobian df/dphi_k = H dtau_k - X^T (dR_k xi) with X = R^{-1}(0; I): O(N^3) per point.
-// docs/model.md, "Exact Jacobians". This was the plugin's formulation up to the recursive one.
+// The dense formulation of the N-link swimmer: the (N+2)-square resistance matrix R(phi)
+// assembled from the link velocity maps, factorised by Cholesky, xi = R^{-1}(0, tau), and the
+// exact Jacobian df/dphi_k = H dtau_k - X^T (dR_k xi) with X = R^{-1}(0; I): O(N^3) per point
+// (docs/model.md, "Exact Jacobians"). The reference for the recursive formulation of
+// nlink_swimmer.hpp (tests/nlink_long_chain_test.cpp), and the plugin's choice for N = 2 and 3,
+// where its fixed-size 5 x 5 factorisation takes fewer instructions than the sweeps
+// (docs/benchmarks.md, "Long chains").
 #pragma once
 
 #include "nlink_swimmer.hpp"
@@ -16,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace swimcont::nlink::reference {
+namespace swimcont::nlink {
 
 // The swimmer for a fixed number of links. FixedLinks = Eigen::Dynamic works for any N;
 // a compile-time N gives fixed-size Eigen types (no loops over runtime sizes, for small N).
@@ -408,4 +410,4 @@ class DenseNLinkSwimmer {
   mutable bool inverse_valid_ = false;
 };
 
-}  // namespace swimcont::nlink::reference
+}  // namespace swimcont::nlink
