@@ -8,7 +8,11 @@
 #      summary.json: converged, the symmetric orbit's zero mean, T = 2 pi / omega, and the same
 #      numbers as the in-tree duffing plugin (the same equations) to 1e-12,
 #   4. install the plugin into the prefix and run again without SWIMCONT_PLUGIN_PATH: the
-#      installed swimcont finds <prefix>/lib/swimcont/plugins by itself.
+#      installed swimcont finds <prefix>/lib/swimcont/plugins by itself,
+#   5. build a copy of models/magnetic (the second swimmer, written as a user writes one) under
+#      the name external_magnetic against the installed SDK with docs/plugin-guide.md's
+#      CMakeLists.txt, check it with the installed `swimcont check-plugin`, and check that a short
+#      simulation gives the same numbers as the installed in-tree magnetic plugin.
 # Usage: sdk_install_test.sh BUILD_DIR SOURCE_DIR WORK_DIR PYTHON
 set -eu
 build=$1 source=$2 work=$3 python=$4
@@ -107,6 +111,54 @@ expect(inst["final_state"] == ext["final_state"], "the installed plugin gives th
 manifest = json.load(open(f"{work}/run_installed/manifest.json"))
 expect(manifest["model"]["path"].startswith(f"{work}/prefix/lib/swimcont/plugins/"),
        f"found in the install prefix: {manifest['model']['path']}")
+sys.exit(1 if failures else 0)
+PY
+echo "== build a copy of models/magnetic against the installed SDK"
+mkdir -p "$work/magnetic_src"
+cp "$source/models/magnetic/magnetic_plugin.cpp" "$source/models/magnetic/magnetic_swimmer.hpp" "$work/magnetic_src/"
+sed -i 's/name = "magnetic";/name = "external_magnetic";/' "$work/magnetic_src/magnetic_plugin.cpp"
+if ! grep -q 'name = "external_magnetic";' "$work/magnetic_src/magnetic_plugin.cpp"; then
+  echo "FAIL: could not rename the copy of models/magnetic (no 'name = \"magnetic\";' in magnetic_plugin.cpp)"; exit 1
+fi
+cat > "$work/magnetic_src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.20)
+project(external_magnetic LANGUAGES CXX)
+find_package(swimcont REQUIRED)
+swimcont_add_model(external_magnetic_plugin NAME external_magnetic SOURCES magnetic_plugin.cpp)
+CMAKE
+cmake -S "$work/magnetic_src" -B "$work/magnetic_build" -DCMAKE_PREFIX_PATH="$prefix" > "$work/magnetic_configure.log"
+cmake --build "$work/magnetic_build" > "$work/magnetic_build.log"
+SWIMCONT_PLUGIN_PATH="$work/magnetic_build" "$prefix/bin/swimcont" check-plugin external_magnetic --samples 5 \
+  > "$work/magnetic_check.log" || { cat "$work/magnetic_check.log"; echo "FAIL: check-plugin external_magnetic"; exit 1; }
+# examples/magnetic_simulate.yaml, cut to 10 periods (not to convergence), once per plugin.
+sed -e 's/^  periods: .*/  periods: 10/' -e 's/^  until_converged: .*/  until_converged: false/' \
+    "$source/examples/magnetic_simulate.yaml" > "$work/magnetic_in_tree.yaml"
+sed 's/plugin: magnetic/plugin: external_magnetic/' "$work/magnetic_in_tree.yaml" > "$work/magnetic_external.yaml"
+SWIMCONT_PLUGIN_PATH="$work/magnetic_build" "$prefix/bin/swimcont" simulate "$work/magnetic_external.yaml" \
+  --output "$work/run_magnetic_external" --quiet
+"$prefix/bin/swimcont" simulate "$work/magnetic_in_tree.yaml" --output "$work/run_magnetic_in_tree" --quiet
+
+"$python" - "$work" <<'PY'
+import json, sys
+work = sys.argv[1]
+ext = json.load(open(f"{work}/run_magnetic_external/summary.json"))
+ref = json.load(open(f"{work}/run_magnetic_in_tree/summary.json"))
+manifest = json.load(open(f"{work}/run_magnetic_external/manifest.json"))
+failures = []
+def expect(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+def close(a, b):  # the same source compiled twice: equal up to rounding
+    return abs(a - b) <= 1e-12 * max(1.0, abs(b))
+expect(manifest["model"]["path"].startswith(f"{work}/magnetic_build/"), f"the copy was loaded: {manifest['model']['path']}")
+expect(ext["model"] == "external_magnetic" and ref["model"] == "magnetic", "model names external_magnetic and magnetic")
+expect(ext["periods_run"] == ref["periods_run"] == 10, f"10 periods each ({ext['periods_run']}, {ref['periods_run']})")
+for key in ("d", "V_bar", "theta_bar"):
+    expect(ext[key] is not None and close(ext[key], ref[key]), f"{key}: {ext[key]} vs in-tree {ref[key]}")
+for key in ("final_state", "mean_phi", "amplitude_phi"):
+    expect(len(ext[key]) == 3 and all(close(a, b) for a, b in zip(ext[key], ref[key])),
+           f"{key}: {ext[key]} vs in-tree {ref[key]}")
 sys.exit(1 if failures else 0)
 PY
 echo "sdk install test passed"

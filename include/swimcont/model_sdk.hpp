@@ -39,6 +39,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -49,6 +50,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace swimcont::sdk {
@@ -215,13 +217,20 @@ class Declaration {
 
 namespace detail {
 
+// Three kinds of forward-mode scalar, the fastest that fits (the results are identical: each
+// direction's arithmetic is the same):
+//  - fixed size (FixedADScalar<D>): D derivative directions known at compile time, for the state
+//    dimensions a class lists in fixed_state_dimensions; the derivative loops unroll and nothing
+//    is checked or resized at run time (docs/plugin-guide.md, "Fast derivatives");
+//  - bounded (up to kBoundedDirections): the derivative vector lives inside the scalar (Eigen's
+//    fixed maximum size), so no heap allocation per operation, but sizes are run-time values;
+//  - dynamic (ADScalar): any number of directions, one heap allocation per operation.
 using ADScalar = Eigen::AutoDiffScalar<Eigen::VectorXd>;
-// Up to kBoundedDirections derivative directions the derivative vector lives inside the scalar
-// (Eigen's fixed maximum size): no heap allocation per operation, which is most of the cost of
-// the dynamic one. Each direction's arithmetic is the same, so the results are identical.
 inline constexpr int kBoundedDirections = 16;
 using BoundedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kBoundedDirections, 1>;
 using BoundedADScalar = Eigen::AutoDiffScalar<BoundedVector>;
+template <int D>
+using FixedADScalar = Eigen::AutoDiffScalar<Eigen::Matrix<double, D, 1>>;
 
 inline thread_local std::string last_error_message;
 
@@ -239,6 +248,20 @@ template <class M>
 concept AnalyticStateJacobian = requires(const M& m, double t, const double* z, double* out) {
   m.jacobian_state(t, z, z, out);
 };
+
+// The state dimensions class M lists in `static constexpr std::array<int, K>
+// fixed_state_dimensions` (none if it lists none).
+template <class M>
+constexpr auto fixed_state_dimensions() {
+  if constexpr (requires { M::fixed_state_dimensions; }) return M::fixed_state_dimensions;
+  else return std::array<int, 0>{};
+}
+
+// The requests that get fixed-size derivatives, as extra directions on top of the n states:
+// df/dz alone (0), with df/dt or one parameter column (1), with both (2: what continuation asks
+// at every collocation point, docs/theory.md, section 4). Other requests use the bounded or
+// dynamic scalar.
+inline constexpr int kFixedExtraDirections = 3;
 
 template <class M>
 struct Instance {
@@ -269,6 +292,8 @@ struct Instance {
                             p.unit.c_str(), p.doc.c_str()});
     for (const auto& o : d.observables()) observables.push_back({o.name.c_str(), o.doc.c_str()});
     if (d.kind() == 0) throw std::invalid_argument("the model declares neither forced(frequency) nor autonomous()");
+    for (const int n : fixed_state_dimensions<M>())
+      if (n < 1) throw std::invalid_argument("fixed_state_dimensions lists " + std::to_string(n) + ": each must be >= 1");
     if (!d.symmetry().empty() && d.symmetry().size() != d.states().size())
       throw std::invalid_argument("symmetry() needs one sign per state: " + std::to_string(d.symmetry().size()) +
                                   " signs for " + std::to_string(d.states().size()) + " states");
@@ -352,22 +377,44 @@ void autodiff_derivatives_with(const Instance<M>& inst, const swimcont_evaluatio
   }
   inst.model.rhs(ts, zs.data(), ps.data(), fs.data());
   for (Eigen::Index i = 0; i < n; ++i) {
+    if (e.f) e.f[i] = fs[i].value();
     for (Eigen::Index j = 0; j < nz; ++j) e.dfdz[i + j * n] = derivative(fs[i], j);
     for (Eigen::Index j = 0; j < nc; ++j) e.dfdp[i + j * n] = derivative(fs[i], nz + j);
     if (nt) e.dfdt[i] = derivative(fs[i], nz + nc);
   }
 }
 
+// Calls run.template operator()<D>() for the fixed direction count D == m if class M has one
+// (the listed dimensions n plus 0 .. kFixedExtraDirections - 1); returns whether it did.
+template <class M, class Run, std::size_t... I>
+bool with_fixed_directions([[maybe_unused]] Eigen::Index m, Run&& run, std::index_sequence<I...>) {
+  [[maybe_unused]] constexpr auto dims = fixed_state_dimensions<M>();
+  return ((m == dims[I / kFixedExtraDirections] + static_cast<int>(I % kFixedExtraDirections) &&
+           (run.template operator()<dims[I / kFixedExtraDirections] + static_cast<int>(I % kFixedExtraDirections)>(),
+            true)) ||
+          ...);
+}
+template <class M, class Run>
+bool with_fixed_directions(Eigen::Index m, Run&& run) {
+  return with_fixed_directions<M>(
+      m, run, std::make_index_sequence<fixed_state_dimensions<M>().size() * kFixedExtraDirections>{});
+}
+
 // The derivatives an evaluation asks for, by automatic differentiation of the templated rhs
 // in one pass: the seeds are the states (unless the class has an analytic df/dz), then the
-// asked parameter columns, then t; bounded derivative vectors when they fit.
+// asked parameter columns, then t; fixed-size derivative vectors when the class lists the
+// count, else bounded ones when they fit, else dynamic ones. f, when asked, is filled from the
+// values of the same pass. Returns false when no derivative was asked for (nothing done).
 template <class M>
-void autodiff_derivatives(const Instance<M>& inst, const swimcont_evaluation& e, bool states) {
+bool autodiff_derivatives(const Instance<M>& inst, const swimcont_evaluation& e, bool states) {
   const auto m = static_cast<Eigen::Index>((states ? inst.info.state_dimension : 0) +
                                            (e.dfdp ? e.parameter_column_count : 0) + (e.dfdt ? 1 : 0));
-  if (m == 0) return;
+  if (m == 0) return false;
+  if (with_fixed_directions<M>(m, [&]<int D>() { autodiff_derivatives_with<FixedADScalar<D>>(inst, e, states); }))
+    return true;
   if (m <= kBoundedDirections) autodiff_derivatives_with<BoundedADScalar>(inst, e, states);
   else autodiff_derivatives_with<ADScalar>(inst, e, states);
+  return true;
 }
 
 // dg/dz by automatic differentiation of the templated observables.
@@ -387,6 +434,9 @@ void autodiff_observables_jacobian_with(const Instance<M>& inst, const swimcont_
 }
 template <class M>
 void autodiff_observables_jacobian(const Instance<M>& inst, const swimcont_evaluation& e) {
+  const auto n = static_cast<Eigen::Index>(inst.info.state_dimension);
+  if (with_fixed_directions<M>(n, [&]<int D>() { autodiff_observables_jacobian_with<FixedADScalar<D>>(inst, e); }))
+    return;
   if (inst.info.state_dimension <= static_cast<size_t>(kBoundedDirections))
     autodiff_observables_jacobian_with<BoundedADScalar>(inst, e);
   else
@@ -427,9 +477,10 @@ struct Table {
   static const swimcont_model_info* info(const swimcont_model_instance* instance) { return &self<M>(instance).info; }
   static const char* last_error(const swimcont_model_instance*) { return last_error_message.c_str(); }
 
-  // The one evaluation: the class's own evaluate when it has one; else f and g from the double
-  // rhs and observables, df/dz from the analytic jacobian_state when given, and the other
-  // derivatives by automatic differentiation.
+  // The one evaluation: the class's own evaluate when it has one; else g from the double
+  // observables, df/dz from the analytic jacobian_state when given, the other derivatives by
+  // automatic differentiation with f from its values, and f from the double rhs when no
+  // derivative is asked for.
   static int evaluate(const swimcont_model_instance* i, const swimcont_evaluation* e) {
     return guarded([&] {
       const auto& inst = self<M>(i);
@@ -438,7 +489,6 @@ struct Table {
       if constexpr (OwnEvaluate<M>) {
         inst.model.evaluate(*e);
       } else {
-        if (e->f) inst.model.rhs(e->t, e->z, e->p, e->f);
         if (e->g && inst.info.observable_count > 0) {
           if constexpr (requires { inst.model.observables(e->t, e->z, e->p, e->g); })
             inst.model.observables(e->t, e->z, e->p, e->g);
@@ -448,7 +498,8 @@ struct Table {
           if (e->dfdz) inst.model.jacobian_state(e->t, e->z, e->p, e->dfdz);
           states_by_autodiff = false;
         }
-        autodiff_derivatives(inst, *e, states_by_autodiff);
+        // f comes with the derivatives (the same operations on the values), else from the double rhs.
+        if (!autodiff_derivatives(inst, *e, states_by_autodiff) && e->f) inst.model.rhs(e->t, e->z, e->p, e->f);
         if (e->dgdz && inst.info.observable_count > 0) {
           if constexpr (TemplatedObservables<M>) autodiff_observables_jacobian(inst, *e);
           else throw std::logic_error("dg/dz asked for, but the observables are not scalar-templated");

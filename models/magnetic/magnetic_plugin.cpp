@@ -7,6 +7,7 @@
 
 #include <swimcont/model_sdk.hpp>
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct MagneticSwimmer {
       "b sin(omega t): head torque m_B0 sin(b sin(omega t) - theta_1)";
 
   static std::vector<sdk::Option> options() { return {{"links", 3, "number of links N (joints N-1)", 2, 16}}; }
+  // The state dimension N with compile-time (fixed-size) derivatives: the default three links
+  // (docs/plugin-guide.md, "Fast derivatives"); other N take the run-time sized ones.
+  static constexpr std::array<int, 1> fixed_state_dimensions{3};
 
   explicit MagneticSwimmer(sdk::Declaration& d) : links(static_cast<int>(d.option("links"))) {
     theta_1 = d.state({.name = "theta_1", .angle_period = sdk::kTwoPi});
