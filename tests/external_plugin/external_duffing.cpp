@@ -5,6 +5,7 @@
 // the C table (swimcont/model_sdk.hpp).
 #include <swimcont/model_sdk.hpp>
 
+#include <array>
 #include <cmath>
 
 namespace {
@@ -14,6 +15,8 @@ namespace sdk = swimcont::sdk;
 struct ExternalDuffing {
   static constexpr const char* name = "external_duffing";
   static constexpr const char* description = "forced Duffing oscillator x'' + c x' + k x + b x^3 = A cos(omega t)";
+  // Fixed-size derivatives for its two states (docs/plugin-guide.md, "Fast derivatives").
+  static constexpr std::array<int, 1> fixed_state_dimensions{2};
 
   explicit ExternalDuffing(sdk::Declaration& d)
       : x(d.state({.name = "x"})),
