@@ -6,14 +6,16 @@
 // ParameterId, ObservableId) that the right-hand side reads with p[omega], so no index list is
 // kept in sync by hand. As in Ceres' AutoDiffCostFunction, the user writes one scalar-templated
 // right-hand side and the SDK derives exact Jacobians by automatic differentiation (Eigen's
-// AutoDiffScalar); a class may instead answer the whole evaluation itself (evaluate), or give an
-// analytic df/dz (jacobian_state). Throwing from any member means "cannot evaluate here": the
+// AutoDiffScalar; fixed-size derivative vectors for the state dimensions the class lists in
+// fixed_state_dimensions); a class may instead answer the whole evaluation itself (evaluate), or
+// give an analytic df/dz (jacobian_state). Throwing from any member means "cannot evaluate here": the
 // message reaches swimcont through last_error.
 //
 //   struct Duffing {
 //     static constexpr const char* name = "duffing";
 //     static constexpr const char* description = "x'' + c x' + k x + b x^3 = A cos(omega t)";
 //     static std::vector<swimcont::sdk::Option> options();           // optional
+//     static constexpr std::array<int, 1> fixed_state_dimensions{2};   // optional: fast derivatives
 //     explicit Duffing(swimcont::sdk::Declaration& d)
 //         : x(d.state({.name = "x"})), v(d.state({.name = "v"})),
 //           omega(d.parameter({.name = "omega", .default_value = 1.0, .lower = 0.0,
