@@ -149,8 +149,9 @@ nlohmann::ordered_json LoadedModel::describe() const {
   const int orientation = model->orientation_state();
   j["orientation_state"] = orientation >= 0 ? nlohmann::ordered_json(model->state_names()[static_cast<size_t>(orientation)])
                                             : nlohmann::ordered_json();
-  // The body for figures (scripts/swimcont_plot.py draws the swimmer from it): links head first,
-  // each with its length and its absolute angle pose * theta + sum of coefficient * state.
+  // The body for figures (swimcont.plot draws the swimmer from it, python/swimcont/plot/_swimmer.py):
+  // links head first, each with its length and its absolute angle pose * theta + sum of
+  // coefficient * state.
   if (const auto& body = model->body()) {
     nlohmann::ordered_json links = nlohmann::ordered_json::array();
     for (const auto& link : body->links) {
