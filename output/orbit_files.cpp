@@ -39,6 +39,12 @@ json profile_json(const BranchPoint& pt, const Model& model, int branch) {
   j["ncol"] = pt.system->mesh().ncol();
   j["mesh"] = pt.system->mesh().points();
   j["unknowns"] = std::vector<double>(pt.u.data(), pt.u.data() + pt.u.size());
+  // A rotating orbit's winding k, z(T) = z(0) + 2 pi k on the angle states (docs/theory.md
+  // section 12); written only when nonzero, so the files of every other orbit are as before.
+  if (pt.system->rotating()) {
+    const Eigen::VectorXi& k = pt.system->winding();
+    j["winding"] = std::vector<int>(k.data(), k.data() + k.size());
+  }
   json params = json::object();
   for (int i = 0; i < model.parameter_count(); ++i) params[model.parameters()[i].name] = pt.p[i];
   j["parameters"] = params;
@@ -70,8 +76,17 @@ Orbit read_labelled_orbit(const fs::path& folder, int64_t label, const Model& mo
       const int i = model.parameter_index(it.key());
       if (!keep.count(it.key())) parameters[i] = it.value().get<double>();
     }
-    s.system = std::make_shared<CollocationSystem>(model, CollocationMesh(mesh, ncol),
-                                                   half ? OrbitSymmetry::half_period : OrbitSymmetry::none);
+    Eigen::VectorXi winding;  // empty: not rotating
+    if (j.contains("winding")) {
+      const std::vector<int> k = j.at("winding").get<std::vector<int>>();
+      winding = Eigen::Map<const Eigen::VectorXi>(k.data(), static_cast<Eigen::Index>(k.size()));
+    }
+    try {
+      s.system = std::make_shared<CollocationSystem>(
+          model, CollocationMesh(mesh, ncol), half ? OrbitSymmetry::half_period : OrbitSymmetry::none, winding);
+    } catch (const Error& e) {
+      throw Error(file.string() + ": " + e.what());
+    }
     if (half && !model.symmetry_sign()) throw Error(file.string() + " is a symmetric orbit, but the model has no symmetry");
     if (static_cast<int>(u.size()) != s.system->size())
       throw Error(file.string() + " holds " + std::to_string(u.size()) + " unknowns, its mesh needs " +

@@ -12,6 +12,7 @@
 #include "core/plugin_loader.hpp"
 #include "core/shooting.hpp"
 #include "core/simulation.hpp"
+#include "output/orbit_files.hpp"
 
 #include <swimcont/swimcont.hpp>
 
@@ -20,6 +21,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 namespace swimcont {
@@ -266,6 +269,44 @@ TEST(RotatingOrbit, LockedBranchPassesBothFoldsAndClosesModuloTwoPi) {
   EXPECT_NEAR(last.p[0], first.p[0], 0.1);
   EXPECT_NEAR(last.measures.get("mean_theta") - first.measures.get("mean_theta"), -2.0 * kPi, 0.3);
   EXPECT_LT(branch.points.size(), 200u);
+}
+
+// A labelled rotating orbit (profiles/label_<k>.json) keeps its winding, so `start: {run, label}`
+// restarts it; a winding the model cannot have is refused naming the file.
+TEST(RotatingOrbit, ALabelledRotatingOrbitIsReadBackWithItsWinding) {
+  const LoadedModel m = load("phase_oscillator", {}, {});
+  OrbitSettings start;
+  start.ntst = 20;
+  start.transient_periods = 20;
+  const OrbitSolution orbit = solve_orbit(*m.model, m.parameters, start);
+  ASSERT_TRUE(orbit.converged()) << orbit.message;
+  ASSERT_EQ(orbit.orbit.system->winding(), winding_one());
+  BranchPoint point;
+  point.system = orbit.orbit.system;
+  point.u = orbit.orbit.u;
+  point.p = orbit.orbit.parameters;
+  point.label = 1;
+  point.label_type = "start";
+  const std::filesystem::path folder = std::filesystem::path(testing::TempDir()) / "rotating_labelled";
+  std::filesystem::create_directories(folder / "profiles");
+  nlohmann::ordered_json profile = profile_json(point, *m.model, 1);
+  std::ofstream(folder / "profiles" / "label_1.json") << profile.dump();
+  const Orbit read = read_labelled_orbit(folder, 1, *m.model, m.parameters, {});
+  EXPECT_EQ(read.system->winding(), winding_one());
+  EXPECT_EQ(read.u, orbit.orbit.u);
+  // Its residual is zero as written: the winding is part of the equations.
+  Eigen::VectorXd r;
+  read.system->residual(read.u, read.parameters, r);
+  EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-9);
+
+  profile["winding"] = {0, 1};  // y is no angle state
+  std::ofstream(folder / "profiles" / "label_2.json") << profile.dump();
+  try {
+    read_labelled_orbit(folder, 2, *m.model, m.parameters, {});
+    ADD_FAILURE() << "a winding on a state that is no angle was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("label_2.json"), std::string::npos) << e.what();
+  }
 }
 
 // The user's run (docs/model.md, the magnetic swimmer): continued in b, the branches switched at
