@@ -192,6 +192,25 @@ def test_atlas_map_over_two_outer_parameters(tmp_path):
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert labels == ["d = 0 (direction reversal)"]  # delta_theta's round-off draws no steering curve
     plt.close("all")
+    # Level curves of any column, the ridge of a measure, a follow run's curves.
+    level = float(np.median(grid.cells["V_bar"]))
+    (tmp_path / "curves.csv").write_text("curve,omega,gamma_2\n1,0.5,-0.5\n1,0.6,0.5\n")
+    fig = swimcont.plot.atlas(grid, "V_bar", contours=[("V_bar", level), ("d", 0.0)], ridge="V_bar",
+                              curves=tmp_path / "curves.csv")
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "pitchfork curves (follow)" in labels and f"V_bar = {level:g}" in labels
+    assert labels.count("d = 0 (direction reversal)") == 1  # a contour d = 0 is the zero curve, once
+    ridge = swimcont.plot.sweep.ridge_points(grid, "V_bar", False)
+    cells = grid.cells
+    for x, y in ridge:  # two omegas per row: the ridge is the faster cell's omega
+        row = [(v, w) for v, w, g in zip(cells["V_bar"], cells["omega"], cells["gamma_2"]) if g == y]
+        assert x == max(row)[1]
+    assert len(ridge) == len(set(cells["gamma_2"]))
+    plt.close("all")
+    (tmp_path / "wrong.csv").write_text("curve,k_1,omega\n1,0.1,0.5\n")
+    with pytest.raises(ValueError, match="no columns curve, omega, gamma_2"):
+        swimcont.plot.atlas(grid, "V_bar", curves=tmp_path / "wrong.csv")
+    plt.close("all")
     with pytest.raises(ValueError, match="no measure 'V_bra'"):
         swimcont.plot.atlas(grid, "V_bra")
     r = cli("plot", tmp_path / "grid", "--measure", "d", "--format", "png", cwd=tmp_path)
