@@ -45,10 +45,11 @@ for stage in $stages; do
     sanitize)
       echo "== stage sanitize: AddressSanitizer + UndefinedBehaviorSanitizer build in $build/sanitize"
       # -O1 -g1: the sanitizers' usual level, with line tables for the reports; a third faster to
-      # compile than -O2 -g (the AutoDiff-heavy swimmer model dominates the build).
+      # compile than -O2 -g. The nlink and magnetic plugins uninstrumented (CMakeLists.txt says why):
+      # the model tests compile their code in under the sanitizers; the end-to-end runs go 3x faster.
       cmake -S "$root" -B "$build/sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWIMCONT_SANITIZE=ON \
             -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-            -DSWIMCONT_BUILD_BENCH=OFF
+            -DSWIMCONT_BUILD_BENCH=OFF -DSWIMCONT_SANITIZE_SWIMMER_PLUGINS=OFF
       cmake --build "$build/sanitize" -j "$jobs"
       # Any report fails the test that triggered it (halt, non-zero exit); leaks included. Left to
       # stage 1: the examples, the SDK install test, and the two whole magnetic/case-3 diagrams of

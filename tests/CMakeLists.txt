@@ -2,6 +2,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB SWIMCONT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Suites whose SetUpTestSuite computes one whole case-4 run that all their tests read: one ctest
+# entry each (named after the suite), so that run is made once, not once per test process (a
+# minute each under the sanitizers). Every other test is its own ctest entry.
+set(SWIMCONT_SHARED_RUN_SUITES continuation_test:Case4Diagram output_test:OutputFolderTest)
 foreach(source ${SWIMCONT_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -12,7 +16,22 @@ foreach(source ${SWIMCONT_TEST_SOURCES})
     SWIMCONT_BINARY_DIR="${PROJECT_BINARY_DIR}"
     SWIMCONT_EXECUTABLE="$<TARGET_FILE:swimcont>")
   add_dependencies(${name} swimcont)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(shared_suites "")
+  foreach(entry ${SWIMCONT_SHARED_RUN_SUITES})
+    if(entry MATCHES "^${name}:(.+)$")
+      list(APPEND shared_suites ${CMAKE_MATCH_1})
+      add_test(NAME ${CMAKE_MATCH_1} COMMAND ${name} --gtest_filter=${CMAKE_MATCH_1}.*)
+      # A renamed suite would match no test, and GoogleTest passes an empty run: fail it.
+      set_tests_properties(${CMAKE_MATCH_1} PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "\\[==========\\] 0 tests from")
+    endif()
+  endforeach()
+  if(shared_suites)
+    list(TRANSFORM shared_suites APPEND ".*")
+    list(JOIN shared_suites ":" excluded)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${excluded}" PROPERTIES TIMEOUT 900)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endif()
 endforeach()
 # Every model plugin must be built before tests run.
 foreach(plugin swimcont_model_nlink swimcont_model_magnetic swimcont_model_duffing swimcont_model_linear_oscillator swimcont_model_failing_oscillator swimcont_model_phase_oscillator

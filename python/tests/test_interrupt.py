@@ -7,6 +7,7 @@ import signal
 import threading
 import time
 
+import numpy as np
 import pytest
 
 import swimcont
@@ -142,16 +143,18 @@ def test_a_callback_may_use_the_model_of_its_run(start):
 
 def test_keyboard_interrupt_during_a_sweep_returns_the_finished_cells():
     """Ctrl-C (here raised by the progress callback after the first cell) starts no new cell; the
-    finished cells are returned, the others marked not_run. The worker may have taken the second
-    cell before the first one's report reached the callback: that one finishes too."""
+    finished cells are returned, the others marked not_run. The worker goes on while the report
+    travels to the callback, so the cells it has taken by then finish too (3 of these fast cells
+    once, on a loaded machine): the test asks for a prefix of completed cells and most not run."""
     model = swimcont.load_model("duffing", omega=1.0, c=0.2, k=1.0, b=0.1, A=0.5)
+    amplitudes = list(np.linspace(0.25, 2.0, 24))
 
     def stop(report):
         raise KeyboardInterrupt
 
-    s = swimcont.sweep(model, {"A": [0.25, 0.5, 1.0, 2.0]}, job="orbit", jobs=1, callback=stop,
+    s = swimcont.sweep(model, {"A": amplitudes}, job="orbit", jobs=1, callback=stop,
                        transient_periods=30, ntst=40, ncol=4)
     assert s.interrupted
     status = list(s.cells.status)
     done = status.count("completed")
-    assert 1 <= done <= 2 and status == ["completed"] * done + ["not_run"] * (4 - done)
+    assert 1 <= done <= 12 and status == ["completed"] * done + ["not_run"] * (24 - done)
