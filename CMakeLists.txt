@@ -73,10 +73,10 @@ add_subdirectory(api)
 add_subdirectory(output)
 add_subdirectory(models)
 # The swimmer plugins uninstrumented (-O2, no sanitizers) in a sanitizer build: the end-to-end
-# tests then check the framework around them at a third of the time (the model's fixed-size Eigen
-# code runs about 50x slower under AddressSanitizer, 70% of such a run). Their code stays checked
-# under the sanitizers where the tests compile it in (nlink_model_test, nlink_long_chain_test,
-# magnetic_model_test). scripts/test.sh turns this off.
+# tests then check the framework around them in a tenth of the time (the model's fixed-size Eigen
+# code runs about 50x slower under AddressSanitizer, 70-90% of such a test). Their code stays
+# checked under the sanitizers where the tests compile it in (nlink_model_test,
+# nlink_long_chain_test, magnetic_model_test). scripts/test.sh turns this off.
 if(SWIMCONT_SANITIZE AND NOT SWIMCONT_SANITIZE_SWIMMER_PLUGINS)
   foreach(plugin swimcont_model_nlink swimcont_model_magnetic)
     target_compile_options(${plugin} PRIVATE -fno-sanitize=all -O2)

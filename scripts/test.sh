@@ -46,20 +46,17 @@ for stage in $stages; do
       echo "== stage sanitize: AddressSanitizer + UndefinedBehaviorSanitizer build in $build/sanitize"
       # -O1 -g1: the sanitizers' usual level, with line tables for the reports; a third faster to
       # compile than -O2 -g. The nlink and magnetic plugins uninstrumented (CMakeLists.txt says why):
-      # the model tests compile their code in under the sanitizers; the end-to-end runs go 3x faster.
+      # the model tests compile their code in under the sanitizers; the end-to-end runs go 10x faster.
       cmake -S "$root" -B "$build/sanitize" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSWIMCONT_SANITIZE=ON \
             -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
             -DSWIMCONT_BUILD_BENCH=OFF -DSWIMCONT_SANITIZE_SWIMMER_PLUGINS=OFF
       cmake --build "$build/sanitize" -j "$jobs"
       # Any report fails the test that triggered it (halt, non-zero exit); leaks included. Left to
-      # stage 1: the examples, the SDK install test, and the two whole magnetic/case-3 diagrams of
-      # rotating_orbit_test (170 s and 110 s here under the sanitizers; the winding's code paths
-      # are run under them by the other RotatingOrbit tests).
+      # stage 1: the examples and the SDK install test (they rerun the paper's cases end to end).
       (cd "$build/sanitize" &&
        ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
        UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-       ctest --output-on-failure -j "$jobs" \
-             -E '^(example\.|sdk_install$|RotatingOrbit\.(MagneticContinuationInB|Case3GaitsAreOne))')
+       ctest --output-on-failure -j "$jobs" -E '^(example\.|sdk_install$)')
       ;;
     fuzz)
       echo "== stage fuzz: libFuzzer on the configuration loader ($fuzz_seconds s), whole runs ($fuzz_run_seconds s) and plugin tables ($fuzz_table_seconds s), in $build/fuzz"
