@@ -66,11 +66,8 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
 // --- Settings -----------------------------------------------------------------------------------
 
 struct ContinuePlan {
-  ContinuationSettings settings;
-  int free = -1;                  // index of the free parameter
-  bool trace_up = true, trace_down = true;
-  bool switch_pitchforks = true;
-  std::optional<PitchforkCurveSettings> follow;  // follow the pitchforks in a second parameter
+  DiagramSettings diagram;  // the traces, the switching, the pitchfork curves (follow)
+  int free = -1;            // index of the free parameter
 };
 
 // Physical memory of this machine, the ceiling of a sensible run.
@@ -123,12 +120,42 @@ int parameter_named_at(const ConfigSection& section, const std::string& key, con
   return static_cast<int>(named - names.begin());
 }
 
-// The [lower, upper] list at `key`: two numbers, lower below upper.
+// The [lower, upper] list at `key`: two numbers (their order is checked by DiagramSettings::validate).
 std::vector<double> range_at(const ConfigSection& section, const std::string& key) {
   const std::vector<double> range = section.real_list(key);
   if (range.size() != 2) section.fail(key, "needs two numbers, [lower, upper]");
-  if (!(range[0] < range[1])) section.fail(key, "is empty: lower must be below upper");
   return range;
+}
+
+// The first violated invariant of the settings (DiagramSettings::validate, the one source of the
+// checks), reported at the key of `cont` it came from.
+void fail_on_violations(const DiagramSettings& diagram, const ConfigSection& cont) {
+  const auto violations = diagram.validate();
+  if (violations.empty()) return;
+  static const std::map<std::string, std::pair<std::string, std::string>> key_of = {
+      {"continuation.parameter", {"", "parameter"}},
+      {"continuation.lower", {"", "range"}},
+      {"continuation.log_scale", {"", "scale"}},
+      {"continuation.ds", {"step", "initial"}},
+      {"continuation.ds_min", {"step", "min"}},
+      {"continuation.ds_max", {"step", "max"}},
+      {"continuation.max_points", {"", "max_points"}},
+      {"continuation.newton_tolerance", {"newton", "tolerance"}},
+      {"continuation.newton_max_iterations", {"newton", "max_iterations"}},
+      {"continuation.locate_tolerance", {"detect", "tolerance"}},
+      {"continuation.adapt_mesh_every", {"mesh", "adapt_every"}},
+      {"continuation.mesh_tolerance", {"mesh", "tolerance"}},
+      {"continuation.max_ntst", {"mesh", "max_ntst"}},
+      {"continuation.linear_solver", {"", "linear_solver"}},
+      {"trace_up", {"", "direction"}},
+      {"follow.second", {"follow", "parameter"}},
+      {"follow.second_lower", {"follow", "range"}},
+      {"follow.max_points", {"follow", "max_points"}}};
+  const SettingsViolation& v = violations.front();
+  const auto it = key_of.find(v.field);
+  if (it == key_of.end()) cont.fail("parameter", v.field + " " + v.problem);  // not from a key of the file
+  const ConfigSection at = it->second.first.empty() ? cont : cont.section(it->second.first);
+  at.fail(it->second.second, v.problem);
 }
 
 ContinuePlan read_plan(const PreparedRun& run) {
@@ -139,7 +166,7 @@ ContinuePlan read_plan(const PreparedRun& run) {
   const ConfigSection detect = cont.section("detect");
   const ConfigSection start = cont.section("start");
   ContinuePlan plan;
-  ContinuationSettings& settings = plan.settings;
+  ContinuationSettings& settings = plan.diagram.continuation;
 
   // Checks that need the model, at their key.
   settings.parameter = cont.string("parameter");
@@ -153,7 +180,6 @@ ContinuePlan read_plan(const PreparedRun& run) {
   settings.lower = range[0];
   settings.upper = range[1];
   settings.log_scale = cont.string("scale") == "log";
-  if (settings.log_scale && !(range[0] > 0)) cont.fail("scale", "a log scale needs a positive range");
   settings.ds = step.real("initial");
   settings.ds_min = step.real("min");
   settings.ds_max = step.real("max");
@@ -186,9 +212,9 @@ ContinuePlan read_plan(const PreparedRun& run) {
                               std::to_string(mesh.integer("ntst")) + ": it must be at least ntst");
   settings.linear_solver = cont.string("linear_solver");
   const std::string direction = cont.string("direction");
-  plan.trace_up = direction != "down";
-  plan.trace_down = direction != "up";
-  plan.switch_pitchforks = cont.string("switch") == "pitchforks";
+  plan.diagram.trace_up = direction != "down";
+  plan.diagram.trace_down = direction != "up";
+  plan.diagram.switch_at_pitchforks = cont.string("switch") == "pitchforks";
 
   // The pitchfork curves in (parameter, follow.parameter).
   const ConfigSection follow = cont.section("follow");
@@ -197,7 +223,6 @@ ContinuePlan read_plan(const PreparedRun& run) {
     f.first = settings.parameter;
     f.second = follow.string("parameter");
     parameter_named_at(follow, "parameter", model);
-    if (f.second == f.first) follow.fail("parameter", "is the continuation parameter itself: name a second one");
     if (!follow.given("range")) follow.fail("parameter", "needs 'range' beside it, [lower, upper] of " + f.second);
     const std::vector<double> second_range = range_at(follow, "range");
     f.first_lower = range[0];
@@ -206,10 +231,9 @@ ContinuePlan read_plan(const PreparedRun& run) {
     f.second_lower = second_range[0];
     f.second_upper = second_range[1];
     f.second_log = follow.string("scale") == "log";
-    if (f.second_log && !(f.second_lower > 0)) follow.fail("range", "must be positive with scale: log");
     f.max_points = static_cast<int>(std::min<long long>(follow.integer("max_points"), 100000));
     f.linear_solver = settings.linear_solver;
-    plan.follow = f;
+    plan.diagram.follow = f;
   } else if (follow.given("range") || follow.given("scale") || follow.given("max_points")) {
     follow.fail(follow.given("range") ? "range" : follow.given("scale") ? "scale" : "max_points",
                 "needs 'parameter', the second parameter to follow the pitchforks in");
@@ -223,31 +247,15 @@ ContinuePlan read_plan(const PreparedRun& run) {
   if (start.given("run") && !start.given("label")) start.fail("run", "a start from an earlier run needs 'label' too");
 
   // Resources, before any number is narrowed to int.
-  check_memory(cont, mesh, model, plan.switch_pitchforks && model.symmetry_sign().has_value());
+  check_memory(cont, mesh, model, plan.diagram.switch_at_pitchforks && model.symmetry_sign().has_value());
   if (cont.integer("max_points") > INT_MAX) cont.fail("max_points", "must be at most " + std::to_string(INT_MAX));
   if (mesh.integer("ntst") > INT_MAX) mesh.fail("ntst", "must be at most " + std::to_string(INT_MAX));
   if (max_ntst_of(mesh) > INT_MAX / 2) mesh.fail("max_ntst", "must be at most " + std::to_string(INT_MAX / 2));
   settings.max_ntst = static_cast<int>(max_ntst_of(mesh));
   settings.max_points = static_cast<int>(cont.integer("max_points"));
   settings.interrupt = interrupt_flag();
-  if (plan.follow) plan.follow->interrupt = settings.interrupt;
-  // The invariants live with the settings (ContinuationSettings::validate); each is reported at
-  // the key it came from.
-  if (const auto violations = settings.validate(); !violations.empty()) {
-    static const std::map<std::string, std::pair<std::string, std::string>> key_of = {
-        {"parameter", {"", "parameter"}},          {"lower", {"", "range"}},
-        {"log_scale", {"", "scale"}},              {"ds", {"step", "initial"}},
-        {"ds_min", {"step", "min"}},               {"ds_max", {"step", "max"}},
-        {"max_points", {"", "max_points"}},        {"newton_tolerance", {"newton", "tolerance"}},
-        {"newton_max_iterations", {"newton", "max_iterations"}}, {"locate_tolerance", {"detect", "tolerance"}},
-        {"adapt_mesh_every", {"mesh", "adapt_every"}}, {"mesh_tolerance", {"mesh", "tolerance"}},
-        {"max_ntst", {"mesh", "max_ntst"}},        {"linear_solver", {"", "linear_solver"}}};
-    const SettingsViolation& v = violations.front();
-    const auto it = key_of.find(v.field);
-    if (it == key_of.end()) cont.fail("parameter", v.field + " " + v.problem);  // not from a key of the file
-    const ConfigSection at = it->second.first.empty() ? cont : cont.section(it->second.first);
-    at.fail(it->second.second, v.problem);
-  }
+  if (plan.diagram.follow) plan.diagram.follow->interrupt = settings.interrupt;
+  fail_on_violations(plan.diagram, cont);
   return plan;
 }
 
@@ -260,16 +268,16 @@ StartOrbit start_orbit_of(const PreparedRun& run, const ContinuePlan& plan) {
   if (start.given("run")) {
     // The free parameter comes from the label (it is where the label is on its branch).
     StartOrbit s =
-        start_from_label(start, run.root.section("model"), model, run.model.parameters, {plan.settings.parameter});
+        start_from_label(start, run.root.section("model"), model, run.model.parameters, {plan.diagram.continuation.parameter});
     const double value = s.parameters[plan.free];
-    if (!(value >= plan.settings.lower && value <= plan.settings.upper))
-      start.fail("label", "its " + plan.settings.parameter + " = " + short_number(value) + " is outside continue.range [" +
-                              short_number(plan.settings.lower) + ", " + short_number(plan.settings.upper) + "]");
+    if (!(value >= plan.diagram.continuation.lower && value <= plan.diagram.continuation.upper))
+      start.fail("label", "its " + plan.diagram.continuation.parameter + " = " + short_number(value) + " is outside continue.range [" +
+                              short_number(plan.diagram.continuation.lower) + ", " + short_number(plan.diagram.continuation.upper) + "]");
     return s;
   }
   const double value = run.model.parameters[plan.free];
-  if (!(value >= plan.settings.lower && value <= plan.settings.upper))
-    cont.fail("range", "does not contain the start value " + plan.settings.parameter + " = " + short_number(value) +
+  if (!(value >= plan.diagram.continuation.lower && value <= plan.diagram.continuation.upper))
+    cont.fail("range", "does not contain the start value " + plan.diagram.continuation.parameter + " = " + short_number(value) +
                            " (model.parameters)");
   return start_from_simulation(start, cont.section("mesh"), model, run.model.parameters,
                                integrator_options(start.section("integrator")));
@@ -562,7 +570,7 @@ class ContinueRunner {
       : run_(run), model_(*run.model.model), plan_(plan), record_(record), folder_(folder), manifest_(manifest),
         printer_(printer) {}
 
-  bool interrupted() const { return plan_.settings.interrupt && plan_.settings.interrupt->load(); }
+  bool interrupted() const { return plan_.diagram.continuation.interrupt && plan_.diagram.continuation.interrupt->load(); }
 
   // Everything the plan asks for that the record lacks, in the order of a fresh run: interrupted
   // branches first (resume), then the traces from the start, then the switches at pitchforks.
@@ -581,12 +589,12 @@ class ContinueRunner {
       switch_at(label, targets);
     }
     for (const auto& [wanted, origin, direction] :
-         {std::tuple{plan_.trace_up, "up", +1}, std::tuple{plan_.trace_down, "down", -1}}) {
+         {std::tuple{plan_.diagram.trace_up, "up", +1}, std::tuple{plan_.diagram.trace_down, "down", -1}}) {
       if (!wanted || record_.with_origin(origin) || interrupted()) continue;
       if (!start) start = start_from_record();
       trace_from_start(*start, direction, origin);
     }
-    if (!plan_.switch_pitchforks) return;
+    if (!plan_.diagram.switch_at_pitchforks) return;
     for (int label : record_.symmetric_pitchforks()) {
       if (interrupted()) break;
       if (std::count(record_.switched.begin(), record_.switched.end(), label) || record_.has_children(label)) continue;
@@ -594,12 +602,12 @@ class ContinueRunner {
     }
   }
 
-  // The pitchfork curves (plan.follow) from the pitchforks of the symmetric branches, through the
+  // The pitchfork curves (plan.diagram.follow) from the pitchforks of the symmetric branches, through the
   // library (follow_pitchforks: a pitchfork on a curve already traced is skipped). Written to
   // pitchfork_curves.csv; the summary gets each curve's extent (output/diagram_files.hpp).
   void follow_pitchforks() {
-    if (!plan_.follow) return;
-    const PitchforkCurveSettings& f = *plan_.follow;
+    if (!plan_.diagram.follow) return;
+    const PitchforkCurveSettings& f = *plan_.diagram.follow;
     std::vector<SpecialPoint> pitchforks;
     for (int label : record_.symmetric_pitchforks()) {
       const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
@@ -640,7 +648,7 @@ class ContinueRunner {
 
  private:
   ContinuationRun make_run(const Eigen::VectorXd& parameters, int max_points = 0) {
-    ContinuationSettings settings = plan_.settings;
+    ContinuationSettings settings = plan_.diagram.continuation;
     if (max_points > 0) settings.max_points = max_points;
     return ContinuationRun(model_, parameters, settings, [this](const StepReport& r) { printer_(r); });
   }
@@ -671,7 +679,7 @@ class ContinueRunner {
     ContinuationRun run = make_run(start.parameters);
     const int offset = record_.next_label - 1;
     printer_.set_job({{1, static_cast<int>(record_.branches.size()) + 1}}, offset);
-    spdlog::debug("job: trace {} from {} = {}", origin, plan_.settings.parameter, short_number(start.parameters[plan_.free]));
+    spdlog::debug("job: trace {} from {} = {}", origin, plan_.diagram.continuation.parameter, short_number(start.parameters[plan_.free]));
     run.trace(start.system, start.u, direction);
     record_.merge(run.branches().back(), 0, false, origin, offset, folder_);
     checkpoint();
@@ -683,7 +691,7 @@ class ContinueRunner {
     BranchRecord& rec = *record_.find(id);
     const int label = rec.rows.back().label;
     if (label <= 0) throw Error("branch " + std::to_string(id) + " has no labelled last point to resume from");
-    const int remaining = plan_.settings.max_points - static_cast<int>(rec.rows.size()) + 1;
+    const int remaining = plan_.diagram.continuation.max_points - static_cast<int>(rec.rows.size()) + 1;
     if (remaining < 2) {
       rec.stop = StopReason::max_points;
       rec.stop_reason = "reached the maximum number of points";
@@ -695,7 +703,7 @@ class ContinueRunner {
       if (last != before) direction = last > before ? +1 : -1;
     }
     const StartOrbit from = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-    spdlog::info("resuming branch {} from label {} ({} = {}, {})", id, label, plan_.settings.parameter,
+    spdlog::info("resuming branch {} from label {} ({} = {}, {})", id, label, plan_.diagram.continuation.parameter,
                  short_number(from.parameters[plan_.free]), direction > 0 ? "increasing" : "decreasing");
     ContinuationRun run = make_run(from.parameters, remaining);
     add_known_pitchforks(run);
@@ -738,7 +746,7 @@ class ContinueRunner {
       ids[static_cast<int>(before) + 1 + k] = targets.empty() ? next_id++ : (targets.count(sign) ? targets.at(sign) : 0);
     }
     printer_.set_job(ids, offset);
-    spdlog::debug("job: branch switching at pitchfork {} ({} = {})", label, plan_.settings.parameter,
+    spdlog::debug("job: branch switching at pitchfork {} ({} = {})", label, plan_.diagram.continuation.parameter,
                   short_number(at.parameters[plan_.free]));
     run.switch_at(sp);
     // The criticality found by the probe belongs to the pitchfork's record.
@@ -855,8 +863,8 @@ int run_continue(const CommandLine& line) {
   } else {
     start = start_orbit_of(run, plan);
   }
-  RunRecord record = earlier ? RunRecord::load(run.output, *earlier, model, plan.settings.parameter)
-                             : RunRecord(model, plan.settings.parameter);
+  RunRecord record = earlier ? RunRecord::load(run.output, *earlier, model, plan.diagram.continuation.parameter)
+                             : RunRecord(model, plan.diagram.continuation.parameter);
 
   std::optional<RunSession> session;
   if (earlier) {
@@ -871,12 +879,12 @@ int run_continue(const CommandLine& line) {
   }
   OutputFolder& folder = session->folder();
 
-  ProgressPrinter printer(line.verbosity != Verbosity::quiet, plan.settings.parameter);
+  ProgressPrinter printer(line.verbosity != Verbosity::quiet, plan.diagram.continuation.parameter);
   ContinueRunner runner(run, plan, record, folder, session->manifest(), printer);
   if (start)
     spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
-                 plan.settings.parameter, short_number(plan.settings.lower), short_number(plan.settings.upper),
-                 plan.settings.parameter, short_number(start->parameters[plan.free]),
+                 plan.diagram.continuation.parameter, short_number(plan.diagram.continuation.lower), short_number(plan.diagram.continuation.upper),
+                 plan.diagram.continuation.parameter, short_number(start->parameters[plan.free]),
                  formulation_name(start->system->symmetry()), start->system->mesh().ntst(), start->system->mesh().ncol());
   else
     spdlog::info("continue --resume: {} branches saved in {}", record.branches.size(), run.output.string());
@@ -903,7 +911,7 @@ int run_continue(const CommandLine& line) {
       outcome = {RunStatus::failed, "no branch got beyond its start (" + join(reasons, "; ") + ")"};
     }
     runner.save_tables(outcome.status);
-    print_run_summary(record, plan.settings.parameter, line.verbosity);
+    print_run_summary(record, plan.diagram.continuation.parameter, line.verbosity);
     if (outcome.status == RunStatus::failed)
       spdlog::error("continuation failed: {} (the branches so far are saved)", outcome.message);
     else if (outcome.status == RunStatus::interrupted)
@@ -997,16 +1005,7 @@ std::shared_ptr<const OptionTable> continue_config_table() {
   return table;
 }
 
-DiagramSettings continue_diagram_settings(const PreparedRun& run) {
-  const ContinuePlan plan = read_plan(run);
-  DiagramSettings d;
-  d.continuation = plan.settings;
-  d.trace_up = plan.trace_up;
-  d.trace_down = plan.trace_down;
-  d.switch_at_pitchforks = plan.switch_pitchforks;
-  d.follow = plan.follow;
-  return d;
-}
+DiagramSettings continue_diagram_settings(const PreparedRun& run) { return read_plan(run).diagram; }
 
 Command continue_command() {
   return Command{"continue",

@@ -92,6 +92,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadSection{"FollowEmptyRange",
                  "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {parameter: k_1, range: [0.2, 0.1]}\n",
                  "case.yaml:8:35: key 'continue.follow.range'", "is empty"},
+        BadSection{"FollowLogScaleOfANonPositiveRange",
+                 "continue:\n  parameter: omega\n  range: [1, 3]\n  follow: {parameter: k_1, range: [0, 0.1], scale: log}\n",
+                 "case.yaml:8:35: key 'continue.follow.range'", "a log scale needs a positive range"},
+        BadSection{"LogScaleOfANonPositiveRange", "continue:\n  parameter: A_1\n  range: [-1, 1]\n  scale: log\n",
+                 "case.yaml:8:10: key 'continue.scale'", "a log scale needs a positive range"},
         // Resource limits: refused up front with the estimate.
         BadSection{"HugeMesh", "continue:\n  parameter: omega\n  range: [1, 3]\n  mesh: {ntst: 1000000000}\n",
                  "case.yaml:8:16: key 'continue.mesh.ntst'", "this run could need about"},
