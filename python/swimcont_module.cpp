@@ -303,11 +303,8 @@ void raise(const char* name, const std::string& message) {
   PyErr_SetObject(error_class(name).ptr(), py::str(message).ptr());
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_swimcont, m) {
-  m.doc() = "swimcont's library API (include/swimcont/swimcont.hpp); use the package `swimcont`, not this module";
-
+// The module's C++ exceptions as the package's Python errors; the output reader; enum names.
+void bind_errors(py::module_& m) {
   // --- Errors: SettingsError keeps every violation; the package picks the Python class.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -387,7 +384,10 @@ PYBIND11_MODULE(_swimcont, m) {
     if (!r) throw py::value_error("unknown stop reason '" + reason + "'");
     return is_regular_end(*r);
   });
+}
 
+// The module's the settings structs, field by field (their defaults are the C++ initialisers).
+void bind_settings(py::module_& m) {
   // --- Settings structs, field by field (their defaults are the C++ initialisers).
 #define FIELD(cls, name) .def_readwrite(#name, &cls::name)
   py::class_<IntegratorOptions>(m, "IntegratorOptions")
@@ -481,7 +481,10 @@ PYBIND11_MODULE(_swimcont, m) {
                                         "max_ntst",            "stability_tolerance", "kkt_tolerance", "max_restarts"};
       });
 #undef FIELD
+}
 
+// The module's loaded models: parameters, options, evaluation, body geometry.
+void bind_models(py::module_& m) {
   // --- Models
   py::class_<LoadedModel, std::shared_ptr<LoadedModel>>(m, "LoadedModel")
       .def_property_readonly("name", [](const LoadedModel& l) { return l.model->name(); })
@@ -573,7 +576,10 @@ PYBIND11_MODULE(_swimcont, m) {
         return std::shared_ptr<LoadedModel>(std::make_shared<ModelInstance>(load_model(spec)));
       },
       py::arg("plugin"), py::arg("plugin_file"), py::arg("options"), py::arg("parameters"), py::arg("search_path"));
+}
 
+// The module's orbits and solve_orbit.
+void bind_orbits(py::module_& m) {
   // --- Orbits
   py::class_<OrbitHandle>(m, "OrbitHandle")
       .def_property_readonly("model", [](const OrbitHandle& o) { return o.model; })
@@ -618,7 +624,10 @@ PYBIND11_MODULE(_swimcont, m) {
     py::object orbit = s.converged() ? py::cast(OrbitHandle{model, s.orbit}) : py::none();
     return py::make_tuple(to_string(s.status), s.message, orbit);
   });
+}
 
+// The module's simulate and its per-period records.
+void bind_simulation(py::module_& m) {
   // --- Simulation: the per-period records as arrays (the columns of periods.csv), the
   // trajectory samples when asked for.
   m.def("simulate", [](const std::shared_ptr<LoadedModel>& model, const Eigen::VectorXd& parameters,
@@ -709,7 +718,10 @@ PYBIND11_MODULE(_swimcont, m) {
     }
     return out;
   });
+}
 
+// The module's continuation, switch_branches, follow_pitchfork.
+void bind_continuation(py::module_& m) {
   // --- Continuation
   py::class_<SpecialPointHandle>(m, "SpecialPointHandle");
 
@@ -836,7 +848,10 @@ PYBIND11_MODULE(_swimcont, m) {
     d["keyboard_interrupt"] = interruption.keyboard;
     return d;
   });
+}
 
+// The module's sweep: the library's sweep engine over outer values.
+void bind_sweep(py::module_& m) {
   // A sweep through the library's engine (api/sweep.hpp): every cell of the outer values (grid or
   // zip) with the job (orbit or continue), on `jobs` worker threads with a model each.
   m.def("sweep", [](const std::shared_ptr<LoadedModel>& model, const std::string& job_kind,
@@ -922,7 +937,10 @@ PYBIND11_MODULE(_swimcont, m) {
     out["keyboard_interrupt"] = interruption.keyboard;
     return out;
   });
+}
 
+// The module's optimise.
+void bind_optimisation(py::module_& m) {
   // --- Optimisation
   m.def("optimise", [](const OrbitHandle& start, const std::string& objective, bool maximise, bool absolute,
                        const std::vector<std::tuple<std::string, double, double>>& variables,
@@ -999,4 +1017,19 @@ PYBIND11_MODULE(_swimcont, m) {
     out["orbit"] = g.system ? py::cast(OrbitHandle{start.model, Orbit{g.system, g.u, g.parameters}}) : py::object(py::none());
     return out;
   });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_swimcont, m) {
+  m.doc() = "swimcont's library API (include/swimcont/swimcont.hpp); use the package `swimcont`, not this module";
+
+  bind_errors(m);
+  bind_settings(m);
+  bind_models(m);
+  bind_orbits(m);
+  bind_simulation(m);
+  bind_continuation(m);
+  bind_sweep(m);
+  bind_optimisation(m);
 }
