@@ -588,6 +588,11 @@ void bind_orbits(py::module_& m) {
       .def_property_readonly("ntst", [](const OrbitHandle& o) { return o.orbit.system->mesh().ntst(); })
       .def_property_readonly("ncol", [](const OrbitHandle& o) { return o.orbit.system->mesh().ncol(); })
       .def_property_readonly("period", [](const OrbitHandle& o) { return o.model->model->period(o.orbit.parameters); })
+      // k per state: z(T) = z(0) + 2 pi k on the angle states (a rotating orbit); zeros otherwise.
+      .def_property_readonly("winding", [](const OrbitHandle& o) {
+        const Eigen::VectorXi& k = o.orbit.system->winding();
+        return k.size() ? Eigen::VectorXi(k) : Eigen::VectorXi(Eigen::VectorXi::Zero(o.orbit.system->state_dimension()));
+      })
       .def("measures",
            [](const OrbitHandle& o) {
              OrbitMeasures measures;

@@ -78,8 +78,14 @@ def read_profile(path, period=None):
     names, columns = numeric_columns(path)
     states = [n for n in names if n not in ("s", "t")]
     label = int(pathlib.Path(path).stem.rpartition("_")[2])
+    # A rotating orbit's winding is in the orbit's JSON beside it (written only when nonzero).
+    described = pathlib.Path(path).with_suffix(".json")
+    winding = None
+    if described.is_file():
+        k = read_json(described).get("winding")
+        winding = np.asarray(k, dtype=int) if k else None
     return Profile(label=label, s=columns["s"], t=columns["t"], z=np.column_stack([columns[s] for s in states]),
-                   state_names=states, period=period)
+                   state_names=states, period=period, winding=winding)
 
 
 def _profiles(folder, periods):

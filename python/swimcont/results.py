@@ -147,6 +147,9 @@ class Orbit:
     ntst = property(lambda self: self._handle.ntst)
     ncol = property(lambda self: self._handle.ncol)
     period = property(lambda self: self._handle.period)
+    # Laps per period of each state: z(T) = z(0) + k * (the state's angle period) on a rotating
+    # orbit (an angle that winds, docs/theory.md section 12); zeros on an ordinary periodic orbit.
+    winding = property(lambda self: self._handle.winding)
 
     @property
     def parameters(self):
@@ -417,6 +420,7 @@ class Profile:
     z: np.ndarray
     state_names: list
     period: Optional[float] = None
+    winding: Optional[np.ndarray] = None  # per state, as Orbit.winding; None: not rotating
 
     def whole_period(self):
         """(t, z) over one whole period: a symmetric (half-period) profile is completed by
@@ -430,8 +434,9 @@ class Profile:
     def of_orbit(cls, orbit, label=0, samples=200):
         """The Profile of a live Orbit (sampled over its whole period)."""
         t, z = orbit.sample(samples)
+        k = orbit.winding
         return cls(label=label, s=t / orbit.period, t=t, z=z, state_names=orbit.model.state_names,
-                   period=orbit.period)
+                   period=orbit.period, winding=k if k.any() else None)
 
     def to_dataframe(self):
         return _pandas().DataFrame({"s": self.s, "t": self.t, **{n: self.z[:, i] for i, n in enumerate(self.state_names)}})
