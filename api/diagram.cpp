@@ -1,5 +1,6 @@
 // continue_diagram: one run of the continuation in one parameter, its branch switching and its
 // pitchfork curves (include/swimcont/swimcont.hpp).
+#include <swimcont/diagram_run.hpp>
 #include <swimcont/swimcont.hpp>
 
 #include <algorithm>
@@ -7,23 +8,6 @@
 namespace swimcont {
 
 namespace {
-
-bool interrupted(const ContinuationSettings& s) { return s.interrupt && s.interrupt->load(); }
-
-// The pitchforks of the symmetric branches in branch order, then along each branch: where
-// branch switching starts and the pitchfork curves are followed from.
-std::vector<const SpecialPoint*> symmetric_pitchforks(const std::vector<Branch>& branches) {
-  std::vector<const SpecialPoint*> out;
-  for (const Branch& b : branches) {
-    if (b.symmetry != OrbitSymmetry::half_period) continue;
-    for (const SpecialPoint& sp : b.special_points)
-      if (sp.type == SpecialPointType::pitchfork) out.push_back(&sp);
-  }
-  std::stable_sort(out.begin(), out.end(), [](const SpecialPoint* a, const SpecialPoint* b) {
-    return a->branch != b->branch ? a->branch < b->branch : a->label < b->label;
-  });
-  return out;
-}
 
 // A point of the (first, second) plane lies on a curve already traced: within 1 % of the chord
 // between two of its points (their spacing puts the chord that far from the curve; two different
@@ -40,6 +24,75 @@ bool on_a_curve(const std::vector<FollowedCurve>& curves, const Eigen::VectorXd&
 }
 
 }  // namespace
+
+std::vector<StoredBranch> MemoryDiagramStore::branches() const {
+  const int free = model_.parameter_index(parameter_);
+  std::vector<StoredBranch> out;
+  for (size_t i = 0; i < branches_.size(); ++i) {
+    const Branch& b = branches_[i];
+    StoredBranch s{b.id, origins_[i], b.parent, b.parent_label, b.symmetry, b.stop, b.stop_message, {}, {}};
+    for (const BranchPoint& p : b.points) s.points.push_back({p.p[free], p.label, p.label_type});
+    for (const SpecialPoint& sp : b.special_points)
+      if (sp.type == SpecialPointType::pitchfork) s.pitchforks.push_back({sp.label, sp.stable_before, sp.stable_after, sp.criticality});
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+Orbit MemoryDiagramStore::labelled_orbit(int label) const {
+  for (const Branch& b : branches_)
+    for (const BranchPoint& p : b.points)
+      if (p.label == label) return {p.system, p.u, p.p};
+  throw Error("the diagram has no point labelled " + std::to_string(label));
+}
+
+int MemoryDiagramStore::add(Branch& b, int target, BranchOrigin origin, int label_offset) {
+  Branch* to = target > 0 ? &branches_.at(static_cast<size_t>(target - 1)) : nullptr;
+  const size_t first = to && !b.points.empty() ? 1 : 0;  // a continued branch's first point is its last
+  if (!to) {
+    Branch& fresh = branches_.emplace_back();
+    fresh.id = static_cast<int>(branches_.size());
+    fresh.parent = b.parent;
+    fresh.parent_label = b.parent_label;
+    fresh.symmetry = b.symmetry;
+    fresh.parameter = b.parameter;
+    origins_.push_back(origin);
+    to = &fresh;
+  } else if (!to->points.empty() && to->points.back().label_type == "end") {
+    to->points.back().label_type = "resumed";  // no longer the end: the branch goes on from here
+  }
+  const int index_offset = static_cast<int>(to->points.size()) - static_cast<int>(first);
+  for (size_t i = first; i < b.points.size(); ++i) {
+    BranchPoint& pt = b.points[i];
+    if (pt.label > 0) {
+      pt.label += label_offset;
+      next_label_ = std::max(next_label_, pt.label + 1);
+    }
+    to->points.push_back(std::move(pt));
+  }
+  for (SpecialPoint& sp : b.special_points) {
+    sp.label += label_offset;
+    sp.point.label = sp.label;
+    sp.branch = to->id;
+    sp.index += index_offset;
+    to->special_points.push_back(std::move(sp));
+  }
+  to->stop = b.stop;
+  to->stop_message = b.stop_message;
+  return to->id;
+}
+
+void MemoryDiagramStore::set_stop(int id, StopReason stop, const std::string& message) {
+  Branch& b = branches_.at(static_cast<size_t>(id - 1));
+  b.stop = stop;
+  b.stop_message = message;
+}
+
+void MemoryDiagramStore::set_criticality(int label, const std::string& criticality) {
+  for (Branch& b : branches_)
+    for (SpecialPoint& sp : b.special_points)
+      if (sp.label == label && sp.type == SpecialPointType::pitchfork) sp.criticality = criticality;
+}
 
 std::vector<FollowedCurve> follow_pitchforks(const Model& model, const std::vector<SpecialPoint>& pitchforks,
                                              const PitchforkCurveSettings& settings,
@@ -110,34 +163,12 @@ bool Diagram::complete() const {
 
 Diagram continue_diagram(const Model& model, const Orbit& start, const DiagramSettings& settings,
                          const DiagramObserver& observer) {
-  if (auto violations = settings.validate(); !violations.empty()) throw SettingsError(std::move(violations));
-  const ContinuationSettings& c = settings.continuation;
-  ContinuationRun run(model, start.parameters, c, observer.on_step);
-  if (settings.trace_up) run.trace(start.system, start.u, +1);
-  if (settings.trace_down && !interrupted(c)) run.trace(start.system, start.u, -1);
-  if (settings.switch_at_pitchforks) {
-    // Copies: switching appends to the branches the pointers point into.
-    std::vector<SpecialPoint> pitchforks;
-    for (const SpecialPoint* sp : symmetric_pitchforks(run.branches())) pitchforks.push_back(*sp);
-    for (const SpecialPoint& sp : pitchforks) {
-      if (interrupted(c)) break;
-      run.switch_at(sp);
-    }
-  }
-  Diagram out;
-  out.parameter = c.parameter;
-  out.branches = std::move(run.branches());
-  if (settings.follow && !interrupted(c)) {
-    PitchforkCurveSettings f = *settings.follow;
-    f.first = c.parameter;
-    f.first_lower = c.lower;
-    f.first_upper = c.upper;
-    f.first_log = c.log_scale;
-    if (!f.interrupt) f.interrupt = c.interrupt;
-    std::vector<SpecialPoint> pitchforks;
-    for (const SpecialPoint* sp : symmetric_pitchforks(out.branches)) pitchforks.push_back(*sp);
-    out.curves = follow_pitchforks(model, pitchforks, f);
-  }
+  MemoryDiagramStore store(model, settings.continuation.parameter);
+  DiagramRunObserver relay;
+  relay.on_step = observer.on_step;
+  std::vector<FollowedCurve> curves = run_diagram(model, start.parameters, settings, store, [&] { return start; }, relay);
+  Diagram out = store.diagram();
+  out.curves = std::move(curves);
   return out;
 }
 

@@ -13,6 +13,8 @@
 #include "core/errors.hpp"
 #include "core/starting_orbit.hpp"
 
+#include <swimcont/diagram_run.hpp>
+
 #include <spdlog/spdlog.h>
 
 #include <signal.h>
@@ -29,7 +31,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <tuple>
 
 namespace fs = std::filesystem;
 
@@ -302,17 +303,6 @@ class RunRecord {
       if (b.id == id) return &b;
     return nullptr;
   }
-  const BranchRecord* with_origin(const std::string& origin) const {
-    for (const auto& b : branches)
-      if (b.origin == origin) return &b;
-    return nullptr;
-  }
-  bool has_children(int pitchfork_label) const {
-    for (const auto& b : branches)
-      if (b.parent_label == pitchfork_label) return true;
-    return false;
-  }
-
   // Adds the branch `b` of a job: as a new branch (target 0) or appended to branch `target`,
   // whose last point is b's first (drop_first). Labels become b's label + label_offset; the
   // profiles of the labelled points are written at once.
@@ -358,66 +348,10 @@ class RunRecord {
     return rec->id;
   }
 
-  // The branches as ContinuationRun::switch_at sees them (its parent's points and pitchforks,
-  // each branch's formulation, end and stop reason): parameters only, no orbits.
-  std::vector<Branch> placeholders(const Eigen::VectorXd& base, int free) const {
-    std::vector<Branch> out;
-    for (const auto& rec : branches) {
-      Branch b;
-      b.id = rec.id;
-      b.parent = rec.parent;
-      b.parent_label = rec.parent_label;
-      b.symmetry = rec.formulation == "symmetric" ? OrbitSymmetry::half_period : OrbitSymmetry::none;
-      b.parameter = parameter_;
-      b.stop = rec.stop;
-      b.stop_message = rec.stop_reason;
-      for (const auto& row : rec.rows) {
-        BranchPoint pt;
-        pt.p = base;
-        pt.p[free] = row.parameter;
-        pt.label = row.label;
-        pt.label_type = row.type;
-        b.points.push_back(std::move(pt));
-      }
-      for (const auto& s : specials) {
-        if (s["branch"] != rec.id || s["type"] != "pitchfork") continue;
-        SpecialPoint sp;
-        sp.label = s["label"].get<int>();
-        sp.type = SpecialPointType::pitchfork;
-        sp.branch = rec.id;
-        sp.index = index_of_label(rec, sp.label);
-        if (s.contains("stable_before")) sp.stable_before = s["stable_before"].get<bool>();
-        if (s.contains("stable_after")) sp.stable_after = s["stable_after"].get<bool>();
-        if (s.contains("criticality")) sp.criticality = s["criticality"].get<std::string>();
-        b.special_points.push_back(std::move(sp));
-      }
-      out.push_back(std::move(b));
-    }
-    return out;
-  }
-
-  static int index_of_label(const BranchRecord& rec, int label) {
-    for (size_t i = 0; i < rec.rows.size(); ++i)
-      if (rec.rows[i].label == label) return static_cast<int>(i);
-    return 0;
-  }
-
   json* special(int label) {
     for (auto& s : specials)
       if (s["label"] == label) return &s;
     return nullptr;
-  }
-
-  // Pitchforks of symmetric branches, in branch order, then along each branch.
-  std::vector<int> symmetric_pitchforks() const {
-    std::vector<std::pair<int, int>> found;  // (branch, label)
-    for (const auto& s : specials)
-      if (s["type"] == "pitchfork" && s.value("formulation", "") == "symmetric")
-        found.emplace_back(s["branch"].get<int>(), s["label"].get<int>());
-    std::sort(found.begin(), found.end());
-    std::vector<int> labels;
-    for (const auto& f : found) labels.push_back(f.second);
-    return labels;
   }
 
   bool anything_computed() const {
@@ -515,25 +449,17 @@ class RunRecord {
 
 // --- Progress -----------------------------------------------------------------------------------
 
-// One compact progress line per step (Ceres- and BifurcationKit-style), with the branch ids and labels of the record.
+// One compact progress line per step (Ceres- and BifurcationKit-style); run_diagram reports the
+// record's branch ids and labels (branch 0: recomputed on resume and dropped, not printed).
 class ProgressPrinter {
  public:
   ProgressPrinter(bool enabled, std::string parameter)
       : enabled_(enabled), color_(enabled && isatty(STDERR_FILENO)), parameter_(std::move(parameter)) {}
 
-  // For the next job: its branches' ids in the record (0: recomputed, not printed), its label offset.
-  void set_job(std::map<int, int> branch_ids, int label_offset) {
-    branch_ids_ = std::move(branch_ids);
-    label_offset_ = label_offset;
-    lines_ = 0;
-  }
-
   void operator()(const StepReport& r) {
-    const auto it = branch_ids_.find(r.branch);
-    const int branch = it == branch_ids_.end() ? r.branch : it->second;
-    if (!enabled_ || branch == 0) return;
+    if (!enabled_ || r.branch == 0) return;
     if (r.finished) {
-      std::fprintf(stderr, "branch %d: %s\n", branch, r.finished->stop_message.c_str());
+      std::fprintf(stderr, "branch %d: %s\n", r.branch, r.finished->stop_message.c_str());
       return;
     }
     if (r.special) {
@@ -541,98 +467,83 @@ class ProgressPrinter {
       std::string what = to_string(sp.type);
       if (!sp.observable.empty()) what += " of " + sp.observable;
       if (!sp.note.empty()) what += " (" + sp.note + ")";
-      std::fprintf(stderr, "%s  >> %-3d %-16s branch %d  %s = %-14.10g  %s%s\n", color_ ? "\033[1;33m" : "",
-                   sp.label + label_offset_, to_string(sp.type), branch, parameter_.c_str(), r.parameter, what.c_str(),
-                   color_ ? "\033[0m" : "");
+      std::fprintf(stderr, "%s  >> %-3d %-16s branch %d  %s = %-14.10g  %s%s\n", color_ ? "\033[1;33m" : "", sp.label,
+                   to_string(sp.type), r.branch, parameter_.c_str(), r.parameter, what.c_str(), color_ ? "\033[0m" : "");
       return;
     }
+    if (r.branch != last_branch_) lines_ = 0;  // a header for every branch, and every 20 lines
+    last_branch_ = r.branch;
     if (lines_++ % 20 == 0)
       std::fprintf(stderr, "%6s %5s  %-14s %-12s %-10s %3s  %-10s %s\n", "branch", "step", parameter_.c_str(), "norm",
                    "ds", "it", "max|mu|", "stable");
-    std::fprintf(stderr, "%6d %5d  %-14.8g %-12.6g %-10.3g %3d  %-10.6g %s\n", branch, r.step, r.parameter, r.norm,
+    std::fprintf(stderr, "%6d %5d  %-14.8g %-12.6g %-10.3g %3d  %-10.6g %s\n", r.branch, r.step, r.parameter, r.norm,
                  r.ds, r.newton_iterations, r.max_multiplier, r.stable ? "yes" : "no");
   }
 
  private:
   bool enabled_, color_;
   std::string parameter_;
-  std::map<int, int> branch_ids_;
-  int label_offset_ = 0;
-  int lines_ = 0;
+  int lines_ = 0, last_branch_ = 0;
 };
 
-// --- The jobs -----------------------------------------------------------------------------------
+// --- The store: the record and the output folder under run_diagram ------------------------------
 
-class ContinueRunner {
+// run_diagram's store for `swimcont continue`: the record (RunRecord) and the folder. A job's
+// branch is merged into the record with its labelled orbits written at once; after every job the
+// tables, then the manifest (what --resume trusts) are written.
+class FolderStore final : public DiagramStore {
  public:
-  ContinueRunner(const PreparedRun& run, const ContinuePlan& plan, RunRecord& record, OutputFolder& folder,
-                 RunManifest& manifest, ProgressPrinter& printer)
-      : run_(run), model_(*run.model.model), plan_(plan), record_(record), folder_(folder), manifest_(manifest),
-        printer_(printer) {}
+  FolderStore(const PreparedRun& run, RunRecord& record, OutputFolder& folder, RunManifest& manifest)
+      : run_(run), model_(*run.model.model), record_(record), folder_(folder), manifest_(manifest) {}
 
-  bool interrupted() const { return plan_.diagram.continuation.interrupt && plan_.diagram.continuation.interrupt->load(); }
-
-  // Everything the plan asks for that the record lacks, in the order of a fresh run: interrupted
-  // branches first (resume), then the traces from the start, then the switches at pitchforks.
-  void run_all(std::optional<StartOrbit> start) {
-    std::map<int, std::map<int, int>> redo_switches;  // pitchfork label -> (sign -> branch id)
-    for (size_t i = 0; i < record_.branches.size() && !interrupted(); ++i) {
-      const BranchRecord& rec = record_.branches[i];
-      if (rec.stop != StopReason::interrupted) continue;
-      if (rec.origin.starts_with("switch") && rec.rows.size() <= 1)
-        redo_switches[rec.parent_label][rec.origin == "switch+" ? +1 : -1] = rec.id;  // only its start: switch again
-      else
-        continue_branch(rec.id);
+  std::vector<StoredBranch> branches() const override {
+    std::vector<StoredBranch> out;
+    for (const BranchRecord& rec : record_.branches) {
+      StoredBranch b;
+      b.id = rec.id;
+      b.origin = parse_branch_origin(rec.origin).value_or(BranchOrigin::up);
+      b.parent = rec.parent;
+      b.parent_label = rec.parent_label;
+      b.symmetry = rec.formulation == "symmetric" ? OrbitSymmetry::half_period : OrbitSymmetry::none;
+      b.stop = rec.stop;
+      b.stop_message = rec.stop_reason;
+      for (const BranchRow& row : rec.rows) b.points.push_back({row.parameter, row.label, row.type});
+      for (const auto& s : record_.specials) {
+        if (s["branch"] != rec.id || s["type"] != "pitchfork") continue;
+        StoredPitchfork& p = b.pitchforks.emplace_back();
+        p.label = s["label"].get<int>();
+        if (s.contains("stable_before")) p.stable_before = s["stable_before"].get<bool>();
+        if (s.contains("stable_after")) p.stable_after = s["stable_after"].get<bool>();
+        p.criticality = s.value("criticality", std::string());
+      }
+      out.push_back(std::move(b));
     }
-    for (const auto& [label, targets] : redo_switches) {
-      if (interrupted()) break;
-      switch_at(label, targets);
-    }
-    for (const auto& [wanted, origin, direction] :
-         {std::tuple{plan_.diagram.trace_up, "up", +1}, std::tuple{plan_.diagram.trace_down, "down", -1}}) {
-      if (!wanted || record_.with_origin(origin) || interrupted()) continue;
-      if (!start) start = start_from_record();
-      trace_from_start(*start, direction, origin);
-    }
-    if (!plan_.diagram.switch_at_pitchforks) return;
-    for (int label : record_.symmetric_pitchforks()) {
-      if (interrupted()) break;
-      if (std::count(record_.switched.begin(), record_.switched.end(), label) || record_.has_children(label)) continue;
-      switch_at(label, {});
-    }
+    return out;
   }
-
-  // The pitchfork curves (plan.diagram.follow) from the pitchforks of the symmetric branches, through the
-  // library (follow_pitchforks: a pitchfork on a curve already traced is skipped). Written to
-  // pitchfork_curves.csv; the summary gets each curve's extent (output/diagram_files.hpp).
-  void follow_pitchforks() {
-    if (!plan_.diagram.follow) return;
-    const PitchforkCurveSettings& f = *plan_.diagram.follow;
-    std::vector<SpecialPoint> pitchforks;
-    for (int label : record_.symmetric_pitchforks()) {
-      const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-      SpecialPoint& sp = pitchforks.emplace_back();
-      sp.label = label;
-      sp.type = SpecialPointType::pitchfork;
-      sp.point.system = at.system;
-      sp.point.u = at.u;
-      sp.point.p = at.parameters;
-    }
-    PitchforkCurvesObserver progress;
-    progress.starting = [&](const SpecialPoint& from, int direction) {
-      spdlog::info("following pitchfork {} in {} and {} ({} {})", from.label, f.first, f.second, f.second,
-                   direction > 0 ? "increasing" : "decreasing");
-    };
-    progress.finished = [](const FollowedCurve& c) {
-      spdlog::info("  {} points: {}", c.curve.points.size(), c.curve.stop_reason);
-    };
-    const std::vector<FollowedCurve> curves = swimcont::follow_pitchforks(model_, pitchforks, f, progress);
-    folder_.write("pitchfork_curves.csv", pitchfork_curves_csv(curves, model_, f));
-    record_.curves = pitchfork_curves_json(curves, model_, f);
+  std::vector<int> switched() const override { return record_.switched; }
+  int next_label() const override { return record_.next_label; }
+  Orbit labelled_orbit(int label) const override {
+    return load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
+  }
+  int add(Branch& b, int target, BranchOrigin origin, int label_offset) override {
+    return record_.merge(b, target, target > 0, to_string(origin), label_offset, folder_);
+  }
+  void set_stop(int id, StopReason stop, const std::string& message) override {
+    BranchRecord& rec = *record_.find(id);
+    rec.stop = stop;
+    rec.stop_reason = message;
+  }
+  void set_criticality(int label, const std::string& criticality) override {
+    if (json* s = record_.special(label)) (*s)["criticality"] = criticality;
+  }
+  void mark_switched(int label) override { record_.switched.push_back(label); }
+  void job_finished() override {
+    save_tables(RunStatus::running);
+    manifest_.write(folder_);
   }
 
   // Writes the tables and puts the branches into the manifest, which is written after them
-  // (last: it is what a resumed run trusts): here while running, by the session at the end.
+  // (last: it is what a resumed run trusts): after every job, and by the session at the end.
   void save_tables(RunStatus status) {
     folder_.write("branches.csv", record_.branches_csv());
     folder_.write("special_points.json", json_text(record_.specials));
@@ -641,146 +552,20 @@ class ContinueRunner {
     manifest_.data()["branches"] = record_.manifest_branches();
     manifest_.data()["switched_at"] = record_.switched;
   }
-  void checkpoint() {
-    save_tables(RunStatus::running);
-    manifest_.write(folder_);
+
+  // The pitchfork curves (continue.follow) to pitchfork_curves.csv; the summary gets each
+  // curve's extent (output/diagram_files.hpp).
+  void write_curves(const std::vector<FollowedCurve>& curves, const PitchforkCurveSettings& follow) {
+    folder_.write("pitchfork_curves.csv", pitchfork_curves_csv(curves, model_, follow));
+    record_.curves = pitchfork_curves_json(curves, model_, follow);
   }
 
  private:
-  ContinuationRun make_run(const Eigen::VectorXd& parameters, int max_points = 0) {
-    ContinuationSettings settings = plan_.diagram.continuation;
-    if (max_points > 0) settings.max_points = max_points;
-    return ContinuationRun(model_, parameters, settings, [this](const StepReport& r) { printer_(r); });
-  }
-
-  // The pitchforks of the symmetric branches recorded so far, where asymmetric branches end.
-  void add_known_pitchforks(ContinuationRun& run) const {
-    for (int label : record_.symmetric_pitchforks()) {
-      const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-      SpecialPoint sp;
-      sp.label = label;
-      sp.type = SpecialPointType::pitchfork;
-      sp.point.system = at.system;
-      sp.point.u = at.u;
-      sp.point.p = at.parameters;
-      run.add_known_pitchfork(sp);
-    }
-  }
-
-  // The start orbit of a resumed run: the first point of a branch traced from the start.
-  StartOrbit start_from_record() {
-    for (const char* origin : {"up", "down"})
-      if (const BranchRecord* b = record_.with_origin(origin); b && !b->rows.empty())
-        return load_labelled_orbit(folder_.path(), b->rows.front().label, model_, run_.model.parameters);
-    return start_orbit_of(run_, plan_);  // nothing traced yet (the run was killed early)
-  }
-
-  void trace_from_start(const StartOrbit& start, int direction, const std::string& origin) {
-    ContinuationRun run = make_run(start.parameters);
-    const int offset = record_.next_label - 1;
-    printer_.set_job({{1, static_cast<int>(record_.branches.size()) + 1}}, offset);
-    spdlog::debug("job: trace {} from {} = {}", origin, plan_.diagram.continuation.parameter, short_number(start.parameters[plan_.free]));
-    run.trace(start.system, start.u, direction);
-    record_.merge(run.branches().back(), 0, false, origin, offset, folder_);
-    checkpoint();
-  }
-
-  // Continues an interrupted branch from its last point (labelled "end"; its profile holds the
-  // exact discretisation), in the direction the branch was going.
-  void continue_branch(int id) {
-    BranchRecord& rec = *record_.find(id);
-    const int label = rec.rows.back().label;
-    if (label <= 0) throw Error("branch " + std::to_string(id) + " has no labelled last point to resume from");
-    const int remaining = plan_.diagram.continuation.max_points - static_cast<int>(rec.rows.size()) + 1;
-    if (remaining < 2) {
-      rec.stop = StopReason::max_points;
-      rec.stop_reason = "reached the maximum number of points";
-      return;
-    }
-    int direction = rec.origin == "down" ? -1 : +1;
-    if (rec.rows.size() >= 2) {
-      const double last = rec.rows.back().parameter, before = rec.rows[rec.rows.size() - 2].parameter;
-      if (last != before) direction = last > before ? +1 : -1;
-    }
-    const StartOrbit from = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-    spdlog::info("resuming branch {} from label {} ({} = {}, {})", id, label, plan_.diagram.continuation.parameter,
-                 short_number(from.parameters[plan_.free]), direction > 0 ? "increasing" : "decreasing");
-    ContinuationRun run = make_run(from.parameters, remaining);
-    add_known_pitchforks(run);
-    const int offset = record_.next_label - 2;  // the run's label 1 is the resumed point itself, dropped
-    printer_.set_job({{1, id}}, offset);
-    run.trace(from.system, from.u, direction);
-    record_.merge(run.branches().back(), id, true, rec.origin, offset, folder_);
-    checkpoint();
-  }
-
-  // Branch switching at pitchfork `label`; `targets` (resume): sign -> an interrupted branch that
-  // holds only its start, to be continued by the new branch of that sign (the other is dropped).
-  void switch_at(int label, const std::map<int, int>& targets) {
-    const json* described = record_.special(label);
-    if (!described) throw Error("pitchfork " + std::to_string(label) + " is not in special_points.json");
-    SpecialPoint sp;
-    const StartOrbit at = load_labelled_orbit(folder_.path(), label, model_, run_.model.parameters);
-    sp.label = label;
-    sp.type = SpecialPointType::pitchfork;
-    sp.branch = (*described)["branch"].get<int>();
-    const BranchRecord* parent = record_.find(sp.branch);
-    if (!parent) throw Error("pitchfork " + std::to_string(label) + " lies on branch " + std::to_string(sp.branch) +
-                             ", which the record lacks");
-    sp.index = RunRecord::index_of_label(*parent, label);
-    if (described->contains("stable_before")) sp.stable_before = (*described)["stable_before"].get<bool>();
-    if (described->contains("stable_after")) sp.stable_after = (*described)["stable_after"].get<bool>();
-    sp.point.system = at.system;
-    sp.point.u = at.u;
-    sp.point.p = at.parameters;
-
-    ContinuationRun run = make_run(run_.model.parameters);
-    add_known_pitchforks(run);
-    run.branches() = record_.placeholders(run_.model.parameters, plan_.free);
-    const size_t before = run.branches().size();
-    const int offset = record_.next_label - 1;
-    std::map<int, int> ids;
-    int next_id = static_cast<int>(before) + 1;
-    for (int k = 0; k < 2; ++k) {
-      const int sign = k == 0 ? +1 : -1;
-      ids[static_cast<int>(before) + 1 + k] = targets.empty() ? next_id++ : (targets.count(sign) ? targets.at(sign) : 0);
-    }
-    printer_.set_job(ids, offset);
-    spdlog::debug("job: branch switching at pitchfork {} ({} = {})", label, plan_.diagram.continuation.parameter,
-                  short_number(at.parameters[plan_.free]));
-    run.switch_at(sp);
-    // The criticality found by the probe belongs to the pitchfork's record.
-    for (const auto& placeholder : run.branches())
-      for (const auto& s : placeholder.special_points)
-        if (s.label == label && !s.criticality.empty()) (*record_.special(label))["criticality"] = s.criticality;
-    for (size_t k = before; k < run.branches().size(); ++k) {
-      const int sign = k == before ? +1 : -1;
-      const std::string origin = sign > 0 ? "switch+" : "switch-";
-      Branch& b = run.branches()[k];
-      b.parent = sp.branch;
-      b.parent_label = label;
-      if (targets.empty())
-        record_.merge(b, 0, false, origin, offset, folder_);
-      else if (targets.count(sign))
-        record_.merge(b, targets.at(sign), true, origin, offset, folder_);
-    }
-    if (run.branches().size() == before && !interrupted())  // covered meanwhile by a branch ending here
-      for (const auto& [sign, id] : targets) {
-        BranchRecord& covered = *record_.find(id);
-        covered.stop = StopReason::not_continued;
-        covered.stop_reason = "not continued: another branch already ends on this pitchfork";
-      }
-    if (!interrupted()) record_.switched.push_back(label);
-    checkpoint();
-  }
-
   const PreparedRun& run_;
   const Model& model_;
-  const ContinuePlan& plan_;
   RunRecord& record_;
   OutputFolder& folder_;
   RunManifest& manifest_;
-  ProgressPrinter& printer_;
 };
 
 // --- Resume -------------------------------------------------------------------------------------
@@ -880,7 +665,20 @@ int run_continue(const CommandLine& line) {
   OutputFolder& folder = session->folder();
 
   ProgressPrinter printer(line.verbosity != Verbosity::quiet, plan.diagram.continuation.parameter);
-  ContinueRunner runner(run, plan, record, folder, session->manifest(), printer);
+  FolderStore store(run, record, folder, session->manifest());
+  DiagramRunObserver observer;
+  observer.on_step = [&printer](const StepReport& r) { printer(r); };
+  observer.curves.starting = [&plan](const SpecialPoint& from, int direction) {
+    const PitchforkCurveSettings& f = *plan.diagram.follow;
+    spdlog::info("following pitchfork {} in {} and {} ({} {})", from.label, f.first, f.second, f.second,
+                 direction > 0 ? "increasing" : "decreasing");
+  };
+  observer.curves.finished = [](const FollowedCurve& c) {
+    spdlog::info("  {} points: {}", c.curve.points.size(), c.curve.stop_reason);
+  };
+  // The start orbit when no saved branch holds it (a fresh run; a resume killed before one was saved).
+  auto start_orbit = [&]() -> Orbit { return start ? *start : start_orbit_of(run, plan); };
+  auto interrupted = [&plan] { return plan.diagram.continuation.interrupt && plan.diagram.continuation.interrupt->load(); };
   if (start)
     spdlog::info("continue: model '{}', {} in [{}, {}] from {} = {}, {} formulation, NTST {} NCOL {}", model.name(),
                  plan.diagram.continuation.parameter, short_number(plan.diagram.continuation.lower), short_number(plan.diagram.continuation.upper),
@@ -892,8 +690,9 @@ int run_continue(const CommandLine& line) {
   return session->run([&]() -> RunOutcome {
     std::string failure;
     try {
-      runner.run_all(start);
-      if (!runner.interrupted()) runner.follow_pitchforks();
+      const std::vector<FollowedCurve> curves =
+          run_diagram(model, run.model.parameters, plan.diagram, store, start_orbit, observer);
+      if (plan.diagram.follow && !interrupted()) store.write_curves(curves, *plan.diagram.follow);
     } catch (const std::exception& e) {
       failure = e.what();
     }
@@ -902,7 +701,7 @@ int run_continue(const CommandLine& line) {
     RunOutcome outcome;
     if (!failure.empty()) {
       outcome = {RunStatus::failed, failure};
-    } else if (interrupt_requested() || runner.interrupted()) {
+    } else if (interrupt_requested() || interrupted()) {
       outcome = {RunStatus::interrupted, "stopped by signal " + std::to_string(interrupt_signal()) +
                                              "; `swimcont continue CONFIG --resume` continues it"};
     } else if (!record.anything_computed()) {
@@ -910,7 +709,7 @@ int run_continue(const CommandLine& line) {
       for (const auto& b : record.branches) reasons.push_back("branch " + std::to_string(b.id) + ": " + b.stop_reason);
       outcome = {RunStatus::failed, "no branch got beyond its start (" + join(reasons, "; ") + ")"};
     }
-    runner.save_tables(outcome.status);
+    store.save_tables(outcome.status);
     print_run_summary(record, plan.diagram.continuation.parameter, line.verbosity);
     if (outcome.status == RunStatus::failed)
       spdlog::error("continuation failed: {} (the branches so far are saved)", outcome.message);

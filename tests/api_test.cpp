@@ -1,13 +1,17 @@
 // The library API (include/swimcont/swimcont.hpp) alone, no command line and no files: a whole
 // case-4 diagram gives the special points of the example examples/case4_continue.yaml (its
-// expected file holds the values and tolerances, read here), and bad settings raise
-// SettingsError naming every violated field.
+// expected file holds the values and tolerances, read here); an interrupted diagram goes on in
+// its memory store to the same diagram (run_diagram, include/swimcont/diagram_run.hpp); bad
+// settings raise SettingsError naming every violated field.
+#include <swimcont/diagram_run.hpp>
 #include <swimcont/swimcont.hpp>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <fstream>
+#include <map>
 
 namespace swimcont {
 namespace {
@@ -89,6 +93,92 @@ TEST(LibraryApi, Case4DiagramHasTheExamplesSpecialPoints) {
   }
   // Every labelled point can be found by its label.
   for (const SpecialPoint* p : d.special_points()) EXPECT_NE(d.labelled(p->label), nullptr) << p->label;
+}
+
+// The case-4 run of the example, its start orbit and settings.
+struct Case4Run {
+  LoadedModel m = load_model(case4_spec());
+  OrbitSolution start;
+  DiagramSettings settings;
+  Case4Run() {
+    OrbitSettings o;
+    o.symmetry = OrbitSymmetryChoice::symmetric;
+    o.transient_periods = 5;
+    o.ntst = 50;
+    o.ncol = 4;
+    start = solve_orbit(*m.model, m.parameters, o);
+    settings.continuation = continuation_defaults(*m.model);
+    settings.continuation.parameter = "omega";
+    settings.continuation.lower = 0.085;
+    settings.continuation.upper = 10;
+    settings.continuation.log_scale = true;
+    settings.continuation.user_points = {2};
+  }
+};
+
+// The special points of a diagram by (type, branch, k-th of its type on the branch): labels differ
+// after a resume (the interrupted branch's old end keeps its label).
+std::map<std::tuple<std::string, int, int>, double> special_omegas(const Diagram& d, int omega) {
+  std::map<std::tuple<std::string, int, int>, double> out;
+  std::map<std::pair<std::string, int>, int> count;
+  for (const SpecialPoint* sp : d.special_points()) {
+    const int k = count[{to_string(sp->type), sp->branch}]++;
+    out[{to_string(sp->type), sp->branch, k}] = sp->point.p[omega];
+  }
+  return out;
+}
+
+TEST(LibraryApi, AnInterruptedDiagramGoesOnInItsMemoryStoreToTheSameDiagram) {
+  Case4Run run;
+  ASSERT_TRUE(run.start.converged()) << run.start.message;
+  const Diagram reference = continue_diagram(*run.m.model, run.start.orbit, run.settings);
+  const int omega = run.m.model->parameter_index("omega");
+
+  // Interrupted after 60 steps (on the branch down from the start: the one up has about 40).
+  std::atomic<bool> stop{false};
+  DiagramSettings settings = run.settings;
+  settings.continuation.interrupt = &stop;
+  int steps = 0, starts = 0;
+  DiagramRunObserver observer;
+  observer.on_step = [&](const StepReport& r) {
+    if (!r.special && !r.finished && ++steps == 60) stop = true;
+  };
+  auto start = [&] {
+    ++starts;
+    return run.start.orbit;
+  };
+  MemoryDiagramStore store(*run.m.model, "omega");
+  run_diagram(*run.m.model, run.start.orbit.parameters, settings, store, start, observer);
+  const Diagram partial = store.diagram();
+  ASSERT_LT(partial.branches.size(), reference.branches.size());
+  ASSERT_FALSE(partial.branches.empty());
+  EXPECT_EQ(partial.branches.back().stop, StopReason::interrupted);
+  EXPECT_FALSE(partial.complete());
+
+  // Again on the same store: the interrupted branch goes on from its last point, the rest is
+  // done, the start is not needed again.
+  stop = false;
+  run_diagram(*run.m.model, run.start.orbit.parameters, settings, store, start, observer);
+  EXPECT_EQ(starts, 1);
+  const Diagram resumed = store.diagram();
+  ASSERT_EQ(resumed.branches.size(), reference.branches.size());
+  EXPECT_TRUE(resumed.complete());
+  for (size_t i = 0; i < reference.branches.size(); ++i) {
+    const Branch &b = resumed.branches[i], &e = reference.branches[i];
+    EXPECT_EQ(b.stop, e.stop) << b.id;
+    EXPECT_EQ(b.symmetry, e.symmetry) << b.id;
+    // The resumed branch starts its step control again at the initial step (as --resume does),
+    // so it may take a few more points than the uninterrupted one, never fewer (give or take the
+    // step that straddles the interruption).
+    EXPECT_GE(b.points.size() + 2, e.points.size()) << b.id;
+    EXPECT_LE(b.points.size(), e.points.size() + e.points.size() / 5) << b.id;
+  }
+  const auto found = special_omegas(resumed, omega), expected = special_omegas(reference, omega);
+  ASSERT_EQ(found.size(), expected.size());
+  for (const auto& [key, value] : expected) {
+    ASSERT_TRUE(found.count(key)) << std::get<0>(key) << " on branch " << std::get<1>(key);
+    EXPECT_NEAR(found.at(key), value, 1e-6 * value) << std::get<0>(key) << " on branch " << std::get<1>(key);  // located to 1e-8
+  }
 }
 
 TEST(LibraryApi, ModelSpecMistakesAreSettingsErrorsNamingEachField) {

@@ -198,8 +198,9 @@ struct DiagramObserver {
 };
 
 // The diagram from `start`: the branch through it (up and down), branch switching at every
-// pitchfork of a symmetric branch, then the pitchfork curves. Labels are numbered along the run
-// as `swimcont continue` numbers them. SettingsError for invalid settings; numerical failures
+// pitchfork of a symmetric branch, then the pitchfork curves: run_diagram
+// (swimcont/diagram_run.hpp) with the branches kept in memory, the jobs, ids and labels exactly
+// those of `swimcont continue`. SettingsError for invalid settings; numerical failures
 // end their branch (Branch::stop) and the diagram goes on.
 Diagram continue_diagram(const Model& model, const Orbit& start, const DiagramSettings& settings,
                          const DiagramObserver& observer = {});
