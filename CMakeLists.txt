@@ -43,7 +43,8 @@ find_library(BTF_LIBRARY btf REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
 find_package(CLI11 CONFIG QUIET)
 # MPI (optional, Debian's libopenmpi-dev): when found, the swimcont_mpi executable, the MPI code
-# path of `swimcont sweep` (apps/mpi/main.cpp says why it is a separate executable).
+# path of `swimcont sweep` (apps/mpi/mpi_sweep.cpp says why it is apart from swimcont, and
+# apps/mpi/launcher.cpp why it is a module behind a launcher).
 # Not under the sanitizers: Open MPI's own allocations at exit are reported as leaks.
 option(SWIMCONT_MPI "Build swimcont_mpi (the sweep across MPI ranks) when MPI is found" ON)
 if(SWIMCONT_MPI AND NOT SWIMCONT_SANITIZE)

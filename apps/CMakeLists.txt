@@ -23,16 +23,35 @@ target_compile_definitions(swimcont_app PUBLIC SWIMCONT_VERSION="${PROJECT_VERSI
 add_executable(swimcont main.cpp)
 target_link_libraries(swimcont PRIVATE swimcont_app)
 install(TARGETS swimcont RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# The sweep across MPI ranks (apps/mpi/main.cpp, api/mpi/mpi_workers.cpp).
+# The sweep across MPI ranks: the launcher swimcont_mpi (apps/mpi/launcher.cpp), which links no
+# MPI and none of our libraries, and the module it opens, swimcont_mpi_sweep.so (apps/mpi/mpi_sweep.cpp,
+# api/mpi/mpi_workers.cpp), which links both: where the Open MPI runtime is missing, the launcher
+# says so instead of the dynamic loader. The module sits beside the launcher in the build tree and
+# in <libdir>/swimcont when installed; the launcher looks in both, relative to itself.
 if(MPI_CXX_FOUND)
-  add_executable(swimcont_mpi mpi/main.cpp ${PROJECT_SOURCE_DIR}/api/mpi/mpi_workers.cpp)
+  add_library(swimcont_mpi_sweep MODULE mpi/mpi_sweep.cpp ${PROJECT_SOURCE_DIR}/api/mpi/mpi_workers.cpp)
   # MPI first: the sequential MUMPS under Ipopt defines MPI_Comm_rank and friends as stubs
   # (rank 0 always), and the first library that defines a symbol wins.
-  target_link_libraries(swimcont_mpi PRIVATE MPI::MPI_CXX swimcont_app)
+  target_link_libraries(swimcont_mpi_sweep PRIVATE MPI::MPI_CXX swimcont_app)
+  # Only the entry point is exported (apps/mpi/mpi_module.hpp), not our static libraries' symbols.
+  set_target_properties(swimcont_mpi_sweep PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  target_link_options(swimcont_mpi_sweep PRIVATE -Wl,--exclude-libs,ALL)
   set_property(SOURCE sweep_command.cpp APPEND PROPERTY COMPILE_DEFINITIONS SWIMCONT_HAVE_MPI)
+  set(SWIMCONT_MPI_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/swimcont)
+  file(RELATIVE_PATH SWIMCONT_MPI_MODULE_RELATIVE_DIR ${CMAKE_INSTALL_FULL_BINDIR}
+       ${CMAKE_INSTALL_FULL_LIBDIR}/swimcont)
+  # this_executable() from apps/child_process.cpp, compiled in rather than linking swimcont_app.
+  add_executable(swimcont_mpi mpi/launcher.cpp child_process.cpp)
+  target_include_directories(swimcont_mpi PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(swimcont_mpi PRIVATE SWIMCONT_MPI_MODULE_FILE="$<TARGET_FILE_NAME:swimcont_mpi_sweep>"
+    SWIMCONT_MPI_MODULE_RELATIVE_DIR="${SWIMCONT_MPI_MODULE_RELATIVE_DIR}")
+  target_link_libraries(swimcont_mpi PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(swimcont_mpi swimcont_mpi_sweep)  # built together: one is no use without the other
   install(TARGETS swimcont_mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  # Installed, so built by the quick start's target: `cmake --install` after it must find it.
-  add_dependencies(swimcont_installable swimcont_mpi)
+  install(TARGETS swimcont_mpi_sweep LIBRARY DESTINATION ${SWIMCONT_MPI_MODULE_INSTALL_DIR})
+  # Installed, so built by the quick start's target: `cmake --install` after it must find them.
+  add_dependencies(swimcont_installable swimcont_mpi swimcont_mpi_sweep)
 endif()
 # CLI11 is header only; link its target when Debian's package provides one.
 if(TARGET CLI11::CLI11)

@@ -14,11 +14,14 @@
 //      error, or an output folder that exists and is not empty (without --force); nothing is run
 //      and no output folder is created
 //   3  the plugin cannot be used: not found on the search path, not a swimcont plugin, or
-//      built for another model interface version (still reported at its file:line:key)
+//      built for another model interface version (still reported at its file:line:key);
+//      swimcont_mpi: its MPI module, or a library the module needs (Open MPI's), cannot be
+//      loaded (apps/mpi/launcher.cpp); nothing is run
 //   128 + signal (130 for SIGINT, 143 for SIGTERM): interrupted; the finished steps are saved
 //      and the manifest says "interrupted"
 #pragma once
 
+#include "apps/exit_status.hpp"
 #include "apps/model_config.hpp"
 #include "apps/options.hpp"
 #include "apps/version.hpp"
@@ -35,11 +38,6 @@
 #include <vector>
 
 namespace swimcont::app {
-
-inline constexpr int kExitSuccess = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitUsage = 2;
-inline constexpr int kExitPluginError = 3;
 
 // A command-line mistake (missing CONFIG, output folder in the way, ...): exit 2.
 class UsageError : public Error {

@@ -65,3 +65,21 @@ if(TARGET swimcont_mpi AND TARGET sweep_cli_test)
                                                     SWIMCONT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(sweep_cli_test swimcont_mpi)
 endif()
+# The MPI launcher's failures (tests/mpi_launcher_test.cpp): the launcher copied alone (no
+# module), and beside a stand-in module whose own library (as Open MPI's for the real module) is
+# not found: the module's only search path is its own folder ($ORIGIN), the library lives elsewhere.
+if(TARGET swimcont_mpi AND TARGET mpi_launcher_test)
+  add_library(swimcont_test_mpi_dependency SHARED mpi_launcher/dependency.cpp)
+  add_library(swimcont_test_mpi_module MODULE mpi_launcher/module.cpp)
+  target_include_directories(swimcont_test_mpi_module PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(swimcont_test_mpi_module PRIVATE swimcont_test_mpi_dependency)
+  set_target_properties(swimcont_test_mpi_module PROPERTIES PREFIX "" OUTPUT_NAME swimcont_mpi_sweep
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/mpi_launcher
+    BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH "$ORIGIN")
+  target_compile_definitions(mpi_launcher_test PRIVATE
+    SWIMCONT_MPI_EXECUTABLE="$<TARGET_FILE:swimcont_mpi>"
+    SWIMCONT_MPI_MODULE="$<TARGET_FILE:swimcont_mpi_sweep>"
+    SWIMCONT_TEST_MPI_MODULE="$<TARGET_FILE:swimcont_test_mpi_module>"
+    SWIMCONT_TEST_MPI_DEPENDENCY="$<TARGET_FILE:swimcont_test_mpi_dependency>")
+  add_dependencies(mpi_launcher_test swimcont_mpi swimcont_test_mpi_module)
+endif()

@@ -101,7 +101,7 @@ class CliTest : public ::testing::Test {
     return dir_ / name;
   }
 
-  // Starts swimcont in the scratch folder with stdout and stderr to files; returns its pid.
+  // Starts swimcont (executable_) in the scratch folder with stdout and stderr to files; returns its pid.
   pid_t start(const std::vector<std::string>& args, const Environment& environment = {}) const {
     const pid_t pid = ::fork();
     if (pid == 0) {
@@ -111,7 +111,7 @@ class CliTest : public ::testing::Test {
       ::dup2(out, STDOUT_FILENO);
       ::dup2(err, STDERR_FILENO);
       for (const auto& [name, value] : environment) ::setenv(name.c_str(), value.c_str(), 1);
-      std::vector<std::string> argv_storage{SWIMCONT_EXECUTABLE};
+      std::vector<std::string> argv_storage{executable_.string()};
       argv_storage.insert(argv_storage.end(), args.begin(), args.end());
       std::vector<char*> argv;
       for (auto& a : argv_storage) argv.push_back(a.data());
@@ -137,6 +137,7 @@ class CliTest : public ::testing::Test {
   }
 
   fs::path dir_;
+  fs::path executable_ = SWIMCONT_EXECUTABLE;  // what start() runs
 };
 
 }  // namespace swimcont_test

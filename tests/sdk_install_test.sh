@@ -39,6 +39,22 @@ for name in failing_oscillator wrong_abi no_table nan_oscillator; do
   fi
 done
 
+# The MPI build: the installed launcher finds the installed module (<prefix>/lib/swimcont) and,
+# through it, the installed plugins; one process (no mpirun), a two-cell sweep.
+if [ -e "$build/apps/swimcont_mpi" ]; then
+  echo "== installed swimcont_mpi"
+  for f in bin/swimcont_mpi lib/swimcont/swimcont_mpi_sweep.so; do
+    if [ ! -e "$prefix/$f" ]; then echo "FAIL: the install lacks $f"; exit 1; fi
+  done
+  "$prefix/bin/swimcont_mpi" --version | grep -q '^swimcont ' || { echo "FAIL: swimcont_mpi --version"; exit 1; }
+  printf 'model:\n  plugin: duffing\nsweep:\n  job: orbit\n  values: {A: [0.5, 1.0]}\noutput: out\n' > "$work/mpi_sweep.yaml"
+  env -u SWIMCONT_PLUGIN_PATH "$prefix/bin/swimcont_mpi" sweep "$work/mpi_sweep.yaml" -q -o "$work/run_mpi"
+  if [ "$(wc -l < "$work/run_mpi/cells.csv")" -ne 3 ]; then echo "FAIL: swimcont_mpi sweep: not 2 cells"; exit 1; fi
+  grep -q "\"path\": \"$prefix/lib/swimcont/plugins/swimcont_model_duffing.so\"" "$work/run_mpi/manifest.json" ||
+    { echo "FAIL: swimcont_mpi did not use the installed duffing plugin"; exit 1; }
+  echo "ok   the installed swimcont_mpi runs a sweep"
+fi
+
 echo "== build tests/external_plugin against the installed SDK, no build type given"
 # As docs/plugin-guide.md (section 3) builds it, but without CMAKE_BUILD_TYPE, as a user may:
 # swimcont_add_model must still optimise the plugin. A second folder, configured only (no

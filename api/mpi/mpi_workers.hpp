@@ -1,7 +1,7 @@
 // The sweep's cells over MPI ranks (api/sweep.hpp, RemoteWorkers): rank 0 hands out one cell at a
 // time to whichever rank asks (dynamic load balancing: cells differ in cost by 10x and more) and
 // collects the results; every other rank asks, runs the cell on its own Model and sends the result
-// back. Built only when CMake finds MPI (the swimcont_mpi executable).
+// back. Built only when CMake finds MPI (into swimcont_mpi's module, apps/mpi/mpi_sweep.cpp).
 //
 // Messages (tag kToCoordinator, bytes): 'R' ready for a cell; 'D' + int64 cell + serialise(result)
 // a finished cell (and ready for the next); 'F' + text: this rank could not set up (the file, the

@@ -1,10 +1,13 @@
-// swimcont_mpi: swimcont with the MPI code path of `swimcont sweep` (apps/sweep_command.hpp).
-// A separate executable, so that the ordinary swimcont never depends on an MPI library (it runs
-// where none is installed, and its other commands never meet MPI_Init's side effects). With one
-// rank it is swimcont; under `mpirun -n R` (R > 1) only `sweep` runs: rank 0 writes the output
-// and hands out the cells, the other ranks run them (api/mpi/mpi_workers.hpp).
+// The MPI module of swimcont_mpi (swimcont_mpi_sweep.so, started by apps/mpi/launcher.cpp):
+// swimcont with the MPI code path of `swimcont sweep` (apps/sweep_command.hpp). Apart from the
+// ordinary swimcont, so that it never depends on an MPI library (it runs where none is installed,
+// and its other commands never meet MPI_Init's side effects); a module rather than the executable,
+// so that a missing Open MPI runtime is reported by the launcher instead of the dynamic loader.
+// With one rank it is swimcont; under `mpirun -n R` (R > 1) only `sweep` runs: rank 0 writes the
+// output and hands out the cells, the other ranks run them (api/mpi/mpi_workers.hpp).
 #include "api/mpi/mpi_workers.hpp"
 #include "apps/command.hpp"
+#include "apps/mpi/mpi_module.hpp"
 #include "apps/sweep_command.hpp"
 
 #include <mpi.h>
@@ -17,7 +20,7 @@
 #include <cstring>
 #include <optional>
 
-int main(int argc, char** argv) {
+int swimcont_mpi_main(int argc, char** argv) {
   int provided = 0;
   // Only the thread that runs the sweep calls MPI; the worker threads never do.
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
