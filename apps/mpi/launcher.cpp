@@ -35,11 +35,11 @@ std::vector<fs::path> module_candidates(const fs::path& executable) {
 const char* const kThreadedWayOut = "or run the sweep on one machine's cores with `swimcont sweep CONFIG --jobs N`";
 
 int module_missing(const std::vector<fs::path>& looked) {
-  std::string where;
-  for (const auto& p : looked) where += (where.empty() ? "" : ", ") + p.string();
-  if (where.empty()) where = "nowhere: this program's location is unknown (/proc/self/exe cannot be read)";
+  std::string where = "looked for ";
+  for (const auto& p : looked) where.append(&p == &looked.front() ? "" : ", ").append(p.string());
+  if (looked.empty()) where = "looked nowhere: this program's location is unknown, /proc/self/exe cannot be read";
   std::fprintf(stderr,
-               "error: swimcont_mpi: its MPI module %s is missing (looked for %s); nothing was run. Reinstall "
+               "error: swimcont_mpi: its MPI module %s is missing (%s); nothing was run. Reinstall "
                "swimcont (cmake --install puts the module in the second folder), %s\n",
                SWIMCONT_MPI_MODULE_FILE, where.c_str(), kThreadedWayOut);
   return swimcont::app::kExitPluginError;
