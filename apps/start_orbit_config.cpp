@@ -37,7 +37,7 @@ StartOrbit start_from_label(const ConfigSection& start, const ConfigSection& mod
                                 " is a full-period orbit: it cannot be followed on half a period");
   if (symmetric == "false" && s.system->symmetry() == OrbitSymmetry::half_period) {
     // Followed on the full period (docs/theory.md section 5: a symmetric orbit extended by its symmetry).
-    auto full = std::make_shared<CollocationSystem>(model, doubled_mesh(s.system->mesh()), OrbitSymmetry::none);
+    auto full = std::make_shared<CollocationSystem>(model, s.system->mesh().doubled(), OrbitSymmetry::none);
     s.u = s.system->transfer(s.u, *full);
     s.system = full;
   }

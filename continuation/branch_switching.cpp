@@ -10,13 +10,6 @@ namespace swimcont {
 
 namespace detail {
 
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
-CollocationMesh doubled_mesh(const CollocationMesh& half) {
-  std::vector<double> points = half.points();
-  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
-  return CollocationMesh(points, half.ncol());
-}
-
 // An asymmetric branch whose step a -> b crosses the symmetric set (the symmetry gap changes
 // direction) next to a pitchfork already located on a symmetric branch ends on that
 // pitchfork's orbit, exact on the doubled mesh of its half period (docs/theory.md section 8). Locating the
@@ -43,7 +36,7 @@ bool end_at_known_pitchfork(ContinuationRun::Impl& impl, PointState& a, const Po
     Eigen::VectorXd offset(N + 1);
     offset << half.transfer(pitchfork.point.u, *impl.system) - crossing.head(N), pitchfork.point.p[impl.k] - crossing[N];
     if (impl.norm(offset) > 0.25 * impl.norm(chord)) continue;
-    auto full = std::make_shared<CollocationSystem>(impl.model, doubled_mesh(half.mesh()), OrbitSymmetry::none);
+    auto full = std::make_shared<CollocationSystem>(impl.model, half.mesh().doubled(), OrbitSymmetry::none);
     if (!impl.move_node(full, a)) return false;
     const Eigen::VectorXd u = half.transfer(pitchfork.point.u, *full);
     const double lambda = pitchfork.point.p[impl.k];
@@ -72,7 +65,7 @@ std::vector<int> ContinuationRun::switch_at(const SpecialPoint& pitchfork) {
   const double lambda = pitchfork.point.p[free_index_];
 
   const auto& half = *pitchfork.point.system;
-  auto full = std::make_shared<CollocationSystem>(model_, doubled_mesh(half.mesh()), OrbitSymmetry::none);
+  auto full = std::make_shared<CollocationSystem>(model_, half.mesh().doubled(), OrbitSymmetry::none);
   const Eigen::VectorXd u_star = half.transfer(pitchfork.point.u, *full);
   Impl& impl = *impl_;
   impl.use(full);

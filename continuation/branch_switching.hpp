@@ -8,9 +8,6 @@
 
 namespace swimcont::detail {
 
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
-CollocationMesh doubled_mesh(const CollocationMesh& half);
-
 // An asymmetric branch whose step a -> b crosses the symmetric set next to a pitchfork already
 // located on a symmetric branch (Impl::symmetric_pitchforks) ends on that pitchfork's orbit:
 // true, with a moved onto the doubled mesh of its half period and `end` that orbit.

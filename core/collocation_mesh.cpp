@@ -74,6 +74,12 @@ CollocationMesh::CollocationMesh(std::vector<double> points, int ncol) : points_
   build_reference();
 }
 
+CollocationMesh CollocationMesh::doubled() const {
+  std::vector<double> points = points_;
+  for (size_t i = 1; i < points_.size(); ++i) points.push_back(points_[i] + span());
+  return CollocationMesh(points, ncol_);
+}
+
 void CollocationMesh::build_reference() {
   if (ncol_ < 2 || ncol_ > 7)
     throw Error("collocation mesh: NCOL must be in 2..7 (got " + std::to_string(ncol_) + ")");

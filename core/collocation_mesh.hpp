@@ -22,6 +22,9 @@ class CollocationMesh {
   double span() const { return points_.back(); }
   const std::vector<double>& points() const { return points_; }  // ntst + 1 mesh points
   double width(int j) const { return points_[j + 1] - points_[j]; }
+  // The full-period mesh of a half-period one: the same intervals repeated on [span, 2 span]
+  // (a symmetric orbit extended by its symmetry, docs/theory.md section 5).
+  CollocationMesh doubled() const;
 
   // Reference interval [0, 1]: Gauss points, Gauss weights, node positions (ncol + 1, equally spaced).
   const Eigen::VectorXd& gauss_points() const { return gauss_points_; }

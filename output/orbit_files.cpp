@@ -51,12 +51,6 @@ json profile_json(const BranchPoint& pt, const Model& model, int branch) {
   return j;
 }
 
-CollocationMesh doubled_mesh(const CollocationMesh& half) {
-  std::vector<double> points = half.points();
-  for (size_t i = 1; i < half.points().size(); ++i) points.push_back(half.points()[i] + half.span());
-  return CollocationMesh(points, half.ncol());
-}
-
 Orbit read_labelled_orbit(const fs::path& folder, int64_t label, const Model& model, Eigen::VectorXd parameters,
                                const std::set<std::string>& keep) {
   const fs::path file = folder / "profiles" / ("label_" + std::to_string(label) + ".json");

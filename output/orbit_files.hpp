@@ -25,9 +25,6 @@ std::string profile_csv(const BranchPoint& point, const Model& model);
 // ...and its exact discretisation, to start a later run from it (or to resume this one).
 nlohmann::ordered_json profile_json(const BranchPoint& point, const Model& model, int branch);
 
-// The full-period mesh of a half-period mesh: the same intervals repeated on [1/2, 1].
-CollocationMesh doubled_mesh(const CollocationMesh& half);
-
 // A labelled point of an output folder (profiles/label_<k>.json). Its parameters replace those
 // of `parameters` except the ones named in `keep`. Throws Error saying why not.
 Orbit read_labelled_orbit(const std::filesystem::path& folder, int64_t label, const Model& model,

@@ -182,6 +182,17 @@ TEST(CollocationMesh, LocateAndValidation) {
   EXPECT_THROW(CollocationMesh(std::vector<double>{0.0, 0.5, 0.5, 1.0}, 3), Error);
 }
 
+TEST(CollocationMesh, DoubledRepeatsTheHalfPeriodIntervals) {
+  const CollocationMesh half(std::vector<double>{0.0, 0.05, 0.2, 0.5}, 4);
+  const CollocationMesh full = half.doubled();
+  EXPECT_EQ(full.ncol(), 4);
+  const std::vector<double> expected{0.0, 0.05, 0.2, 0.5, 0.55, 0.7, 1.0};
+  ASSERT_EQ(full.points().size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(full.points()[i], expected[i], 1e-15) << i;
+  EXPECT_EQ(full.doubled().ntst(), 12);
+  EXPECT_EQ(full.doubled().span(), 2.0);
+}
+
 // Mesh points converge as h^(2 NCOL), interior nodes as h^(NCOL + 1) (docs/theory.md section 2).
 TEST(Collocation, LinearOscillatorConvergesAtTheTheoreticalOrders) {
   auto model = load_model("linear_oscillator");
