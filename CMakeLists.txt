@@ -34,13 +34,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.70 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
-find_path(SUITESPARSE_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(UMFPACK_LIBRARY umfpack REQUIRED)
-find_library(KLU_LIBRARY klu REQUIRED)
-find_library(AMD_LIBRARY amd REQUIRED)
-find_library(COLAMD_LIBRARY colamd REQUIRED)
-find_library(BTF_LIBRARY btf REQUIRED)
-find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+include(cmake/SwimcontSuiteSparse.cmake)  # swimcont::suitesparse, as the installed package finds it
+if(NOT SWIMCONT_SUITESPARSE_FOUND)
+  message(FATAL_ERROR "SuiteSparse (libsuitesparse-dev) not found: no ${SWIMCONT_SUITESPARSE_MISSING}")
+endif()
 find_package(CLI11 CONFIG QUIET)
 # MPI (optional, Debian's libopenmpi-dev): when found, the swimcont_mpi executable, the MPI code
 # path of `swimcont sweep` (apps/mpi/main.cpp says why it is a separate executable).
@@ -149,9 +146,15 @@ list(TRANSFORM SWIMCONT_API_CORE_HEADERS PREPEND core/)
 list(TRANSFORM SWIMCONT_API_CONTINUATION_HEADERS PREPEND continuation/)
 install(FILES ${SWIMCONT_API_CORE_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/core)
 install(FILES ${SWIMCONT_API_CONTINUATION_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/continuation)
-install(TARGETS swimcont_sdk swimcont_core swimcont_continuation swimcont_api EXPORT swimcontTargets
+# Two export sets, one per component of the package (cmake/swimcontConfig.cmake.in): sdk, the
+# header-only SDK (needs Eigen only), and api, the static libraries (their dependencies named by
+# imported target, found again by the package on the consumer's machine).
+install(TARGETS swimcont_sdk EXPORT swimcontSdkTargets)
+install(TARGETS swimcont_core swimcont_continuation swimcont_api EXPORT swimcontApiTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(EXPORT swimcontTargets NAMESPACE swimcont:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)
+foreach(component Sdk Api)
+  install(EXPORT swimcont${component}Targets NAMESPACE swimcont:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)
+endforeach()
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/swimcontConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/swimcontConfig.cmake
@@ -160,5 +163,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/swimcontConfigVersi
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/swimcontConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/swimcontConfigVersion.cmake
-              cmake/SwimcontPlugin.cmake
+              cmake/SwimcontPlugin.cmake cmake/SwimcontSuiteSparse.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)

@@ -39,6 +39,68 @@ for name in failing_oscillator wrong_abi no_table nan_oscillator; do
   fi
 done
 
+# ---- begin: the installed CMake package, relocatable and minimal --------------------------
+# (a) The exported targets name third-party libraries by imported target (found again by
+#     swimcontConfig.cmake), never by a path found at build time: no absolute path at all in
+#     swimcont*Targets*.cmake (the install prefix itself is ${_IMPORT_PREFIX} there).
+# (b) A plugin-only consumer (COMPONENTS sdk) configures with none of the library API's
+#     dependencies findable: spdlog, Threads and pkg-config (Ipopt) disabled; SuiteSparse is not
+#     even looked for (no SWIMCONT_*_LIBRARY in its cache). The same switches make COMPONENTS api
+#     fail, naming spdlog (so they do disable what they name), and an unknown component fails.
+# (c) No component asked means both: swimcont::sdk and swimcont::api are defined.
+echo "== the installed CMake package: no absolute path in its targets, components sdk and api"
+package="$prefix/lib/cmake/swimcont"
+targets=$(ls "$package"/swimcont*Targets*.cmake)
+for t in swimcontSdkTargets.cmake swimcontApiTargets.cmake; do
+  if [ ! -f "$package/$t" ]; then echo "FAIL: the install lacks lib/cmake/swimcont/$t"; exit 1; fi
+done
+# An absolute path: a "/" opening a quoted or ;-separated item (the lone "/" of the prefix check aside).
+if grep -nE '(["; ])/[^"; ]' $targets; then
+  echo "FAIL: absolute paths (above) in the installed targets"; exit 1
+fi
+echo "ok   no absolute path in $(echo $targets | wc -w) installed target files"
+no_api_dependencies="-DCMAKE_DISABLE_FIND_PACKAGE_spdlog=ON -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON -DCMAKE_DISABLE_FIND_PACKAGE_PkgConfig=ON"
+cmake -S "$source/tests/external_plugin" -B "$work/package_sdk_only" -DCMAKE_PREFIX_PATH="$prefix" \
+      $no_api_dependencies > "$work/package_sdk_only.log" 2>&1 \
+  || { cat "$work/package_sdk_only.log"; echo "FAIL: COMPONENTS sdk needs more than Eigen"; exit 1; }
+api_cache_entries='^(SWIMCONT_SUITESPARSE_INCLUDE_DIR|SWIMCONT_[A-Z]+_LIBRARY|spdlog_DIR|PKG_CONFIG_EXECUTABLE)[:=]'
+if grep -E "$api_cache_entries" "$work/package_sdk_only/CMakeCache.txt"; then
+  echo "FAIL: COMPONENTS sdk looked for the library API's dependencies (above)"; exit 1
+fi
+echo "ok   COMPONENTS sdk configures with spdlog, Threads and pkg-config disabled, SuiteSparse not looked for"
+if cmake -S "$source/tests/external_api" -B "$work/package_api_without" -DCMAKE_PREFIX_PATH="$prefix" \
+         $no_api_dependencies > "$work/package_api_without.log" 2>&1; then
+  echo "FAIL: COMPONENTS api configured with spdlog disabled"; exit 1
+fi
+grep -q spdlog "$work/package_api_without.log" || { cat "$work/package_api_without.log"; echo "FAIL: the api failure does not name spdlog"; exit 1; }
+echo "ok   COMPONENTS api without spdlog fails, naming it"
+mkdir -p "$work/package_default_src" "$work/package_unknown_src"
+cat > "$work/package_default_src/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.20)
+project(package_default LANGUAGES CXX)
+find_package(swimcont REQUIRED)
+if(NOT TARGET swimcont::sdk OR NOT TARGET swimcont::api OR NOT COMMAND swimcont_add_model)
+  message(FATAL_ERROR "find_package(swimcont) without components lacks swimcont::sdk, swimcont::api or swimcont_add_model")
+endif()
+CMAKE
+cmake -S "$work/package_default_src" -B "$work/package_default" -DCMAKE_PREFIX_PATH="$prefix" \
+      > "$work/package_default.log" 2>&1 || { cat "$work/package_default.log"; echo "FAIL: the default components"; exit 1; }
+# The cache entries the sdk-only consumer must lack are there when api is asked for.
+if [ "$(grep -cE "$api_cache_entries" "$work/package_default/CMakeCache.txt")" -ne 9 ]; then
+  grep -E "$api_cache_entries" "$work/package_default/CMakeCache.txt"
+  echo "FAIL: the default consumer's cache lacks some of the 9 entries of the api dependencies (above)"; exit 1
+fi
+echo "ok   no component asked: swimcont::sdk, swimcont::api, swimcont_add_model, the api dependencies looked for"
+printf 'cmake_minimum_required(VERSION 3.20)\nproject(package_unknown LANGUAGES CXX)\nfind_package(swimcont REQUIRED COMPONENTS python)\n' \
+  > "$work/package_unknown_src/CMakeLists.txt"
+if cmake -S "$work/package_unknown_src" -B "$work/package_unknown" -DCMAKE_PREFIX_PATH="$prefix" \
+         > "$work/package_unknown.log" 2>&1; then
+  echo "FAIL: an unknown component was accepted"; exit 1
+fi
+grep -q "no component 'python'" "$work/package_unknown.log" || { cat "$work/package_unknown.log"; echo "FAIL: the unknown component is not named"; exit 1; }
+echo "ok   an unknown component fails, named"
+# ---- end: the installed CMake package ------------------------------------------------------
+
 echo "== build tests/external_plugin against the installed SDK, no build type given"
 # As docs/plugin-guide.md (section 3) builds it, but without CMAKE_BUILD_TYPE, as a user may:
 # swimcont_add_model must still optimise the plugin. A second folder, configured only (no
@@ -145,7 +207,7 @@ fi
 cat > "$work/magnetic_src/CMakeLists.txt" <<'CMAKE'
 cmake_minimum_required(VERSION 3.20)
 project(external_magnetic LANGUAGES CXX)
-find_package(swimcont REQUIRED)
+find_package(swimcont REQUIRED COMPONENTS sdk)
 swimcont_add_model(external_magnetic_plugin NAME external_magnetic SOURCES magnetic_plugin.cpp)
 CMAKE
 cmake -S "$work/magnetic_src" -B "$work/magnetic_build" -DCMAKE_PREFIX_PATH="$prefix" > "$work/magnetic_configure.log"

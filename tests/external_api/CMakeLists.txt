@@ -5,7 +5,7 @@
 cmake_minimum_required(VERSION 3.20)
 project(external_api LANGUAGES CXX)
 
-find_package(swimcont REQUIRED)  # swimcont::api: include/swimcont/swimcont.hpp and its libraries
+find_package(swimcont REQUIRED COMPONENTS api)  # swimcont::api: include/swimcont/swimcont.hpp and its libraries
 
 add_executable(case1_orbit case1_orbit.cpp)
 target_link_libraries(case1_orbit PRIVATE swimcont::api)

@@ -5,7 +5,9 @@
 cmake_minimum_required(VERSION 3.20)
 project(external_duffing LANGUAGES CXX)
 
-find_package(swimcont REQUIRED)  # the SDK headers (model ABI, model_sdk.hpp) and swimcont_add_model
+# The SDK alone: its headers (model ABI, model_sdk.hpp), Eigen and swimcont_add_model; none of
+# the library API's dependencies (tests/sdk_install_test.sh configures it without them).
+find_package(swimcont REQUIRED COMPONENTS sdk)
 
 # Builds swimcont_model_external_duffing.so, which swimcont finds by the name external_duffing.
 swimcont_add_model(external_duffing_plugin NAME external_duffing SOURCES external_duffing.cpp)
