@@ -7,7 +7,7 @@
 // (docs/benchmarks.md, "Long chains").
 #pragma once
 
-#include "nlink_swimmer.hpp"
+#include "nlink_chain.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -28,35 +28,24 @@ namespace swimcont::nlink {
 // Jacobians at the same point (as integrators and Newton do) assembles R only once.
 // The cache makes an instance single-threaded; use one instance per thread.
 template <int FixedLinks = Eigen::Dynamic>
-class DenseNLinkSwimmer {
-  static constexpr bool kDynamic = FixedLinks == Eigen::Dynamic;
-  static constexpr int kLinks = FixedLinks;
-  static constexpr int kJoints = kDynamic ? Eigen::Dynamic : FixedLinks - 1;
-  static constexpr int kGeneralized = kDynamic ? Eigen::Dynamic : FixedLinks + 2;
+class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
+  using Chain = LinkChain<FixedLinks>;
+  using Chain::kDynamic, Chain::kGeneralized, Chain::kJoints, Chain::kLinks;
+  using Chain::n_links_, Chain::n_joints_, Chain::n_gen_, Chain::reference_;
+  using Chain::tangent_, Chain::normal_, Chain::centre_, Chain::joint_;
+  using Chain::joint_sign, Chain::is_distal, Chain::sigma;
 
  public:
-  using LinkVector = Eigen::Matrix<double, kLinks, 1>;
-  using JointVector = Eigen::Matrix<double, kJoints, 1>;
-  using GeneralizedVector = Eigen::Matrix<double, kGeneralized, 1>;
-  using ResistanceMatrix = Eigen::Matrix<double, kGeneralized, kGeneralized>;
+  using typename Chain::LinkVector, typename Chain::JointVector, typename Chain::GeneralizedVector,
+      typename Chain::ResistanceMatrix;
   using LinkMatrix = Eigen::Matrix<double, kLinks, kGeneralized>;  // one row per link, one column per xi
   using GeneralizedJointMatrix = Eigen::Matrix<double, kGeneralized, kJoints>;
   using LinkJointMatrix = Eigen::Matrix<double, kLinks, kJoints>;
   using JointMatrix = Eigen::Matrix<double, kJoints, kJoints>;
-  using Points = Eigen::Matrix<double, 2, kLinks>;
 
   // links: N >= 2; body_link: 1-based reference link, 0 = auto (resolve_body_link).
   DenseNLinkSwimmer(int links, int body_link_option)
-      : n_links_(links), n_joints_(links - 1), n_gen_(links + 2),
-        reference_(resolve_body_link(links, body_link_option) - 1), cholesky_(links + 2) {
-    if (!kDynamic && links != FixedLinks)
-      throw std::invalid_argument("DenseNLinkSwimmer<" + std::to_string(FixedLinks) + "> built with " +
-                                  std::to_string(links) + " links");
-    beta_.resize(n_links_);
-    tangent_.resize(2, n_links_);
-    normal_.resize(2, n_links_);
-    centre_.resize(2, n_links_);
-    joint_.resize(2, n_joints_);
+      : Chain(links, body_link_option, "DenseNLinkSwimmer"), cholesky_(links + 2) {
     jt_.resize(n_links_, n_gen_);
     jn_.resize(n_links_, n_gen_);
     jw_.setZero(n_links_, n_gen_);
@@ -74,37 +63,12 @@ class DenseNLinkSwimmer {
     drag_derivative_.resize(n_gen_, n_joints_);
     work_.resize(n_gen_);
     unit_.resize(n_gen_);
-    cached_phi_.assign(n_joints_, std::nan(""));
     // Angular rates w_i = thetadot + sum_k sigma_ik phidot_k do not depend on the shape.
     for (int i = 0; i < n_links_; ++i) {
       jw_(i, 2) = 1.0;
       for (int k = 0; k < n_joints_; ++k) jw_(i, 3 + k) = sigma(i, k);
     }
     rotational_.noalias() = jw_.transpose() * jw_;
-  }
-
-  int links() const { return n_links_; }
-  int joints() const { return n_joints_; }
-  int generalized_dimension() const { return n_gen_; }
-  int reference_link() const { return reference_ + 1; }  // 1-based
-  ParameterLayout layout() const { return {n_joints_}; }
-
-  // Joint k (0-based) moves the links on its far side from the reference link, its
-  // "distal" links: k+1..N-1 (sign +1, they turn by +dphi_k) when k >= r, 0..k (sign -1)
-  // when k < r. sigma(i, k) = d beta_i / d phi_k.
-  double joint_sign(int k) const { return k >= reference_ ? 1.0 : -1.0; }
-  bool is_distal(int i, int k) const { return k >= reference_ ? i > k : i <= k; }
-  double sigma(int i, int k) const { return is_distal(i, k) ? joint_sign(k) : 0.0; }
-
-  // Body-frame shape: link angles beta_i (relative to the reference link) and link centres
-  // rho_i (relative to the reference centre). beta has N entries, centres 2N (x0, y0, x1, ...).
-  void body_frame_links(const double* phi, double* beta, double* centres) const {
-    update_shape(phi);
-    for (int i = 0; i < n_links_; ++i) {
-      beta[i] = beta_[i];
-      centres[2 * i] = centre_(0, i);
-      centres[2 * i + 1] = centre_(1, i);
-    }
   }
 
   // The resistance matrix R(phi) of Q = -R xi, xi = (v_x, v_y, thetadot, phidot) (N+2).
@@ -203,9 +167,9 @@ class DenseNLinkSwimmer {
       out.col(at.stiffness(j)) = H.col(j) * (-z[j]);
       out.col(at.phase(j)) = H.col(j) * a_cos;
     }
-    // dR/dc_n xi = Jn^T (Jn xi) + (1/12) Jw^T (Jw xi).
+    // dR/dc_n xi = Jn^T (Jn xi) + (1/12) Jw^T (Jw xi), 1/12 = d rotational_drag / dc_n.
     work_.noalias() = jn_.transpose() * un_;
-    work_.noalias() += (1.0 / 12.0) * (jw_.transpose() * w_);
+    work_.noalias() += rotational_drag(1.0) * (jw_.transpose() * w_);
     out.col(at.drag_ratio).noalias() = -inverse_columns_.transpose() * work_;
   }
 
@@ -218,7 +182,7 @@ class DenseNLinkSwimmer {
     auto a_cos = [&](int j) { return p[at.amplitude(j)] * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]); };
     if (parameter == at.drag_ratio) {
       work_.noalias() = jn_.transpose() * un_;
-      work_.noalias() += (1.0 / 12.0) * (jw_.transpose() * w_);
+      work_.noalias() += rotational_drag(1.0) * (jw_.transpose() * w_);
       out.noalias() = -inverse_columns_.transpose() * work_;
       return;
     }
@@ -246,33 +210,10 @@ class DenseNLinkSwimmer {
 
   static double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
-  // Link angles, axes, centres and joint positions in the body frame.
-  void update_shape(const double* phi) const {
-    const int r = reference_;
-    beta_[r] = 0.0;
-    for (int i = r + 1; i < n_links_; ++i) beta_[i] = beta_[i - 1] + phi[i - 1];
-    for (int i = r - 1; i >= 0; --i) beta_[i] = beta_[i + 1] - phi[i];
-    for (int i = 0; i < n_links_; ++i) {
-      const double c = std::cos(beta_[i]), s = std::sin(beta_[i]);
-      tangent_(0, i) = c;
-      tangent_(1, i) = s;
-      normal_(0, i) = -s;
-      normal_(1, i) = c;
-    }
-    // Joint k sits at the kAxisSign end of link k: P_k = rho_k + (kAxisSign / 2) t_k = rho_{k+1} - (kAxisSign / 2) t_{k+1}.
-    const double half = 0.5 * kAxisSign;
-    centre_.col(r).setZero();
-    for (int i = r + 1; i < n_links_; ++i) centre_.col(i) = centre_.col(i - 1) + half * (tangent_.col(i - 1) + tangent_.col(i));
-    for (int i = r - 1; i >= 0; --i) centre_.col(i) = centre_.col(i + 1) - half * (tangent_.col(i) + tangent_.col(i + 1));
-    for (int k = 0; k < n_joints_; ++k) joint_.col(k) = centre_.col(k) + half * tangent_.col(k);
-  }
-
   // Geometry, R and its Cholesky factor for (phi, c_n), unless cached.
   void prepare(const double* phi, double drag_ratio) const {
-    bool same = drag_ratio == cached_drag_ratio_;
-    for (int k = 0; k < n_joints_ && same; ++k) same = phi[k] == cached_phi_[k];
-    if (same) return;
-    update_shape(phi);
+    if (this->shape_cached(phi, drag_ratio)) return;
+    this->update_shape(phi);
     // Rows of the link velocity maps, tangential and normal components:
     //   u_i = v + thetadot J rho_i + sum_k sigma_ik phidot_k J (rho_i - P_k), t.(J a) = a x t.
     for (int i = 0; i < n_links_; ++i) {
@@ -295,17 +236,16 @@ class DenseNLinkSwimmer {
         jn_(i, 3 + k) = s * cross(dx, dy, nx, ny);
       }
     }
-    // R = sum_i J_i^T diag(c_t t t^T + c_n n n^T, c_n / 12) J_i  (paper eq. 1, l = c_t = 1).
+    // R = sum_i J_i^T diag(c_t t t^T + c_n n n^T, c_n / 12) J_i  (paper eq. 1, l = 1).
     const double cn = drag_ratio;
     resistance_.noalias() = jt_.transpose() * jt_;
     resistance_.noalias() += cn * (jn_.transpose() * jn_);
-    resistance_ += (cn / 12.0) * rotational_;
+    resistance_ += rotational_drag(cn) * rotational_;
     cholesky_.compute(resistance_);
     if (cholesky_.info() != Eigen::Success)
       throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
                                std::to_string(drag_ratio) + ")");
-    for (int k = 0; k < n_joints_; ++k) cached_phi_[k] = phi[k];
-    cached_drag_ratio_ = drag_ratio;
+    this->cache_shape(phi, drag_ratio);
     inverse_valid_ = false;
   }
 
@@ -342,7 +282,7 @@ class DenseNLinkSwimmer {
 
   // Adds dR_k xi (k = 0..N-2) to drag_derivative_ (needs solve_velocity first).
   void accumulate_shape_derivative(double cn) const {
-    const double ct = 1.0, half = 0.5 * kAxisSign;
+    const double ct = kTangentialDrag, half = 0.5 * kAxisSign;
     // A_k = sum_{i distal to k} s_k J_i^T (J h_i - C_i J U_k): the drag on link i changes as
     // it turns (dC_i) and as its velocity turns (du_i = sigma_ik J (u_i - U_k)); h_i = C_i u_i
     // is the resistive force and U_k the velocity of joint point P_k (a point of link k).
@@ -391,12 +331,7 @@ class DenseNLinkSwimmer {
     }
   }
 
-  int n_links_, n_joints_, n_gen_, reference_;
-
-  // Cache and workspace (mutable: evaluations are logically const).
-  mutable LinkVector beta_;
-  mutable Points tangent_, normal_, centre_;
-  mutable Eigen::Matrix<double, 2, kJoints> joint_;
+  // Cache and workspace beyond the chain's geometry (mutable: evaluations are logically const).
   mutable LinkMatrix jt_, jn_, jw_;
   mutable ResistanceMatrix rotational_, resistance_;
   mutable Eigen::LLT<ResistanceMatrix> cholesky_;
@@ -405,8 +340,6 @@ class DenseNLinkSwimmer {
   mutable GeneralizedVector rhs_, xi_, work_, unit_;
   mutable LinkVector ut_, un_, w_;
   mutable LinkJointMatrix et_, en_;
-  mutable std::vector<double> cached_phi_;
-  mutable double cached_drag_ratio_ = std::nan("");
   mutable bool inverse_valid_ = false;
 };
 

@@ -53,7 +53,7 @@ struct NLinkModel {
   }
 
   // The parameters are declared by name in the order of nlink::ParameterLayout, the index
-  // list the swimmer's analytic code reads (nlink_swimmer.hpp); each declared index is checked
+  // list the swimmer's analytic code reads (nlink_chain.hpp); each declared index is checked
   // against it here, so the two cannot drift apart unnoticed.
   explicit NLinkModel(sdk::Declaration& d)
       : links(static_cast<int>(d.option("links"))),

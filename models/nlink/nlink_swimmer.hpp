@@ -5,20 +5,10 @@
 // body motion qdot = Rot(theta) G(phi) phidot (eq. 3).
 // Header-only and free of swimcont internals, so tests can include it directly; the
 // plugin (nlink_plugin.cpp) wraps it in the SDK class. See docs/model.md.
-//
-// Dimensionless units: link length l = 1, tangential drag c_t = 1, normal drag
-// c_n = drag_ratio (paper: 2), rotational drag c_n l^3 / 12 about the link centre.
-//
-// Numbering and signs (established against the paper in tests/nlink_model_test.cpp):
-//  - links 1..N from head to tail; joint i joins links i and i+1;
-//  - phi_i = theta_{i+1} - theta_i (counter-clockwise positive, paper Fig. new_sketch),
-//    the same chain convention for every N, three links included;
-//  - theta_i is the angle of link i's unit axis t_i, which points towards the head (from
-//    joint i to joint i-1), kAxisSign = -1 below; n_i = J t_i (t_i turned by +90 degrees).
-//  - the body frame is the reference link r: origin at its centre, x along t_r.
-//
-// Internally links are 0-based (0..N-1), joint k joins links k and k+1 (k = 0..N-2).
+// Conventions and units: nlink_chain.hpp.
 #pragma once
+
+#include "nlink_chain.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -30,43 +20,6 @@
 #include <vector>
 
 namespace swimcont::nlink {
-
-// +1: t_i points from the head end of link i to its tail end; -1: towards the head.
-// -1 reproduces the paper's sign of d in case 1 (d < 0, "towards joint 2").
-inline constexpr double kAxisSign = -1.0;
-
-// Parameter vector layout, shared by the plugin, the tests and the docs:
-// (omega, drag_ratio, psi, A_1..A_{N-1}, k_1..k_{N-1}, gamma_1..gamma_{N-1}).
-struct ParameterLayout {
-  int joints;
-  static constexpr int omega = 0;
-  static constexpr int drag_ratio = 1;
-  static constexpr int psi = 2;
-  int amplitude(int joint) const { return 3 + joint; }                 // joint 0-based
-  int stiffness(int joint) const { return 3 + joints + joint; }
-  int phase(int joint) const { return 3 + 2 * joints + joint; }
-  int count() const { return 3 + 3 * joints; }
-};
-
-// Reference link (1-based) for the structural option body_link: 0 means the middle link
-// for odd N and the head for even N (the paper's choices for N = 3 and N = 6).
-inline int resolve_body_link(int links, int body_link_option) {
-  if (links < 2) throw std::invalid_argument("the swimmer needs at least 2 links, got " + std::to_string(links));
-  if (body_link_option < 0 || body_link_option > links)
-    throw std::invalid_argument("body_link must be 0 (auto) or a link number in 1.." + std::to_string(links) +
-                                ", got " + std::to_string(body_link_option));
-  if (body_link_option != 0) return body_link_option;
-  return links % 2 == 1 ? (links + 1) / 2 : 1;
-}
-
-// Joint torques tau_i = A_i sin(omega t + gamma_i - (i-1) psi) - k_i phi_i (paper eq. 6 with
-// the six-link phase lag of case 7); i 1-based here, 0-based `joint` in code.
-inline void joint_torques(int joints, double t, const double* phi, const double* p, double* tau) {
-  const ParameterLayout at{joints};
-  for (int j = 0; j < joints; ++j)
-    tau[j] = p[at.amplitude(j)] * std::sin(p[at.omega] * t + p[at.phase(j)] - j * p[at.psi]) -
-             p[at.stiffness(j)] * phi[j];
-}
 
 // The swimmer for a fixed number of links, by the recursive formulation of docs/model.md,
 // "Long chains: the recursive formulation": the resistance problem R(phi) xi = Q of a chain
@@ -85,31 +38,18 @@ inline void joint_torques(int joints, double t, const double* phi, const double*
 // by the Jacobians at the same point (as integrators and Newton do) pays for them once.
 // The cache makes an instance single-threaded; use one instance per thread.
 template <int FixedLinks = Eigen::Dynamic>
-class NLinkSwimmer {
-  static constexpr bool kDynamic = FixedLinks == Eigen::Dynamic;
-  static constexpr int kLinks = FixedLinks;
-  static constexpr int kJoints = kDynamic ? Eigen::Dynamic : FixedLinks - 1;
-  static constexpr int kGeneralized = kDynamic ? Eigen::Dynamic : FixedLinks + 2;
+class NLinkSwimmer : public LinkChain<FixedLinks> {
+  using Chain = LinkChain<FixedLinks>;
+  using Chain::kDynamic, Chain::kJoints, Chain::kLinks;
+  using Chain::n_links_, Chain::n_joints_, Chain::n_gen_, Chain::reference_;
+  using Chain::tangent_, Chain::normal_, Chain::centre_, Chain::joint_;
+  using Chain::joint_sign, Chain::links_count, Chain::joints_count;
 
  public:
-  using LinkVector = Eigen::Matrix<double, kLinks, 1>;
-  using JointVector = Eigen::Matrix<double, kJoints, 1>;
-  using GeneralizedVector = Eigen::Matrix<double, kGeneralized, 1>;
-  using ResistanceMatrix = Eigen::Matrix<double, kGeneralized, kGeneralized>;
-  using Points = Eigen::Matrix<double, 2, kLinks>;
+  using typename Chain::GeneralizedVector, typename Chain::JointVector, typename Chain::ResistanceMatrix;
 
   // links: N >= 2; body_link: 1-based reference link, 0 = auto (resolve_body_link).
-  NLinkSwimmer(int links, int body_link_option)
-      : n_links_(links), n_joints_(links - 1), n_gen_(links + 2),
-        reference_(resolve_body_link(links, body_link_option) - 1) {
-    if (!kDynamic && links != FixedLinks)
-      throw std::invalid_argument("NLinkSwimmer<" + std::to_string(FixedLinks) + "> built with " +
-                                  std::to_string(links) + " links");
-    beta_.resize(n_links_);
-    tangent_.resize(2, n_links_);
-    normal_.resize(2, n_links_);
-    centre_.resize(2, n_links_);
-    joint_.resize(2, n_joints_);
+  NLinkSwimmer(int links, int body_link_option) : Chain(links, body_link_option, "NLinkSwimmer") {
     drag_.resize(n_links_);
     composite_.resize(n_joints_);
     axis_.resize(3, n_joints_);
@@ -124,31 +64,6 @@ class NLinkSwimmer {
     const int most_columns = 2 * n_joints_ + 3;  // df/dz, the whole df/dp (H and drag_ratio), df/dt
     rows_.resize(static_cast<size_t>(n_gen_) * most_columns);
     for (auto* w : {&tail_, &head_, &moving_}) w->resize(3 * static_cast<size_t>(most_columns));
-    cached_phi_.assign(n_joints_, std::nan(""));
-  }
-
-  int links() const { return n_links_; }
-  int joints() const { return n_joints_; }
-  int generalized_dimension() const { return n_gen_; }
-  int reference_link() const { return reference_ + 1; }  // 1-based
-  ParameterLayout layout() const { return {n_joints_}; }
-
-  // Joint k (0-based) moves the links on its far side from the reference link, its
-  // "distal" links: k+1..N-1 (sign +1, they turn by +dphi_k) when k >= r, 0..k (sign -1)
-  // when k < r. sigma(i, k) = d beta_i / d phi_k.
-  double joint_sign(int k) const { return k >= reference_ ? 1.0 : -1.0; }
-  bool is_distal(int i, int k) const { return k >= reference_ ? i > k : i <= k; }
-  double sigma(int i, int k) const { return is_distal(i, k) ? joint_sign(k) : 0.0; }
-
-  // Body-frame shape: link angles beta_i (relative to the reference link) and link centres
-  // rho_i (relative to the reference centre). beta has N entries, centres 2N (x0, y0, x1, ...).
-  void body_frame_links(const double* phi, double* beta, double* centres) const {
-    update_shape(phi);
-    for (int i = 0; i < n_links_; ++i) {
-      beta[i] = beta_[i];
-      centres[2 * i] = centre_(0, i);
-      centres[2 * i + 1] = centre_(1, i);
-    }
   }
 
   // The resistance matrix R(phi) of Q = -R xi, xi = (v_x, v_y, thetadot, phidot) (N+2), from
@@ -290,45 +205,18 @@ class NLinkSwimmer {
   }
 
  private:
-  int links_count() const {
-    if constexpr (kDynamic) return n_links_;
-    else return FixedLinks;
-  }
-  int joints_count() const { return links_count() - 1; }
-
-  // Link angles, axes, centres and joint positions in the body frame.
-  void update_shape(const double* phi) const {
-    const int r = reference_, N = links_count();
-    beta_[r] = 0.0;
-    for (int i = r + 1; i < N; ++i) beta_[i] = beta_[i - 1] + phi[i - 1];
-    for (int i = r - 1; i >= 0; --i) beta_[i] = beta_[i + 1] - phi[i];
-    for (int i = 0; i < N; ++i) {
-      const double c = std::cos(beta_[i]), s = std::sin(beta_[i]);
-      tangent_(0, i) = c;
-      tangent_(1, i) = s;
-      normal_(0, i) = -s;
-      normal_(1, i) = c;
-    }
-    // Joint k sits at the kAxisSign end of link k: P_k = rho_k + (kAxisSign / 2) t_k = rho_{k+1} - (kAxisSign / 2) t_{k+1}.
-    const double half = 0.5 * kAxisSign;
-    centre_.col(r).setZero();
-    for (int i = r + 1; i < N; ++i) centre_.col(i) = centre_.col(i - 1) + half * (tangent_.col(i - 1) + tangent_.col(i));
-    for (int i = r - 1; i >= 0; --i) centre_.col(i) = centre_.col(i + 1) - half * (tangent_.col(i) + tangent_.col(i + 1));
-    for (int k = 0; k + 1 < N; ++k) joint_.col(k) = centre_.col(k) + half * tangent_.col(k);
-  }
-
   // Link i's drag referred to the origin (eq. L2): D_i = [C_i, C_i a_i; a_i^T C_i, c_n/12 + a_i^T C_i a_i],
-  // C_i = c_t t_i t_i^T + c_n n_i n_i^T, a_i = J rho_i (l = c_t = 1).
+  // C_i = c_t t_i t_i^T + c_n n_i n_i^T, a_i = J rho_i (l = 1).
   Eigen::Matrix3d link_drag(int i, double cn) const {
     const Eigen::Vector2d t = tangent_.col(i), n = normal_.col(i);
     const Eigen::Vector2d a(-centre_(1, i), centre_(0, i));
-    const Eigen::Matrix2d C = t * t.transpose() + cn * (n * n.transpose());
+    const Eigen::Matrix2d C = kTangentialDrag * (t * t.transpose()) + cn * (n * n.transpose());
     const Eigen::Vector2d Ca = C * a;
     Eigen::Matrix3d D;
     D.template topLeftCorner<2, 2>() = C;
     D.template topRightCorner<2, 1>() = Ca;
     D.template bottomLeftCorner<1, 2>() = Ca.transpose();
-    D(2, 2) = cn / 12.0 + a.dot(Ca);
+    D(2, 2) = rotational_drag(cn) + a.dot(Ca);
     return D;
   }
 
@@ -351,11 +239,8 @@ class NLinkSwimmer {
 
   // Geometry, link drags and the shape-only part of the sweeps for (phi, c_n), unless cached.
   void prepare(const double* phi, double drag_ratio) const {
-    bool same = drag_ratio == cached_drag_ratio_;
-    for (int k = 0; k < n_joints_ && same; ++k) same = phi[k] == cached_phi_[k];
-    if (same) return;
-    cached_drag_ratio_ = std::nan("");  // invalid until complete (a throw below leaves no stale cache)
-    update_shape(phi);
+    if (this->shape_cached(phi, drag_ratio)) return;
+    this->update_shape(phi);
     const int N = links_count(), r = reference_;
     for (int i = 0; i < N; ++i) drag_[i] = link_drag(i, drag_ratio);
     // Joint k's twist per unit phidot_k: the turn of its far side about P_k (eq. L1).
@@ -398,8 +283,7 @@ class NLinkSwimmer {
       throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
                                std::to_string(drag_ratio) + ")");
     base_inverse_ = base_factor.solve(Eigen::Matrix3d::Identity());
-    for (int k = 0; k < n_joints_; ++k) cached_phi_[k] = phi[k];
-    cached_drag_ratio_ = drag_ratio;
+    this->cache_shape(phi, drag_ratio);
   }
 
   // Solves R X = Q for `cols` right-hand sides stored by rows in q (row i at q + i cols) and
@@ -537,12 +421,7 @@ class NLinkSwimmer {
     for (int i = 0; i < 3; ++i) q[static_cast<size_t>(i) * cols + col] = -total[i];
   }
 
-  int n_links_, n_joints_, n_gen_, reference_;
-
-  // Cache and workspace (mutable: evaluations are logically const).
-  mutable LinkVector beta_;
-  mutable Points tangent_, normal_, centre_;
-  mutable Eigen::Matrix<double, 2, kJoints> joint_;
+  // Cache and workspace beyond the chain's geometry (mutable: evaluations are logically const).
   mutable std::vector<Eigen::Matrix3d> drag_;       // D_i, link i's drag at the origin (eq. L2)
   mutable std::vector<Eigen::Matrix3d> composite_;  // C_k: sum of D_i beyond joint k
   mutable Eigen::Matrix3d total_drag_, base_inverse_;  // sum of all D_i; the inverse articulated drag at r
@@ -554,8 +433,6 @@ class NLinkSwimmer {
   mutable GeneralizedVector xi_;
   mutable ResistanceMatrix resistance_;
   mutable std::vector<double> rows_, tail_, head_, moving_;  // the sweeps' columns
-  mutable std::vector<double> cached_phi_;
-  mutable double cached_drag_ratio_ = std::nan("");
 };
 
 }  // namespace swimcont::nlink
