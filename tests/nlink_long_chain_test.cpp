@@ -227,5 +227,26 @@ TEST(NLinkLongChain, FixedSizeInstancesGiveTheDynamicNumbers) {
   expect_fixed_equals_dynamic<6>(rng);
 }
 
+// A shape whose resistance matrix is not positive definite (drag_ratio < 0) throws and leaves
+// no stale cache behind (nlink_chain.hpp, shape_cached): the next evaluation at the shape before
+// it gives that shape's numbers again.
+template <class Swimmer>
+void expect_no_stale_cache_after_a_throw(std::mt19937& rng) {
+  const Swimmer swimmer(4, 2);
+  const Point x = random_point(4, rng), y = random_point(4, rng);
+  Eigen::VectorXd before(3), after(3), unused(3);
+  swimmer.rhs(x.t, x.z.data(), x.p.data(), before.data());
+  Eigen::VectorXd indefinite = y.p;
+  indefinite[nlink::ParameterLayout::drag_ratio] = -10.0;
+  EXPECT_THROW(swimmer.rhs(y.t, y.z.data(), indefinite.data(), unused.data()), std::runtime_error);
+  swimmer.rhs(x.t, x.z.data(), x.p.data(), after.data());
+  EXPECT_EQ(after, before);
+}
+TEST(NLinkLongChain, AFailedShapeLeavesNoStaleCache) {
+  std::mt19937 rng(26);
+  expect_no_stale_cache_after_a_throw<nlink::NLinkSwimmer<>>(rng);
+  expect_no_stale_cache_after_a_throw<nlink::DenseNLinkSwimmer<>>(rng);
+}
+
 }  // namespace
 }  // namespace swimcont
