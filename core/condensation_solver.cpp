@@ -3,6 +3,9 @@
 #include "core/errors.hpp"
 #include "core/thread_pool.hpp"
 
+#include <Eigen/Core>
+
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -14,8 +17,10 @@ namespace swimcont {
 namespace {
 
 // Gaussian elimination with partial pivoting of the first `pivots` columns of a column-major
-// rows x cols matrix `a` (leading dimension rows): multipliers are stored below the diagonal,
-// the trailing columns are updated. Returns the first column without a nonzero pivot, or -1.
+// rows x cols matrix `a` (leading dimension rows), in LAPACK's getrf layout: every interchange
+// swaps whole rows (all cols columns), so that P a = L U on the pivot columns with the unit
+// lower L's multipliers below the diagonal, U on and above it, and the trailing columns updated
+// (L^-1 P a there). Returns the first column without a nonzero pivot, or -1.
 // Rows > 0 fixes the row count at compile time (the small blocks of few-state models, where
 // loop overhead would otherwise cost more than the arithmetic); 0 takes it from `rows`.
 template <int Rows>
@@ -29,10 +34,8 @@ int eliminate_rows(double* a, int runtime_rows, int cols, int pivots, int* pivot
       if (std::abs(ak[i]) > best) best = std::abs(ak[i]), p = i;
     pivot_rows[k] = p;
     if (!(best > 0.0) || !std::isfinite(best)) return k;
-    // Columns from k on: the multipliers of earlier columns stay where their step left them,
-    // so apply_elimination can replay interchange and elimination step by step.
     if (p != k)
-      for (int c = k; c < cols; ++c) std::swap(a[static_cast<size_t>(c) * rows + k], a[static_cast<size_t>(c) * rows + p]);
+      for (int c = 0; c < cols; ++c) std::swap(a[static_cast<size_t>(c) * rows + k], a[static_cast<size_t>(c) * rows + p]);
     const double inverse = 1.0 / ak[k];
     for (int i = k + 1; i < rows; ++i) ak[i] *= inverse;
     for (int c = k + 1; c < cols; ++c) {
@@ -45,7 +48,62 @@ int eliminate_rows(double* a, int runtime_rows, int cols, int pivots, int* pivot
   return -1;
 }
 
+// Panel width of the blocked elimination, and the pivot count from which it is used (measured:
+// below about 32 pivots the blocked form gains nothing). Every block of the examples stays below
+// it (n <= 5 states, NCOL <= 7: at most 30 interior unknowns per interval), so their results are
+// bit for bit those of the unblocked loop above.
+constexpr int kPanel = 16;
+constexpr int kBlockedFrom = 32;
+
+// The same elimination, blocked (right-looking, as LAPACK's dgetrf): a panel of kPanel columns
+// is eliminated with rank-1 updates of the panel only, its interchanges are applied to the
+// other columns, then U12 := L11^-1 A12 and A22 -= L21 U12, a matrix product (Eigen's
+// cache-blocked kernel) in place of kPanel passes of rank-1 updates over the whole trailing
+// matrix. The same pivots in exact arithmetic; the factors differ from the unblocked ones by
+// rounding only (the updates of an entry are summed in another order). Fixed-size stack
+// buffers inside Eigen's product for these sizes: no heap allocation.
+int eliminate_blocked(double* a, int rows, int cols, int pivots, int* pivot_rows) {
+  using Matrix = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  Matrix m(a, rows, cols, Eigen::OuterStride<>(rows));
+  auto swap_rows = [&](int k, int p, int begin, int end) {
+    for (int c = begin; c < end; ++c) std::swap(a[static_cast<size_t>(c) * rows + k], a[static_cast<size_t>(c) * rows + p]);
+  };
+  for (int k0 = 0; k0 < pivots; k0 += kPanel) {
+    const int b = std::min(kPanel, pivots - k0), end = k0 + b;
+    for (int k = k0; k < end; ++k) {
+      double* ak = a + static_cast<size_t>(k) * rows;
+      int p = k;
+      double best = std::abs(ak[k]);
+      for (int i = k + 1; i < rows; ++i)
+        if (std::abs(ak[i]) > best) best = std::abs(ak[i]), p = i;
+      pivot_rows[k] = p;
+      if (!(best > 0.0) || !std::isfinite(best)) return k;
+      if (p != k) swap_rows(k, p, k0, end);
+      const double inverse = 1.0 / ak[k];
+      for (int i = k + 1; i < rows; ++i) ak[i] *= inverse;
+      for (int c = k + 1; c < end; ++c) {
+        double* ac = a + static_cast<size_t>(c) * rows;
+        const double f = ac[k];
+        if (f == 0.0) continue;
+        for (int i = k + 1; i < rows; ++i) ac[i] -= ak[i] * f;
+      }
+    }
+    for (int k = k0; k < end; ++k)
+      if (pivot_rows[k] != k) {
+        swap_rows(k, pivot_rows[k], 0, k0);
+        swap_rows(k, pivot_rows[k], end, cols);
+      }
+    const int right = cols - end, below = rows - end;
+    if (right == 0) continue;
+    auto u12 = m.block(k0, end, b, right);
+    m.block(k0, k0, b, b).triangularView<Eigen::UnitLower>().solveInPlace(u12);
+    if (below > 0) m.block(end, end, below, right).noalias() -= m.block(end, k0, below, b) * u12;
+  }
+  return -1;
+}
+
 int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
+  if (pivots >= kBlockedFrom) return eliminate_blocked(a, rows, cols, pivots, pivot_rows);
   switch (rows) {
     case 2: return eliminate_rows<2>(a, rows, cols, pivots, pivot_rows);
     case 3: return eliminate_rows<3>(a, rows, cols, pivots, pivot_rows);
@@ -60,10 +118,13 @@ int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
   }
 }
 
-// The same interchanges and multipliers applied to a vector r (length rows).
+// The same interchanges and multipliers applied to a vector r (length rows): P r, then L^-1.
+// (For the unblocked factors this is, operation for operation, the interleaved replay of the
+// elimination: each entry sees the same subtractions in the same order.)
 void apply_elimination(const double* a, int rows, int pivots, const int* pivot_rows, double* r) {
-  for (int k = 0; k < pivots; ++k) {
+  for (int k = 0; k < pivots; ++k)
     if (pivot_rows[k] != k) std::swap(r[k], r[pivot_rows[k]]);
+  for (int k = 0; k < pivots; ++k) {
     const double rk = r[k];
     if (rk == 0.0) continue;
     const double* ak = a + static_cast<size_t>(k) * rows;

@@ -19,8 +19,11 @@
 // The border row takes no part in the pivot search until step 3 (its updates are carried along).
 //
 // Cost: O(NTST (n ncol)^2 n ncol) flops per factorisation, no fill beyond the fixed dense
-// blocks, linear in NTST; the library overhead of a general sparse LU disappears. Measured
-// against KLU and UMFPACK in docs/benchmarks.md. determinant_sign() is not provided (0).
+// blocks, linear in NTST; the library overhead of a general sparse LU disappears. Blocks with
+// 32 or more pivots (long chains: n (NCOL - 1) >= 32 interior unknowns per interval, or n >= 32
+// states in step 2) are eliminated blocked, most of the flops in matrix products (measured in
+// docs/benchmarks.md, "Long chains"); smaller ones by the plain loop, bit for bit as before.
+// Measured against KLU and UMFPACK in docs/benchmarks.md. determinant_sign() is not provided (0).
 // Solves may follow one factorisation any number of times (the corrector, then the tangent).
 #pragma once
 

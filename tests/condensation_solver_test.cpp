@@ -150,6 +150,30 @@ TEST(CondensationSolver, MatchesKluOnAStronglyDampedOscillator) {
   compare_at_orbit(*model, p, OrbitSymmetry::half_period, 60, "damped oscillator half");
 }
 
+// A long chain: 36 links, 35 states, so each interval's 105 interior unknowns and each mesh
+// point's 35 in step 2 take the blocked elimination (32 or more pivots), with a partial last
+// panel in both. Solves against KLU and a dense LU, and the period map from the factors
+// (condensed_period_map, the multipliers' source) against the one condensed from the matrix.
+TEST(CondensationSolver, MatchesKluOnALongChain) {
+  auto model = load("nlink", {{"links", 36}, {"body_link", 1}});
+  const Eigen::VectorXd p = with(*model, {{"A_1", 1.0}, {"omega", 1.0}});
+  compare_at_orbit(*model, p, OrbitSymmetry::none, 6, "36 links full");
+  CollocationSystem system(*model, CollocationMesh(6, 4), OrbitSymmetry::none);
+  const Eigen::VectorXd u = orbit_from_initial_state(system, p, Eigen::VectorXd::Zero(model->state_dimension()), 10);
+  Eigen::SparseMatrix<double> jacobian;
+  Eigen::VectorXd residual;
+  system.linearise(u, p, -1, nullptr, jacobian, residual);
+  auto solver = make_condensation_solver(system);
+  solver->analyze(jacobian);
+  solver->factorize(jacobian);
+  Eigen::MatrixXd from_factors;
+  ASSERT_TRUE(condensed_period_map(*solver, from_factors));
+  const Eigen::MatrixXd from_matrix = system.period_map_jacobian(jacobian);
+  const double difference = (from_factors - from_matrix).norm() / from_matrix.norm();
+  std::cout << "  36 links: period map from the factors against the matrix's, relative " << difference << "\n";
+  EXPECT_LT(difference, kForwardTolerance);
+}
+
 TEST(CondensationSolver, MatchesKluOnDuffingAtAFold) {
   auto model = load("duffing");
   Eigen::VectorXd p = with(*model, {{"c", 0.1}, {"b", 1.0}, {"A", 2.5}});
