@@ -1,6 +1,6 @@
 // The recursive formulation of the N-link swimmer (models/nlink/nlink_swimmer.hpp, docs/model.md
 // "Long chains: the recursive formulation") against three independent references, for
-// N = 3..96 links and reference links at the head, the middle and the tail:
+// N = 3..128 links (the plugin's bound) and reference links at the head, the middle and the tail:
 //  - the resistance problem assembled densely and solved in long double (nlink_reference.hpp),
 //    a truth about 1000x more accurate than double at these condition numbers;
 //  - complex-step derivatives of that long-double solve (exact to rounding: no difference
@@ -61,7 +61,7 @@ struct Chain {
 };
 std::vector<Chain> chains() {
   std::vector<Chain> out;
-  for (int links : {3, 4, 6, 12, 24, 48, 96})
+  for (int links : {3, 4, 6, 12, 24, 48, 96, 128})  // 128: the plugin's bound on links
     for (int body_link : {1, (links + 1) / 2, links}) out.push_back({links, body_link});
   return out;
 }

@@ -436,5 +436,27 @@ TEST(NLinkModel, TwoLinkSwimmerDoesNotSwim) {
   EXPECT_LE(std::abs(swim_period.delta_theta), 1e-9);
 }
 
+// The plugin's bound on links (nlink_plugin.cpp, kMaxLinks = 128, docs/model.md): a chain at
+// the bound loads with its reference link and free joint at theirs and evaluates; one link
+// more is refused with an error naming the option and the range.
+TEST(NLinkModel, LoadsChainsUpToItsBoundAndRefusesLonger) {
+  auto library = PluginLoader({SWIMCONT_BUILD_PLUGIN_DIR}).open("nlink");
+  auto model = PluginLoader::instantiate(library, {{"links", 128}, {"body_link", 128}, {"free_joint", 127}});
+  ASSERT_EQ(model->state_dimension(), 127);
+  Eigen::VectorXd p = model->default_parameters();
+  set(*model, p, "A_1", 1.0);
+  const Eigen::VectorXd z = Eigen::VectorXd::LinSpaced(127, -0.3, 0.3);
+  Eigen::VectorXd f(127);
+  model->rhs(0.4, z.data(), p.data(), f.data());
+  EXPECT_TRUE(f.allFinite());
+  EXPECT_GT(f.norm(), 0.0);
+  try {
+    PluginLoader::instantiate(library, {{"links", 129}});
+    ADD_FAILURE() << "129 links accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("option 'links' = 129 is outside [2, 128]"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace swimcont

@@ -36,6 +36,8 @@ SwimmerVariant make_swimmer(int links, int body_link) {
   }
 }
 
+constexpr int kMaxLinks = 128;
+
 struct NLinkModel {
   static constexpr const char* name = "nlink";
   static constexpr const char* description =
@@ -43,13 +45,16 @@ struct NLinkModel {
       "torsion springs k_i";
 
   static std::vector<sdk::Option> options() {
-    return {{"links", 3, "number of links N (joints N-1)", 2, 64},
+    // N <= kMaxLinks: the swimmer itself has no bound (tests/nlink_long_chain_test.cpp checks it
+    // to 128 links); the bound keeps a mistyped N from asking for gigabytes (collocation at
+    // NTST 50 and N = 128 holds about 0.35 GB of Jacobian and factors).
+    return {{"links", 3, "number of links N (joints N-1)", 2, kMaxLinks},
             {"body_link", 0, "reference link of the body frame, 1 = head; 0 = middle link for odd N, head for even N",
-             0, 64},
+             0, kMaxLinks},
             {"free_joint", 0,
              "a joint with no spring, 0 = none: its k_i is fixed at 0 and its angle phi_i is an angle state "
              "(docs/model.md, angle states)",
-             0, 63}};
+             0, kMaxLinks - 1}};
   }
 
   // The parameters are declared by name in the order of nlink::ParameterLayout, the index
