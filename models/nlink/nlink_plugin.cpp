@@ -47,7 +47,7 @@ struct NLinkModel {
   static std::vector<sdk::Option> options() {
     // N <= kMaxLinks: the swimmer itself has no bound (tests/nlink_long_chain_test.cpp checks it
     // to 128 links); the bound keeps a mistyped N from asking for gigabytes (collocation at
-    // NTST 50 and N = 128 holds about 0.35 GB of Jacobian and factors).
+    // NTST 50 and N = 128 holds about 0.36 GB of Jacobian and factors).
     return {{"links", 3, "number of links N (joints N-1)", 2, kMaxLinks},
             {"body_link", 0, "reference link of the body frame, 1 = head; 0 = middle link for odd N, head for even N",
              0, kMaxLinks},
