@@ -60,8 +60,9 @@ constexpr int kBlockedFrom = 32;
 // other columns, then U12 := L11^-1 A12 and A22 -= L21 U12, a matrix product (Eigen's
 // cache-blocked kernel) in place of kPanel passes of rank-1 updates over the whole trailing
 // matrix. The same pivots in exact arithmetic; the factors differ from the unblocked ones by
-// rounding only (the updates of an entry are summed in another order). Fixed-size stack
-// buffers inside Eigen's product for these sizes: no heap allocation.
+// rounding only (the updates of an entry are summed in another order). Eigen packs the
+// product's operands into stack buffers (kPanel x at most 636 columns at N = 128, under its
+// 128 KB limit): no heap allocation (callgrind at N = 96: no malloc below this function).
 int eliminate_blocked(double* a, int rows, int cols, int pivots, int* pivot_rows) {
   using Matrix = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
   Matrix m(a, rows, cols, Eigen::OuterStride<>(rows));
