@@ -62,21 +62,10 @@ int MemoryDiagramStore::add(Branch& b, int target, BranchOrigin origin, int labe
     to->points.back().label_type = "resumed";  // no longer the end: the branch goes on from here
   }
   const int index_offset = static_cast<int>(to->points.size()) - static_cast<int>(first);
-  for (size_t i = first; i < b.points.size(); ++i) {
-    BranchPoint& pt = b.points[i];
-    if (pt.label > 0) {
-      pt.label += label_offset;
-      next_label_ = std::max(next_label_, pt.label + 1);
-    }
-    to->points.push_back(std::move(pt));
-  }
-  for (SpecialPoint& sp : b.special_points) {
-    sp.label += label_offset;
-    sp.point.label = sp.label;
-    sp.branch = to->id;
-    sp.index += index_offset;
-    to->special_points.push_back(std::move(sp));
-  }
+  next_label_ = renumber_job_branch(b, first, label_offset, to->id, index_offset, next_label_);
+  to->points.insert(to->points.end(), std::make_move_iterator(b.points.begin() + static_cast<std::ptrdiff_t>(first)),
+                    std::make_move_iterator(b.points.end()));
+  for (SpecialPoint& sp : b.special_points) to->special_points.push_back(std::move(sp));
   to->stop = b.stop;
   to->stop_message = b.stop_message;
   return to->id;

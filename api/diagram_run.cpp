@@ -26,6 +26,22 @@ std::optional<BranchOrigin> parse_branch_origin(std::string_view text) {
   return std::nullopt;
 }
 
+int renumber_job_branch(Branch& b, size_t first, int label_offset, int id, int index_offset, int next_label) {
+  for (size_t i = first; i < b.points.size(); ++i) {
+    BranchPoint& pt = b.points[i];
+    if (pt.label <= 0) continue;
+    pt.label += label_offset;
+    next_label = std::max(next_label, pt.label + 1);
+  }
+  for (SpecialPoint& sp : b.special_points) {
+    sp.label += label_offset;
+    sp.point.label = sp.label;
+    sp.branch = id;
+    sp.index += index_offset;
+  }
+  return next_label;
+}
+
 namespace {
 
 bool is_switch(BranchOrigin o) { return o == BranchOrigin::switch_plus || o == BranchOrigin::switch_minus; }

@@ -304,8 +304,8 @@ class RunRecord {
     return nullptr;
   }
   // Adds the branch `b` of a job: as a new branch (target 0) or appended to branch `target`,
-  // whose last point is b's first (drop_first). Labels become b's label + label_offset; the
-  // profiles of the labelled points are written at once.
+  // whose last point is b's first (drop_first). Labels become b's label + label_offset
+  // (renumber_job_branch); the profiles of the labelled points are written at once.
   int merge(Branch& b, int target, bool drop_first, const std::string& origin, int label_offset, OutputFolder& folder) {
     BranchRecord* rec = target > 0 ? find(target) : nullptr;
     if (!rec) {
@@ -323,12 +323,11 @@ class RunRecord {
     if (first == 1 && !rec->rows.empty() && rec->rows.back().type == "end")
       rec->rows.back().type = "resumed";  // no longer the end: the branch goes on from here
     const int index_offset = static_cast<int>(rec->rows.size()) - static_cast<int>(first);
+    next_label = renumber_job_branch(b, first, label_offset, rec->id, index_offset, next_label);
     std::filesystem::create_directories(folder.path() / "profiles");
     for (size_t i = first; i < b.points.size(); ++i) {
-      BranchPoint& pt = b.points[i];
+      const BranchPoint& pt = b.points[i];
       if (pt.label > 0) {
-        pt.label += label_offset;
-        next_label = std::max(next_label, pt.label + 1);
         rec->labels.push_back(pt.label);
         const std::string base = "profiles/label_" + std::to_string(pt.label);
         folder.write(base + ".csv", profile_csv(pt, model_));
@@ -336,13 +335,8 @@ class RunRecord {
       }
       rec->rows.push_back(table.row_of(pt, rec->id, static_cast<int>(rec->rows.size()), model_.parameter_index(parameter_)));
     }
-    for (auto& sp : b.special_points) {
-      sp.label += label_offset;
-      sp.point.label = sp.label;
-      sp.branch = rec->id;
-      sp.index += index_offset;
+    for (const SpecialPoint& sp : b.special_points)
       (sp.type == SpecialPointType::user ? users : specials).push_back(special_point_json(sp, model_, parameter_));
-    }
     rec->stop = b.stop;
     rec->stop_reason = b.stop_message;
     return rec->id;

@@ -16,6 +16,16 @@ namespace swimcont {
 
 namespace {
 
+// Partial pivoting: the row i >= k of the largest |a_ik| in column ak (the first of equals), and
+// that magnitude in `best`.
+inline int pivot_row(const double* ak, int k, int rows, double& best) {
+  int p = k;
+  best = std::abs(ak[k]);
+  for (int i = k + 1; i < rows; ++i)
+    if (std::abs(ak[i]) > best) best = std::abs(ak[i]), p = i;
+  return p;
+}
+
 // Gaussian elimination with partial pivoting of the first `pivots` columns of a column-major
 // rows x cols matrix `a` (leading dimension rows), in LAPACK's getrf layout: every interchange
 // swaps whole rows (all cols columns), so that P a = L U on the pivot columns with the unit
@@ -28,10 +38,8 @@ int eliminate_rows(double* a, int runtime_rows, int cols, int pivots, int* pivot
   const int rows = Rows > 0 ? Rows : runtime_rows;
   for (int k = 0; k < pivots; ++k) {
     double* ak = a + static_cast<size_t>(k) * rows;
-    int p = k;
-    double best = std::abs(ak[k]);
-    for (int i = k + 1; i < rows; ++i)
-      if (std::abs(ak[i]) > best) best = std::abs(ak[i]), p = i;
+    double best = 0.0;
+    const int p = pivot_row(ak, k, rows, best);
     pivot_rows[k] = p;
     if (!(best > 0.0) || !std::isfinite(best)) return k;
     if (p != k)
@@ -73,10 +81,8 @@ int eliminate_blocked(double* a, int rows, int cols, int pivots, int* pivot_rows
     const int b = std::min(kPanel, pivots - k0), end = k0 + b;
     for (int k = k0; k < end; ++k) {
       double* ak = a + static_cast<size_t>(k) * rows;
-      int p = k;
-      double best = std::abs(ak[k]);
-      for (int i = k + 1; i < rows; ++i)
-        if (std::abs(ak[i]) > best) best = std::abs(ak[i]), p = i;
+      double best = 0.0;
+      const int p = pivot_row(ak, k, rows, best);
       pivot_rows[k] = p;
       if (!(best > 0.0) || !std::isfinite(best)) return k;
       if (p != k) swap_rows(k, p, k0, end);

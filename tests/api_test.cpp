@@ -38,24 +38,32 @@ void expect_close(double actual, const nlohmann::json& check, const std::string&
   EXPECT_NEAR(actual, value, tol) << what;
 }
 
-TEST(LibraryApi, Case4DiagramHasTheExamplesSpecialPoints) {
-  const LoadedModel m = load_model(case4_spec());
-  OrbitSettings start;
-  start.symmetry = OrbitSymmetryChoice::symmetric;
-  start.transient_periods = 5;
-  start.ntst = 50;
-  start.ncol = 4;
-  const OrbitSolution orbit = solve_orbit(*m.model, m.parameters, start);
-  ASSERT_TRUE(orbit.converged()) << to_string(orbit.status) << ": " << orbit.message;
+// The case-4 run of the example, its start orbit and settings.
+struct Case4Run {
+  LoadedModel m = load_model(case4_spec());
+  OrbitSolution start;
+  DiagramSettings settings;
+  Case4Run() {
+    OrbitSettings o;
+    o.symmetry = OrbitSymmetryChoice::symmetric;
+    o.transient_periods = 5;
+    o.ntst = 50;
+    o.ncol = 4;
+    start = solve_orbit(*m.model, m.parameters, o);
+    settings.continuation = continuation_defaults(*m.model);
+    settings.continuation.parameter = "omega";
+    settings.continuation.lower = 0.085;
+    settings.continuation.upper = 10;
+    settings.continuation.log_scale = true;
+    settings.continuation.user_points = {2};
+  }
+};
 
-  DiagramSettings s;
-  s.continuation = continuation_defaults(*m.model);
-  s.continuation.parameter = "omega";
-  s.continuation.lower = 0.085;
-  s.continuation.upper = 10;
-  s.continuation.log_scale = true;
-  s.continuation.user_points = {2};
-  const Diagram d = continue_diagram(*m.model, orbit.orbit, s);
+TEST(LibraryApi, Case4DiagramHasTheExamplesSpecialPoints) {
+  const Case4Run run;
+  const LoadedModel& m = run.m;
+  ASSERT_TRUE(run.start.converged()) << to_string(run.start.status) << ": " << run.start.message;
+  const Diagram d = continue_diagram(*m.model, run.start.orbit, run.settings);
 
   // The symmetric branch (up and down) and the two mirror-image asymmetric ones.
   ASSERT_EQ(d.branches.size(), 4u);
@@ -94,27 +102,6 @@ TEST(LibraryApi, Case4DiagramHasTheExamplesSpecialPoints) {
   // Every labelled point can be found by its label.
   for (const SpecialPoint* p : d.special_points()) EXPECT_NE(d.labelled(p->label), nullptr) << p->label;
 }
-
-// The case-4 run of the example, its start orbit and settings.
-struct Case4Run {
-  LoadedModel m = load_model(case4_spec());
-  OrbitSolution start;
-  DiagramSettings settings;
-  Case4Run() {
-    OrbitSettings o;
-    o.symmetry = OrbitSymmetryChoice::symmetric;
-    o.transient_periods = 5;
-    o.ntst = 50;
-    o.ncol = 4;
-    start = solve_orbit(*m.model, m.parameters, o);
-    settings.continuation = continuation_defaults(*m.model);
-    settings.continuation.parameter = "omega";
-    settings.continuation.lower = 0.085;
-    settings.continuation.upper = 10;
-    settings.continuation.log_scale = true;
-    settings.continuation.user_points = {2};
-  }
-};
 
 // The special points of a diagram by (type, branch, k-th of its type on the branch): labels differ
 // after a resume (the interrupted branch's old end keeps its label).

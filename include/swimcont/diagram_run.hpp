@@ -72,6 +72,12 @@ class DiagramStore {
   virtual void job_finished() {}
 };
 
+// Puts branch b of a job into a store's numbering (for DiagramStore::add): the labels of its
+// points from `first` on and of its special points shifted by label_offset, its special points
+// put on branch `id` with their indices shifted by index_offset (the store's points before b's
+// `first`). Returns the store's next label: one past the largest, at least next_label.
+int renumber_job_branch(Branch& b, size_t first, int label_offset, int id, int index_offset, int next_label);
+
 // A store that keeps the branches in memory, every point with its orbit: continue_diagram's.
 // run_diagram again on the same store after an interrupt goes on where it stopped (as
 // `swimcont continue --resume` from a folder).
