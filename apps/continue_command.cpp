@@ -383,6 +383,9 @@ class RunRecord {
       b.id = e["id"].get<int>();
       b.formulation = e["formulation"].get<std::string>();
       b.origin = e["origin"].get<std::string>();
+      if (!parse_branch_origin(b.origin))
+        refuse("its manifest gives branch " + std::to_string(b.id) + " the origin '" + b.origin +
+               "', which no swimcont writes (up, down, switch+, switch-)");
       b.parent = e["parent"].is_null() ? -1 : e["parent"].get<int>();
       b.parent_label = e["parent_label"].is_null() ? -1 : e["parent_label"].get<int>();
       const std::optional<StopReason> stop = parse_stop_reason(e.value("stop", std::string()));
@@ -495,7 +498,7 @@ class FolderStore final : public DiagramStore {
     for (const BranchRecord& rec : record_.branches) {
       StoredBranch b;
       b.id = rec.id;
-      b.origin = parse_branch_origin(rec.origin).value_or(BranchOrigin::up);
+      b.origin = *parse_branch_origin(rec.origin);  // checked when the record was read (RunRecord::load)
       b.parent = rec.parent;
       b.parent_label = rec.parent_label;
       b.symmetry = rec.formulation == "symmetric" ? OrbitSymmetry::half_period : OrbitSymmetry::none;

@@ -367,6 +367,13 @@ TEST_F(ContinueRunTest, ResumeRefusesAnotherConfigurationAndForce) {
   EXPECT_EQ(fresh.status, 2);
   EXPECT_TRUE(contains(fresh.err, "exists and is not empty")) << fresh.err;
   EXPECT_EQ(read_json(out / "manifest.json")["status"], "interrupted");  // untouched by the refusals
+  // A manifest whose branch has an origin no swimcont writes is refused, naming it.
+  auto manifest = nlohmann::ordered_json::parse(read_file(out / "manifest.json"));  // its key order kept
+  manifest["branches"][0]["origin"] = "sideways";
+  std::ofstream(out / "manifest.json") << manifest.dump(2);
+  const RunResult foreign = run({"continue", "case4.yaml", "--resume"});
+  EXPECT_EQ(foreign.status, 2);
+  EXPECT_TRUE(contains(foreign.err, "the origin 'sideways'")) << foreign.err;
 }
 
 // --- A start from a labelled point of an earlier run ----------------------------------------------
