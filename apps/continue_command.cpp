@@ -689,7 +689,8 @@ int run_continue(const CommandLine& line) {
     try {
       const std::vector<FollowedCurve> curves =
           run_diagram(model, run.model.parameters, plan.diagram, store, start_orbit, observer);
-      if (plan.diagram.follow && !interrupted()) store.write_curves(curves, *plan.diagram.follow);
+      // The curves finished before an interrupt are kept too (a resume follows them all again).
+      if (plan.diagram.follow && (!curves.empty() || !interrupted())) store.write_curves(curves, *plan.diagram.follow);
     } catch (const std::exception& e) {
       failure = e.what();
     }
