@@ -12,6 +12,7 @@
 //   valgrind --tool=callgrind --toggle-collect='*run_calls*' build/bench/chain_bench --links 48
 //       --formulation recursive --calls 200 --request jacobian   (one line)
 // and divide the instructions of each run_calls by its calls (docs/benchmarks.md, "Long chains").
+#include "bench/bench_options.hpp"
 #include "models/nlink/nlink_dense.hpp"
 #include "models/nlink/nlink_swimmer.hpp"
 
@@ -112,14 +113,7 @@ void bench(const char* formulation, int links, int calls) {
   std::fflush(stdout);
 }
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+using swimcont::bench::split;
 
 }  // namespace
 

@@ -31,6 +31,7 @@
 // Every measurement is repeated R times (default 5) and the minimum kept: the machine may be
 // shared, and the minimum is the least disturbed run. Both wall time and process CPU time are
 // printed. The start orbit (simulated transient and Newton) is not timed.
+#include "bench/bench_options.hpp"
 #include "continuation/continuation.hpp"
 #include "continuation/gait_optimisation.hpp"
 #include "core/errors.hpp"
@@ -73,14 +74,7 @@ struct Elapsed {
   }
 };
 
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+using swimcont::bench::split;
 
 std::unique_ptr<Model> load_swimmer(int links) {
   PluginLoader loader({SWIMCONT_BUILD_PLUGIN_DIR});

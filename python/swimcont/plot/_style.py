@@ -82,6 +82,14 @@ def state_label(name):
     return symbol(name)
 
 
+def log_axes(ax, logx=False, logy=False):
+    """Logarithmic x and/or y axes, as asked."""
+    if logx:
+        ax.set_xscale("log")
+    if logy:
+        ax.set_yscale("log")
+
+
 def panel_letter(ax, index):
     """(a), (b), ... above the panel's top right corner, clear of the data."""
     ax.text(1.0, 1.015, "(%s)" % "abcdefghijklmnopqrstuvwxyz"[index % 26], transform=ax.transAxes,

@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 from matplotlib.lines import Line2D
 
 from ..results import Diagram, Profile
-from ._style import (CHILD_COLOURS, ROOT_COLOUR, SMALL_TYPES, SPECIAL_STYLE, model_of, observable_label,
+from ._style import (CHILD_COLOURS, ROOT_COLOUR, SMALL_TYPES, SPECIAL_STYLE, log_axes, model_of, observable_label,
                      panel_letter, parameter_label, state_label, symbol, title_of)
 
 
@@ -353,10 +353,7 @@ def pitchfork_curves(curves, *, ax=None, logx=False, logy=False):
     if curves:
         ax.set_xlabel(parameter_label(curves[0].first_name))
         ax.set_ylabel(parameter_label(curves[0].second_name))
-    if logx:
-        ax.set_xscale("log")
-    if logy:
-        ax.set_yscale("log")
+    log_axes(ax, logx, logy)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig

@@ -19,7 +19,7 @@ from matplotlib.patches import Patch
 
 from ..read import SWEEP_TEXT_COLUMNS
 from ..results import Sweep
-from ._style import observable_label, parameter_label, title_of
+from ._style import log_axes, observable_label, parameter_label, title_of
 
 ZERO_CURVES = (("d", "tab:blue", "d = 0 (direction reversal)"),
                ("delta_theta", "tab:green", r"$\Delta\theta$ = 0 (steering)"))
@@ -144,10 +144,7 @@ def atlas(sweep, measure=None, *, logx=None, logy=None, ax=None, contours=(), ri
     if curves is not None:
         handles += _pitchfork_curves(curves, x_name, y_name, ax)
     ax.plot(x, y, ".", color="0.5", ms=2, zorder=2)  # the cells
-    if logx:
-        ax.set_xscale("log")
-    if logy:
-        ax.set_yscale("log")
+    log_axes(ax, logx, logy)
     ax.set_xlabel(parameter_label(x_name))
     ax.set_ylabel(parameter_label(y_name))
     if handles:
@@ -256,10 +253,7 @@ def _special_points(sweep, logx, logy, ax):
         ax.axhline(yk, color="0.5", ls=":", lw=1.0)
     if none:
         handles.append(Line2D([0], [0], color="0.5", ls=":", label="a cell with no special point in range"))
-    if logx:
-        ax.set_xscale("log")
-    if logy:
-        ax.set_yscale("log")
+    log_axes(ax, logx, logy)
     ax.set_xlabel(parameter_label(x_name))
     ax.set_ylabel(parameter_label(y_name))
     ax.grid(alpha=0.3, which="both")
@@ -309,10 +303,7 @@ def points(sweep, column, outer=None, *, logx=False, logy=False, ax=None):
     ax.set_xlabel(parameter_label(parameter))
     ax.set_ylabel(parameter_label(outer))
     ax.set_title(f"{column} of each cell")
-    if logx:
-        ax.set_xscale("log")
-    if logy:
-        ax.set_yscale("log")
+    log_axes(ax, logx, logy)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     return fig
