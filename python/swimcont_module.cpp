@@ -80,6 +80,29 @@ std::vector<fs::path> default_search_path() {
 // `flag`, which the library polls (ContinuationSettings::interrupt and the others): the run stops
 // after its current step and returns what it has. Lives outside the GIL-free scope, so that the
 // Python error it may hold is released with the GIL held.
+// A continuation step for the progress callback (the package's tqdm bar reads lower, upper and
+// log_scale for its position): the same dict from `continuation` and `switch_branches`. With the
+// GIL held.
+py::dict step_report(const StepReport& r, const ContinuationSettings& settings) {
+  py::dict report;
+  report["branch"] = r.branch;
+  report["step"] = r.step;
+  report["parameter"] = r.parameter;
+  report["norm"] = r.norm;
+  report["ds"] = r.ds;
+  report["newton_iterations"] = r.newton_iterations;
+  report["max_multiplier"] = r.max_multiplier;
+  report["stable"] = r.stable;
+  report["special"] = r.special ? py::object(py::str(to_string(r.special->type))) : py::object(py::none());
+  report["label"] = r.special ? r.special->label : 0;
+  report["finished"] = r.finished != nullptr;
+  report["stop"] = r.finished ? py::object(py::str(to_string(r.finished->stop))) : py::object(py::none());
+  report["lower"] = settings.lower;
+  report["upper"] = settings.upper;
+  report["log_scale"] = settings.log_scale;
+  return report;
+}
+
 struct Interruption {
   std::atomic<bool> flag{false};
   bool keyboard = false;
@@ -746,23 +769,7 @@ void bind_continuation(py::module_& m) {
     DiagramObserver observer;
     observer.on_step = [&](const StepReport& r) {
       py::gil_scoped_acquire acquire;
-      py::dict report;
-      report["branch"] = r.branch;
-      report["step"] = r.step;
-      report["parameter"] = r.parameter;
-      report["norm"] = r.norm;
-      report["ds"] = r.ds;
-      report["newton_iterations"] = r.newton_iterations;
-      report["max_multiplier"] = r.max_multiplier;
-      report["stable"] = r.stable;
-      report["special"] = r.special ? py::object(py::str(to_string(r.special->type))) : py::object(py::none());
-      report["label"] = r.special ? r.special->label : 0;
-      report["finished"] = r.finished != nullptr;
-      report["stop"] = r.finished ? py::object(py::str(to_string(r.finished->stop))) : py::object(py::none());
-      report["lower"] = s.continuation.lower;
-      report["upper"] = s.continuation.upper;
-      report["log_scale"] = s.continuation.log_scale;
-      interruption.call(callback, report);
+      interruption.call(callback, step_report(r, s.continuation));
     };
     Diagram d;
     {
@@ -821,15 +828,7 @@ void bind_continuation(py::module_& m) {
     settings.interrupt = &interruption.flag;
     const auto on_step = [&](const StepReport& r) {
       py::gil_scoped_acquire acquire;
-      py::dict report;
-      report["branch"] = r.branch;
-      report["step"] = r.step;
-      report["parameter"] = r.parameter;
-      report["lower"] = settings.lower;
-      report["upper"] = settings.upper;
-      report["log_scale"] = settings.log_scale;
-      report["finished"] = r.finished != nullptr;
-      interruption.call(callback, report);
+      interruption.call(callback, step_report(r, settings));
     };
     std::vector<Branch> branches;
     {
