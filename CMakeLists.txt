@@ -141,7 +141,7 @@ install(DIRECTORY include/swimcont DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # The headers swimcont.hpp includes, directly or not (the internal ones of continuation/, such as
 # corrector.hpp or test_functions.hpp, stay out); the sdk install test compiles against them.
 set(SWIMCONT_API_CORE_HEADERS collocation.hpp collocation_mesh.hpp errors.hpp floquet.hpp model.hpp
-  ode_integrator.hpp orbit_observables.hpp plugin_loader.hpp simulation.hpp sparse_linear_solver.hpp)
+  ode_integrator.hpp orbit_observables.hpp plugin_loader.hpp settings_rules.hpp simulation.hpp sparse_linear_solver.hpp)
 set(SWIMCONT_API_CONTINUATION_HEADERS branch.hpp continuation.hpp gait_optimisation.hpp pitchfork_curve.hpp)
 list(TRANSFORM SWIMCONT_API_CORE_HEADERS PREPEND core/)
 list(TRANSFORM SWIMCONT_API_CONTINUATION_HEADERS PREPEND continuation/)

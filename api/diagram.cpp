@@ -117,16 +117,12 @@ std::vector<SettingsViolation> DiagramSettings::validate() const {
   }
   if (!trace_up && !trace_down) out.push_back({"trace_up", "and trace_down are both off: nothing to trace"});
   if (follow) {
-    if (follow->second.empty()) out.push_back({"follow.second", "names no parameter"});
-    if (follow->second == continuation.parameter)
+    for (SettingsViolation v : follow->validate()) {
+      v.field = "follow." + v.field;
+      out.push_back(std::move(v));
+    }
+    if (!follow->second.empty() && follow->second == continuation.parameter)
       out.push_back({"follow.second", "is the continuation parameter itself: name a second one"});
-    if (!(follow->second_lower < follow->second_upper))
-      out.push_back({"follow.second_lower", "the range is empty: second_lower must be below second_upper"});
-    if (follow->second_log && !(follow->second_lower > 0))
-      out.push_back({"follow.second_lower", "a log scale needs a positive range"});
-    if (!(follow->ds_min > 0 && follow->ds_min <= follow->ds && follow->ds <= follow->ds_max))
-      out.push_back({"follow.ds", "must satisfy 0 < ds_min <= ds <= ds_max"});
-    if (follow->max_points < 1) out.push_back({"follow.max_points", "must be at least 1"});
   }
   return out;
 }

@@ -22,12 +22,21 @@ const char* to_string(OrbitStatus status) {
   return "unknown";
 }
 
+std::span<const FieldRule<OrbitSettings>> OrbitSettings::field_rules() {
+  using S = OrbitSettings;
+  static const FieldRule<S> rules[] = {
+      {"transient_periods", &S::transient_periods, at_least(0).at_most(1e6)},
+      {"ntst", &S::ntst, at_least(2)},
+      {"ncol", &S::ncol, between(2, 7), "Gauss points per interval"},
+      {"newton_max_iterations", &S::newton_max_iterations, at_least(1)},
+  };
+  return rules;
+}
+
 std::vector<SettingsViolation> OrbitSettings::validate() const {
   std::vector<SettingsViolation> out;
-  if (ntst < 2) out.push_back({"ntst", "must be at least 2"});
-  if (ncol < 2 || ncol > 7) out.push_back({"ncol", "must be between 2 and 7 (Gauss points per interval)"});
-  if (transient_periods < 0) out.push_back({"transient_periods", "must be at least 0"});
-  if (newton_max_iterations < 1) out.push_back({"newton_max_iterations", "must be at least 1"});
+  check_field_rules(*this, out);
+  check_field_rules(integrator, out, "integrator.");
   if (!initial_state.allFinite()) out.push_back({"initial_state", "must be finite"});
   return out;
 }

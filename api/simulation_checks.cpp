@@ -9,16 +9,7 @@ namespace swimcont {
 
 std::vector<SettingsViolation> validate_simulation(const Model& model, const Eigen::VectorXd& parameters,
                                                    const Eigen::VectorXd& initial_state, const SimulationOptions& options) {
-  std::vector<SettingsViolation> out;
-  if (options.max_periods < 1) out.push_back({"max_periods", "must be at least 1"});
-  if (options.samples_per_period < 1) out.push_back({"samples_per_period", "must be at least 1"});
-  if (options.statistics_samples_per_period < 1) out.push_back({"statistics_samples_per_period", "must be at least 1"});
-  if (!(options.convergence_tolerance > 0)) out.push_back({"convergence_tolerance", "must be positive"});
-  const IntegratorOptions& i = options.integrator;
-  if (!(i.relative_tolerance > 0)) out.push_back({"integrator.relative_tolerance", "must be positive"});
-  if (!(i.absolute_tolerance > 0)) out.push_back({"integrator.absolute_tolerance", "must be positive"});
-  if (!(i.initial_step > 0)) out.push_back({"integrator.initial_step", "must be positive"});
-  if (i.max_steps < 1) out.push_back({"integrator.max_steps", "must be at least 1"});
+  std::vector<SettingsViolation> out = options.validate();
   if (initial_state.size() != model.state_dimension())
     out.push_back({"initial_state", "has " + std::to_string(initial_state.size()) + " entries, but model '" +
                                         model.name() + "' has " + std::to_string(model.state_dimension()) + " states"});

@@ -671,7 +671,7 @@ int run_continue(const CommandLine& line) {
                  direction > 0 ? "increasing" : "decreasing");
   };
   observer.curves.finished = [](const FollowedCurve& c) {
-    spdlog::info("  {} points: {}", c.curve.points.size(), c.curve.stop_reason);
+    spdlog::info("  {} points: {}", c.curve.points.size(), c.curve.stop_message);
   };
   // The start orbit when no saved branch holds it (a fresh run; a resume killed before one was saved).
   auto start_orbit = [&]() -> Orbit { return start ? *start : start_orbit_of(run, plan); };
@@ -729,20 +729,15 @@ std::shared_ptr<const OptionTable> continue_section_table() {
 
     auto step = std::make_shared<OptionTable>("step", "pseudo-arclength step size control");
     const ContinuationSettings defaults;  // the single source of the defaults below
-    step->add(real_option("initial", "first step").with_default(defaults.ds).greater_than(0));
+    step->add(real_option("initial", "first step").of_field(defaults, "ds"));
     step->add(real_option("min", "smallest step: a branch whose Newton corrector fails even at this step ends there")
-                  .with_default(defaults.ds_min)
-                  .greater_than(0));
-    step->add(real_option("max", "largest step").with_default(defaults.ds_max).greater_than(0));
+                  .of_field(defaults, "ds_min"));
+    step->add(real_option("max", "largest step").of_field(defaults, "ds_max"));
 
     auto newton = std::make_shared<OptionTable>("newton", "the Newton corrector");
-    newton->add(real_option("tolerance", "relative size of the last Newton update")
-                    .with_default(defaults.newton_tolerance)
-                    .greater_than(0));
+    newton->add(real_option("tolerance", "relative size of the last Newton update").of_field(defaults, "newton_tolerance"));
     newton->add(integer_option("max_iterations", "iterations before the step is halved")
-                    .with_default(defaults.newton_max_iterations)
-                    .at_least(1)
-                    .at_most(100));
+                    .of_field(defaults, "newton_max_iterations"));
 
     auto detect = std::make_shared<OptionTable>("detect", "special points to detect and locate");
     detect->add(boolean_option("bifurcations", "folds, pitchforks, period doublings, tori")
@@ -751,9 +746,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
                     .default_described("[d, delta_theta] for swimmers, [] otherwise"));
     detect->add(string_list_option("extrema", "orbit measures whose extrema along the branch are located, e.g. [d, V_bar]")
                     .default_described("[d, V_bar] for swimmers, [] otherwise"));
-    detect->add(real_option("tolerance", "location tolerance in the parameter")
-                    .with_default(defaults.locate_tolerance)
-                    .greater_than(0));
+    detect->add(real_option("tolerance", "location tolerance in the parameter").of_field(defaults, "locate_tolerance"));
 
     auto follow = std::make_shared<OptionTable>(
         "follow", "follow every pitchfork of the symmetric branches in a second parameter (the stability limit "
@@ -763,7 +756,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     follow->add(string_option("scale", "the second parameter (linear) or its logarithm (log) as the curve's coordinate")
                     .with_default("linear")
                     .one_of({"linear", "log"}));
-    follow->add(integer_option("max_points", "points per curve").with_default(PitchforkCurveSettings{}.max_points).at_least(2));
+    follow->add(integer_option("max_points", "points per curve").of_field(PitchforkCurveSettings{}, "max_points"));
 
     auto t = std::make_shared<OptionTable>(
         "continue", "pseudo-arclength continuation of periodic orbits in one parameter, with branch switching");
@@ -779,11 +772,10 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     t->add(real_list_option("user_points", "parameter values at which every branch is sampled exactly")
                .default_described("none"));
     t->add(integer_option("max_points", "points per branch (a run that could need more memory than the machine has is refused)")
-               .with_default(defaults.max_points)
-               .at_least(2));
+               .of_field(defaults, "max_points"));
     t->add(string_option("linear_solver", "linear solver of the Newton steps (docs/benchmarks.md)")
                .with_default(defaults.linear_solver)
-               .one_of({"condensation", "klu", "umfpack"}));
+               .one_of(linear_solver_names()));
     t->add(table_option("start", start));
     t->add(table_option("mesh", mesh));
     t->add(table_option("step", step));

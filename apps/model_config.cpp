@@ -33,23 +33,13 @@ std::shared_ptr<const OptionTable> integrator_table() {
     auto t = std::make_shared<OptionTable>(
         "integrator", "time integration: adaptive Dormand-Prince 5(4) with dense output (Boost.Odeint)");
     const IntegratorOptions defaults;
-    auto text = [](double v) {
-      std::ostringstream s;
-      s << v;
-      return s.str();
-    };
     t->add(real_option("relative_tolerance", "relative local error tolerance per step")
-               .with_default(text(defaults.relative_tolerance))
-               .greater_than(0)
-               .less_than(1));
+               .of_field(defaults, "relative_tolerance"));
     t->add(real_option("absolute_tolerance", "absolute local error tolerance per step")
-               .with_default(text(defaults.absolute_tolerance))
-               .greater_than(0));
-    t->add(real_option("initial_step", "first trial step size").with_default(text(defaults.initial_step)).greater_than(0));
+               .of_field(defaults, "absolute_tolerance"));
+    t->add(real_option("initial_step", "first trial step size").of_field(defaults, "initial_step"));
     t->add(integer_option("max_steps", "step limit between two output samples; beyond it the integration fails")
-               .with_default(std::to_string(defaults.max_steps))
-               .at_least(1)
-               .at_most(2'000'000'000));
+               .of_field(defaults, "max_steps"));
     return t;
   }();
   return table;

@@ -338,13 +338,13 @@ std::shared_ptr<const OptionTable> optimise_section_table() {
     t->add(map_option("at_least", OptionType::real, "lower bounds on measures at the optimum, like {d: 0.01}"));
     t->add(map_option("at_most", OptionType::real, "upper bounds on measures at the optimum, like {mean_input_power: 0.05} "
                                        "({max_multiplier: 1}: a stable gait)"));
+    const GaitOptimisationOptions defaults;
     t->add(real_option("tolerance", "Ipopt's tolerance on the optimality conditions, relative to the start's objective")
-               .with_default(GaitOptimisationOptions{}.tolerance)
-               .greater_than(0));
-    t->add(integer_option("max_iterations", "Ipopt iterations per mesh").with_default(GaitOptimisationOptions{}.max_iterations).at_least(1).at_most(100000));
+               .of_field(defaults, "tolerance"));
+    t->add(integer_option("max_iterations", "Ipopt iterations per mesh").of_field(defaults, "max_iterations"));
     t->add(string_option("linear_solver", "linear solver of the Newton steps (docs/benchmarks.md)")
-               .with_default(GaitOptimisationOptions{}.newton.linear_solver)
-               .one_of({"condensation", "klu", "umfpack"}));
+               .with_default(defaults.newton.linear_solver)
+               .one_of(linear_solver_names()));
     t->add(table_option("start", start_section_table()));
     t->add(table_option("mesh", mesh_section_table(/*continuation=*/false)));
     return t;

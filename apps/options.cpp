@@ -354,6 +354,13 @@ OptionSpec& OptionSpec::less_than(double value) {
   upper_open = true;
   return *this;
 }
+OptionSpec& OptionSpec::within(const FieldRange& range) {
+  lower = range.has_lower() ? std::optional<double>(range.lower) : std::nullopt;
+  upper = range.has_upper() ? std::optional<double>(range.upper) : std::nullopt;
+  lower_open = range.lower_open;
+  upper_open = range.upper_open;
+  return *this;
+}
 OptionSpec& OptionSpec::one_of(std::vector<std::string> values) {
   allowed = std::move(values);
   return *this;

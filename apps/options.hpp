@@ -34,6 +34,7 @@
 #include "core/did_you_mean.hpp"  // did_you_mean, closest_match: one helper for every message
 
 #include "core/errors.hpp"
+#include "core/settings_rules.hpp"
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
@@ -45,6 +46,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -85,11 +87,30 @@ struct OptionSpec {
   OptionSpec& at_most(double value);
   OptionSpec& less_than(double value);
   OptionSpec& one_of(std::vector<std::string> values);
+  OptionSpec& within(const FieldRange& range);
+  // A key that sets one numeric field of a settings struct: its default and its range are the
+  // struct's (`defaults`' value, Settings::field_rules(): core/settings_rules.hpp), stated there
+  // only. A key and its field disagreeing on integer or real is a programming error.
+  template <class Settings>
+  OptionSpec& of_field(const Settings& defaults, std::string_view field);
 
   std::string type_name() const;    // "integer", "list of numbers", "map of name: integer", ...
   std::string range_text() const;   // "[1, 1e+08]", "(0, inf)", "one of: a, b", or ""
   std::string default_text() const; // the default for humans: "200", "zeros", "required", ""
 };
+
+template <class Settings>
+OptionSpec& OptionSpec::of_field(const Settings& defaults, std::string_view field) {
+  const FieldRule<Settings>& rule = rule_of<Settings>(field);
+  if (rule.is_integer() != (type == OptionType::integer))
+    throw std::logic_error("option '" + name + "' and its field '" + std::string(field) + "' differ in type");
+  const double value = rule.value_in(defaults);
+  if (rule.is_integer())
+    with_default(std::to_string(static_cast<long long>(value)));
+  else
+    with_default(value);
+  return within(rule.range);
+}
 
 OptionSpec boolean_option(std::string name, std::string doc);
 OptionSpec integer_option(std::string name, std::string doc);

@@ -250,18 +250,13 @@ std::shared_ptr<const OptionTable> simulate_section_table() {
         "simulate", "time simulation from an initial state, period by period, until the period map converges");
     t->add(real_list_option("initial_state", "z(0), one number per state of the model (phi_1, phi_2, ... for a swimmer)")
                .default_described("zeros"));
+    const SimulationOptions defaults;
     t->add(integer_option("periods", "maximum number of forcing periods T = 2 pi / omega")
-               .with_default(static_cast<int>(SimulationOptions{}.max_periods))
-               .at_least(1)
-               .at_most(1e9));
-    t->add(boolean_option("until_converged", "stop as soon as the period map has converged").with_default(SimulationOptions{}.until_converged ? "true" : "false"));
+               .of_field(defaults, "max_periods"));
+    t->add(boolean_option("until_converged", "stop as soon as the period map has converged").with_default(defaults.until_converged ? "true" : "false"));
     t->add(real_option("tolerance", "convergence of the period map: max |z(kT) - z((k-1)T)| below this")
-               .with_default(SimulationOptions{}.convergence_tolerance)
-               .greater_than(0));
-    t->add(integer_option("samples_per_period", "trajectory.csv rows per period")
-               .with_default(SimulationOptions{}.samples_per_period)
-               .at_least(1)
-               .at_most(100000));
+               .of_field(defaults, "convergence_tolerance"));
+    t->add(integer_option("samples_per_period", "trajectory.csv rows per period").of_field(defaults, "samples_per_period"));
     t->add(table_option("integrator", integrator_table()));
     return t;
   }();

@@ -112,9 +112,7 @@ std::shared_ptr<const OptionTable> start_section_table() {
     start->add(real_list_option("initial_state", "z(0) of the simulated transient, one number per state")
                    .default_described("zeros"));
     start->add(integer_option("transient_periods", "periods simulated before the orbit is sampled for Newton")
-                   .with_default(OrbitSettings{}.transient_periods)
-                   .at_least(0)
-                   .at_most(1e6));
+                   .of_field(OrbitSettings{}, "transient_periods"));
     start->add(string_option("symmetric",
                              "follow a symmetric orbit on half a period: true, false, or auto (if the start is symmetric)")
                    .with_default("auto")
@@ -132,22 +130,22 @@ std::shared_ptr<const OptionTable> start_section_table() {
 
 std::shared_ptr<const OptionTable> mesh_section_table(bool continuation) {
   auto mesh = std::make_shared<OptionTable>("mesh", "the collocation mesh");
-  mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").with_default(OrbitSettings{}.ntst).at_least(2));
-  mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default(OrbitSettings{}.ncol).at_least(2).at_most(7));
+  const OrbitSettings orbit;
+  const ContinuationSettings steps;
+  mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").of_field(orbit, "ntst"));
+  mesh->add(integer_option("ncol", "Gauss collocation points per interval").of_field(orbit, "ncol"));
   if (continuation)
     mesh->add(integer_option("adapt_every", "steps between mesh checks: NTST grows or the mesh is redistributed "
                                             "(error equidistribution) when the error estimate asks; 0: never")
-                  .with_default(ContinuationSettings{}.adapt_mesh_every)
-                  .at_least(0));
+                  .of_field(steps, "adapt_mesh_every"));
   mesh->add(real_option("tolerance", "estimated error of the orbit, relative to max(1, max |z|), above which "
                                      "NTST grows (AUTO-07p's estimate); 0: NTST stays fixed")
-                .with_default(ContinuationSettings{}.mesh_tolerance)
-                .at_least(0));
+                .of_field(steps, "mesh_tolerance"));
   mesh->add(integer_option("max_ntst", continuation ? "the largest NTST the growth may reach (on the half period for "
                                                       "symmetric orbits, twice that on full-period branches)"
                                                     : "the largest NTST the growth may reach")
-                .default_described(std::to_string(ContinuationSettings{}.max_ntst) + ", or ntst if larger")
-                .at_least(2));
+                .default_described(std::to_string(steps.max_ntst) + ", or ntst if larger")
+                .within(rule_of<ContinuationSettings>("max_ntst").range));
   return mesh;
 }
 

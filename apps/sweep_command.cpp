@@ -48,8 +48,9 @@ std::string joined(const std::vector<std::string>& names, const std::string& sep
 std::shared_ptr<const OptionTable> orbit_section_table() {
   static const auto table = [] {
     auto mesh = std::make_shared<OptionTable>("mesh", "the collocation mesh");
-    mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").with_default("50").at_least(2));
-    mesh->add(integer_option("ncol", "Gauss collocation points per interval").with_default("4").at_least(2).at_most(7));
+    const OrbitSettings orbit;
+    mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").of_field(orbit, "ntst"));
+    mesh->add(integer_option("ncol", "Gauss collocation points per interval").of_field(orbit, "ncol"));
     auto t = std::make_shared<OptionTable>(
         "orbit", "one periodic orbit per cell: a simulated transient refined by Newton on the collocation equations, "
                  "its measures and Floquet multipliers");

@@ -48,11 +48,12 @@ enum class StopReason {
   error,                   // an error the branch cannot go on from (a model that cannot be evaluated)
   closes_modulo_2pi,       // came back to its start shifted by a period of an angle state (docs/theory.md section 12)
   not_continued,           // not traced: another branch already ends on this pitchfork
+  closed_curve,            // a pitchfork curve came back to its start (a closed curve, all of it traced)
 };
 const char* to_string(StopReason reason);  // "range_end", ...: the identifiers of manifest.json
 std::optional<StopReason> parse_stop_reason(std::string_view text);
 // The branch ended where it should (its range, the symmetric branch it joins, or its start shifted
-// by 2 pi: the whole branch modulo its angle states has been traced); the others
+// by 2 pi: the whole branch modulo its angle states has been traced; a closed curve); the others
 // stopped early, for a numerical reason or by request.
 bool is_regular_end(StopReason reason);
 

@@ -36,7 +36,7 @@ constexpr StopReason kStopReasons[] = {StopReason::none,           StopReason::r
                                        StopReason::step_below_minimum, StopReason::start_not_converged,
                                        StopReason::singular_start, StopReason::interrupted,
                                        StopReason::error,          StopReason::closes_modulo_2pi,
-                                       StopReason::not_continued};
+                                       StopReason::not_continued,  StopReason::closed_curve};
 
 }  // namespace
 
@@ -53,6 +53,7 @@ const char* to_string(StopReason reason) {
     case StopReason::error: return "error";
     case StopReason::closes_modulo_2pi: return "closes_modulo_2pi";
     case StopReason::not_continued: return "not_continued";
+    case StopReason::closed_curve: return "closed_curve";
   }
   return "?";
 }
@@ -65,7 +66,7 @@ std::optional<StopReason> parse_stop_reason(std::string_view text) {
 
 bool is_regular_end(StopReason reason) {
   return reason == StopReason::range_end || reason == StopReason::meets_symmetric_branch ||
-         reason == StopReason::closes_modulo_2pi;
+         reason == StopReason::closes_modulo_2pi || reason == StopReason::closed_curve;
 }
 
 double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u) {
@@ -98,8 +99,29 @@ double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u) {
   return g.gap.cwiseAbs().maxCoeff() / std::max(g.scale, 1e-300);
 }
 
+std::span<const FieldRule<ContinuationSettings>> ContinuationSettings::field_rules() {
+  using S = ContinuationSettings;
+  static const FieldRule<S> rules[] = {
+      {"ds", &S::ds, greater_than(0)},
+      {"ds_min", &S::ds_min, greater_than(0)},
+      {"ds_max", &S::ds_max, greater_than(0)},
+      {"max_points", &S::max_points, at_least(2)},
+      {"newton_tolerance", &S::newton_tolerance, greater_than(0)},
+      {"newton_max_iterations", &S::newton_max_iterations, at_least(1).at_most(100)},
+      {"locate_tolerance", &S::locate_tolerance, greater_than(0)},
+      {"stability_tolerance", &S::stability_tolerance, at_least(0)},
+      {"adapt_mesh_every", &S::adapt_mesh_every, at_least(0), "0: never"},
+      {"mesh_tolerance", &S::mesh_tolerance, at_least(0), "0: NTST fixed"},
+      {"max_ntst", &S::max_ntst, at_least(2)},
+      {"threads", &S::threads, at_least(0), "0: all cores"},
+      {"switch_step", &S::switch_step, greater_than(0)},
+  };
+  return rules;
+}
+
 std::vector<SettingsViolation> ContinuationSettings::validate() const {
   std::vector<SettingsViolation> out;
+  check_field_rules(*this, out);
   auto check = [&](bool ok, const char* field, std::string problem) {
     if (!ok) out.push_back({field, std::move(problem)});
   };
@@ -112,21 +134,13 @@ std::vector<SettingsViolation> ContinuationSettings::validate() const {
   check(lower < upper, "lower", "the range is empty: lower (" + text(lower) + ") must be below upper (" + text(upper) + ")");
   check(!log_scale || lower > 0, "log_scale", "a log scale needs a positive range (lower " + text(lower) + ")");
   check(direction == 1 || direction == -1, "direction", "is +1 or -1, not " + std::to_string(direction));
-  check(ds_min > 0, "ds_min", "must be positive, not " + text(ds_min));
   check(ds_min <= ds && ds <= ds_max, "ds",
         "needs min <= initial <= max (min " + text(ds_min) + ", max " + text(ds_max) + ")");
-  check(max_points >= 2, "max_points", "must be at least 2, not " + std::to_string(max_points));
-  check(newton_tolerance > 0, "newton_tolerance", "must be positive, not " + text(newton_tolerance));
-  check(newton_max_iterations >= 1, "newton_max_iterations", "must be at least 1");
-  check(locate_tolerance > 0, "locate_tolerance", "must be positive, not " + text(locate_tolerance));
-  check(stability_tolerance >= 0, "stability_tolerance", "must not be negative");
-  check(adapt_mesh_every >= 0, "adapt_mesh_every", "must not be negative (0: never)");
-  check(mesh_tolerance >= 0, "mesh_tolerance", "must not be negative (0: NTST fixed)");
-  check(max_ntst >= 2, "max_ntst", "must be at least 2, not " + std::to_string(max_ntst));
-  check(threads >= 0, "threads", "must not be negative (0: all cores), not " + std::to_string(threads));
-  check(switch_step > 0, "switch_step", "must be positive, not " + text(switch_step));
-  check(linear_solver == "condensation" || linear_solver == "klu" || linear_solver == "umfpack", "linear_solver",
-        "is one of condensation, klu, umfpack, not '" + linear_solver + "'");
+  const auto& solvers = linear_solver_names();
+  std::string known;
+  for (const std::string& name : solvers) known.append(known.empty() ? "" : ", ").append(name);
+  check(std::find(solvers.begin(), solvers.end(), linear_solver) != solvers.end(), "linear_solver",
+        "is one of " + known + ", not '" + linear_solver + "'");
   return out;
 }
 

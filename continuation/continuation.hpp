@@ -12,12 +12,14 @@
 
 #include "continuation/branch.hpp"
 #include "core/errors.hpp"
+#include "core/settings_rules.hpp"
 #include "core/sparse_linear_solver.hpp"
 
 #include <atomic>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,9 +67,12 @@ struct ContinuationSettings {
   // Set by a signal handler: the run stops after the current step.
   const std::atomic<bool>* interrupt = nullptr;
 
-  // Every violated invariant (0 < ds_min <= ds <= ds_max, lower < upper, a positive range on a
-  // log scale, the point, iteration and mesh bounds, positive tolerances); empty when valid.
-  // ContinuationRun refuses settings that have any.
+  // The ranges of the numeric fields (core/settings_rules.hpp): positive steps and tolerances,
+  // the point, iteration and mesh bounds. The front ends' keys take theirs from here.
+  static std::span<const FieldRule<ContinuationSettings>> field_rules();
+  // Every violated invariant (the field rules, ds_min <= ds <= ds_max, lower < upper, a positive
+  // range on a log scale, the linear solver's name); empty when valid. ContinuationRun refuses
+  // settings that have any.
   std::vector<SettingsViolation> validate() const;
 };
 

@@ -491,6 +491,33 @@ struct Checked {
   std::vector<VariableScale> scales;
 };
 
+}  // namespace
+
+std::span<const FieldRule<GaitOptimisationOptions>> GaitOptimisationOptions::field_rules() {
+  using S = GaitOptimisationOptions;
+  static const FieldRule<S> rules[] = {
+      {"tolerance", &S::tolerance, greater_than(0)},
+      {"max_iterations", &S::max_iterations, at_least(1).at_most(100000)},
+      {"mesh_tolerance", &S::mesh_tolerance, at_least(0), "0: the mesh stays"},
+      {"max_ntst", &S::max_ntst, at_least(2)},
+      {"stability_tolerance", &S::stability_tolerance, at_least(0)},
+      {"kkt_tolerance", &S::kkt_tolerance, greater_than(0)},
+      {"max_restarts", &S::max_restarts, at_least(0)},
+  };
+  return rules;
+}
+
+std::vector<SettingsViolation> GaitOptimisationOptions::validate() const {
+  std::vector<SettingsViolation> out;
+  check_field_rules(*this, out);
+  const auto& solvers = linear_solver_names();
+  if (std::find(solvers.begin(), solvers.end(), newton.linear_solver) == solvers.end())
+    out.push_back({"newton.linear_solver", "names no linear solver: '" + newton.linear_solver + "'"});
+  return out;
+}
+
+namespace {
+
 Checked check_problem(const Model& model, const Eigen::VectorXd& p, const GaitOptimisationProblem& problem) {
   Checked c;
   if (problem.variables.empty()) throw Error("the optimisation has no variables");
@@ -607,6 +634,7 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
                           const GaitOptimisationProblem& problem, const GaitOptimisationOptions& options,
                           const OptimisationCallback& callback) {
   const Model& model = system->model();
+  if (auto violations = options.validate(); !violations.empty()) throw SettingsError(std::move(violations));
   const Checked checked = check_problem(model, parameters, problem);
   GaitOptimum best;
   if (options.evaluation_observer) options.evaluation_observer(parameters);

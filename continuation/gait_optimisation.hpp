@@ -25,12 +25,14 @@
 #include "core/collocation.hpp"
 #include "core/floquet.hpp"
 #include "core/orbit_observables.hpp"
+#include "core/settings_rules.hpp"
 
 #include <Eigen/Core>
 
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -95,6 +97,11 @@ struct GaitOptimisationOptions {
   // Called with every parameter vector at which the model is about to be evaluated (orbit
   // solves, measures, their difference quotients): for tests that the bounds are kept.
   std::function<void(const Eigen::VectorXd& parameters)> evaluation_observer;
+
+  static std::span<const FieldRule<GaitOptimisationOptions>> field_rules();
+  // The field rules and the Newton options' linear solver; optimise_gait refuses settings with
+  // a violation (SettingsError).
+  std::vector<SettingsViolation> validate() const;
 };
 
 // One Ipopt iteration, for progress lines and the history table.

@@ -2,9 +2,11 @@
 
 #include "core/collocation.hpp"
 #include "core/errors.hpp"
+#include "core/sparse_linear_solver.hpp"
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 
 namespace swimcont {
@@ -90,7 +92,12 @@ void find_turning_points(PitchforkCurve& curve, const PitchforkTest& test) {
   }
 }
 
-// The tracing itself (follow_pitchfork): fills curve.points and curve.stop_reason.
+void end_curve(PitchforkCurve& curve, StopReason stop, const char* message) {
+  curve.stop = stop;
+  curve.stop_message = message;
+}
+
+// The tracing itself (follow_pitchfork): fills curve.points and curve.stop.
 template <class Inside>
 void trace_curve(const Model& model, const SpecialPoint& pitchfork, const PitchforkCurveSettings& settings,
                  int direction, const PitchforkTest& test, const Inside& inside, PitchforkCurve& curve) {
@@ -99,7 +106,7 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
   Eigen::Vector2d x = test.coordinates(p0);
   Evaluation here;
   if (!test.evaluate(*system, x, pitchfork.point.u, here)) {
-    curve.stop_reason = "the symmetric orbit at the pitchfork did not converge";
+    end_curve(curve, StopReason::start_not_converged, "the symmetric orbit at the pitchfork did not converge");
     return;
   }
   curve.points.push_back({test.parameters(x), system, here.u, here.g});
@@ -111,12 +118,12 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
     Evaluation e1, e2;
     if (!test.evaluate(*system, x + Eigen::Vector2d(h, 0), here.u, e1) ||
         !test.evaluate(*system, x + Eigen::Vector2d(0, h), here.u, e2)) {
-      curve.stop_reason = "the test function's gradient could not be evaluated at the pitchfork";
+      end_curve(curve, StopReason::singular_start, "the test function's gradient could not be evaluated at the pitchfork");
       return;
     }
     const Eigen::Vector2d gradient((e1.g - here.g) / h, (e2.g - here.g) / h);
     if (!(gradient.norm() > 0)) {
-      curve.stop_reason = "the pitchfork is degenerate (the test function's gradient vanishes)";
+      end_curve(curve, StopReason::singular_start, "the pitchfork is degenerate (the test function's gradient vanishes)");
       return;
     }
     tangent = Eigen::Vector2d(-gradient[1], gradient[0]).normalized();
@@ -128,7 +135,7 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
   const Eigen::Vector2d start = x;
   for (int n = 1; n < settings.max_points; ++n) {
     if (settings.interrupt && settings.interrupt->load()) {
-      curve.stop_reason = "interrupted";
+      end_curve(curve, StopReason::interrupted, "interrupted");
       return;
     }
     bool accepted = false;
@@ -178,7 +185,7 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
       }
       ds *= 0.5;
       if (ds < settings.ds_min) {
-        curve.stop_reason = "the corrector failed even with the minimum step";
+        end_curve(curve, StopReason::step_below_minimum, "the corrector failed even with the minimum step");
         return;
       }
     }
@@ -186,12 +193,12 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
     here = std::move(at);
     const Eigen::VectorXd p = test.parameters(x);
     if (!inside(p)) {
-      curve.stop_reason = "left the parameter range";
+      end_curve(curve, StopReason::range_end, "left the parameter range");
       return;
     }
     curve.points.push_back({p, system, here.u, here.g});
     if (n >= 3 && (x - start).norm() < 0.5 * ds) {
-      curve.stop_reason = "the curve closed on its start";
+      end_curve(curve, StopReason::closed_curve, "the curve closed on its start");
       return;
     }
     // The orbit changes along the curve: keep its mesh equidistributed (same NTST).
@@ -208,16 +215,44 @@ void trace_curve(const Model& model, const SpecialPoint& pitchfork, const Pitchf
       }
     }
   }
-  curve.stop_reason = "reached the maximum number of points";
+  end_curve(curve, StopReason::max_points, "reached the maximum number of points");
 }
 
 }  // namespace
+
+std::span<const FieldRule<PitchforkCurveSettings>> PitchforkCurveSettings::field_rules() {
+  using S = PitchforkCurveSettings;
+  static const FieldRule<S> rules[] = {
+      {"ds", &S::ds, greater_than(0)},
+      {"ds_min", &S::ds_min, greater_than(0)},
+      {"ds_max", &S::ds_max, greater_than(0)},
+      {"max_points", &S::max_points, at_least(2)},
+      {"tolerance", &S::tolerance, greater_than(0)},
+      {"adapt_mesh_every", &S::adapt_mesh_every, at_least(0), "0: never"},
+  };
+  return rules;
+}
+
+std::vector<SettingsViolation> PitchforkCurveSettings::validate() const {
+  std::vector<SettingsViolation> out;
+  check_field_rules(*this, out);
+  if (second.empty()) out.push_back({"second", "names no parameter"});
+  if (!(ds_min <= ds && ds <= ds_max)) out.push_back({"ds", "must satisfy ds_min <= ds <= ds_max"});
+  if (!(second_lower < second_upper))
+    out.push_back({"second_lower", "the range is empty: second_lower must be below second_upper"});
+  if (second_log && !(second_lower > 0)) out.push_back({"second_lower", "a log scale needs a positive range"});
+  const auto& solvers = linear_solver_names();
+  if (std::find(solvers.begin(), solvers.end(), linear_solver) == solvers.end())
+    out.push_back({"linear_solver", "names no linear solver: '" + linear_solver + "'"});
+  return out;
+}
 
 PitchforkCurve follow_pitchfork(const Model& model, const SpecialPoint& pitchfork, const PitchforkCurveSettings& settings,
                                 int direction) {
   if (pitchfork.type != SpecialPointType::pitchfork || !pitchfork.point.system ||
       pitchfork.point.system->symmetry() != OrbitSymmetry::half_period)
     throw Error("following a pitchfork needs one located on a symmetric (half-period) branch");
+  if (auto violations = settings.validate(); !violations.empty()) throw SettingsError(std::move(violations));
   const int first = model.parameter_index(settings.first), second = model.parameter_index(settings.second);
   if (first == second) throw Error("following a pitchfork needs two different parameters");
   const PlaneScale s1 = scale_of(settings.first_log, settings.first_lower, settings.first_upper);

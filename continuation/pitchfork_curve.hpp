@@ -15,10 +15,12 @@
 #pragma once
 
 #include "continuation/branch.hpp"
+#include "core/settings_rules.hpp"
 
 #include <atomic>
 #include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,11 @@ struct PitchforkCurveSettings {
   std::string linear_solver = "condensation";
   // Set by a signal handler: the curve stops after the current point.
   const std::atomic<bool>* interrupt = nullptr;
+
+  static std::span<const FieldRule<PitchforkCurveSettings>> field_rules();
+  // The field rules, 0 < ds_min <= ds <= ds_max, a nonempty range of the second parameter
+  // (positive on a log scale) and a second parameter named.
+  std::vector<SettingsViolation> validate() const;
 };
 
 struct PitchforkCurvePoint {
@@ -55,7 +62,11 @@ struct PitchforkCurve {
   // tip, where the two pitchforks of a one-parameter run meet), every parameter, estimated by
   // the parabola through the three points around it in the scaled plane.
   std::vector<Eigen::VectorXd> turning_points;
-  std::string stop_reason;
+  // Why the curve ends: range_end (it left the parameter range), closed_curve, max_points,
+  // step_below_minimum, start_not_converged, singular_start (no tangent at the pitchfork),
+  // interrupted; the message in words (the files' stop_reason).
+  StopReason stop = StopReason::none;
+  std::string stop_message;
 };
 
 // Follows `pitchfork` (located on a symmetric, half-period branch) in its own parameter

@@ -542,6 +542,11 @@ bool condensed_period_map(const SparseLinearSolver& solver, Eigen::MatrixXd& map
   return true;
 }
 
+const std::vector<std::string>& linear_solver_names() {
+  static const std::vector<std::string> names{"condensation", "klu", "umfpack"};
+  return names;
+}
+
 std::unique_ptr<SparseLinearSolver> make_collocation_linear_solver(const std::string& name,
                                                                    const CollocationSystem& system) {
   if (name == "condensation") return make_condensation_solver(system);

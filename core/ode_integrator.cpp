@@ -129,4 +129,21 @@ Flow integrate_flow(const Model& model, const Eigen::VectorXd& p, const Eigen::V
   return flow;
 }
 
+std::span<const FieldRule<IntegratorOptions>> IntegratorOptions::field_rules() {
+  using S = IntegratorOptions;
+  static const FieldRule<S> rules[] = {
+      {"relative_tolerance", &S::relative_tolerance, greater_than(0).below(1)},
+      {"absolute_tolerance", &S::absolute_tolerance, greater_than(0)},
+      {"initial_step", &S::initial_step, greater_than(0)},
+      {"max_steps", &S::max_steps, at_least(1).at_most(2e9)},
+  };
+  return rules;
+}
+
+std::vector<SettingsViolation> IntegratorOptions::validate() const {
+  std::vector<SettingsViolation> out;
+  check_field_rules(*this, out);
+  return out;
+}
+
 }  // namespace swimcont

@@ -5,11 +5,13 @@
 
 #include "core/errors.hpp"
 #include "core/model.hpp"
+#include "core/settings_rules.hpp"
 
 #include <Eigen/Core>
 
 #include <atomic>
 #include <functional>
+#include <span>
 #include <vector>
 
 namespace swimcont {
@@ -24,6 +26,10 @@ struct IntegratorOptions {
   // Polled between steps (core knows nothing of signals: the caller passes its flag). When it is
   // set, integrate() stops after the current step and returns IntegrationOutcome::interrupted.
   const std::atomic<bool>* interrupt = nullptr;
+
+  // Tolerances positive (the relative one below 1), a positive first step, max_steps >= 1.
+  static std::span<const FieldRule<IntegratorOptions>> field_rules();
+  std::vector<SettingsViolation> validate() const;
 };
 
 enum class IntegrationOutcome { completed, interrupted };

@@ -252,4 +252,22 @@ SimulationResult simulate(const Model& model, const Eigen::VectorXd& parameters,
   return result;
 }
 
+std::span<const FieldRule<SimulationOptions>> SimulationOptions::field_rules() {
+  using S = SimulationOptions;
+  static const FieldRule<S> rules[] = {
+      {"max_periods", &S::max_periods, at_least(1).at_most(1e9)},
+      {"convergence_tolerance", &S::convergence_tolerance, greater_than(0)},
+      {"samples_per_period", &S::samples_per_period, at_least(1).at_most(100000)},
+      {"statistics_samples_per_period", &S::statistics_samples_per_period, at_least(1)},
+  };
+  return rules;
+}
+
+std::vector<SettingsViolation> SimulationOptions::validate() const {
+  std::vector<SettingsViolation> out;
+  check_field_rules(*this, out);
+  check_field_rules(integrator, out, "integrator.");
+  return out;
+}
+
 }  // namespace swimcont

@@ -37,6 +37,11 @@ struct SimulationOptions {
   // through SimulationObserver::on_period instead of holding them all).
   bool keep_all_periods = true;
   IntegratorOptions integrator;
+
+  // The period and sample counts at least 1, a positive convergence tolerance (the integrator's
+  // rules are IntegratorOptions'; validate() reports them as "integrator.<field>").
+  static std::span<const FieldRule<SimulationOptions>> field_rules();
+  std::vector<SettingsViolation> validate() const;
 };
 
 // What one period [t_start, t_end] of the simulation produced.

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace swimcont {
 
@@ -33,5 +34,9 @@ class SparseLinearSolver {
 // every digit on collocation Jacobians of strongly contracting orbits (sparse_linear_solver.cpp).
 // Unknown names throw Error.
 std::unique_ptr<SparseLinearSolver> make_sparse_linear_solver(const std::string& name);
+
+// The names a collocation Newton accepts (make_collocation_linear_solver, condensation_solver.hpp):
+// "condensation", "klu", "umfpack". Every settings check and option table reads this list.
+const std::vector<std::string>& linear_solver_names();
 
 }  // namespace swimcont

@@ -168,7 +168,8 @@ json pitchfork_curves_json(const std::vector<FollowedCurve>& curves, const Model
     d["from_label"] = curves[c].from_label;
     d["direction"] = curves[c].direction;
     d["points"] = points.size();
-    d["stop_reason"] = curves[c].curve.stop_reason;
+    d["stop"] = to_string(curves[c].curve.stop);
+    d["stop_reason"] = curves[c].curve.stop_message;
     if (!points.empty()) {
       auto extreme = [&](bool largest) {
         const auto it = std::max_element(points.begin(), points.end(), [&](const auto& a, const auto& b) {

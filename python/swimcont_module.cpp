@@ -308,7 +308,8 @@ py::dict curve_dict(const Model& model, const PitchforkCurve& c, const std::stri
   d["parameters"] = parameters;
   d["test"] = test;
   d["turning_points"] = turning;
-  d["stop_reason"] = c.stop_reason;
+  d["stop"] = to_string(c.stop);
+  d["stop_reason"] = c.stop_message;
   return d;
 }
 
@@ -397,7 +398,7 @@ void bind_errors(py::module_& m) {
   m.def("closest_match", &closest_match);
   m.def("default_search_path", &default_search_path);
   m.def("special_point_types", [] { return enum_names<SpecialPointType>(static_cast<int>(SpecialPointType::branch_point)); });
-  m.def("stop_reasons", [] { return enum_names<StopReason>(static_cast<int>(StopReason::not_continued)); });
+  m.def("stop_reasons", [] { return enum_names<StopReason>(static_cast<int>(StopReason::closed_curve)); });
   m.def("orbit_statuses", [] { return enum_names<OrbitStatus>(static_cast<int>(OrbitStatus::interrupted)); });
   m.def("simulation_stops", [] { return enum_names<SimulationStop>(static_cast<int>(SimulationStop::interrupted)); });
   m.def("optimisation_terminations",

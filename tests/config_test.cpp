@@ -1,12 +1,18 @@
 // The option tables and configuration validation (apps/options.hpp, apps/model_config.hpp):
 // every kind of mistake gives one ConfigError at the right file, line, column and key path.
 #include "apps/command.hpp"
+#include "apps/continue_command.hpp"
 #include "apps/model_config.hpp"
 #include "apps/options.hpp"
 #include "apps/simulate_command.hpp"
 #include "core/errors.hpp"
+#include "core/settings_rules.hpp"
+
+#include <swimcont/swimcont.hpp>
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include <fstream>
 #include <set>
@@ -414,6 +420,99 @@ TEST(OptionTables, DeclaringAKeyTwiceIsAProgrammingError) {
   OptionTable t("t", "");
   t.add(integer_option("a", ""));
   EXPECT_THROW(t.add(real_option("a", "")), std::logic_error);
+}
+
+// --- Settings rules: one statement of each numeric bound (core/settings_rules.hpp) ---------------
+
+// Every rule of a settings struct: its default satisfies it, a value just outside each finite end
+// (and NaN for a real field) is refused by the struct's validate(), naming the field.
+template <class Settings>
+void expect_rules_hold(const Settings& defaults) {
+  EXPECT_TRUE(defaults.validate().empty()) << defaults.validate().front().field;
+  for (const FieldRule<Settings>& rule : Settings::field_rules()) {
+    std::vector<double> outside;
+    const double step = rule.is_integer() ? 1.0 : 0.0;
+    if (rule.range.has_lower()) outside.push_back(rule.range.lower_open ? rule.range.lower : rule.range.lower - (step > 0 ? step : 1e-3));
+    if (rule.range.has_upper()) outside.push_back(rule.range.upper_open ? rule.range.upper : rule.range.upper + (step > 0 ? step : 1e-3));
+    if (!rule.is_integer()) outside.push_back(std::nan(""));
+    ASSERT_FALSE(outside.empty()) << rule.field << " has a rule that bounds nothing";
+    for (double v : outside) {
+      Settings s = defaults;
+      std::visit([&](auto member) { s.*member = static_cast<std::remove_reference_t<decltype(s.*member)>>(v); }, rule.member);
+      bool named = false;
+      for (const SettingsViolation& violation : s.validate()) named = named || violation.field == rule.field;
+      EXPECT_TRUE(named) << rule.field << " = " << v << " was accepted";
+    }
+  }
+}
+
+TEST(SettingsRules, EveryRuleIsCheckedByItsStructsValidate) {
+  expect_rules_hold(ContinuationSettings{});
+  expect_rules_hold(OrbitSettings{});
+  PitchforkCurveSettings follow;
+  follow.second_lower = 0.0;  // a range: the defaults leave it to the run
+  follow.second_upper = 1.0;
+  expect_rules_hold(follow);
+  expect_rules_hold(IntegratorOptions{});
+  expect_rules_hold(SimulationOptions{});
+  expect_rules_hold(GaitOptimisationOptions{});
+}
+
+// The keys read their range from the field, so the command line and the library refuse the same
+// values: these bounds were once stated only in the tables (newton.max_iterations <= 100,
+// transient_periods <= 1e6, relative_tolerance < 1, Ipopt's max_iterations <= 1e5) or
+// disagreed (follow.max_points: 2 in the table, 1 in the library).
+TEST(SettingsRules, TheOptionTablesAndTheLibraryStateTheSameBounds) {
+  auto spec_of = [](const OptionTable& root, const std::string& path) -> const OptionSpec& {
+    for (const KeyPath& kp : accepted_key_paths(root))
+      if (kp.path == path) return *kp.spec;
+    throw std::logic_error("no key " + path);
+  };
+  const auto cont = continue_config_table();
+  EXPECT_EQ(spec_of(*cont, "continue.newton.max_iterations").range_text(), "[1, 100]");
+  EXPECT_EQ(spec_of(*cont, "continue.follow.max_points").range_text(), "[2, inf)");
+  EXPECT_EQ(spec_of(*cont, "continue.start.transient_periods").range_text(), "[0, 1000000]");
+  EXPECT_EQ(spec_of(*cont, "continue.start.integrator.relative_tolerance").range_text(), "(0, 1)");
+  EXPECT_EQ(spec_of(*cont, "continue.mesh.ncol").range_text(), "[2, 7]");
+  EXPECT_EQ(spec_of(*cont, "continue.step.min").default_text(), "1e-6");
+
+  ContinuationSettings c;
+  c.newton_max_iterations = 101;
+  ASSERT_EQ(c.validate().size(), 1u);
+  EXPECT_EQ(c.validate()[0].field, "newton_max_iterations");
+  EXPECT_EQ(c.validate()[0].problem, "must be between 1 and 100, not 101");
+  PitchforkCurveSettings f;
+  f.second_lower = 0, f.second_upper = 1, f.max_points = 1;
+  ASSERT_EQ(f.validate().size(), 1u);
+  EXPECT_EQ(f.validate()[0].problem, "must be at least 2, not 1");
+  OrbitSettings o;
+  o.transient_periods = 2000000;
+  o.integrator.relative_tolerance = 1.0;
+  ASSERT_EQ(o.validate().size(), 2u);
+  EXPECT_EQ(o.validate()[0].field, "transient_periods");
+  EXPECT_EQ(o.validate()[1].field, "integrator.relative_tolerance");
+  EXPECT_EQ(o.validate()[1].problem, "must be in (0, 1), not 1");
+  ContinuationSettings never;
+  never.adapt_mesh_every = -1;
+  EXPECT_EQ(never.validate()[0].problem, "must not be negative, not -1 (0: never)");
+}
+
+TEST(SettingsRules, AKeyOfTheWrongTypeForItsFieldIsAProgrammingError) {
+  EXPECT_THROW(real_option("ntst", "").of_field(OrbitSettings{}, "ntst"), std::logic_error);
+  EXPECT_THROW(integer_option("ntst", "").of_field(OrbitSettings{}, "no_such_field"), std::logic_error);
+  EXPECT_EQ(integer_option("ntst", "").of_field(OrbitSettings{}, "ntst").default_text(), "50");
+}
+
+TEST(SettingsRules, RangesSayWhatTheyRequire) {
+  EXPECT_EQ(greater_than(0).requirement(), "must be positive");
+  EXPECT_EQ(at_least(0).requirement(), "must not be negative");
+  EXPECT_EQ(at_least(2).requirement(), "must be at least 2");
+  EXPECT_EQ(greater_than(0).below(1).requirement(), "must be in (0, 1)");
+  EXPECT_FALSE(greater_than(0).contains(0.0));
+  EXPECT_TRUE(at_least(0).contains(0.0));
+  EXPECT_FALSE(at_least(0).contains(std::nan("")));
+  EXPECT_FALSE(between(2, 7).contains(7.5));
+  EXPECT_TRUE(between(2, 7).contains(7));
 }
 
 TEST(Helpers, EditDistanceCountsTranspositionsOnce) {

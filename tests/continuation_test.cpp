@@ -238,12 +238,12 @@ TEST_F(Case4Diagram, PitchforkCurveInKOneMatchesOneParameterRuns) {
   // Both ways from the start: up in k_1 to the tip and down the other side, and down in k_1.
   const PitchforkCurve up = follow_pitchfork(*model_, *found[0], s, +1);
   const PitchforkCurve down = follow_pitchfork(*model_, *found[0], s, -1);
-  std::cout << "up: " << up.points.size() << " points, " << up.stop_reason << "; down: " << down.points.size()
-            << " points, " << down.stop_reason << "\n";
+  std::cout << "up: " << up.points.size() << " points, " << up.stop_message << "; down: " << down.points.size()
+            << " points, " << down.stop_message << "\n";
   ASSERT_GT(up.points.size(), 10u);
   ASSERT_GT(down.points.size(), 3u);
-  EXPECT_EQ(up.stop_reason, "left the parameter range");
-  EXPECT_EQ(down.stop_reason, "left the parameter range");
+  EXPECT_EQ(up.stop, StopReason::range_end) << up.stop_message;
+  EXPECT_EQ(down.stop, StopReason::range_end) << down.stop_message;
   PitchforkCurve curve;  // the whole curve, from the low end of `down` to the end of `up`
   curve.points.assign(down.points.rbegin(), down.points.rend());
   curve.points.insert(curve.points.end(), up.points.begin() + 1, up.points.end());

@@ -31,6 +31,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -112,7 +113,8 @@ struct OrbitSettings {
   IntegratorOptions integrator;
   const std::atomic<bool>* interrupt = nullptr;
 
-  std::vector<SettingsViolation> validate() const;  // ntst, ncol, transient_periods, iterations
+  static std::span<const FieldRule<OrbitSettings>> field_rules();  // ntst, ncol, transient_periods, iterations
+  std::vector<SettingsViolation> validate() const;  // the field rules, the integrator's, a finite initial_state
 };
 
 enum class OrbitStatus {

@@ -412,7 +412,8 @@ def _branch(b, model):
 def _curve(c):
     return PitchforkCurve(first_name=c["first_name"], second_name=c["second_name"], first=c["first"],
                           second=c["second"], parameters=c["parameters"], test=c["test"],
-                          turning_points=c["turning_points"], stop_reason=c["stop_reason"],
+                          turning_points=c["turning_points"], stop=StopReason(c["stop"]),
+                          stop_reason=c["stop_reason"],
                           from_label=c["from_label"], direction=c["direction"])
 
 

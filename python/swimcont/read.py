@@ -218,6 +218,7 @@ def _read_curves(folder):
                                      second=columns[second][rows],
                                      parameters=np.column_stack([columns[first][rows], columns[second][rows]]),
                                      test=columns["test"][rows], turning_points=turning,
+                                     stop=StopReason(info["stop"]) if info.get("stop") else None,
                                      stop_reason=info.get("stop_reason", ""),
                                      from_label=int(columns["from_label"][rows][0]),
                                      direction=int(columns["direction"][rows][0])))

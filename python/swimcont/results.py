@@ -296,7 +296,8 @@ class PitchforkCurve:
     parameters: np.ndarray
     test: np.ndarray
     turning_points: np.ndarray
-    stop_reason: str
+    stop: Optional[StopReason]  # why the curve ends (None when read from a folder written before it was recorded)
+    stop_reason: str            # the same in words
     from_label: int
     direction: int
 

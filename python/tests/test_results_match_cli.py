@@ -121,12 +121,13 @@ def test_fig9_pitchfork_curves_equal_the_command_line(run_cli):
     assert len(d.curves) == len(summary) == 2
     for number, (curve, info) in enumerate(zip(d.curves, summary), start=1):
         rows = table[table["curve"] == number]
-        assert (curve.from_label, curve.direction, curve.stop_reason) == \
-            (info["from_label"], info["direction"], info["stop_reason"])
+        assert (curve.from_label, curve.direction, curve.stop.value, curve.stop_reason) == \
+            (info["from_label"], info["direction"], info["stop"], info["stop_reason"])
         assert np.array_equal(rows["omega"], curve.first) and np.array_equal(rows["k_1"], curve.second)
         assert np.array_equal(rows["test"], curve.test)
     # read() gives the same curves from the folder.
     read = swimcont.read(folder)
     for live, back in zip(d.curves, read.curves):
         assert np.array_equal(live.first, back.first) and np.array_equal(live.second, back.second)
-        assert (live.from_label, live.direction, live.stop_reason) == (back.from_label, back.direction, back.stop_reason)
+        assert (live.from_label, live.direction, live.stop, live.stop_reason) == \
+            (back.from_label, back.direction, back.stop, back.stop_reason)
