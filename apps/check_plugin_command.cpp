@@ -128,225 +128,303 @@ bool CheckReport::passed() const {
   return std::none_of(results.begin(), results.end(), [](const CheckResult& r) { return r.verdict == CheckVerdict::fail; });
 }
 
-CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int samples, uint64_t seed,
-                        double tolerance) {
-  const int n = model.state_dimension(), np = model.parameter_count();
-  const auto& pinfo = model.parameters();
-  const auto& states = model.state_names();
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(0.0, 1.0);
+namespace {
 
-  auto result_of = [](CheckKind kind) {
-    CheckResult r;
-    r.kind = kind;
-    return r;
-  };
-  CheckResult dz = result_of(CheckKind::state_jacobian), dp = result_of(CheckKind::parameter_jacobian),
-              dt = result_of(CheckKind::time_jacobian), dg = result_of(CheckKind::observables_jacobian),
-              sym = result_of(CheckKind::symmetry),
-              det = result_of(CheckKind::determinism), eval = result_of(CheckKind::evaluation);
-  dz.tolerance = dp.tolerance = dt.tolerance = dg.tolerance = tolerance;
-  const bool forced = model.kind() == ModelKind::forced;
-  const bool check_dg = model.has_observables_jacobian() && model.observable_count() > 0;
-  const int ng = model.observable_count();
-  sym.tolerance = kSymmetryTolerance;
-  det.tolerance = kCombinedTolerance;
-  int failed_points = 0;
-  std::vector<std::string> parameters_not_differentiated;
-  std::optional<CheckPoint> timing_point;
+// A sample point: parameters near the centre and inside their bounds, a time in one period, a
+// state of moderate size. The draws are made in this order (the seed reproduces the points).
+class PointSampler {
+ public:
+  PointSampler(const Model& model, const Eigen::VectorXd& centre, uint64_t seed)
+      : model_(model), centre_(centre), rng_(seed) {}
 
-  for (int s = 0; s < samples; ++s) {
-    // The point: parameters near the centre and inside their bounds, a time in one period, a
-    // state of moderate size.
+  CheckPoint next(int sample) {
     CheckPoint at;
-    at.sample = s;
-    at.p = centre;
-    for (int k = 0; k < np; ++k) {
-      const double c = centre[k], u = unit(rng);
+    at.sample = sample;
+    at.p = centre_;
+    const auto& pinfo = model_.parameters();
+    for (int k = 0; k < model_.parameter_count(); ++k) {
+      const double c = centre_[k], u = unit_(rng_);
       if (!std::isfinite(c)) continue;
       const double v = c + kParameterSpread * u * (c != 0.0 ? std::abs(c) : 1.0);
       if (pinfo[static_cast<size_t>(k)].admits(v)) at.p[k] = v;
     }
     // An autonomous model has no period: t is then drawn from [0, 2 pi) (f must not depend on it).
-    double period = forced ? model.period(at.p) : 2.0 * std::numbers::pi;
+    double period = model_.kind() == ModelKind::forced ? model_.period(at.p) : 2.0 * std::numbers::pi;
     if (!std::isfinite(period) || period <= 0.0) period = 2.0 * std::numbers::pi;
-    at.t = period * fraction(rng);
-    at.z.resize(n);
-    for (int i = 0; i < n; ++i) at.z[i] = unit(rng);
+    at.t = period * fraction_(rng_);
+    at.z.resize(model_.state_dimension());
+    for (int i = 0; i < model_.state_dimension(); ++i) at.z[i] = unit_(rng_);
+    return at;
+  }
 
-    try {
-      const double t = at.t;
-      const Eigen::VectorXd &z = at.z, &p = at.p;
-      // 4. Every call, once; the Model throws ModelEvaluationError on failure or non-finite output.
-      const Eigen::VectorXd f = model.rhs(t, z, p);
-      const Eigen::MatrixXd J = model.jacobian_state(t, z, p);
-      const Eigen::MatrixXd P = model.jacobian_parameters(t, z, p);
-      Eigen::VectorXd T(n);
-      model.jacobian_time(t, z.data(), p.data(), T.data());
-      const Eigen::VectorXd g = model.observable_count() > 0 ? model.observables(t, z, p) : Eigen::VectorXd();
-      const Eigen::MatrixXd G = check_dg ? model.observables_jacobian_state(t, z, p) : Eigen::MatrixXd();
+ private:
+  const Model& model_;
+  const Eigen::VectorXd& centre_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> unit_{-1.0, 1.0}, fraction_{0.0, 1.0};
+};
 
-      // 3. Determinism: the same calls again, bit for bit; the combined evaluate (whole df/dp
-      // and each of its columns) against the separate calls.
-      const std::pair<const char*, bool> repeats[] = {
-          {"rhs", bitwise_equal(model.rhs(t, z, p), f)},
-          {"jacobian_state", bitwise_equal(model.jacobian_state(t, z, p), J)},
-          {"jacobian_parameters", bitwise_equal(model.jacobian_parameters(t, z, p), P)},
-          {"observables", model.observable_count() == 0 || bitwise_equal(model.observables(t, z, p), g)},
-          {"observables_jacobian_state", !check_dg || bitwise_equal(model.observables_jacobian_state(t, z, p), G)}};
-      for (const auto& [call, equal] : repeats)
-        if (!equal && det.verdict != CheckVerdict::fail) {
-          det.verdict = CheckVerdict::fail;
-          det.detail = std::string("two calls of ") + call + " at the same point differ";
-          record(det, 0.0, call, at);
-        }
-      {
-        Eigen::VectorXd f2(n), T2(n), column(n);
-        Eigen::MatrixXd J2(n, n), P2(n, np);
-        model.evaluate(t, z.data(), p.data(), f2.data(), J2.data(), P2.data(), T2.data());
-        const std::pair<std::string, double> differences[] = {{"evaluate: f", relative_difference(f2, f)},
-                                                               {"evaluate: df/dz", relative_difference(J2, J)},
-                                                               {"evaluate: df/dp", relative_difference(P2, P)},
-                                                               {"evaluate: df/dt", relative_difference(T2, T)}};
-        for (const auto& [entry, d] : differences) record(det, d, entry, at);
-        for (int k = 0; k < np; ++k) {
-          model.evaluate(t, z.data(), p.data(), f2.data(), J2.data(), k, column.data(), T2.data());
-          record(det, std::max({relative_difference(f2, f), relative_difference(J2, J), relative_difference(T2, T),
-                                relative_difference(column, P.col(k))}),
-                 "evaluate with the df/dp column of " + pinfo[static_cast<size_t>(k)].name, at);
-        }
-      }
+// Every call of the model once at a point: what the checks compare against. The Model throws
+// ModelEvaluationError on failure or non-finite output.
+struct PointValues {
+  Eigen::VectorXd f, T, g;
+  Eigen::MatrixXd J, P, G;
+};
 
-      // 1. Jacobians against Richardson-extrapolated central differences of f.
-      for (int j = 0; j < n; ++j) {
-        Eigen::VectorXd zz = z;
-        const Eigen::VectorXd d = richardson(
-            [&](double x) {
-              zz[j] = x;
-              return model.rhs(t, zz, p);
-            },
-            z[j], step_for(z[j]));
-        for (int i = 0; i < n; ++i)
-          record(dz, std::abs(J(i, j) - d[i]) / std::max(1.0, std::abs(d[i])),
-                 "d f[" + states[static_cast<size_t>(i)] + "] / d " + states[static_cast<size_t>(j)], at);
-      }
-      for (int k = 0; k < np; ++k) {
-        const ParameterInfo& info = pinfo[static_cast<size_t>(k)];
-        double h = step_for(p[k]);
-        for (int tries = 0; tries < 20 && !(info.admits(p[k] - h) && info.admits(p[k] + h)); ++tries) h /= 4.0;
-        if (!std::isfinite(p[k]) || !(info.admits(p[k] - h) && info.admits(p[k] + h))) {
-          if (std::find(parameters_not_differentiated.begin(), parameters_not_differentiated.end(), info.name) ==
-              parameters_not_differentiated.end())
-            parameters_not_differentiated.push_back(info.name);
-          continue;
-        }
-        Eigen::VectorXd pp = p;
-        const Eigen::VectorXd d = richardson(
-            [&](double x) {
-              pp[k] = x;
-              return model.rhs(t, z, pp);
-            },
-            p[k], h);
-        for (int i = 0; i < n; ++i)
-          record(dp, std::abs(P(i, k) - d[i]) / std::max(1.0, std::abs(d[i])),
-                 "d f[" + states[static_cast<size_t>(i)] + "] / d " + info.name, at);
-      }
-      {
-        const Eigen::VectorXd d = richardson([&](double x) { return model.rhs(x, z, p); }, t, step_for(t));
-        for (int i = 0; i < n; ++i)
-          record(dt, std::abs(T[i] - d[i]) / std::max(1.0, std::abs(d[i])),
-                 "d f[" + states[static_cast<size_t>(i)] + "] / d t", at);
-      }
-      // dg/dz, one evaluation output in model interface version 2, against differences of g.
-      for (int j = 0; check_dg && j < n; ++j) {
-        Eigen::VectorXd zz = z;
-        const Eigen::VectorXd d = richardson(
-            [&](double x) {
-              zz[j] = x;
-              return model.observables(t, zz, p);
-            },
-            z[j], step_for(z[j]));
-        for (int i = 0; i < ng; ++i)
-          record(dg, std::abs(G(i, j) - d[i]) / std::max(1.0, std::abs(d[i])),
-                 "d g[" + model.observables()[static_cast<size_t>(i)].name + "] / d " + states[static_cast<size_t>(j)], at);
-      }
+// The checks of docs/plugin-guide.md ("check-plugin"), accumulated over the sample points.
+class ModelChecker {
+ public:
+  ModelChecker(const Model& model, double tolerance)
+      : model_(model), n_(model.state_dimension()), np_(model.parameter_count()),
+        forced_(model.kind() == ModelKind::forced),
+        check_dg_(model.has_observables_jacobian() && model.observable_count() > 0) {
+    dz_.tolerance = dp_.tolerance = dt_.tolerance = dg_.tolerance = tolerance;
+    sym_.tolerance = kSymmetryTolerance;
+    det_.tolerance = kCombinedTolerance;
+  }
 
-      // 2. The declared symmetry f(t + T/2, S z, p) = S f(t, z, p) (docs/theory.md, section 5).
-      if (const auto& S = model.symmetry_sign()) {
-        const Eigen::VectorXd shifted = model.rhs(forced ? t + 0.5 * model.period(p) : t, S->cwiseProduct(z), p);
-        const Eigen::VectorXd expected = S->cwiseProduct(f);
-        for (int i = 0; i < n; ++i)
-          record(sym, std::abs(shifted[i] - expected[i]) / std::max(1.0, std::abs(expected[i])),
-                 "f[" + states[static_cast<size_t>(i)] + "]", at);
-      }
-      ++dz.points, ++dp.points, ++dt.points, ++sym.points, ++det.points, ++eval.points;
-      if (check_dg) ++dg.points;
-      if (!timing_point) timing_point = at;
-    } catch (const std::exception& e) {
-      // A throw (ModelEvaluationError: failure or non-finite output) fails this check, naming the point.
-      ++failed_points;
-      if (eval.verdict != CheckVerdict::fail) {
-        eval.verdict = CheckVerdict::fail;
-        eval.where = at;
-        eval.detail = e.what();
-      }
+  // Every check at one point; throws what the model throws.
+  void check(const CheckPoint& at) {
+    const PointValues v = evaluate_all(at);
+    check_determinism(at, v);
+    check_state_jacobian(at, v);
+    check_parameter_jacobian(at, v);
+    check_time_jacobian(at, v);
+    check_observables_jacobian(at, v);
+    check_symmetry(at, v);
+    ++dz_.points, ++dp_.points, ++dt_.points, ++sym_.points, ++det_.points, ++eval_.points;
+    if (check_dg_) ++dg_.points;
+    if (!timing_point_) timing_point_ = at;
+  }
+
+  // A point where the model threw fails the evaluation check, naming the first.
+  void failed(const CheckPoint& at, const std::exception& e) {
+    ++failed_points_;
+    if (eval_.verdict != CheckVerdict::fail) {
+      eval_.verdict = CheckVerdict::fail;
+      eval_.where = at;
+      eval_.detail = e.what();
     }
   }
 
-  for (CheckResult* r : {&dz, &dp, &dt, &dg})
-    if (r->points > 0 && r->worst > r->tolerance) r->verdict = CheckVerdict::fail;
-  if (!check_dg) {
-    dg.verdict = CheckVerdict::skipped;
-    dg.detail = model.observable_count() == 0 ? "the model has no observables"
-                                              : "the model gives no dg/dz (SWIMCONT_MODEL_HAS_OBSERVABLES_JACOBIAN unset)";
+  CheckReport report(int samples) {
+    set_verdicts(samples);
+    CheckReport report;
+    report.results = {dz_, dp_, dt_, dg_, sym_, det_, eval_};
+    if (timing_point_) report.timing = time_calls(*timing_point_);
+    return report;
   }
-  if (!parameters_not_differentiated.empty()) {
-    std::string names;
-    for (const auto& name : parameters_not_differentiated) names += (names.empty() ? "" : ", ") + name;
-    dp.detail = "not differentiated (value not finite or too close to a bound): " + names;
+
+ private:
+  static CheckResult result_of(CheckKind kind) {
+    CheckResult r;
+    r.kind = kind;
+    return r;
   }
-  if (sym.points > 0 && sym.worst > sym.tolerance) sym.verdict = CheckVerdict::fail;
-  if (!model.symmetry_sign()) {
-    sym.verdict = CheckVerdict::skipped;
-    sym.detail = "the model declares no symmetry";
+  const std::string& state(int i) const { return model_.state_names()[static_cast<size_t>(i)]; }
+
+  PointValues evaluate_all(const CheckPoint& at) const {
+    const double t = at.t;
+    const Eigen::VectorXd &z = at.z, &p = at.p;
+    PointValues v;
+    v.f = model_.rhs(t, z, p);
+    v.J = model_.jacobian_state(t, z, p);
+    v.P = model_.jacobian_parameters(t, z, p);
+    v.T.resize(n_);
+    model_.jacobian_time(t, z.data(), p.data(), v.T.data());
+    if (model_.observable_count() > 0) v.g = model_.observables(t, z, p);
+    if (check_dg_) v.G = model_.observables_jacobian_state(t, z, p);
+    return v;
   }
-  if (det.points > 0 && det.worst > det.tolerance) det.verdict = CheckVerdict::fail;
-  if (failed_points > 0)
-    eval.detail = std::to_string(failed_points) + " of " + std::to_string(samples) +
-                  " sample points failed; the first: " + eval.detail;
-  for (CheckResult* r : {&dz, &dp, &dt, &sym, &det})
-    if (r->points == 0 && r->verdict == CheckVerdict::pass) {
-      r->verdict = CheckVerdict::skipped;
-      r->detail = "no sample point could be evaluated";
+
+  // The same calls again, bit for bit; the combined evaluate (whole df/dp and each of its
+  // columns) against the separate calls, to rounding.
+  void check_determinism(const CheckPoint& at, const PointValues& v) {
+    const double t = at.t;
+    const Eigen::VectorXd &z = at.z, &p = at.p;
+    const std::pair<const char*, bool> repeats[] = {
+        {"rhs", bitwise_equal(model_.rhs(t, z, p), v.f)},
+        {"jacobian_state", bitwise_equal(model_.jacobian_state(t, z, p), v.J)},
+        {"jacobian_parameters", bitwise_equal(model_.jacobian_parameters(t, z, p), v.P)},
+        {"observables", model_.observable_count() == 0 || bitwise_equal(model_.observables(t, z, p), v.g)},
+        {"observables_jacobian_state", !check_dg_ || bitwise_equal(model_.observables_jacobian_state(t, z, p), v.G)}};
+    for (const auto& [call, equal] : repeats)
+      if (!equal && det_.verdict != CheckVerdict::fail) {
+        det_.verdict = CheckVerdict::fail;
+        det_.detail = std::string("two calls of ") + call + " at the same point differ";
+        record(det_, 0.0, call, at);
+      }
+    Eigen::VectorXd f2(n_), T2(n_), column(n_);
+    Eigen::MatrixXd J2(n_, n_), P2(n_, np_);
+    model_.evaluate(t, z.data(), p.data(), f2.data(), J2.data(), P2.data(), T2.data());
+    const std::pair<std::string, double> differences[] = {{"evaluate: f", relative_difference(f2, v.f)},
+                                                           {"evaluate: df/dz", relative_difference(J2, v.J)},
+                                                           {"evaluate: df/dp", relative_difference(P2, v.P)},
+                                                           {"evaluate: df/dt", relative_difference(T2, v.T)}};
+    for (const auto& [entry, d] : differences) record(det_, d, entry, at);
+    for (int k = 0; k < np_; ++k) {
+      model_.evaluate(t, z.data(), p.data(), f2.data(), J2.data(), k, column.data(), T2.data());
+      record(det_,
+             std::max({relative_difference(f2, v.f), relative_difference(J2, v.J), relative_difference(T2, v.T),
+                       relative_difference(column, v.P.col(k))}),
+             "evaluate with the df/dp column of " + model_.parameters()[static_cast<size_t>(k)].name, at);
     }
+  }
 
-  CheckReport report;
-  report.results = {dz, dp, dt, dg, sym, det, eval};
+  // The Jacobians against Richardson-extrapolated central differences of f (and of g).
+  void check_state_jacobian(const CheckPoint& at, const PointValues& v) {
+    for (int j = 0; j < n_; ++j) {
+      Eigen::VectorXd zz = at.z;
+      const Eigen::VectorXd d = richardson(
+          [&](double x) {
+            zz[j] = x;
+            return model_.rhs(at.t, zz, at.p);
+          },
+          at.z[j], step_for(at.z[j]));
+      for (int i = 0; i < n_; ++i)
+        record(dz_, std::abs(v.J(i, j) - d[i]) / std::max(1.0, std::abs(d[i])), "d f[" + state(i) + "] / d " + state(j),
+               at);
+    }
+  }
 
-  // 5. Timing at the first point that evaluated (reported, not checked).
-  if (timing_point) {
-    const double t = timing_point->t;
-    const double *z = timing_point->z.data(), *p = timing_point->p.data();
-    Eigen::VectorXd f(n), T(n), column(n);
-    Eigen::MatrixXd J(n, n), P(n, np);
-    const int column_index = forced ? model.frequency_parameter() : 0;
+  void check_parameter_jacobian(const CheckPoint& at, const PointValues& v) {
+    const Eigen::VectorXd& p = at.p;
+    for (int k = 0; k < np_; ++k) {
+      const ParameterInfo& info = model_.parameters()[static_cast<size_t>(k)];
+      double h = step_for(p[k]);
+      for (int tries = 0; tries < 20 && !(info.admits(p[k] - h) && info.admits(p[k] + h)); ++tries) h /= 4.0;
+      if (!std::isfinite(p[k]) || !(info.admits(p[k] - h) && info.admits(p[k] + h))) {
+        if (std::find(not_differentiated_.begin(), not_differentiated_.end(), info.name) == not_differentiated_.end())
+          not_differentiated_.push_back(info.name);
+        continue;
+      }
+      Eigen::VectorXd pp = p;
+      const Eigen::VectorXd d = richardson(
+          [&](double x) {
+            pp[k] = x;
+            return model_.rhs(at.t, at.z, pp);
+          },
+          p[k], h);
+      for (int i = 0; i < n_; ++i)
+        record(dp_, std::abs(v.P(i, k) - d[i]) / std::max(1.0, std::abs(d[i])), "d f[" + state(i) + "] / d " + info.name,
+               at);
+    }
+  }
+
+  void check_time_jacobian(const CheckPoint& at, const PointValues& v) {
+    const Eigen::VectorXd d = richardson([&](double x) { return model_.rhs(x, at.z, at.p); }, at.t, step_for(at.t));
+    for (int i = 0; i < n_; ++i)
+      record(dt_, std::abs(v.T[i] - d[i]) / std::max(1.0, std::abs(d[i])), "d f[" + state(i) + "] / d t", at);
+  }
+
+  // dg/dz, one evaluation output in model interface version 2, against differences of g.
+  void check_observables_jacobian(const CheckPoint& at, const PointValues& v) {
+    for (int j = 0; check_dg_ && j < n_; ++j) {
+      Eigen::VectorXd zz = at.z;
+      const Eigen::VectorXd d = richardson(
+          [&](double x) {
+            zz[j] = x;
+            return model_.observables(at.t, zz, at.p);
+          },
+          at.z[j], step_for(at.z[j]));
+      for (int i = 0; i < model_.observable_count(); ++i)
+        record(dg_, std::abs(v.G(i, j) - d[i]) / std::max(1.0, std::abs(d[i])),
+               "d g[" + model_.observables()[static_cast<size_t>(i)].name + "] / d " + state(j), at);
+    }
+  }
+
+  // The declared symmetry f(t + T/2, S z, p) = S f(t, z, p) (docs/theory.md, section 5).
+  void check_symmetry(const CheckPoint& at, const PointValues& v) {
+    const auto& S = model_.symmetry_sign();
+    if (!S) return;
+    const Eigen::VectorXd shifted =
+        model_.rhs(forced_ ? at.t + 0.5 * model_.period(at.p) : at.t, S->cwiseProduct(at.z), at.p);
+    const Eigen::VectorXd expected = S->cwiseProduct(v.f);
+    for (int i = 0; i < n_; ++i)
+      record(sym_, std::abs(shifted[i] - expected[i]) / std::max(1.0, std::abs(expected[i])), "f[" + state(i) + "]", at);
+  }
+
+  void set_verdicts(int samples) {
+    for (CheckResult* r : {&dz_, &dp_, &dt_, &dg_})
+      if (r->points > 0 && r->worst > r->tolerance) r->verdict = CheckVerdict::fail;
+    if (!check_dg_) {
+      dg_.verdict = CheckVerdict::skipped;
+      dg_.detail = model_.observable_count() == 0 ? "the model has no observables"
+                                                  : "the model gives no dg/dz (SWIMCONT_MODEL_HAS_OBSERVABLES_JACOBIAN unset)";
+    }
+    if (!not_differentiated_.empty()) {
+      std::string names;
+      for (const auto& name : not_differentiated_) names.append(names.empty() ? "" : ", ").append(name);
+      dp_.detail = "not differentiated (value not finite or too close to a bound): " + names;
+    }
+    if (sym_.points > 0 && sym_.worst > sym_.tolerance) sym_.verdict = CheckVerdict::fail;
+    if (!model_.symmetry_sign()) {
+      sym_.verdict = CheckVerdict::skipped;
+      sym_.detail = "the model declares no symmetry";
+    }
+    if (det_.points > 0 && det_.worst > det_.tolerance) det_.verdict = CheckVerdict::fail;
+    if (failed_points_ > 0)
+      eval_.detail = std::to_string(failed_points_) + " of " + std::to_string(samples) +
+                     " sample points failed; the first: " + eval_.detail;
+    for (CheckResult* r : {&dz_, &dp_, &dt_, &sym_, &det_})
+      if (r->points == 0 && r->verdict == CheckVerdict::pass) {
+        r->verdict = CheckVerdict::skipped;
+        r->detail = "no sample point could be evaluated";
+      }
+  }
+
+  // The cost of each call at the first point that evaluated (reported, not checked).
+  std::optional<CheckTiming> time_calls(const CheckPoint& at) const {
+    const double t = at.t;
+    const double *z = at.z.data(), *p = at.p.data();
+    Eigen::VectorXd f(n_), T(n_), column(n_);
+    Eigen::MatrixXd J(n_, n_), P(n_, np_);
+    const int column_index = forced_ ? model_.frequency_parameter() : 0;
     try {
       CheckTiming timing;
       timing.repeats = 11;
-      timing.rhs_us = median_microseconds([&] { model.rhs(t, z, p, f.data()); }, timing.repeats);
+      timing.rhs_us = median_microseconds([&] { model_.rhs(t, z, p, f.data()); }, timing.repeats);
       timing.rhs_and_state_jacobian_us = median_microseconds(
-          [&] { model.evaluate(t, z, p, f.data(), J.data(), nullptr, nullptr); }, timing.repeats);
+          [&] { model_.evaluate(t, z, p, f.data(), J.data(), nullptr, nullptr); }, timing.repeats);
       timing.full_evaluate_us = median_microseconds(
-          [&] { model.evaluate(t, z, p, f.data(), J.data(), P.data(), T.data()); }, timing.repeats);
+          [&] { model_.evaluate(t, z, p, f.data(), J.data(), P.data(), T.data()); }, timing.repeats);
       timing.parameter_column_us = median_microseconds(
-          [&] { model.evaluate(t, z, p, f.data(), J.data(), column_index, column.data(), T.data()); }, timing.repeats);
-      report.timing = timing;
+          [&] { model_.evaluate(t, z, p, f.data(), J.data(), column_index, column.data(), T.data()); }, timing.repeats);
+      return timing;
     } catch (const std::exception&) {
       // Already evaluated at this point: a throw now is a determinism failure, reported above
       // only if it showed there; the timing is then left out.
+      return std::nullopt;
     }
   }
-  return report;
+
+  const Model& model_;
+  const int n_, np_;
+  const bool forced_, check_dg_;
+  CheckResult dz_ = result_of(CheckKind::state_jacobian), dp_ = result_of(CheckKind::parameter_jacobian),
+              dt_ = result_of(CheckKind::time_jacobian), dg_ = result_of(CheckKind::observables_jacobian),
+              sym_ = result_of(CheckKind::symmetry), det_ = result_of(CheckKind::determinism),
+              eval_ = result_of(CheckKind::evaluation);
+  int failed_points_ = 0;
+  std::vector<std::string> not_differentiated_;
+  std::optional<CheckPoint> timing_point_;
+};
+
+}  // namespace
+
+CheckReport check_model(const Model& model, const Eigen::VectorXd& centre, int samples, uint64_t seed,
+                        double tolerance) {
+  PointSampler sampler(model, centre, seed);
+  ModelChecker checker(model, tolerance);
+  for (int s = 0; s < samples; ++s) {
+    const CheckPoint at = sampler.next(s);
+    try {
+      checker.check(at);
+    } catch (const std::exception& e) {
+      checker.failed(at, e);  // ModelEvaluationError: a failure or non-finite output at this point
+    }
+  }
+  return checker.report(samples);
 }
 
 std::string format_report(const Model& model, const CheckReport& report) {
