@@ -70,34 +70,39 @@ std::string join_csv(const std::vector<std::string>& names) {
   return out + '\n';
 }
 
-int run_simulate(const CommandLine& line) {
-  const Command& command = *find_command("simulate");
-  PreparedRun run = prepare_run(command, line);
+// What a simulate file asks for, checked against the model at its keys like every other
+// configuration error (before the output folder exists).
+struct SimulatePlan {
+  Eigen::VectorXd z0;
+  SimulationOptions options;
+  bool locomotion = false;  // the model has a planar body velocity: the pose and d, V_bar, ...
+};
+
+SimulatePlan read_plan(const PreparedRun& run) {
   const Model& model = *run.model.model;
   const ConfigSection sim = run.root.section("simulate");
   const int n = model.state_dimension();
-
-  // Checks that need the model, reported at the key like every other config error.
-  Eigen::VectorXd z0 = Eigen::VectorXd::Zero(n);
+  SimulatePlan plan;
+  plan.z0 = Eigen::VectorXd::Zero(n);
   if (sim.given("initial_state")) {
     const auto v = sim.real_list("initial_state");
     if (static_cast<int>(v.size()) != n) {
       std::string names;
-      for (const auto& s : model.state_names()) names += (names.empty() ? "" : ", ") + s;
+      for (const auto& s : model.state_names()) names.append(names.empty() ? "" : ", ").append(s);
       sim.fail("initial_state", "has " + std::to_string(v.size()) + " entries, but model '" + model.name() +
                                     "' has " + std::to_string(n) + " states (" + names + ")");
     }
-    z0 = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+    plan.z0 = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
   }
-  SimulationOptions options;
+  SimulationOptions& options = plan.options;
   options.max_periods = sim.integer("periods");
   options.until_converged = sim.boolean("until_converged");
   options.convergence_tolerance = sim.real("tolerance");
   options.samples_per_period = static_cast<int>(sim.integer("samples_per_period"));
   options.integrator = integrator_options(sim.section("integrator"));
-  const bool locomotion = has_planar_body_velocity(model);
+  plan.locomotion = has_planar_body_velocity(model);
   const double trajectory_values = (static_cast<double>(options.max_periods) * options.samples_per_period + 1) *
-                                   (1 + n + (locomotion ? 3 : 0));
+                                   (1 + n + (plan.locomotion ? 3 : 0));
   if (trajectory_values > kMaxTrajectoryValues)
     sim.fail("periods", "periods x samples_per_period would write " + short_number(trajectory_values) +
                             " numbers to trajectory.csv (about " + short_number(trajectory_values * 20 / 1e9) +
@@ -105,12 +110,104 @@ int run_simulate(const CommandLine& line) {
                             ": lower periods or samples_per_period");
   // A period double precision cannot resolve (omega ~ 1e300) or overflow (omega ~ 1e-308) is
   // refused at its key. The grid is that of core/simulation.cpp: the statistics samples.
-  {
-    const int stride = std::max(1, (options.statistics_samples_per_period + options.samples_per_period - 1) /
-                                       options.samples_per_period);
-    check_time_grid_at(sim, "periods", model, run.model.parameters, static_cast<double>(options.max_periods),
-                       static_cast<double>(stride) * options.samples_per_period);
+  const int stride = std::max(1, (options.statistics_samples_per_period + options.samples_per_period - 1) /
+                                     options.samples_per_period);
+  check_time_grid_at(sim, "periods", model, run.model.parameters, static_cast<double>(options.max_periods),
+                     static_cast<double>(stride) * options.samples_per_period);
+  return plan;
+}
+
+// trajectory.csv and periods.csv, streamed into their temporary files as the simulation goes
+// (only the last period is kept in memory) and renamed into place by commit().
+class SimulationTables {
+ public:
+  SimulationTables(OutputFolder& folder, const Model& model, bool locomotion)
+      : folder_(folder), n_(model.state_dimension()), locomotion_(locomotion),
+        trajectory_(folder.open("trajectory.csv")), periods_(folder.open("periods.csv")) {
+    std::vector<std::string> header{"t"};
+    for (const auto& s : model.state_names()) header.push_back(s);
+    if (locomotion)
+      for (const char* p : {"x", "y", "theta"}) header.emplace_back(p);
+    trajectory_->stream() << join_csv(header);
+    periods_->stream() << join_csv(period_columns(model, locomotion));
   }
+
+  void add_sample(double t, const Eigen::VectorXd& z, const Eigen::Vector3d& pose) {
+    row_.clear();
+    append_number(row_, t);
+    for (int i = 0; i < n_; ++i) {
+      row_ += ',';
+      append_number(row_, z[i]);
+    }
+    if (locomotion_)
+      for (int i = 0; i < 3; ++i) {
+        row_ += ',';
+        append_number(row_, pose[i]);
+      }
+    row_ += '\n';
+    trajectory_->stream() << row_;
+  }
+  void add_period(const PeriodRecord& r) { periods_->stream() << period_row(r); }
+  // False once a stream can no longer write (a full disk): the run ends then, not after its periods.
+  bool good() const { return trajectory_->stream().good() && periods_->stream().good(); }
+
+  // Each file on its own, so that one that cannot be written does not cost the other; the first
+  // error, or "".
+  std::string commit() {
+    std::string error;
+    for (AtomicFile* file : {periods_.get(), trajectory_.get()}) {
+      try {
+        file->commit();
+        folder_.record(file == periods_.get() ? "periods.csv" : "trajectory.csv");
+      } catch (const std::exception& e) {
+        if (error.empty()) error = e.what();
+      }
+    }
+    return error;
+  }
+
+ private:
+  OutputFolder& folder_;
+  int n_;
+  bool locomotion_;
+  std::unique_ptr<AtomicFile> trajectory_, periods_;
+  std::string row_;
+};
+
+// The run's log lines and outcome once the simulation has ended.
+RunOutcome report_end(const SimulationResult& result, const std::optional<PeriodRecord>& last_period,
+                      long periods_done, const std::string& failure, bool interrupted, const SimulatePlan& plan) {
+  const double tolerance = plan.options.convergence_tolerance;
+  if (!failure.empty()) {
+    spdlog::error("simulation failed after {} periods: {}", periods_done, failure);
+    return {RunStatus::failed, failure};
+  }
+  if (interrupted) {
+    spdlog::warn("interrupted after {} periods; the results so far are saved", periods_done);
+    return {RunStatus::interrupted,
+            "stopped by signal " + std::to_string(interrupt_signal()) + " after period " + std::to_string(periods_done) +
+                (result.stop == SimulationStop::interrupted ? " (within period " + std::to_string(periods_done + 1) + ")"
+                                                           : "")};
+  }
+  const PeriodRecord& last = *last_period;
+  if (result.converged)
+    spdlog::info("converged after {} periods (max |z(kT) - z((k-1)T)| = {} < {})", last.index,
+                 short_number(last.map_change), short_number(tolerance));
+  else if (plan.options.until_converged)
+    spdlog::warn("not converged within {} periods: the last period changed the state by {} (tolerance {})", last.index,
+                 short_number(last.map_change), short_number(tolerance));
+  if (plan.locomotion)
+    spdlog::info("last period: d = {}, V_bar = {}, theta_bar = {}, delta_theta = {}", short_number(last.d),
+                 short_number(last.V_bar), short_number(last.theta_bar), short_number(last.delta_theta));
+  return {RunStatus::completed, ""};
+}
+
+int run_simulate(const CommandLine& line) {
+  const Command& command = *find_command("simulate");
+  PreparedRun run = prepare_run(command, line);
+  const Model& model = *run.model.model;
+  SimulatePlan plan = read_plan(run);
+  SimulationOptions& options = plan.options;
 
   // Everything is valid: only now does the output folder come into existence.
   RunSession session("simulate", run, line);
@@ -122,52 +219,27 @@ int run_simulate(const CommandLine& line) {
                options.until_converged ? " or until converged" : "", run.output.string());
 
   return session.run([&]() -> RunOutcome {
-    // The trajectory is streamed into its temporary file and renamed into place at the end.
-    auto trajectory = folder.open("trajectory.csv");
-    {
-      std::vector<std::string> header{"t"};
-      for (const auto& s : model.state_names()) header.push_back(s);
-      if (locomotion)
-        for (const char* p : {"x", "y", "theta"}) header.emplace_back(p);
-      trajectory->stream() << join_csv(header);
-    }
-    // So is the per-period table; only the last period is kept in memory.
-    auto periods_table = folder.open("periods.csv");
-    periods_table->stream() << join_csv(period_columns(model, locomotion));
-    std::string row;
+    SimulationTables tables(folder, model, plan.locomotion);
     std::optional<PeriodRecord> last_period;
     long periods_done = 0;
     ProgressBar progress("simulate", options.max_periods,
                          ProgressBar::stderr_is_terminal() && line.verbosity == Verbosity::normal);
     SimulationObserver observer;
     observer.on_sample = [&](double t, const Eigen::VectorXd& z, const Eigen::Vector3d& pose) {
-      row.clear();
-      append_number(row, t);
-      for (int i = 0; i < n; ++i) {
-        row += ',';
-        append_number(row, z[i]);
-      }
-      if (locomotion)
-        for (int i = 0; i < 3; ++i) {
-          row += ',';
-          append_number(row, pose[i]);
-        }
-      row += '\n';
-      trajectory->stream() << row;
+      tables.add_sample(t, z, pose);
     };
     observer.on_period = [&](const PeriodRecord& r) {
       last_period = r;
       periods_done = r.index;
-      periods_table->stream() << period_row(r);
+      tables.add_period(r);
       progress.update(r.index, "periods  max|dz| " + short_number(r.map_change) + " (tolerance " +
                                    short_number(options.convergence_tolerance) + ")");
-      if (locomotion)
+      if (plan.locomotion)
         spdlog::debug("period {}: max |dz| = {}, d = {}, delta_theta = {}", r.index, short_number(r.map_change),
                       short_number(r.d), short_number(r.delta_theta));
       else
         spdlog::debug("period {}: max |dz| = {}", r.index, short_number(r.map_change));
-      // A stream that can no longer write (a full disk) ends the run now, not after its periods.
-      return !interrupt_requested() && trajectory->stream().good() && periods_table->stream().good();
+      return !interrupt_requested() && tables.good();
     };
 
     options.keep_all_periods = false;
@@ -176,7 +248,7 @@ int run_simulate(const CommandLine& line) {
     std::string failure;
     SimulationResult result;
     try {
-      result = simulate(model, run.model.parameters, z0, options, observer);
+      result = simulate(model, run.model.parameters, plan.z0, options, observer);
     } catch (const StepBudgetExceeded& e) {
       failure = std::string(e.what()) + " (simulate.integrator.max_steps = " + std::to_string(e.max_steps()) +
                 "): raise simulate.integrator.max_steps (the budget is per output sample), or loosen "
@@ -186,59 +258,22 @@ int run_simulate(const CommandLine& line) {
     }
     progress.finish();
 
-    // Write what exists, whatever happened: each file on its own, so that one that cannot be
-    // written (a full disk) does not cost the others.
-    std::string write_error;
-    auto save = [&](const std::function<void()>& write_one) {
-      try {
-        write_one();
-      } catch (const std::exception& e) {
-        if (write_error.empty()) write_error = e.what();
-      }
-    };
-    save([&] {
-      periods_table->commit();
-      folder.record("periods.csv");
-    });
-    save([&] {
-      trajectory->commit();
-      folder.record("trajectory.csv");
-    });
+    // Write what exists, whatever happened.
+    std::string write_error = tables.commit();
     if (!write_error.empty() && failure.empty()) failure = write_error;
     const bool interrupted = failure.empty() && (result.stop == SimulationStop::stopped_by_observer ||
                                                  result.stop == SimulationStop::interrupted);
     const std::string stop_reason = !failure.empty() ? "failed" : interrupted ? "interrupted" : to_string(result.stop);
-    if (last_period)
-      save([&] {
+    if (last_period) {
+      try {
         folder.write("summary.json",
                      json_text(simulation_summary(model, *last_period, T, options.convergence_tolerance, stop_reason)));
-      });
-    if (!write_error.empty() && failure.empty()) failure = write_error;
+      } catch (const std::exception& e) {
+        if (failure.empty()) failure = e.what();
+      }
+    }
     spdlog::info("wrote {} files to {}", folder.files().size(), run.output.string());
-
-    if (!failure.empty()) {
-      spdlog::error("simulation failed after {} periods: {}", periods_done, failure);
-      return {RunStatus::failed, failure};
-    }
-    if (interrupted) {
-      spdlog::warn("interrupted after {} periods; the results so far are saved", periods_done);
-      return {RunStatus::interrupted,
-              "stopped by signal " + std::to_string(interrupt_signal()) + " after period " + std::to_string(periods_done) +
-                  (result.stop == SimulationStop::interrupted
-                       ? " (within period " + std::to_string(periods_done + 1) + ")"
-                       : "")};
-    }
-    const PeriodRecord& last = *last_period;
-    if (result.converged)
-      spdlog::info("converged after {} periods (max |z(kT) - z((k-1)T)| = {} < {})", last.index,
-                   short_number(last.map_change), short_number(options.convergence_tolerance));
-    else if (options.until_converged)
-      spdlog::warn("not converged within {} periods: the last period changed the state by {} (tolerance {})",
-                   last.index, short_number(last.map_change), short_number(options.convergence_tolerance));
-    if (locomotion)
-      spdlog::info("last period: d = {}, V_bar = {}, theta_bar = {}, delta_theta = {}", short_number(last.d),
-                   short_number(last.V_bar), short_number(last.theta_bar), short_number(last.delta_theta));
-    return {RunStatus::completed, ""};
+    return report_end(result, last_period, periods_done, failure, interrupted, plan);
   });
 }
 
