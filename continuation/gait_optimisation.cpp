@@ -630,33 +630,26 @@ ReducedObjective reduced_objective(const CollocationSystem& system, Eigen::Vecto
   return r;
 }
 
-GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen::VectorXd u, Eigen::VectorXd parameters,
-                          const GaitOptimisationProblem& problem, const GaitOptimisationOptions& options,
-                          const OptimisationCallback& callback) {
-  const Model& model = system->model();
-  if (auto violations = options.validate(); !violations.empty()) throw SettingsError(std::move(violations));
-  const Checked checked = check_problem(model, parameters, problem);
-  GaitOptimum best;
-  if (options.evaluation_observer) options.evaluation_observer(parameters);
-  if (!solve_collocation(*system, parameters, u, options.newton).converged)
-    throw Error("the start orbit does not solve the collocation equations at the start parameters");
+namespace {
 
-  // A start mesh too coarse for the tolerance is refined before the first solve.
-  auto refine = [&](std::shared_ptr<const CollocationSystem>& sys, Eigen::VectorXd& orbit, const Eigen::VectorXd& p) {
-    if (options.mesh_tolerance <= 0) return false;
-    const MeshErrorEstimate e = estimate_mesh_error(*sys, orbit);
-    if (e.relative_error <= options.mesh_tolerance || sys->mesh().ntst() >= options.max_ntst) return false;
-    const int ntst = refined_ntst(*sys, e.relative_error, options.mesh_tolerance, options.max_ntst);
-    auto finer = std::make_shared<CollocationSystem>(model, adapt_mesh(*sys, orbit, ntst), sys->symmetry(), sys->winding());
-    Eigen::VectorXd moved = sys->transfer(orbit, *finer);
-    if (!solve_collocation(*finer, p, moved, options.newton).converged) return false;
-    sys = finer;
-    orbit = moved;
-    return true;
-  };
-  while (refine(system, u, parameters)) {
-  }
+// One finer mesh when the estimated error of the orbit is above the tolerance (NTST grown, the
+// orbit moved and re-solved); false when the mesh stays.
+bool refine_mesh(std::shared_ptr<const CollocationSystem>& system, Eigen::VectorXd& u, const Eigen::VectorXd& p,
+                 const GaitOptimisationOptions& options) {
+  if (options.mesh_tolerance <= 0) return false;
+  const MeshErrorEstimate e = estimate_mesh_error(*system, u);
+  if (e.relative_error <= options.mesh_tolerance || system->mesh().ntst() >= options.max_ntst) return false;
+  const int ntst = refined_ntst(*system, e.relative_error, options.mesh_tolerance, options.max_ntst);
+  auto finer = std::make_shared<CollocationSystem>(system->model(), adapt_mesh(*system, u, ntst), system->symmetry(),
+                                                   system->winding());
+  Eigen::VectorXd moved = system->transfer(u, *finer);
+  if (!solve_collocation(*finer, p, moved, options.newton).converged) return false;
+  system = finer;
+  u = moved;
+  return true;
+}
 
+Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_ipopt(const GaitOptimisationOptions& options) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");  // no banner
@@ -675,14 +668,107 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
   app->Options()->SetStringValue("honor_original_bounds", "yes");
   if (app->Initialize("") != Ipopt::Solve_Succeeded)  // "": no ipopt.opt from the working folder
     throw Error("Ipopt could not be initialised");
+  return app;
+}
 
+// Ipopt's return status as a termination, with its message ("" for optimal: set at the end).
+std::pair<OptimisationTermination, std::string> termination_of(Ipopt::ApplicationReturnStatus result,
+                                                               const GaitOptimisationOptions& options,
+                                                               const std::string& ipopt_status) {
+  switch (result) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level: return {OptimisationTermination::optimal, ""};
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return {OptimisationTermination::max_iterations,
+              "Ipopt reached max_iterations = " + std::to_string(options.max_iterations)};
+    case Ipopt::User_Requested_Stop: return {OptimisationTermination::interrupted, "interrupted"};
+    case Ipopt::Infeasible_Problem_Detected:
+      return {OptimisationTermination::infeasible, "the constraints cannot be met (Ipopt: locally infeasible)"};
+    default: return {OptimisationTermination::failed, "Ipopt stopped: " + ipopt_status};
+  }
+}
+
+// What check_optimality needs at the returned point (docs/theory.md 11, "Verdict"): our own
+// gradients, in the variables' own scales, the bounds and the constraints with their sizes.
+OptimalityPoint optimality_point(const GaitOptimisationProblem& problem, const Checked& checked, const OrbitAt& at,
+                                 const GaitNlp& nlp, double sign, double start_size, const GaitOptimum& best) {
+  OptimalityPoint point;
+  const Eigen::VectorXd& x = at.x;
+  const Eigen::Index nv = x.size();
+  const size_t nc = problem.constraints.size();
+  point.x = x;
+  point.lower.resize(nv);
+  point.upper.resize(nv);
+  point.scales.resize(nv);
+  for (Eigen::Index k = 0; k < nv; ++k) {
+    point.lower[k] = problem.variables[static_cast<size_t>(k)].lower;
+    point.upper[k] = problem.variables[static_cast<size_t>(k)].upper;
+    point.scales[k] = std::max(checked.scales[static_cast<size_t>(k)].typical(x[k]), 1e-300);
+  }
+  point.gradient = sign * best.gradient;
+  point.objective_size = std::max(std::abs(best.objective), start_size);
+  if (!(point.objective_size > 0)) point.objective_size = nlp.objective_size();
+  point.constraints = best.constraint_values;
+  point.constraint_lower.resize(static_cast<Eigen::Index>(nc));
+  point.constraint_upper.resize(static_cast<Eigen::Index>(nc));
+  point.constraint_sizes.resize(static_cast<Eigen::Index>(nc));
+  for (size_t i = 0; i < nc; ++i) {
+    point.constraint_lower[static_cast<Eigen::Index>(i)] = problem.constraints[i].lower;
+    point.constraint_upper[static_cast<Eigen::Index>(i)] = problem.constraints[i].upper;
+    point.constraint_sizes[static_cast<Eigen::Index>(i)] = nlp.constraint_size(i);
+  }
+  point.constraint_gradients = at.gradients.bottomRows(static_cast<Eigen::Index>(nc));
+  point.multipliers = nlp.final_multipliers.size() == static_cast<Eigen::Index>(nc)
+                          ? nlp.final_multipliers
+                          : Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nc));
+  return point;
+}
+
+// The optimum's orbit, measures, multipliers, mesh error and which variables sit at a bound.
+void describe_optimum(GaitOptimum& best, const GaitOptimisationProblem& problem, const Checked& checked,
+                      const GaitOptimisationOptions& options) {
+  const CollocationSystem& system = *best.system;
+  if (options.evaluation_observer) options.evaluation_observer(best.parameters);
+  best.measures = measure_orbit(system, best.u, best.parameters, true);
+  best.multipliers = multipliers_of(system, best.u, best.parameters);
+  best.stable = best.multipliers.stable(options.stability_tolerance);
+  best.mesh_error = estimate_mesh_error(system, best.u).relative_error;
+  // At a bound by the true position, in the variable's effective width (a huge bound does not
+  // widen the test).
+  const Eigen::VectorXd& x = best.variables;
+  for (size_t k = 0; k < problem.variables.size(); ++k) {
+    const auto& v = problem.variables[k];
+    const double tol = 1e-7 * std::max(1.0, std::isfinite(checked.scales[k].width) ? checked.scales[k].width : 1.0);
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    best.variables_at_bound.push_back(x[i] <= v.lower + tol ? -1 : (x[i] >= v.upper - tol ? 1 : 0));
+  }
+}
+
+}  // namespace
+
+// Ipopt on the reduced problem (docs/theory.md 11), mesh by mesh: after an optimum whose orbit
+// needs a finer mesh, again from there on the finer one; an optimum that fails our own check is
+// solved again from where it stands, up to max_restarts times.
+GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen::VectorXd u, Eigen::VectorXd parameters,
+                          const GaitOptimisationProblem& problem, const GaitOptimisationOptions& options,
+                          const OptimisationCallback& callback) {
+  const Model& model = system->model();
+  if (auto violations = options.validate(); !violations.empty()) throw SettingsError(std::move(violations));
+  const Checked checked = check_problem(model, parameters, problem);
+  GaitOptimum best;
+  if (options.evaluation_observer) options.evaluation_observer(parameters);
+  if (!solve_collocation(*system, parameters, u, options.newton).converged)
+    throw Error("the start orbit does not solve the collocation equations at the start parameters");
+  while (refine_mesh(system, u, parameters, options)) {  // a start mesh too coarse for the tolerance
+  }
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = configured_ipopt(options);
   double sign = problem.maximise ? -1.0 : 1.0;
   int iterations = 0, restarts = 0;
   OptimisationTermination termination = OptimisationTermination::failed;
   std::string message;
   Eigen::VectorXd x;
   double start_size = 0.0;  // |objective| at the start
-  const size_t nc = problem.constraints.size();
   for (int round = 0;; ++round) {
     ReducedProblem reduced(*system, parameters, checked.variables, checked.measures, checked.scales, options.newton,
                            options.evaluation_observer);
@@ -705,60 +791,14 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
     parameters = o->p;
     u = o->u;
     x = o->x;
-    switch (result) {
-      case Ipopt::Solve_Succeeded:
-      case Ipopt::Solved_To_Acceptable_Level: termination = OptimisationTermination::optimal; break;
-      case Ipopt::Maximum_Iterations_Exceeded:
-        termination = OptimisationTermination::max_iterations;
-        message = "Ipopt reached max_iterations = " + std::to_string(options.max_iterations);
-        break;
-      case Ipopt::User_Requested_Stop:
-        termination = OptimisationTermination::interrupted;
-        message = "interrupted";
-        break;
-      case Ipopt::Infeasible_Problem_Detected:
-        termination = OptimisationTermination::infeasible;
-        message = "the constraints cannot be met (Ipopt: locally infeasible)";
-        break;
-      default:
-        termination = OptimisationTermination::failed;
-        message = std::string("Ipopt stopped: ") + best.ipopt_status;
-        break;
-    }
+    std::tie(termination, message) = termination_of(result, options, best.ipopt_status);
     best.gradient = o->gradients.row(0).transpose();
     best.constraint_values = o->values.tail(o->values.size() - 1);
     best.objective = o->values[0];
-
     // Ipopt's status is not enough (docs/theory.md 11, "Verdict"): the first-order conditions
-    // are checked at the returned point with our own gradients, in the variables' own scales.
-    OptimalityPoint point;
-    const Eigen::Index nv = x.size();
-    point.x = x;
-    point.lower.resize(nv);
-    point.upper.resize(nv);
-    point.scales.resize(nv);
-    for (Eigen::Index k = 0; k < nv; ++k) {
-      point.lower[k] = problem.variables[static_cast<size_t>(k)].lower;
-      point.upper[k] = problem.variables[static_cast<size_t>(k)].upper;
-      point.scales[k] = std::max(checked.scales[static_cast<size_t>(k)].typical(x[k]), 1e-300);
-    }
-    point.gradient = sign * best.gradient;
-    point.objective_size = std::max(std::abs(best.objective), start_size);
-    if (!(point.objective_size > 0)) point.objective_size = nlp_raw->objective_size();
-    point.constraints = best.constraint_values;
-    point.constraint_lower.resize(static_cast<Eigen::Index>(nc));
-    point.constraint_upper.resize(static_cast<Eigen::Index>(nc));
-    point.constraint_sizes.resize(static_cast<Eigen::Index>(nc));
-    for (size_t i = 0; i < nc; ++i) {
-      point.constraint_lower[static_cast<Eigen::Index>(i)] = problem.constraints[i].lower;
-      point.constraint_upper[static_cast<Eigen::Index>(i)] = problem.constraints[i].upper;
-      point.constraint_sizes[static_cast<Eigen::Index>(i)] = nlp_raw->constraint_size(i);
-    }
-    point.constraint_gradients = o->gradients.bottomRows(static_cast<Eigen::Index>(nc));
-    point.multipliers = nlp_raw->final_multipliers.size() == static_cast<Eigen::Index>(nc)
-                            ? nlp_raw->final_multipliers
-                            : Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nc));
-    best.optimality = check_optimality(point, options.kkt_tolerance);
+    // are checked at the returned point.
+    best.optimality = check_optimality(optimality_point(problem, checked, *o, *nlp_raw, sign, start_size, best),
+                                       options.kkt_tolerance);
 
     if (termination == OptimisationTermination::optimal && !best.optimality.passed) {
       // A fresh Ipopt solve from the returned point (a new quasi-Newton memory), a few times.
@@ -771,7 +811,7 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
                 best.optimality.reason;
       break;
     }
-    if (termination != OptimisationTermination::optimal || !refine(system, u, parameters)) break;
+    if (termination != OptimisationTermination::optimal || !refine_mesh(system, u, parameters, options)) break;
   }
 
   if (termination == OptimisationTermination::optimal) message = "optimal (" + best.ipopt_status + ")";
@@ -783,19 +823,7 @@ GaitOptimum optimise_gait(std::shared_ptr<const CollocationSystem> system, Eigen
   best.variables = x;
   best.system = system;
   best.u = u;
-  if (options.evaluation_observer) options.evaluation_observer(parameters);
-  best.measures = measure_orbit(*system, u, parameters, true);
-  best.multipliers = multipliers_of(*system, u, parameters);
-  best.stable = best.multipliers.stable(options.stability_tolerance);
-  best.mesh_error = estimate_mesh_error(*system, u).relative_error;
-  // At a bound by the true position, in the variable's effective width (a huge bound does not
-  // widen the test).
-  for (size_t k = 0; k < problem.variables.size(); ++k) {
-    const auto& v = problem.variables[k];
-    const double tol = 1e-7 * std::max(1.0, std::isfinite(checked.scales[k].width) ? checked.scales[k].width : 1.0);
-    const Eigen::Index i = static_cast<Eigen::Index>(k);
-    best.variables_at_bound.push_back(x[i] <= v.lower + tol ? -1 : (x[i] >= v.upper - tol ? 1 : 0));
-  }
+  describe_optimum(best, problem, checked, options);
   return best;
 }
 
