@@ -540,11 +540,9 @@ void refuse_large_grid(const PreparedRun& run, const SweepPlan& plan, int worker
                        " of cell time): raise max_cells, or pass --force to run them");
 }
 
-int run_sweep(const CommandLine& line) {
-  const bool resume = line.flags.count("resume") > 0;
-  if (resume && line.force) throw UsageError("--resume adds to an earlier sweep; --force would replace it: choose one");
-  const bool mpi = g_distribution && g_distribution->size > 1;
-  const bool worker_rank = mpi && g_distribution->rank > 0;
+// Worker threads (--jobs, default every core; 1 on MPI's rank 0 unless given). A plain swimcont
+// started by an MPI launcher would run the whole sweep once per process: refused.
+int requested_jobs(const CommandLine& line, bool mpi) {
   if (!g_distribution && launcher_process_count() > 1)
     throw UsageError("this swimcont runs sweeps on threads only, but it was started as one of " +
                      std::to_string(launcher_process_count()) +
@@ -565,34 +563,123 @@ int run_sweep(const CommandLine& line) {
                        " to 4096");
     jobs = static_cast<int>(n);
   }
+  return jobs;
+}
 
-  const Command& command = *find_command("sweep");
+// An MPI rank above 0: reads the same file as rank 0, quietly (a mistake is rank 0's to report),
+// and runs the cells rank 0 hands it until told to stop.
+int serve_cells_as_worker_rank(const Command& command, const CommandLine& line) {
   std::optional<PreparedRun> prepared;
   std::optional<SweepPlan> plan_holder;
-  if (worker_rank) {
-    // The same file as rank 0, read quietly; a mistake is rank 0's to report.
-    try {
-      prepared.emplace(prepare_sweep(command, line));
-      plan_holder.emplace(read_plan(*prepared));
-    } catch (const std::exception& e) {
-      g_distribution->setup_failed(e.what());
-      return kExitUsage;
-    }
-    const SweepPlan& plan = *plan_holder;
-    const std::vector<SweepCell> cells = sweep_cells(plan.outer, plan.combination);
-    const Model& model = *prepared->model.model;
-    g_distribution->serve([&](const CellTask& task) {
-      const long k = task.cell;
-      if (k < 0 || k >= static_cast<long>(cells.size())) {
-        CellResult none;
-        none.message = "no such cell";
-        return none;
-      }
-      return run_cell(model, cell_parameters(prepared->model.parameters, plan.outer_index, cells[static_cast<size_t>(k)]),
-                      plan.job, &task.warm);
-    });
-    return kExitSuccess;
+  try {
+    prepared.emplace(prepare_sweep(command, line));
+    plan_holder.emplace(read_plan(*prepared));
+  } catch (const std::exception& e) {
+    g_distribution->setup_failed(e.what());
+    return kExitUsage;
   }
+  const SweepPlan& plan = *plan_holder;
+  const std::vector<SweepCell> cells = sweep_cells(plan.outer, plan.combination);
+  const Model& model = *prepared->model.model;
+  g_distribution->serve([&](const CellTask& task) {
+    const long k = task.cell;
+    if (k < 0 || k >= static_cast<long>(cells.size())) {
+      CellResult none;
+      none.message = "no such cell";
+      return none;
+    }
+    return run_cell(model, cell_parameters(prepared->model.parameters, plan.outer_index, cells[static_cast<size_t>(k)]),
+                    plan.job, &task.warm);
+  });
+  return kExitSuccess;
+}
+
+// One model per worker thread (the nlink model caches per-shape factorisations): the run's own
+// for the first, a fresh load of the same section for each other.
+class WorkerModels {
+ public:
+  WorkerModels(const PreparedRun& run, const CommandLine& line, int jobs) {
+    loaded_.reserve(static_cast<size_t>(jobs));
+    for (int i = 0; i < jobs; ++i) {
+      if (i == 0) {
+        models_.push_back(run.model.model.get());
+        continue;
+      }
+      loaded_.push_back(load_model(run.root.section("model"), line.plugin_file));
+      models_.push_back(loaded_.back().model.get());
+    }
+  }
+  const std::vector<const Model*>& models() const { return models_; }
+
+ private:
+  std::vector<LoadedModel> loaded_;
+  std::vector<const Model*> models_;
+};
+
+// A cell's result as it arrives: its summary written at once, the tables at most every 2 s, the
+// progress line with the time left.
+class ResultWriter {
+ public:
+  ResultWriter(SweepRecord& record, OutputFolder& folder, std::function<void()> save_tables, ProgressBar& progress,
+               size_t pending)
+      : record_(record), folder_(folder), save_tables_(std::move(save_tables)), progress_(progress), pending_(pending) {}
+
+  void operator()(long k, const CellResult& r) {
+    record_.results[static_cast<size_t>(k)] = r;
+    ++done_;
+    try {
+      fs::create_directories(folder_.path() / record_.cell_folder(k));
+      write_file_atomically(folder_.path() / record_.cell_folder(k) / "summary.json", json_text(record_.cell_summary(k, r)));
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_save_ > std::chrono::seconds(2)) {
+        save_tables_();
+        last_save_ = now;
+      }
+    } catch (const std::exception& e) {
+      if (error_.empty()) error_ = e.what();
+    }
+    if (r.status == CellStatus::failed) spdlog::debug("cell {}: {}: {}", k, to_string(r.failure), r.message);
+    const double left = elapsed() / static_cast<double>(done_) * static_cast<double>(pending_ - static_cast<size_t>(done_));
+    progress_.update(record_.finished(), "cells  " + std::to_string(record_.failed()) + " failed  about " +
+                                             duration_text(left) + " left" +
+                                             (interrupt_requested() ? "  (interrupted: finishing the running cells)" : ""));
+  }
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count(); }
+  const std::string& error() const { return error_; }  // the first write error, or ""
+
+ private:
+  SweepRecord& record_;
+  OutputFolder& folder_;
+  std::function<void()> save_tables_;
+  ProgressBar& progress_;
+  size_t pending_;
+  long done_ = 0;
+  std::string error_;
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_save_ = started_;
+};
+
+RunOutcome sweep_outcome(const SweepRecord& record, const std::string& write_error, const CommandLine& line) {
+  if (!write_error.empty()) return {RunStatus::failed, write_error};
+  const long total = static_cast<long>(record.cells.size());
+  if (record.finished() < total) {
+    spdlog::warn("interrupted: {} cells not run; `swimcont sweep {} --resume` runs them", total - record.finished(),
+                 line.config ? line.config->string() : "CONFIG");
+    return {RunStatus::interrupted, "stopped by signal " + std::to_string(interrupt_signal()) + " with " +
+                                        std::to_string(total - record.finished()) +
+                                        " cells not run; `swimcont sweep CONFIG --resume` runs them"};
+  }
+  if (record.failed() > 0) spdlog::warn("{} of {} cells failed (cells.csv: status, failure)", record.failed(), total);
+  return {RunStatus::completed, ""};
+}
+
+int run_sweep(const CommandLine& line) {
+  const bool resume = line.flags.count("resume") > 0;
+  if (resume && line.force) throw UsageError("--resume adds to an earlier sweep; --force would replace it: choose one");
+  const bool mpi = g_distribution && g_distribution->size > 1;
+  int jobs = requested_jobs(line, mpi);
+  const Command& command = *find_command("sweep");
+  if (mpi && g_distribution->rank > 0) return serve_cells_as_worker_rank(command, line);
 
   PreparedRun run = prepare_sweep(command, line);
   const SweepPlan plan = read_plan(run);
@@ -620,21 +707,8 @@ int run_sweep(const CommandLine& line) {
   for (size_t k = 0; k < record.cells.size(); ++k)
     if (!record.results[k]) pending.push_back(static_cast<long>(k));
   jobs = std::min<int>(jobs, static_cast<int>(std::max<size_t>(pending.size(), mpi ? 0 : 1)));
-
-  // One model per worker thread, loaded here: the nlink model caches per-shape factorisations.
-  std::vector<swimcont::app::LoadedModel> worker_models;
-  worker_models.reserve(static_cast<size_t>(jobs));
-  std::vector<const Model*> models;
-  for (int i = 0; i < jobs; ++i) {
-    if (i == 0) {
-      models.push_back(run.model.model.get());
-      continue;
-    }
-    worker_models.push_back(load_model(run.root.section("model"), line.plugin_file));
-    models.push_back(worker_models.back().model.get());
-  }
+  const WorkerModels workers(run, line, jobs);
   const Model& model = *run.model.model;  // also with --jobs 0 (MPI: rank 0 only coordinates)
-  const Eigen::VectorXd base = run.model.parameters;
   spdlog::info("sweep: {} cells of `{}` on model '{}' ({} to run), {} worker thread(s){}, output {}", record.cells.size(),
                to_string(plan.job.kind), model.name(), pending.size(), jobs,
                mpi ? " and " + std::to_string(ranks - 1) + " MPI rank(s)" : "", run.output.string());
@@ -650,10 +724,7 @@ int run_sweep(const CommandLine& line) {
   return session->run([&]() -> RunOutcome {
     ProgressBar progress("sweep", static_cast<long>(record.cells.size()),
                          ProgressBar::stderr_is_terminal() && line.verbosity == Verbosity::normal);
-    const auto started = std::chrono::steady_clock::now();
-    auto last_save = started;
-    long done_now = 0;
-    std::string write_error;
+    ResultWriter writer(record, folder, save_tables, progress, pending.size());
     SweepControl control;
     control.stop = interrupt_flag();
     control.remote = mpi ? g_distribution->coordinator : nullptr;
@@ -663,44 +734,13 @@ int run_sweep(const CommandLine& line) {
       for (size_t k = 0; k < record.cells.size(); ++k)
         if (record.results[k]) control.finished_states[k] = record.results[k]->start_state;
     }
-    control.on_result = [&](long k, const CellResult& r) {
-      record.results[static_cast<size_t>(k)] = r;
-      ++done_now;
-      try {
-        fs::create_directories(folder.path() / record.cell_folder(k));
-        write_file_atomically(folder.path() / record.cell_folder(k) / "summary.json", json_text(record.cell_summary(k, r)));
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_save > std::chrono::seconds(2)) {
-          save_tables();
-          last_save = now;
-        }
-      } catch (const std::exception& e) {
-        if (write_error.empty()) write_error = e.what();
-      }
-      if (r.status == CellStatus::failed)
-        spdlog::debug("cell {}: {}: {}", k, to_string(r.failure), r.message);
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      const double left = elapsed / static_cast<double>(done_now) * static_cast<double>(pending.size() - static_cast<size_t>(done_now));
-      progress.update(record.finished(), "cells  " + std::to_string(record.failed()) + " failed  about " +
-                                              duration_text(left) + " left" +
-                                              (interrupt_requested() ? "  (interrupted: finishing the running cells)" : ""));
-    };
-    run_cells(models, plan.job, base, plan.outer_index, record.cells, pending, control);
+    control.on_result = [&](long k, const CellResult& r) { writer(k, r); };
+    run_cells(workers.models(), plan.job, run.model.parameters, plan.outer_index, record.cells, pending, control);
     progress.finish();
     save_tables();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     spdlog::info("sweep: {} of {} cells finished ({} failed) in {}; {}/cells.csv", record.finished(), record.cells.size(),
-                 record.failed(), duration_text(elapsed), run.output.string());
-    if (!write_error.empty()) return {RunStatus::failed, write_error};
-    if (record.finished() < static_cast<long>(record.cells.size())) {
-      spdlog::warn("interrupted: {} cells not run; `swimcont sweep {} --resume` runs them", record.cells.size() - record.finished(),
-                   line.config ? line.config->string() : "CONFIG");
-      return {RunStatus::interrupted, "stopped by signal " + std::to_string(interrupt_signal()) + " with " +
-                                          std::to_string(record.cells.size() - record.finished()) +
-                                          " cells not run; `swimcont sweep CONFIG --resume` runs them"};
-    }
-    if (record.failed() > 0) spdlog::warn("{} of {} cells failed (cells.csv: status, failure)", record.failed(), record.cells.size());
-    return {RunStatus::completed, ""};
+                 record.failed(), duration_text(writer.elapsed()), run.output.string());
+    return sweep_outcome(record, writer.error(), line);
   });
 }
 
