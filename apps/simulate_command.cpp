@@ -83,23 +83,10 @@ SimulatePlan read_plan(const PreparedRun& run) {
   const ConfigSection sim = run.root.section("simulate");
   const int n = model.state_dimension();
   SimulatePlan plan;
-  plan.z0 = Eigen::VectorXd::Zero(n);
-  if (sim.given("initial_state")) {
-    const auto v = sim.real_list("initial_state");
-    if (static_cast<int>(v.size()) != n) {
-      std::string names;
-      for (const auto& s : model.state_names()) names.append(names.empty() ? "" : ", ").append(s);
-      sim.fail("initial_state", "has " + std::to_string(v.size()) + " entries, but model '" + model.name() +
-                                    "' has " + std::to_string(n) + " states (" + names + ")");
-    }
-    plan.z0 = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
-  }
-  SimulationOptions& options = plan.options;
-  options.max_periods = sim.integer("periods");
-  options.until_converged = sim.boolean("until_converged");
-  options.convergence_tolerance = sim.real("tolerance");
-  options.samples_per_period = static_cast<int>(sim.integer("samples_per_period"));
-  options.integrator = integrator_options(sim.section("integrator"));
+  SimulationSection section = read_simulation_section(sim, model);
+  plan.z0 = std::move(section.initial_state);
+  plan.options = section.options;
+  const SimulationOptions& options = plan.options;
   plan.locomotion = has_planar_body_velocity(model);
   const double trajectory_values = (static_cast<double>(options.max_periods) * options.samples_per_period + 1) *
                                    (1 + n + (plan.locomotion ? 3 : 0));
@@ -201,6 +188,32 @@ RunOutcome report_end(const SimulationResult& result, const std::optional<Period
                  short_number(last.V_bar), short_number(last.theta_bar), short_number(last.delta_theta));
   return {RunStatus::completed, ""};
 }
+
+}  // namespace
+
+SimulationSection read_simulation_section(const ConfigSection& sim, const Model& model) {
+  const int n = model.state_dimension();
+  SimulationSection out;
+  out.initial_state = Eigen::VectorXd::Zero(n);
+  if (sim.given("initial_state")) {
+    const auto v = sim.real_list("initial_state");
+    if (static_cast<int>(v.size()) != n) {
+      std::string names;
+      for (const auto& s : model.state_names()) names.append(names.empty() ? "" : ", ").append(s);
+      sim.fail("initial_state", "has " + std::to_string(v.size()) + " entries, but model '" + model.name() +
+                                    "' has " + std::to_string(n) + " states (" + names + ")");
+    }
+    out.initial_state = Eigen::Map<const Eigen::VectorXd>(v.data(), n);
+  }
+  out.options.max_periods = sim.integer("periods");
+  out.options.until_converged = sim.boolean("until_converged");
+  out.options.convergence_tolerance = sim.real("tolerance");
+  out.options.samples_per_period = static_cast<int>(sim.integer("samples_per_period"));
+  out.options.integrator = integrator_options(sim.section("integrator"));
+  return out;
+}
+
+namespace {
 
 int run_simulate(const CommandLine& line) {
   const Command& command = *find_command("simulate");

@@ -23,6 +23,15 @@ std::shared_ptr<const OptionTable> simulate_section_table();
 std::shared_ptr<const OptionTable> simulate_config_table();  // {model, simulate, output}
 Command simulate_command();
 
+// The simulate section as the library's settings (simulate and the sweep's simulate job read it
+// so): the initial state (zeros when absent; its length checked against the model at its key)
+// and the options.
+struct SimulationSection {
+  Eigen::VectorXd initial_state;
+  SimulationOptions options;
+};
+SimulationSection read_simulation_section(const ConfigSection& sim, const Model& model);
+
 // summary.json's content: the last completed period of a finished (or stopped) simulation.
 nlohmann::ordered_json simulation_summary(const Model& model, const PeriodRecord& last, double period,
                                           double tolerance, const std::string& stop_reason);

@@ -175,17 +175,8 @@ void check_initial_state(const ConfigSection& section, const Model& model) {
                                       joined(model.state_names()) + ")");
 }
 
-SweepPlan read_plan(const PreparedRun& run) {
-  const Model& model = *run.model.model;
-  const ConfigSection sweep = run.root.section("sweep");
-  SweepPlan plan;
-  const std::string job = sweep.string("job");
-  for (const char* other : kJobSections)
-    if (other != job && run.root.given(other))
-      run.root.fail(other, "section '" + std::string(other) + "' is not used: sweep.job is " + job +
-                               " (one job per sweep)");
-
-  // The outer parameters, in the order of the file.
+// The outer parameters, in the order of the file, each checked against the model at its key.
+void read_outer_parameters(const ConfigSection& sweep, const Model& model, SweepPlan& plan) {
   std::vector<std::string> names;
   for (const auto& p : model.parameters()) names.push_back(p.name);
   struct Entry {
@@ -242,25 +233,13 @@ SweepPlan read_plan(const PreparedRun& run) {
     plan.outer_index.push_back(static_cast<int>(it - names.begin()));
     plan.outer.push_back(std::move(p));
   }
-  plan.combination = sweep.string("combine") == "zip" ? SweepCombination::zip : SweepCombination::grid;
-  if (plan.combination == SweepCombination::zip)
-    for (const auto& p : plan.outer)
-      if (p.values.size() != plan.outer.front().values.size())
-        sweep.fail("combine", "zip pairs the i-th values, but " + plan.outer.front().name + " has " +
-                                  std::to_string(plan.outer.front().values.size()) + " values and " + p.name + " has " +
-                                  std::to_string(p.values.size()));
-  plan.cell_count = sweep_cell_count(plan.outer, plan.combination);
-  if (plan.cell_count > kMaxCellsEver)
-    sweep.fail("values", "the grid has " + short_number(plan.cell_count) + " cells, more than swimcont sweeps (" +
-                             short_number(kMaxCellsEver) + ")");
-  plan.max_cells = static_cast<long>(sweep.integer("max_cells"));
-  plan.warm_start = sweep.boolean("warm_start");
-  plan.warm_start_max_step = sweep.real("warm_start_max_step");
-  if (plan.warm_start && job == "simulate")
-    sweep.fail("warm_start", "a simulate cell starts from its initial_state: warm starts are for orbit, continue and optimise");
+}
 
-  // The job's settings: the readers of the commands themselves, so a key means the same here.
-  SweepJob& j = plan.job;
+// The job's settings: the readers of the commands themselves, so a key means the same here; an
+// outer parameter the job varies itself is refused.
+SweepJob read_job(const PreparedRun& run, const std::string& job, const SweepPlan& plan) {
+  const Model& model = *run.model.model;
+  SweepJob j;
   auto refuse_outer = [&](const std::string& name, const ConfigSection& at, const std::string& key, const std::string& why) {
     for (const auto& p : plan.outer)
       if (p.name == name) at.fail(key, "'" + name + "' is an outer parameter of the sweep; " + why);
@@ -268,16 +247,9 @@ SweepPlan read_plan(const PreparedRun& run) {
   if (job == "simulate") {
     j.kind = SweepJobKind::simulate;
     const ConfigSection sim = run.root.section("simulate");
-    check_initial_state(sim, model);
-    if (sim.given("initial_state")) {
-      const auto v = sim.real_list("initial_state");
-      j.initial_state = Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
-    }
-    j.simulation.max_periods = sim.integer("periods");
-    j.simulation.until_converged = sim.boolean("until_converged");
-    j.simulation.convergence_tolerance = sim.real("tolerance");
-    j.simulation.samples_per_period = static_cast<int>(sim.integer("samples_per_period"));
-    j.simulation.integrator = integrator_options(sim.section("integrator"));
+    SimulationSection section = read_simulation_section(sim, model);
+    if (sim.given("initial_state")) j.initial_state = std::move(section.initial_state);  // empty: zeros
+    j.simulation = section.options;
   } else if (job == "orbit") {
     j.kind = SweepJobKind::orbit;
     const ConfigSection orbit = run.root.section("orbit");
@@ -320,6 +292,38 @@ SweepPlan read_plan(const PreparedRun& run) {
   j.diagram.continuation.interrupt = nullptr;
   if (j.diagram.follow) j.diagram.follow->interrupt = nullptr;
   j.optimisation.interrupt = nullptr;
+  return j;
+}
+
+SweepPlan read_plan(const PreparedRun& run) {
+  const Model& model = *run.model.model;
+  const ConfigSection sweep = run.root.section("sweep");
+  SweepPlan plan;
+  const std::string job = sweep.string("job");
+  for (const char* other : kJobSections)
+    if (other != job && run.root.given(other))
+      run.root.fail(other, "section '" + std::string(other) + "' is not used: sweep.job is " + job +
+                               " (one job per sweep)");
+  read_outer_parameters(sweep, model, plan);
+  plan.combination = sweep.string("combine") == "zip" ? SweepCombination::zip : SweepCombination::grid;
+  if (plan.combination == SweepCombination::zip)
+    for (const auto& p : plan.outer)
+      if (p.values.size() != plan.outer.front().values.size())
+        sweep.fail("combine", "zip pairs the i-th values, but " + plan.outer.front().name + " has " +
+                                  std::to_string(plan.outer.front().values.size()) + " values and " + p.name + " has " +
+                                  std::to_string(p.values.size()));
+  plan.cell_count = sweep_cell_count(plan.outer, plan.combination);
+  if (plan.cell_count > kMaxCellsEver)
+    sweep.fail("values", "the grid has " + short_number(plan.cell_count) + " cells, more than swimcont sweeps (" +
+                             short_number(kMaxCellsEver) + ")");
+  plan.max_cells = static_cast<long>(sweep.integer("max_cells"));
+  plan.warm_start = sweep.boolean("warm_start");
+  plan.warm_start_max_step = sweep.real("warm_start_max_step");
+  if (plan.warm_start && job == "simulate")
+    sweep.fail("warm_start", "a simulate cell starts from its initial_state: warm starts are for orbit, continue and optimise");
+
+  plan.job = read_job(run, job, plan);
+  SweepJob& j = plan.job;
   j.warm_transient_periods = static_cast<int>(std::min<int64_t>(sweep.integer("warm_start_transient_periods"), 1 << 20));
   plan.columns = sweep_columns(model, j);
   plan.lists = sweep_list_columns(model, j);
