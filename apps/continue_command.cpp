@@ -2,6 +2,7 @@
 
 #include "output/branch_table.hpp"
 #include "output/diagram_files.hpp"
+#include "output/run_folder.hpp"
 
 #include "apps/interrupt.hpp"
 #include "apps/model_config.hpp"
@@ -367,52 +368,46 @@ class RunRecord {
   }
   json manifest_branches() const { return manifest_branches_json(branches); }
 
-  // The record of an earlier run's folder (--resume). The manifest is written last after every
-  // job, so it is the reference: rows and special points beyond what it lists (a run killed
-  // between two writes) are dropped. Throws UsageError when the folder cannot be resumed.
-  static RunRecord load(const fs::path& folder, const json& manifest, const Model& model, const std::string& parameter) {
+  // The record of an earlier run's folder (--resume), read by the output module's reader
+  // (read_run_folder). The manifest is written last after every job, so it is the reference:
+  // rows and special points beyond what it lists (a run killed between two writes) are dropped.
+  // Throws UsageError when the folder cannot be resumed.
+  static RunRecord load(const fs::path& folder, const Model& model, const std::string& parameter) {
     RunRecord r(model, parameter);
     auto refuse = [&](const std::string& why) {
       throw UsageError("cannot resume the run in " + folder.string() + ": " + why);
     };
-    if (!manifest.contains("branches") || !manifest["branches"].is_array()) refuse("its manifest lists no branches: the run ended before it saved one; start it again with --force");
+    RunFolder earlier;
+    try {
+      earlier = read_run_folder(folder);
+    } catch (const OutputFormatError& e) {
+      refuse(e.what());
+    }
+    if (!earlier.manifest.contains("branches"))
+      refuse("its manifest lists no branches: the run ended before it saved one; start it again with --force");
     std::map<int, size_t> points_of;
-    for (const auto& e : manifest["branches"]) {
-      if (!e.contains("origin")) refuse("its manifest does not say where each branch comes from (an older swimcont)");
+    for (const ManifestBranch& m : earlier.manifest_branches) {
       BranchRecord b;
-      b.id = e["id"].get<int>();
-      b.formulation = e["formulation"].get<std::string>();
-      b.origin = e["origin"].get<std::string>();
-      if (!parse_branch_origin(b.origin))
-        refuse("its manifest gives branch " + std::to_string(b.id) + " the origin '" + b.origin +
-               "', which no swimcont writes (up, down, switch+, switch-)");
-      b.parent = e["parent"].is_null() ? -1 : e["parent"].get<int>();
-      b.parent_label = e["parent_label"].is_null() ? -1 : e["parent_label"].get<int>();
-      const std::optional<StopReason> stop = parse_stop_reason(e.value("stop", std::string()));
-      if (!stop) refuse("its manifest does not say how branch " + std::to_string(b.id) + " ended (an older swimcont?)");
-      b.stop = *stop;
-      b.stop_reason = e["stop_reason"].get<std::string>();
-      b.labels = e["labels"].get<std::vector<int>>();
+      b.id = m.id;
+      b.formulation = formulation_name(m.formulation);
+      b.origin = to_string(m.origin);
+      b.parent = m.parent;
+      b.parent_label = m.parent_label;
+      b.stop = m.stop;
+      b.stop_reason = m.stop_reason;
+      b.labels = m.labels;
       for (int l : b.labels) r.next_label = std::max(r.next_label, l + 1);
-      points_of[b.id] = e["points"].get<size_t>();
-      if (b.id != static_cast<int>(r.branches.size()) + 1) refuse("its manifest numbers the branches out of order");
+      points_of[b.id] = m.points;
       r.branches.push_back(std::move(b));
     }
-    if (manifest.contains("switched_at")) r.switched = manifest["switched_at"].get<std::vector<int>>();
+    if (earlier.manifest.contains("switched_at")) r.switched = earlier.manifest["switched_at"].get<std::vector<int>>();
 
-    const fs::path csv = folder / "branches.csv";
-    if (!fs::exists(csv)) {
+    if (!earlier.branches) {
       if (!r.branches.empty()) refuse("branches.csv is missing");
     } else {
-      BranchTable read;
-      try {
-        read = BranchTable::read(csv);
-      } catch (const OutputFormatError& e) {
-        refuse(e.what());
-      }
-      if (read.columns() != r.table.columns())
-        refuse("branches.csv has other columns than this configuration writes (" + join(read.columns(), ",") + ")");
-      for (BranchRow& row : read.rows) {
+      if (earlier.branches->columns() != r.table.columns())
+        refuse("branches.csv has other columns than this configuration writes (" + join(earlier.branches->columns(), ",") + ")");
+      for (BranchRow& row : earlier.branches->rows) {
         BranchRecord* b = r.find(row.branch);
         if (!b || b->rows.size() >= points_of[b->id]) continue;
         b->rows.push_back(std::move(row));
@@ -426,16 +421,9 @@ class RunRecord {
       if (!b.rows.empty() && b.rows.back().type == "resumed") b.rows.back().type = "end";
       labels.insert(b.labels.begin(), b.labels.end());
     }
-    for (const auto& [file, list] : {std::pair{"special_points.json", &r.specials}, std::pair{"user_points.json", &r.users}}) {
-      std::ifstream in(folder / file);
-      if (!in) continue;
-      try {
-        for (auto& s : json::parse(in))
-          if (labels.count(s["label"].get<int>())) list->push_back(s);
-      } catch (const nlohmann::json::exception& e) {
-        refuse(std::string(file) + " is not valid: " + e.what());
-      }
-    }
+    for (const auto& [records, list] : {std::pair{&earlier.special_points, &r.specials}, std::pair{&earlier.user_points, &r.users}})
+      for (const SpecialPointRecord& s : *records)
+        if (labels.count(s.label)) list->push_back(s.entry);
     return r;
   }
 
@@ -498,7 +486,7 @@ class FolderStore final : public DiagramStore {
     for (const BranchRecord& rec : record_.branches) {
       StoredBranch b;
       b.id = rec.id;
-      b.origin = *parse_branch_origin(rec.origin);  // checked when the record was read (RunRecord::load)
+      b.origin = *parse_branch_origin(rec.origin);  // checked when the record was read (read_run_folder)
       b.parent = rec.parent;
       b.parent_label = rec.parent_label;
       b.symmetry = rec.formulation == "symmetric" ? OrbitSymmetry::half_period : OrbitSymmetry::none;
@@ -645,7 +633,7 @@ int run_continue(const CommandLine& line) {
   } else {
     start = start_orbit_of(run, plan);
   }
-  RunRecord record = earlier ? RunRecord::load(run.output, *earlier, model, plan.diagram.continuation.parameter)
+  RunRecord record = earlier ? RunRecord::load(run.output, model, plan.diagram.continuation.parameter)
                              : RunRecord(model, plan.diagram.continuation.parameter);
 
   std::optional<RunSession> session;

@@ -53,6 +53,44 @@ std::vector<SpecialPointRecord> read_points(const fs::path& file, const std::str
   return out;
 }
 
+// The manifest's "branches" (continue), each field checked: an origin or a stop no swimcont
+// writes, or branches out of order, is an OutputFormatError naming the branch.
+std::vector<ManifestBranch> read_manifest_branches(const fs::path& file, const json& manifest) {
+  std::vector<ManifestBranch> out;
+  if (!manifest.contains("branches")) return out;
+  if (!manifest["branches"].is_array()) throw OutputFormatError(file, 0, "its \"branches\" is not a list");
+  for (const json& e : manifest["branches"]) {
+    ManifestBranch b;
+    try {
+      b.id = e.at("id").get<int>();
+      const std::string where = "branch " + std::to_string(b.id);
+      b.formulation = e.at("formulation").get<std::string>() == "symmetric" ? OrbitSymmetry::half_period
+                                                                            : OrbitSymmetry::none;
+      if (!e.contains("origin"))
+        throw OutputFormatError(file, 0, where + " does not say where it comes from (an older swimcont)");
+      const std::string origin = e.at("origin").get<std::string>();
+      const auto parsed_origin = parse_branch_origin(origin);
+      if (!parsed_origin)
+        throw OutputFormatError(file, 0, where + " has the origin '" + origin +
+                                             "', which no swimcont writes (up, down, switch+, switch-)");
+      b.origin = *parsed_origin;
+      b.parent = e.at("parent").is_null() ? -1 : e.at("parent").get<int>();
+      b.parent_label = e.at("parent_label").is_null() ? -1 : e.at("parent_label").get<int>();
+      const auto stop = parse_stop_reason(e.value("stop", std::string()));
+      if (!stop) throw OutputFormatError(file, 0, where + " does not say how it ended (an older swimcont?)");
+      b.stop = *stop;
+      b.stop_reason = e.at("stop_reason").get<std::string>();
+      b.labels = e.at("labels").get<std::vector<int>>();
+      b.points = e.at("points").get<size_t>();
+    } catch (const json::exception& x) {
+      throw OutputFormatError(file, 0, "branch entry " + std::to_string(out.size() + 1) + " is not a branch: " + x.what());
+    }
+    if (b.id != static_cast<int>(out.size()) + 1) throw OutputFormatError(file, 0, "numbers the branches out of order");
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(RunStatus status) {
@@ -95,6 +133,7 @@ RunFolder read_run_folder(const fs::path& folder) {
     throw OutputFormatError(manifest, 0, std::string("is not a swimcont manifest: ") + e.what());
   }
   if (fs::exists(folder / "summary.json")) out.summary = read_json(folder / "summary.json");
+  if (out.command == "continue") out.manifest_branches = read_manifest_branches(manifest, out.manifest);
   if (out.command == "continue" && fs::exists(folder / "branches.csv")) {
     out.branches = BranchTable::read(folder / "branches.csv");
     for (auto [file, list] : {std::pair{"special_points.json", &out.special_points},

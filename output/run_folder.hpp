@@ -7,6 +7,8 @@
 #include "continuation/branch.hpp"
 #include "output/branch_table.hpp"
 
+#include <swimcont/diagram_run.hpp>  // BranchOrigin
+
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -39,6 +41,19 @@ struct SpecialPointRecord {
   nlohmann::ordered_json entry;
 };
 
+// A branch as a continue run's manifest lists it ("branches"): the record --resume trusts (the
+// manifest is written after the tables, so it says how many rows of each branch are saved).
+struct ManifestBranch {
+  int id = 0;
+  OrbitSymmetry formulation = OrbitSymmetry::none;  // "symmetric": half_period, "full": none
+  BranchOrigin origin = BranchOrigin::up;
+  int parent = -1, parent_label = -1;  // -1: from the start
+  StopReason stop = StopReason::none;
+  std::string stop_reason;  // in words
+  std::vector<int> labels;
+  size_t points = 0;  // its saved rows of branches.csv
+};
+
 struct RunFolder {
   std::filesystem::path folder;
   std::string command;          // "simulate", "continue", "optimise", ...
@@ -49,6 +64,9 @@ struct RunFolder {
   // continue: the branch table and the special and user points (empty for other commands).
   std::optional<BranchTable> branches;
   std::vector<SpecialPointRecord> special_points, user_points;
+  // continue: the manifest's branches, numbered 1, 2, ... in order (empty when it lists none:
+  // the run ended before it saved one).
+  std::vector<ManifestBranch> manifest_branches;
 };
 
 // Reads an output folder. Throws OutputFormatError naming the file (and the line, for a CSV

@@ -73,6 +73,22 @@ TEST_F(OutputFolderTest, ReadRunFolderGivesTypedRecords) {
   size_t points = 0;
   for (const auto& b : manifest["branches"]) points += b["points"].get<size_t>();
   EXPECT_EQ(run.branches->rows.size(), points);
+  // The manifest's branches, typed: the symmetric branch up and down, then the two switched ones
+  // at the first pitchfork (their parent branch and label given).
+  ASSERT_EQ(run.manifest_branches.size(), manifest["branches"].size());
+  ASSERT_EQ(run.manifest_branches.size(), 4u);
+  EXPECT_EQ(run.manifest_branches[0].origin, swimcont::BranchOrigin::up);
+  EXPECT_EQ(run.manifest_branches[1].origin, swimcont::BranchOrigin::down);
+  EXPECT_EQ(run.manifest_branches[2].origin, swimcont::BranchOrigin::switch_plus);
+  EXPECT_EQ(run.manifest_branches[3].origin, swimcont::BranchOrigin::switch_minus);
+  for (size_t i = 0; i < 4; ++i) {
+    const swimcont::ManifestBranch& b = run.manifest_branches[i];
+    EXPECT_EQ(b.id, static_cast<int>(i) + 1);
+    EXPECT_EQ(b.points, manifest["branches"][i]["points"].get<size_t>());
+    EXPECT_EQ(b.formulation, i < 2 ? swimcont::OrbitSymmetry::half_period : swimcont::OrbitSymmetry::none);
+    EXPECT_TRUE(swimcont::is_regular_end(b.stop)) << b.stop_reason;
+    EXPECT_EQ(b.parent, i < 2 ? -1 : 1);
+  }
   int pitchforks = 0;
   for (const auto& sp : run.special_points)
     if (sp.type == swimcont::SpecialPointType::pitchfork && sp.formulation == swimcont::OrbitSymmetry::half_period) {
@@ -128,6 +144,19 @@ TEST_F(OutputFolderTest, AForeignFileIsRefusedAtItsHeader) {
   } catch (const OutputFormatError& e) {
     EXPECT_EQ(e.line(), 1);
   }
+  // A manifest branch with an origin no swimcont writes.
+  const std::string manifest = read_file(dir_ / "out" / "manifest.json");
+  auto edited = nlohmann::ordered_json::parse(manifest);
+  edited["branches"][1]["origin"] = "sideways";
+  std::ofstream(dir_ / "out" / "manifest.json") << edited.dump(2);
+  try {
+    swimcont::read_run_folder(dir_ / "out");
+    ADD_FAILURE() << "read a manifest with the origin 'sideways'";
+  } catch (const OutputFormatError& e) {
+    EXPECT_TRUE(contains(e.what(), "branch 2 has the origin 'sideways'")) << e.what();
+  }
+  std::ofstream(dir_ / "out" / "manifest.json") << manifest;
+  EXPECT_NO_THROW(swimcont::read_run_folder(dir_ / "out"));
   fs::remove(dir_ / "out" / "manifest.json");
   EXPECT_THROW(swimcont::read_run_folder(dir_ / "out"), OutputFormatError);
 }
