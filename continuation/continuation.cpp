@@ -91,6 +91,11 @@ SymmetryGap symmetry_gap(const CollocationSystem& system, const Eigen::VectorXd&
 
 }  // namespace detail
 
+CorrectorCounts& corrector_counts() {
+  static CorrectorCounts counts;
+  return counts;
+}
+
 double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u) {
   if (!system.model().symmetry_sign()) return std::numeric_limits<double>::infinity();
   if (system.symmetry() == OrbitSymmetry::half_period) return 0.0;

@@ -121,6 +121,14 @@ class ContinuationRun {
   int next_label_ = 1;
 };
 
+// The Newton work of every continuation run of this process, for benchmarks and tests
+// (bench/newton_bench.cpp): corrector calls and their iterations, the location trials' and the
+// fixed-parameter solves' included. Relaxed atomic counts, never reset by a run.
+struct CorrectorCounts {
+  std::atomic<long> corrections{0}, iterations{0};
+};
+CorrectorCounts& corrector_counts();
+
 // L2 norm over the period of an orbit, sqrt(integral |z|^2 ds): the "norm" of progress lines.
 double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u);
 // Relative distance of a full-period orbit from the symmetric set z(s + 1/2) = S z(s).

@@ -152,7 +152,9 @@ struct ContinuationRun::Impl {
     Eigen::VectorXd& rhs = rhs_work;
     Eigen::VectorXd& delta = delta_work;
     rhs.resize(N + 1);
+    corrector_counts().corrections.fetch_add(1, std::memory_order_relaxed);
     for (int it = 1; it <= max_iterations; ++it) {
+      corrector_counts().iterations.fetch_add(1, std::memory_order_relaxed);
       try {
         if (!factorize(uu, ll, border)) return -1;
       } catch (const ModelEvaluationError& e) {
