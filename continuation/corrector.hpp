@@ -35,6 +35,20 @@ SymmetryGap symmetry_gap(const CollocationSystem& system, const Eigen::VectorXd&
 
 // Samples of the symmetry gap a node keeps: enough to see the direction of the asymmetric part.
 constexpr int kGapSamples = 64;
+
+// Newton's stopping test (Deuflhard's a-posteriori estimate, as in NLEQ and KINSOL): converged
+// when the update is below the tolerance, or when the contraction theta = size / previous
+// (the last two updates' sizes) is below 1/2 and bounds the error left after this update,
+// theta / (1 - theta) size, below the tolerance. The bound alone would also stop after updates
+// of 1e-6 (theta 1e-5); `reuse` caps the last update at what lets the last factorisation (at
+// the iterate before it) serve the converged point's tangent and multipliers
+// (Impl::linearised_at): past that the iteration saved would be spent factorising again.
+inline bool newton_converged(double size, double previous, double tolerance, double reuse) {
+  if (size < tolerance) return true;
+  if (!(previous > 0.0) || !std::isfinite(previous) || size > reuse) return false;
+  const double theta = size / previous;
+  return theta < 0.5 && theta / (1.0 - theta) * size < tolerance;
+}
 }  // namespace detail
 
 using namespace detail;
@@ -63,6 +77,9 @@ struct ContinuationRun::Impl {
   // The threads of the per-interval work, one model instance each (null: one thread). Every
   // system the run works on is given it (use); they keep only a weak reference.
   std::shared_ptr<const IntervalExecutor> executor;
+  // The iterations the last successful correction would have taken with the plain test (an
+  // update below the tolerance), which the step control is calibrated on (newton_converged).
+  int plain_iterations = 0;
   // Newton workspaces (no allocation inside the corrector's loop once sized).
   Eigen::VectorXd parameters_work, rhs_work, delta_work;
 
@@ -130,15 +147,18 @@ struct ContinuationRun::Impl {
     return true;
   }
 
+  // How far (in the corrector's measure of an update) a factorisation may lie from a point and
+  // still serve as that point's: its tangent and multipliers.
+  double reuse_tolerance() const { return std::min(10.0 * settings.newton_tolerance, 1e-8); }
+
   // True when the last factorisation is that of a point (u, lambda) to the corrector's own
   // accuracy: a converged corrector's last linearisation is at its previous iterate, which
-  // differs from the result by the last update, below the Newton tolerance in this measure.
+  // differs from the result by the last update, within reuse_tolerance() (newton_converged).
   bool linearised_at(const Eigen::VectorXd& u, double lambda) const {
     if (!linearised || linearised_u.size() != u.size()) return false;
-    const double tolerance = std::min(10.0 * settings.newton_tolerance, 1e-8);
     return (u - linearised_u).cwiseAbs().maxCoeff() / (1.0 + u.cwiseAbs().maxCoeff()) +
                std::abs(lambda - linearised_lambda) / (1.0 + std::abs(lambda)) <=
-           tolerance;
+           reuse_tolerance();
   }
 
   // Newton on F(u, lambda) = 0 with the linear constraint border . (u, lambda) = c.
@@ -172,9 +192,12 @@ struct ContinuationRun::Impl {
       ll += delta[N];
       const double size = delta.head(N).cwiseAbs().maxCoeff() / (1.0 + uu.cwiseAbs().maxCoeff()) +
                           std::abs(delta[N]) / (1.0 + std::abs(ll));
-      if (size < settings.newton_tolerance) {
+      if (newton_converged(size, previous, settings.newton_tolerance, reuse_tolerance())) {
         u = uu;
         lambda = ll;
+        // Stopped by the bound: the plain test would have taken one more iteration (its update,
+        // about theta size, is below the bound and so below the tolerance).
+        plain_iterations = it + (size < settings.newton_tolerance ? 0 : 1);
         return it;
       }
       if (it > 2 && size > 2.0 * previous && max_iterations <= settings.newton_max_iterations) {

@@ -64,6 +64,7 @@ class BranchTracer {
       PointState current;
       int its = -1;
       if (!advance(current, its)) break;
+      const int plain_iterations = impl_.plain_iterations;  // of the accepted step's correction
       const bool at_end = branch_end(current);
       std::vector<std::pair<double, PointState>> found;  // (arclength from previous, node)
       std::vector<SpecialPoint> specials;
@@ -77,7 +78,7 @@ class BranchTracer {
       branch_.points.push_back(current.point);
       report(current, step, ds_, nullptr);
       if (at_end) break;
-      control_step(its);
+      control_step(plain_iterations);
       tangent_ = current.point.tangent;
       previous_ = std::move(current);
       adapt_mesh_if_due();
@@ -160,7 +161,10 @@ class BranchTracer {
     return true;
   }
 
-  // Step control: grow after easy corrections, shrink after hard ones.
+  // Step control: grow after easy corrections, shrink after hard ones, counted as the plain
+  // test (an update below the tolerance) counts them: the thresholds are calibrated on it, and
+  // fed the contraction bound's one-fewer counts they grow the steps sooner, which moved the
+  // events of the examples (docs/benchmarks.md, "The corrector's stopping test").
   void control_step(int its) {
     if (its <= 3)
       ds_ = std::min(ds_ * 1.5, settings_.ds_max);
