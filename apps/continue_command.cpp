@@ -723,7 +723,7 @@ std::shared_ptr<const OptionTable> continue_section_table() {
     step->add(real_option("max", "largest step").of_field(defaults, "ds_max"));
 
     auto newton = std::make_shared<OptionTable>("newton", "the Newton corrector");
-    newton->add(real_option("tolerance", "relative size of the last Newton update").of_field(defaults, "newton_tolerance"));
+    newton->add(real_option("tolerance", "relative size of the last Newton update, or of the bound on the error left after it (docs/theory.md section 6)").of_field(defaults, "newton_tolerance"));
     newton->add(integer_option("max_iterations", "iterations before the step is halved")
                     .of_field(defaults, "newton_max_iterations"));
 
