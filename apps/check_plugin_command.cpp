@@ -271,16 +271,22 @@ class ModelChecker {
     }
   }
 
+  // d/dz_j at the point of a function of the state (Richardson-extrapolated central differences).
+  template <class F>
+  static Eigen::VectorXd state_derivative(const CheckPoint& at, int j, const F& of_state) {
+    Eigen::VectorXd zz = at.z;
+    return richardson(
+        [&](double x) {
+          zz[j] = x;
+          return of_state(zz);
+        },
+        at.z[j], step_for(at.z[j]));
+  }
+
   // The Jacobians against Richardson-extrapolated central differences of f (and of g).
   void check_state_jacobian(const CheckPoint& at, const PointValues& v) {
     for (int j = 0; j < n_; ++j) {
-      Eigen::VectorXd zz = at.z;
-      const Eigen::VectorXd d = richardson(
-          [&](double x) {
-            zz[j] = x;
-            return model_.rhs(at.t, zz, at.p);
-          },
-          at.z[j], step_for(at.z[j]));
+      const Eigen::VectorXd d = state_derivative(at, j, [&](const Eigen::VectorXd& z) { return model_.rhs(at.t, z, at.p); });
       for (int i = 0; i < n_; ++i)
         record(dz_, std::abs(v.J(i, j) - d[i]) / std::max(1.0, std::abs(d[i])), "d f[" + state(i) + "] / d " + state(j),
                at);
@@ -320,13 +326,8 @@ class ModelChecker {
   // dg/dz, one evaluation output in model interface version 2, against differences of g.
   void check_observables_jacobian(const CheckPoint& at, const PointValues& v) {
     for (int j = 0; check_dg_ && j < n_; ++j) {
-      Eigen::VectorXd zz = at.z;
-      const Eigen::VectorXd d = richardson(
-          [&](double x) {
-            zz[j] = x;
-            return model_.observables(at.t, zz, at.p);
-          },
-          at.z[j], step_for(at.z[j]));
+      const Eigen::VectorXd d =
+          state_derivative(at, j, [&](const Eigen::VectorXd& z) { return model_.observables(at.t, z, at.p); });
       for (int i = 0; i < model_.observable_count(); ++i)
         record(dg_, std::abs(v.G(i, j) - d[i]) / std::max(1.0, std::abs(d[i])),
                "d g[" + model_.observables()[static_cast<size_t>(i)].name + "] / d " + state(j), at);

@@ -141,11 +141,8 @@ std::vector<SettingsViolation> ContinuationSettings::validate() const {
   check(direction == 1 || direction == -1, "direction", "is +1 or -1, not " + std::to_string(direction));
   check(ds_min <= ds && ds <= ds_max, "ds",
         "needs min <= initial <= max (min " + text(ds_min) + ", max " + text(ds_max) + ")");
-  const auto& solvers = linear_solver_names();
-  std::string known;
-  for (const std::string& name : solvers) known.append(known.empty() ? "" : ", ").append(name);
-  check(std::find(solvers.begin(), solvers.end(), linear_solver) != solvers.end(), "linear_solver",
-        "is one of " + known + ", not '" + linear_solver + "'");
+  const std::string solver_problem = linear_solver_name_problem(linear_solver);
+  check(solver_problem.empty(), "linear_solver", solver_problem);
   return out;
 }
 

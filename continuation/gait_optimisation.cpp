@@ -510,9 +510,8 @@ std::span<const FieldRule<GaitOptimisationOptions>> GaitOptimisationOptions::fie
 std::vector<SettingsViolation> GaitOptimisationOptions::validate() const {
   std::vector<SettingsViolation> out;
   check_field_rules(*this, out);
-  const auto& solvers = linear_solver_names();
-  if (std::find(solvers.begin(), solvers.end(), newton.linear_solver) == solvers.end())
-    out.push_back({"newton.linear_solver", "names no linear solver: '" + newton.linear_solver + "'"});
+  if (std::string problem = linear_solver_name_problem(newton.linear_solver); !problem.empty())
+    out.push_back({"newton.linear_solver", std::move(problem)});
   return out;
 }
 

@@ -241,9 +241,8 @@ std::vector<SettingsViolation> PitchforkCurveSettings::validate() const {
   if (!(second_lower < second_upper))
     out.push_back({"second_lower", "the range is empty: second_lower must be below second_upper"});
   if (second_log && !(second_lower > 0)) out.push_back({"second_lower", "a log scale needs a positive range"});
-  const auto& solvers = linear_solver_names();
-  if (std::find(solvers.begin(), solvers.end(), linear_solver) == solvers.end())
-    out.push_back({"linear_solver", "names no linear solver: '" + linear_solver + "'"});
+  if (std::string problem = linear_solver_name_problem(linear_solver); !problem.empty())
+    out.push_back({"linear_solver", std::move(problem)});
   return out;
 }
 

@@ -547,6 +547,14 @@ const std::vector<std::string>& linear_solver_names() {
   return names;
 }
 
+std::string linear_solver_name_problem(const std::string& name) {
+  const auto& names = linear_solver_names();
+  if (std::find(names.begin(), names.end(), name) != names.end()) return "";
+  std::string known;
+  for (const std::string& n : names) known.append(known.empty() ? "" : ", ").append(n);
+  return "is one of " + known + ", not '" + name + "'";
+}
+
 std::unique_ptr<SparseLinearSolver> make_collocation_linear_solver(const std::string& name,
                                                                    const CollocationSystem& system) {
   if (name == "condensation") return make_condensation_solver(system);

@@ -38,5 +38,8 @@ std::unique_ptr<SparseLinearSolver> make_sparse_linear_solver(const std::string&
 // The names a collocation Newton accepts (make_collocation_linear_solver, condensation_solver.hpp):
 // "condensation", "klu", "umfpack". Every settings check and option table reads this list.
 const std::vector<std::string>& linear_solver_names();
+// "" for a name of that list, else the problem as a SettingsViolation says it ("is one of
+// condensation, klu, umfpack, not 'lu'").
+std::string linear_solver_name_problem(const std::string& name);
 
 }  // namespace swimcont
