@@ -79,62 +79,146 @@ Eigen::VectorXd node_value(const CollocationSystem& system, const Eigen::VectorX
   return boundary.cwiseProduct(u.head(n)) + system.boundary_offset();
 }
 
-// Range of each component of the piecewise polynomial over the span: sampled, then refined
-// by bisection on the derivative in the intervals holding the sampled extrema.
-void component_range(const CollocationSystem& system, const Eigen::VectorXd& u, Eigen::VectorXd& lo,
-                     Eigen::VectorXd& hi) {
-  const CollocationMesh& mesh = system.mesh();
-  const int n = system.state_dimension();
-  const int samples = 2 * mesh.ncol();
-  lo = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
-  hi = -lo;
-  std::vector<double> s_lo(n, 0.0), s_hi(n, 0.0);
-  for (int j = 0; j < mesh.ntst(); ++j)
-    for (int k = 0; k <= samples; ++k) {
-      const double s = mesh.points()[j] + mesh.width(j) * k / samples;
-      const Eigen::VectorXd z = system.evaluate(u, s);
-      for (int i = 0; i < n; ++i) {
-        if (z[i] < lo[i]) lo[i] = z[i], s_lo[i] = s;
-        if (z[i] > hi[i]) hi[i] = z[i], s_hi[i] = s;
-      }
+// The derivative and second derivative in sigma of sum_l c_l L_l(sigma), L_l the Lagrange
+// polynomial of node x_l: each L_l a product of the linear factors (sigma - x_m) / (x_l - x_m),
+// differentiated by the product rule (O(ncol^2), no allocation).
+void derivatives(const Eigen::VectorXd& x, const double* c, double sigma, double& first, double& second) {
+  const int nodes = static_cast<int>(x.size());
+  first = second = 0.0;
+  for (int l = 0; l < nodes; ++l) {
+    double v = 1.0, d = 0.0, dd = 0.0;
+    for (int m = 0; m < nodes; ++m) {
+      if (m == l) continue;
+      const double a = 1.0 / (x[l] - x[m]), f = (sigma - x[m]) * a;
+      dd = dd * f + 2.0 * d * a;
+      d = d * f + v * a;
+      v *= f;
     }
-  // Refine: the extremum lies within one sample spacing of the best sample.
-  auto refine = [&](int i, double s0, bool maximum) {
-    double best = system.evaluate(u, s0)[i];
-    for (int side : {-1, +1}) {
-      double sigma = 0.0;
-      const double h = mesh.width(mesh.locate(std::clamp(s0, 0.0, mesh.span()), sigma));
-      double a = s0, b = s0 + side * h / samples;
-      if (b < 0.0 || b > mesh.span()) continue;
-      double da = system.evaluate_derivative(u, a)[i], db = system.evaluate_derivative(u, b)[i];
-      if ((da > 0) == (db > 0)) continue;
-      for (int it = 0; it < 40; ++it) {
-        const double m = 0.5 * (a + b);
-        const double dm = system.evaluate_derivative(u, m)[i];
-        if ((dm > 0) == (da > 0)) a = m, da = dm;
-        else b = m, db = dm;
-      }
-      const double v = system.evaluate(u, 0.5 * (a + b))[i];
-      best = maximum ? std::max(best, v) : std::min(best, v);
-    }
-    return best;
-  };
-  for (int i = 0; i < n; ++i) {
-    lo[i] = refine(i, s_lo[i], false);
-    hi[i] = refine(i, s_hi[i], true);
-  }
-  if (system.symmetry() == OrbitSymmetry::half_period) {
-    const Eigen::VectorXd& sign = *system.model().symmetry_sign();
-    for (int i = 0; i < n; ++i)
-      if (sign[i] < 0) {
-        const double l = lo[i], h = hi[i];
-        lo[i] = std::min(l, -h);
-        hi[i] = std::max(h, -l);
-      }
+    first += c[l] * d;
+    second += c[l] * dd;
   }
 }
 
+// A zero of the polynomial's derivative in [a, b], where it changes sign (da, db its values at
+// the ends): Newton safeguarded by the bracket (bisection when a step leaves it or does not
+// halve the last but one). Stops when the value at the root cannot move by more than rounding
+// (|p''| step^2 / 2 <= eps * scale, scale the nodes' size: at an extremum the value is flat in
+// sigma), or when the bracket is as narrow as the rounding of sigma.
+double derivative_zero(const Eigen::VectorXd& x, const double* c, double scale, double a, double b, double da) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  double sigma = 0.5 * (a + b), step = b - a, step_before = step;
+  for (int it = 0; it < 60 && b - a > 4.0 * eps; ++it) {
+    double d = 0.0, dd = 0.0;
+    derivatives(x, c, sigma, d, dd);
+    if (d == 0.0) break;
+    if ((d > 0) == (da > 0)) a = sigma, da = d;
+    else b = sigma;
+    double next = sigma - d / dd;
+    if (!(next > a && next < b) || std::abs(next - sigma) > 0.5 * std::abs(step_before)) next = 0.5 * (a + b);
+    step_before = step;
+    step = next - sigma;
+    sigma = next;
+    if (0.5 * std::abs(dd) * step * step <= eps * scale) break;
+  }
+  return sigma;
+}
+
 }  // namespace
+
+// Range of each component over the full period (a half-period orbit extended by its symmetry,
+// so the intervals g = ntst..2 ntst - 1 are S times the first ntst): the piecewise polynomial
+// sampled at 2 ncol + 1 equally spaced points of each interval, then the extremum beside each
+// best sample (within one sample spacing, in the same or the neighbouring interval, across
+// s = 0 when the component is periodic, not winding) by a zero of its derivative.
+void orbit_state_range(const CollocationSystem& system, const Eigen::VectorXd& u, Eigen::VectorXd& lo,
+                       Eigen::VectorXd& hi) {
+  const CollocationMesh& mesh = system.mesh();
+  const int n = system.state_dimension(), ncol = mesh.ncol(), ntst = mesh.ntst();
+  const int samples = 2 * ncol;
+  constexpr int kMaxNodes = 8;  // ncol + 1 for the largest NCOL (7)
+  const bool half = system.symmetry() == OrbitSymmetry::half_period;
+  const int intervals = (half ? 2 : 1) * ntst;
+  const Eigen::VectorXd sign = half ? *system.model().symmetry_sign() : Eigen::VectorXd::Ones(n);
+  const Eigen::VectorXd& offset = system.boundary_offset();
+  const Eigen::VectorXd& x = mesh.nodes();
+  // at_sample(l, k): node l's Lagrange polynomial at sigma = k / samples.
+  Eigen::MatrixXd at_sample(ncol + 1, samples + 1);
+  for (int k = 0; k <= samples; ++k) mesh.basis(static_cast<double>(k) / samples, at_sample.col(k).data());
+  // Node l of interval j of the span; the end of the span is B z(0) + c.
+  const Eigen::VectorXd end = sign.cwiseProduct(u.head(n)) + offset;
+  auto node = [&](int j, int l) -> const double* {
+    if (l < ncol) return u.data() + n * (j * ncol + l);
+    return j + 1 < ntst ? u.data() + n * (j + 1) * ncol : end.data();
+  };
+  // Interval g of the full period: interval g mod ntst of the span, times S beyond it.
+  auto image_sign = [&](int g, int i) { return g >= ntst ? sign[i] : 1.0; };
+  struct Sample {
+    double value;
+    int g, k;
+  };
+  std::vector<Sample> low(n, {std::numeric_limits<double>::infinity(), 0, 0});
+  std::vector<Sample> high(n, {-std::numeric_limits<double>::infinity(), 0, 0});
+  // values(i, k): component i at sample k of interval j of the span, S times it on the image.
+  Eigen::MatrixXd values(n, samples + 1);
+  for (int j = 0; j < ntst; ++j) {
+    const double* z[kMaxNodes];
+    for (int l = 0; l <= ncol; ++l) z[l] = node(j, l);
+    for (int k = 0; k <= samples; ++k) {
+      const double* w = at_sample.col(k).data();
+      for (int i = 0; i < n; ++i) {
+        double sum = 0.0;
+        for (int l = 0; l <= ncol; ++l) sum += w[l] * z[l][i];
+        values(i, k) = sum;
+      }
+    }
+    for (int g = j; g < intervals; g += ntst) {
+      // k = samples is the next interval's k = 0, except at the end of the period.
+      const int last = g + 1 < intervals ? samples - 1 : samples;
+      for (int i = 0; i < n; ++i) {
+        const double s_i = image_sign(g, i);
+        Sample& lo_i = low[i];
+        Sample& hi_i = high[i];
+        for (int k = 0; k <= last; ++k) {
+          const double value = s_i * values(i, k);
+          if (value < lo_i.value) lo_i = {value, g, k};
+          if (value > hi_i.value) hi_i = {value, g, k};
+        }
+      }
+    }
+  }
+  // The extremum of component i in the sample spacing [k0, k0 + 1] of interval g, if its
+  // derivative changes sign there; else the best sample.
+  Eigen::VectorXd c(ncol + 1), b(ncol + 1);
+  auto refine = [&](int i, const Sample& best, bool maximum) {
+    const bool periodic = offset[i] == 0.0;
+    double extremum = best.value;
+    auto search = [&](int g, int k0) {
+      for (int l = 0; l <= ncol; ++l) c[l] = image_sign(g, i) * node(g % ntst, l)[i];
+      const double a = static_cast<double>(k0) / samples, e = static_cast<double>(k0 + 1) / samples;
+      double da = 0.0, de = 0.0, unused = 0.0;
+      derivatives(x, c.data(), a, da, unused);
+      derivatives(x, c.data(), e, de, unused);
+      if ((da > 0) == (de > 0)) return;
+      const double sigma = derivative_zero(x, c.data(), c.cwiseAbs().maxCoeff(), a, e, da);
+      mesh.basis(sigma, b.data());
+      const double v = b.dot(c);
+      extremum = maximum ? std::max(extremum, v) : std::min(extremum, v);
+    };
+    // Left of the sample, then right of it (k = samples is the end of a winding component:
+    // a periodic one's end repeats s = 0, the sample kept).
+    if (best.k > 0) search(best.g, best.k - 1);
+    else if (best.g > 0) search(best.g - 1, samples - 1);
+    else if (periodic) search(intervals - 1, samples - 1);
+    if (best.k < samples) search(best.g, best.k);
+    return extremum;
+  };
+  lo.resize(n);
+  hi.resize(n);
+  for (int i = 0; i < n; ++i) {
+    lo[i] = refine(i, low[i], false);
+    hi[i] = refine(i, high[i], true);
+  }
+}
 
 OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::VectorXd& u, const Eigen::VectorXd& p,
                             bool with_amplitudes) {
@@ -233,7 +317,7 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
   out.mean_state = mean;
   if (with_amplitudes) {
     Eigen::VectorXd lo, hi;
-    component_range(system, u, lo, hi);
+    orbit_state_range(system, u, lo, hi);
     out.amplitude_state = 0.5 * (hi - lo);
   } else {
     out.amplitude_state = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());

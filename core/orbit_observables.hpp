@@ -31,6 +31,12 @@ struct OrbitMeasures {
 // Names measure_orbit produces for a model (the branch table's columns), in order.
 std::vector<std::string> orbit_measure_names(const Model& model);
 
+// Range [lo, hi] of each state over one full period (half-period orbits extended by symmetry;
+// a winding angle over the lap on its lift, docs/theory.md section 12): the extrema of the
+// piecewise polynomial, located to rounding (docs/theory.md section 9).
+void orbit_state_range(const CollocationSystem& system, const Eigen::VectorXd& u, Eigen::VectorXd& lo,
+                       Eigen::VectorXd& hi);
+
 // Measures over one full period starting at t = 0 (half-period orbits are extended by symmetry).
 // The pose integrals use the Gauss collocation of theta' = T omega_b(s), x' = T Rot(theta) v(s)
 // on the orbit's own mesh, so they share the orbit's order of accuracy.
