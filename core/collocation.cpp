@@ -454,11 +454,11 @@ double reduce_time(double s, double span, bool& image, double& laps) {
 }
 }  // namespace
 
-// sum_l weight_l z_{j,l} for a node weighting (basis values or derivatives) of interval j;
-// the last interval's right end is B z(0), applied without a copy. Allocates only the result.
-Eigen::VectorXd CollocationSystem::combine_nodes(const Eigen::VectorXd& u, int j, const double* weight) const {
+// sum_l weight_l z_{j,l} for a node weighting (basis values or derivatives) of interval j, into
+// z (n values); the last interval's right end is B z(0), applied without a copy.
+void CollocationSystem::combine_nodes(const Eigen::VectorXd& u, int j, const double* weight, double* z) const {
   const int ncol = mesh_.ncol(), ntst = mesh_.ntst();
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(n_);
+  for (int i = 0; i < n_; ++i) z[i] = 0.0;
   for (int l = 0; l <= ncol; ++l) {
     const double w = weight[l];
     if (l == ncol && j + 1 == ntst) {
@@ -468,10 +468,15 @@ Eigen::VectorXd CollocationSystem::combine_nodes(const Eigen::VectorXd& u, int j
     const double* node = u.data() + n_ * (l == ncol ? (j + 1) * ncol : j * ncol + l);
     for (int i = 0; i < n_; ++i) z[i] += w * node[i];
   }
-  return z;
 }
 
 Eigen::VectorXd CollocationSystem::evaluate(const Eigen::VectorXd& u, double s) const {
+  Eigen::VectorXd z(n_);
+  evaluate(u, s, z.data());
+  return z;
+}
+
+void CollocationSystem::evaluate(const Eigen::VectorXd& u, double s, double* z) const {
   if (u.size() != size_) throw Error("collocation evaluate: u has the wrong length");
   bool image = false;
   double laps = 0.0;
@@ -480,10 +485,11 @@ Eigen::VectorXd CollocationSystem::evaluate(const Eigen::VectorXd& u, double s) 
   const int j = mesh_.locate(r, sigma);
   double b[kMaxNodes];
   mesh_.basis(sigma, b);
-  Eigen::VectorXd z = combine_nodes(u, j, b);
-  if (image) z.array() *= boundary_sign_.array();
-  if (laps != 0.0) z += laps * boundary_offset_;  // zero on a half-period orbit
-  return z;
+  combine_nodes(u, j, b, z);
+  if (image)
+    for (int i = 0; i < n_; ++i) z[i] *= boundary_sign_[i];
+  if (laps != 0.0)  // zero on a half-period orbit
+    for (int i = 0; i < n_; ++i) z[i] += laps * boundary_offset_[i];
 }
 
 Eigen::VectorXd CollocationSystem::evaluate_derivative(const Eigen::VectorXd& u, double s) const {
@@ -497,7 +503,8 @@ Eigen::VectorXd CollocationSystem::evaluate_derivative(const Eigen::VectorXd& u,
   mesh_.basis_derivative(sigma, b);
   const double h = mesh_.width(j);
   for (int l = 0; l <= mesh_.ncol(); ++l) b[l] /= h;
-  Eigen::VectorXd z = combine_nodes(u, j, b);
+  Eigen::VectorXd z(n_);
+  combine_nodes(u, j, b, z.data());
   if (image) z.array() *= boundary_sign_.array();
   return z;
 }

@@ -122,6 +122,8 @@ class CollocationSystem {
   // The orbit at normalised time s in [0, 1] (beyond the span, by the symmetry: z(s + 1/2) = S z(s),
   // and by the winding: z(s + 1) = z(s) + boundary_offset()).
   Eigen::VectorXd evaluate(const Eigen::VectorXd& u, double s) const;
+  // The same into z (n values), without allocating (output at many points).
+  void evaluate(const Eigen::VectorXd& u, double s, double* z) const;
   // Its derivative dz/ds.
   Eigen::VectorXd evaluate_derivative(const Eigen::VectorXd& u, double s) const;
   // Node values of a function of s (an initial guess).
@@ -147,8 +149,8 @@ class CollocationSystem {
   Eigen::VectorXd weights_;
   // The node values of interval j (l = 0..ncol); the right end of the last interval is B z(0) + offset.
   const double* node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const;
-  // Node values of interval j combined with weights (ncol + 1 of them).
-  Eigen::VectorXd combine_nodes(const Eigen::VectorXd& u, int j, const double* weight) const;
+  // Node values of interval j combined with weights (ncol + 1 of them), into z (n values).
+  void combine_nodes(const Eigen::VectorXd& u, int j, const double* weight, double* z) const;
   static constexpr int kMaxNodes = 8;  // ncol + 1 for the largest NCOL (7)
   // Writes the pattern (values zero) of the unbordered or bordered Jacobian into `matrix`.
   void build_pattern(bool bordered, Eigen::SparseMatrix<double>& matrix) const;

@@ -13,6 +13,8 @@ namespace swimcont {
 
 // The shortest text that reads back exactly ("nan", "inf", "-inf" too).
 std::string number_text(double v);
+// The same appended to out (no string of its own: files of many numbers).
+void append_number(std::string& out, double v);
 // Six significant digits, for messages.
 std::string short_number(double v);
 // JSON null for a value that is not finite.

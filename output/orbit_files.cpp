@@ -19,12 +19,21 @@ std::string profile_csv(const BranchPoint& pt, const Model& model) {
   for (const auto& s : model.state_names()) cells.push_back(s);
   std::string out = csv_line(cells);
   const int samples = std::max(200, 4 * sys.mesh().ntst() * sys.mesh().ncol());
+  const int n = sys.state_dimension();
+  // The rows as csv_line would join them, appended in place (no string per number).
+  out.reserve(out.size() + static_cast<size_t>(samples + 1) * (n + 2) * 24);
+  Eigen::VectorXd z(n);
   for (int k = 0; k <= samples; ++k) {
     const double s = static_cast<double>(k) / samples;
-    const Eigen::VectorXd z = sys.evaluate(pt.u, s);
-    cells.assign({number_text(s), number_text(T * s)});
-    for (int i = 0; i < z.size(); ++i) cells.push_back(number_text(z[i]));
-    out += csv_line(cells);
+    sys.evaluate(pt.u, s, z.data());
+    append_number(out, s);
+    out += ',';
+    append_number(out, T * s);
+    for (int i = 0; i < n; ++i) {
+      out += ',';
+      append_number(out, z[i]);
+    }
+    out += '\n';
   }
   return out;
 }
