@@ -69,14 +69,15 @@ Eigen::MatrixXd gauss_integration_matrix(const Eigen::VectorXd& gauss, const Eig
   return a;
 }
 
-// Node l of interval j as a vector (the end node of the last interval is B z(0) plus the winding's
-// offset: a rotating orbit's states are measured on its continuous lift over one lap).
-Eigen::VectorXd node_value(const CollocationSystem& system, const Eigen::VectorXd& u, int j, int l,
-                           const Eigen::VectorXd& boundary) {
+constexpr int kMaxNodes = 8;  // ncol + 1 for the largest NCOL (7)
+
+// Node l of interval j of the span, in place; the right end of the last interval is `end`,
+// B z(0) + c (a rotating orbit's states are measured on its continuous lift over one lap).
+const double* node_of(const CollocationSystem& system, const Eigen::VectorXd& u, int j, int l,
+                      const Eigen::VectorXd& end) {
   const int n = system.state_dimension(), ncol = system.mesh().ncol(), ntst = system.mesh().ntst();
-  if (l < ncol) return u.segment(n * (j * ncol + l), n);
-  if (j + 1 < ntst) return u.segment(n * (j + 1) * ncol, n);
-  return boundary.cwiseProduct(u.head(n)) + system.boundary_offset();
+  if (l < ncol) return u.data() + n * (j * ncol + l);
+  return j + 1 < ntst ? u.data() + n * (j + 1) * ncol : end.data();
 }
 
 // The derivative and second derivative in sigma of sum_l c_l L_l(sigma), L_l the Lagrange
@@ -135,7 +136,6 @@ void orbit_state_range(const CollocationSystem& system, const Eigen::VectorXd& u
   const CollocationMesh& mesh = system.mesh();
   const int n = system.state_dimension(), ncol = mesh.ncol(), ntst = mesh.ntst();
   const int samples = 2 * ncol;
-  constexpr int kMaxNodes = 8;  // ncol + 1 for the largest NCOL (7)
   const bool half = system.symmetry() == OrbitSymmetry::half_period;
   const int intervals = (half ? 2 : 1) * ntst;
   const Eigen::VectorXd sign = half ? *system.model().symmetry_sign() : Eigen::VectorXd::Ones(n);
@@ -144,12 +144,8 @@ void orbit_state_range(const CollocationSystem& system, const Eigen::VectorXd& u
   // at_sample(l, k): node l's Lagrange polynomial at sigma = k / samples.
   Eigen::MatrixXd at_sample(ncol + 1, samples + 1);
   for (int k = 0; k <= samples; ++k) mesh.basis(static_cast<double>(k) / samples, at_sample.col(k).data());
-  // Node l of interval j of the span; the end of the span is B z(0) + c.
   const Eigen::VectorXd end = sign.cwiseProduct(u.head(n)) + offset;
-  auto node = [&](int j, int l) -> const double* {
-    if (l < ncol) return u.data() + n * (j * ncol + l);
-    return j + 1 < ntst ? u.data() + n * (j + 1) * ncol : end.data();
-  };
+  auto node = [&](int j, int l) { return node_of(system, u, j, l, end); };
   // Interval g of the full period: interval g mod ntst of the span, times S beyond it.
   auto image_sign = [&](int g, int i) { return g >= ntst ? sign[i] : 1.0; };
   struct Sample {
@@ -256,24 +252,27 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
   // then accumulated below in the order of the points (the same sums with any thread count).
   const int points = halves * ntst * ncol;
   Eigen::MatrixXd z_at(n, points), g_at(ng, points);
-  auto evaluate_points = [&](int worker, const Model& worker_model, int begin, int end) {
+  const Eigen::VectorXd end = sign.cwiseProduct(u.head(n)) + system.boundary_offset();
+  auto evaluate_points = [&](int worker, const Model& worker_model, int begin, int stop) {
     (void)worker;
-    std::vector<Eigen::VectorXd> nodes(ncol + 1);
-    Eigen::VectorXd z(n), g(ng);
-    for (int hj = begin; hj < end; ++hj) {
+    const double* nodes[kMaxNodes];
+    for (int hj = begin; hj < stop; ++hj) {
       const int h = hj / ntst, j = hj % ntst;
       const double width = mesh.width(j);
-      for (int l = 0; l <= ncol; ++l) nodes[l] = node_value(system, u, j, l, sign);
+      for (int l = 0; l <= ncol; ++l) nodes[l] = node_of(system, u, j, l, end);
       for (int c = 0; c < ncol; ++c) {
         const double s_local = mesh.points()[j] + width * gauss[c];
-        z.setZero();
-        for (int l = 0; l <= ncol; ++l) z += basis(c, l) * nodes[l];
-        if (h == 1) z = sign.cwiseProduct(z);
+        double* z = z_at.col(hj * ncol + c).data();
+        for (int i = 0; i < n; ++i) z[i] = 0.0;
+        for (int l = 0; l <= ncol; ++l) {
+          const double w = basis(c, l);
+          for (int i = 0; i < n; ++i) z[i] += w * nodes[l][i];
+        }
+        if (h == 1)
+          for (int i = 0; i < n; ++i) z[i] = sign[i] * z[i];
         const double s = s_local + 0.5 * h;
         const double t = T * s;
-        worker_model.observables(t, z.data(), p.data(), g.data());
-        z_at.col(hj * ncol + c) = z;
-        g_at.col(hj * ncol + c) = g;
+        worker_model.observables(t, z, p.data(), g_at.col(hj * ncol + c).data());
       }
     }
   };
