@@ -100,8 +100,8 @@ void derivatives(const Eigen::VectorXd& x, const double* c, double sigma, double
   }
 }
 
-// A zero of the polynomial's derivative in [a, b], where it changes sign (da, db its values at
-// the ends): Newton safeguarded by the bracket (bisection when a step leaves it or does not
+// A zero of the polynomial's derivative in [a, b], where it changes sign (da its value at a):
+// Newton safeguarded by the bracket (bisection when a step leaves it or does not
 // halve the last but one). Stops when the value at the root cannot move by more than rounding
 // (|p''| step^2 / 2 <= eps * scale, scale the nodes' size: at an extremum the value is flat in
 // sigma), or when the bracket is as narrow as the rounding of sigma.
