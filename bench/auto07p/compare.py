@@ -40,6 +40,8 @@ def parse_arguments(argv):
                         help="the swimcont executable (default build/apps/swimcont)")
     parser.add_argument("--config", default=os.path.join(REPO, "bench", "case4_same_job_as_auto.yaml"),
                         help="swimcont's side of the job")
+    parser.add_argument("--threads", type=int, default=None,
+                        help="swimcont's --threads (default: its own, all cores; 1 compares one thread with one)")
     parser.add_argument("--auto-threads", type=int, default=1,
                         help="OMP_NUM_THREADS for AUTO-07p (default 1: both programs single-threaded; "
                              "AUTO-07p's default build uses OpenMP)")
@@ -218,6 +220,8 @@ def compare(args, auto_dir, work):
     auto_env = dict(os.environ, AUTO_DIR=auto_dir, OMP_NUM_THREADS=str(args.auto_threads))
     sc_output = os.path.join(work, "swimcont_out")
     sc_command = [args.swimcont, "continue", args.config, "--output", sc_output, "--force", "--quiet"]
+    if args.threads is not None:
+        sc_command += ["--threads", str(args.threads)]
     auto_command = ["sh", os.path.join(work, "auto_job.sh")]
 
     cpu = {"swimcont": [], "AUTO-07p": []}
@@ -229,8 +233,9 @@ def compare(args, auto_dir, work):
                 cpu[name].append(seconds)
                 wall[name].append(elapsed)
 
-    print("case-4 job, %d runs each, alternating (after one warm-up of each); AUTO-07p with "
-          "OMP_NUM_THREADS=%d, NTST %s, JAC %s" % (args.runs, args.auto_threads, args.ntst or "as in c.case4.*",
+    print("case-4 job, %d runs each, alternating (after one warm-up of each); swimcont --threads %s; AUTO-07p with "
+          "OMP_NUM_THREADS=%d, NTST %s, JAC %s" % (args.runs, args.threads if args.threads is not None else "default",
+                                                  args.auto_threads, args.ntst or "as in c.case4.*",
                                                   args.jac if args.jac is not None else "as in c.case4.*"))
     for name in cpu:
         print("  %-9s CPU s: %s   wall s: %s" % (name, spread(cpu[name]), spread(wall[name])))
