@@ -8,6 +8,9 @@
 //       ends), the Newton iterations of those rows, all Newton iterations of the run (location
 //       trials, user points, range ends, mesh moves and starts included: corrector_counts()),
 //       the special points by type, and the process CPU time (minimum of R runs, default 3).
+//       Then per job the iterations by use (CorrectionUse: start, step, mesh, the location of each
+//       kind of special point, user points, range ends, other), for the locations with their
+//       count, their trial points and the failed corrector calls.
 //       --json writes the same with every special point (branch, type, observable, parameter),
 //       for bench/compare_newton.py, which sets two builds' files side by side.
 //
@@ -56,6 +59,10 @@ struct JobResult {
   int exit_status = 0;
   int steps = 0, step_iterations = 0;
   long corrections = 0, iterations = 0;
+  struct Use {
+    long corrections = 0, iterations = 0, failures = 0, locations = 0, trials = 0;
+  };
+  Use by_use[swimcont::kCorrectionUses];
   double cpu = std::numeric_limits<double>::infinity();
   std::map<std::string, int> counts;
   json specials = json::array();
@@ -90,11 +97,21 @@ JobResult run_job(const std::string& job, const fs::path& out, int repeat) {
                           "--force",  "--quiet",  "--threads", "1"};
     swimcont::CorrectorCounts& counts = swimcont::corrector_counts();
     const long c0 = counts.corrections.load(), i0 = counts.iterations.load();
+    JobResult::Use u0[swimcont::kCorrectionUses];
+    for (int k = 0; k < swimcont::kCorrectionUses; ++k)
+      u0[k] = {counts.by_use[k].corrections.load(), counts.by_use[k].iterations.load(),
+               counts.by_use[k].failures.load(), counts.by_use[k].locations.load(), counts.by_use[k].trials.load()};
     const double t0 = cpu_seconds();
     r.exit_status = swimcont::app::swimcont_main(static_cast<int>(std::size(argv)), argv);
     r.cpu = std::min(r.cpu, cpu_seconds() - t0);
     r.corrections = counts.corrections.load() - c0;
     r.iterations = counts.iterations.load() - i0;
+    for (int k = 0; k < swimcont::kCorrectionUses; ++k)
+      r.by_use[k] = {counts.by_use[k].corrections.load() - u0[k].corrections,
+                     counts.by_use[k].iterations.load() - u0[k].iterations,
+                     counts.by_use[k].failures.load() - u0[k].failures,
+                     counts.by_use[k].locations.load() - u0[k].locations,
+                     counts.by_use[k].trials.load() - u0[k].trials};
   }
   read_branches(out / "branches.csv", r);
   std::ifstream in(out / "special_points.json");
@@ -125,6 +142,41 @@ std::string count_text(const std::map<std::string, int>& counts) {
   return text;
 }
 
+// Per job, the iterations by what the corrector was called for (CorrectionUse); for the
+// locations "iterations: locations / trials / failed corrector calls".
+void print_uses(const std::vector<JobResult>& results) {
+  using swimcont::CorrectionUse;
+  const CorrectionUse columns[] = {CorrectionUse::start,     CorrectionUse::step,      CorrectionUse::mesh,
+                                   CorrectionUse::fold,      CorrectionUse::branch,    CorrectionUse::doubling,
+                                   CorrectionUse::torus,     CorrectionUse::zero,      CorrectionUse::extremum,
+                                   CorrectionUse::user,      CorrectionUse::range_end, CorrectionUse::other};
+  std::printf("\n| job |");
+  for (CorrectionUse c : columns) std::printf(" %s |", swimcont::to_string(c));
+  std::printf("\n|---|");
+  for (size_t i = 0; i < std::size(columns); ++i) std::printf("---|");
+  std::printf("\n");
+  JobResult::Use total[swimcont::kCorrectionUses];
+  for (const JobResult& r : results) {
+    std::printf("| %s |", fs::path(r.job).stem().string().c_str());
+    for (CorrectionUse c : columns) {
+      const JobResult::Use& u = r.by_use[static_cast<int>(c)];
+      JobResult::Use& t = total[static_cast<int>(c)];
+      t.corrections += u.corrections, t.iterations += u.iterations, t.failures += u.failures;
+      t.locations += u.locations, t.trials += u.trials;
+      if (u.locations > 0) std::printf(" %ld: %ld / %ld / %ld |", u.iterations, u.locations, u.trials, u.failures);
+      else std::printf(" %ld |", u.iterations);
+    }
+    std::printf("\n");
+  }
+  std::printf("| all |");
+  for (CorrectionUse c : columns) {
+    const JobResult::Use& u = total[static_cast<int>(c)];
+    if (u.locations > 0) std::printf(" %ld: %ld / %ld / %ld |", u.iterations, u.locations, u.trials, u.failures);
+    else std::printf(" %ld |", u.iterations);
+  }
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -147,6 +199,7 @@ int main(int argc, char** argv) {
   }
   const fs::path out = fs::temp_directory_path() / ("newton_bench_" + std::to_string(::getpid()));
   json all = json::array();
+  std::vector<JobResult> results;
   std::printf("| job | steps | iterations of the steps | all iterations (corrections) | special points | CPU s |\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (const std::string& job : jobs) {
@@ -155,6 +208,15 @@ int main(int argc, char** argv) {
                 r.step_iterations, r.iterations, r.corrections, count_text(r.counts).c_str(), r.cpu,
                 r.exit_status == 0 ? "" : (" exit " + std::to_string(r.exit_status)).c_str());
     std::fflush(stdout);
+    json uses = json::object();
+    for (int k = 0; k < swimcont::kCorrectionUses; ++k) {
+      const JobResult::Use& u = r.by_use[k];
+      if (u.corrections == 0 && u.locations == 0) continue;
+      uses[swimcont::to_string(static_cast<swimcont::CorrectionUse>(k))] = {
+          {"corrections", u.corrections}, {"iterations", u.iterations}, {"failures", u.failures},
+          {"locations", u.locations},     {"trials", u.trials}};
+    }
+    results.push_back(r);
     all.push_back({{"job", fs::path(job).stem().string()},
                    {"exit_status", r.exit_status},
                    {"steps", r.steps},
@@ -162,8 +224,10 @@ int main(int argc, char** argv) {
                    {"iterations", r.iterations},
                    {"corrections", r.corrections},
                    {"cpu", r.cpu},
-                   {"specials", r.specials}});
+                   {"specials", r.specials},
+                   {"by_use", uses}});
   }
+  print_uses(results);
   fs::remove_all(out);
   if (!json_file.empty()) std::ofstream(json_file) << all.dump(1) << '\n';
   return 0;

@@ -97,6 +97,47 @@ CorrectorCounts& corrector_counts() {
   return counts;
 }
 
+const char* to_string(CorrectionUse use) {
+  switch (use) {
+    case CorrectionUse::start: return "start";
+    case CorrectionUse::step: return "step";
+    case CorrectionUse::mesh: return "mesh";
+    case CorrectionUse::fold: return "fold";
+    case CorrectionUse::branch: return "branch";
+    case CorrectionUse::doubling: return "doubling";
+    case CorrectionUse::torus: return "torus";
+    case CorrectionUse::zero: return "zero";
+    case CorrectionUse::extremum: return "extremum";
+    case CorrectionUse::user: return "user";
+    case CorrectionUse::range_end: return "range_end";
+    case CorrectionUse::other: return "other";
+  }
+  return "?";
+}
+
+CorrectionUse location_use(SpecialPointType type) {
+  switch (type) {
+    case SpecialPointType::fold: return CorrectionUse::fold;
+    case SpecialPointType::pitchfork:
+    case SpecialPointType::branch_point: return CorrectionUse::branch;
+    case SpecialPointType::period_doubling: return CorrectionUse::doubling;
+    case SpecialPointType::torus: return CorrectionUse::torus;
+    case SpecialPointType::zero: return CorrectionUse::zero;
+    case SpecialPointType::extremum: return CorrectionUse::extremum;
+    case SpecialPointType::user: return CorrectionUse::user;
+  }
+  return CorrectionUse::other;
+}
+
+namespace {
+thread_local CorrectionUse current_use = CorrectionUse::other;
+}
+
+CorrectionUse current_correction_use() { return current_use; }
+
+CountCorrectionsAs::CountCorrectionsAs(CorrectionUse use) : previous_(current_use) { current_use = use; }
+CountCorrectionsAs::~CountCorrectionsAs() { current_use = previous_; }
+
 double asymmetry(const CollocationSystem& system, const Eigen::VectorXd& u) {
   if (!system.model().symmetry_sign()) return std::numeric_limits<double>::infinity();
   if (system.symmetry() == OrbitSymmetry::half_period) return 0.0;

@@ -129,10 +129,40 @@ class ContinuationRun {
 // The Newton work of every continuation run of this process, for benchmarks and tests
 // (bench/newton_bench.cpp): corrector calls and their iterations, the location trials' and the
 // fixed-parameter solves' included. Relaxed atomic counts, never reset by a run.
+// What a corrector call is for: the start of a branch, a step, a mesh move, the location of a
+// special point of each kind (trials), a user point or a range end (solved at the parameter), or
+// anything else (branch switching, a branch's end on a known pitchfork).
+enum class CorrectionUse { start, step, mesh, fold, branch, doubling, torus, zero, extremum, user, range_end, other };
+inline constexpr int kCorrectionUses = static_cast<int>(CorrectionUse::other) + 1;
+const char* to_string(CorrectionUse use);
+// The use a location of a special point of this type counts under.
+CorrectionUse location_use(SpecialPointType type);
+
 struct CorrectorCounts {
   std::atomic<long> corrections{0}, iterations{0};
+  // Per use: corrector calls, their iterations (failed calls' included), failed calls; for the
+  // locations also the locations (EventLocator::zero_of calls) and their trial points.
+  struct Use {
+    std::atomic<long> corrections{0}, iterations{0}, failures{0}, locations{0}, trials{0};
+  };
+  Use by_use[kCorrectionUses];
+  Use& of(CorrectionUse use) { return by_use[static_cast<int>(use)]; }
 };
 CorrectorCounts& corrector_counts();
+// The use the corrector calls of this thread count under now (CorrectionUse::other unless a
+// CountCorrectionsAs is alive).
+CorrectionUse current_correction_use();
+// Counts the corrector calls of this thread under `use` while alive (nests; restores on exit).
+class CountCorrectionsAs {
+ public:
+  explicit CountCorrectionsAs(CorrectionUse use);
+  ~CountCorrectionsAs();
+  CountCorrectionsAs(const CountCorrectionsAs&) = delete;
+  CountCorrectionsAs& operator=(const CountCorrectionsAs&) = delete;
+
+ private:
+  CorrectionUse previous_;
+};
 
 // L2 norm over the period of an orbit, sqrt(integral |z|^2 ds): the "norm" of progress lines.
 double orbit_norm(const CollocationSystem& system, const Eigen::VectorXd& u);

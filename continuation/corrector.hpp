@@ -165,6 +165,15 @@ struct ContinuationRun::Impl {
   // Returns the number of iterations, or -1 on failure (the inputs are then unchanged).
   int correct(Eigen::VectorXd& u, double& lambda, const Eigen::VectorXd& border, double c,
               int max_iterations = 0) {
+    CorrectorCounts::Use& use = corrector_counts().of(current_correction_use());
+    use.corrections.fetch_add(1, std::memory_order_relaxed);
+    const int its = newton(u, lambda, border, c, max_iterations, use);
+    if (its < 0) use.failures.fetch_add(1, std::memory_order_relaxed);
+    return its;
+  }
+
+  int newton(Eigen::VectorXd& u, double& lambda, const Eigen::VectorXd& border, double c, int max_iterations,
+             CorrectorCounts::Use& use) {
     if (max_iterations <= 0) max_iterations = settings.newton_max_iterations;
     Eigen::VectorXd uu = u;
     double ll = lambda;
@@ -175,6 +184,7 @@ struct ContinuationRun::Impl {
     corrector_counts().corrections.fetch_add(1, std::memory_order_relaxed);
     for (int it = 1; it <= max_iterations; ++it) {
       corrector_counts().iterations.fetch_add(1, std::memory_order_relaxed);
+      use.iterations.fetch_add(1, std::memory_order_relaxed);
       try {
         if (!factorize(uu, ll, border)) return -1;
       } catch (const ModelEvaluationError& e) {

@@ -94,6 +94,7 @@ class BranchTracer {
   // The first point: corrected at the start parameter (its tangent from the natural
   // parametrisation), or given with its tangent (a branch switched onto). False: no start.
   bool start(const Eigen::VectorXd& u0, double lambda0, const Eigen::VectorXd* start_tangent) {
+    const CountCorrectionsAs counted(CorrectionUse::start);
     Eigen::VectorXd u = u0;
     double lambda = lambda0;
     impl_.set_scale(lambda);
@@ -130,6 +131,7 @@ class BranchTracer {
   bool advance(PointState& current, int& its) {
     // The norm's parameter weight follows the parameter (log scale), so the tangent is
     // renormalised in this step's norm.
+    const CountCorrectionsAs counted(CorrectionUse::step);
     impl_.set_scale(previous_.lambda);
     tangent_ /= impl_.norm(tangent_);
     Eigen::VectorXd next_u;
@@ -195,6 +197,7 @@ class BranchTracer {
   bool ends_on_range_bound(PointState& current) {
     if (in_range(current.lambda)) return false;
     const double bound = current.lambda > settings_.upper ? settings_.upper : settings_.lower;
+    const CountCorrectionsAs counted(CorrectionUse::range_end);
     if (std::optional<PointState> end = locator_.at_parameter(previous_, current, bound)) current = std::move(*end);
     set_stop(branch_, StopReason::range_end,
              std::string("reached the ") + (bound == settings_.upper ? "upper" : "lower") + " bound of " +
@@ -214,6 +217,7 @@ class BranchTracer {
     for (const auto& test : tests_)
       if ((detecting || !test->is_detection()) && test->crossed(step)) crossed.push_back(test.get());
     for (const TestFunction* test : crossed) {
+      const CountCorrectionsAs counted(location_use(test->type()));
       std::optional<LocatedEvent> located = test->locate(locator_, step);
       if (!located) continue;
       std::optional<SpecialPoint> sp = test->classify(step, located->point);
@@ -266,6 +270,7 @@ class BranchTracer {
       accepted_since_adapt_ = 0;
       const int ntst = impl_.mesh_intervals_needed(previous_.point.u);
       if (ntst > 0) {
+        const CountCorrectionsAs counted(CorrectionUse::mesh);
         auto adapted = std::make_shared<CollocationSystem>(
             impl_.model, adapt_mesh(*impl_.system, previous_.point.u, ntst), impl_.system->symmetry(),
             impl_.system->winding());

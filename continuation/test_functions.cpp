@@ -86,6 +86,9 @@ double rounding_level(double f_a, double f_b, const Eigen::VectorXd& u_a, const 
 
 namespace {
 // Arclength from a to b along a's tangent, in the continuation norm.
+// A trial's test value beyond this multiple of the larger end value is off the step's arc.
+constexpr double kOffArc = 2.0;
+
 double arclength(const ContinuationRun::Impl& impl, const PointState& a, const PointState& b) {
   const int N = impl.N;
   return impl.weighted(a.point.tangent)
@@ -95,6 +98,9 @@ double arclength(const ContinuationRun::Impl& impl, const PointState& a, const P
 
 std::optional<PointState> EventLocator::at_parameter(const PointState& a, const PointState& b, double value) {
   const int N = impl_.N;
+  CorrectorCounts::Use& counted = corrector_counts().of(current_correction_use());
+  counted.locations.fetch_add(1, std::memory_order_relaxed);
+  counted.trials.fetch_add(1, std::memory_order_relaxed);
   const double f = (value - a.lambda) / (b.lambda - a.lambda);
   Eigen::VectorXd uu = a.point.u + f * (b.point.u - a.point.u);
   double ll = value;
@@ -114,10 +120,13 @@ std::optional<LocatedEvent> EventLocator::zero_of(const TestFunction& test, cons
   const double sigma_b = arclength(impl_, a, b);
   const TestNeeds needs = test.needs();
   double lo = 0.0, hi = sigma_b;
-  double f_lo = test.value(a), f_hi = test.value(b);
+  const double f_a = test.value(a), f_b = test.value(b);
+  double f_lo = f_a, f_hi = f_b;
   double lambda_lo = a.lambda, lambda_hi = b.lambda;
   const Eigen::VectorXd border = impl_.weighted(a.point.tangent);
   const double c0 = border.head(N).dot(a.point.u) + border[N] * a.lambda;
+  CorrectorCounts::Use& counted = corrector_counts().of(location_use(test.type()));
+  counted.locations.fetch_add(1, std::memory_order_relaxed);
   int side = 0;
   std::optional<PointState> out;
   double best = std::numeric_limits<double>::infinity();  // |test| of the point kept in out
@@ -128,6 +137,7 @@ std::optional<LocatedEvent> EventLocator::zero_of(const TestFunction& test, cons
     if (failures > 0) sigma = lo + std::pow(0.5, failures) * (hi - lo);
     // Guess by interpolating the bracket's ends; near a branch point, where the chord leaves
     // the branch, by the tangent predictor from a instead.
+    counted.trials.fetch_add(1, std::memory_order_relaxed);
     const double f = sigma / sigma_b;
     Eigen::VectorXd uu = a.point.u + f * (b.point.u - a.point.u);
     double ll = a.lambda + f * (b.lambda - a.lambda);
@@ -141,12 +151,20 @@ std::optional<LocatedEvent> EventLocator::zero_of(const TestFunction& test, cons
       if (++failures > 6) break;
       continue;
     }
-    failures = 0;
     Eigen::VectorXd t;
     if (!impl_.tangent(uu, ll, a.point.tangent, t)) break;
     PointState trial = impl_.make_node(uu, ll, t, its, sigma, &needs);
     const double value = test.value(trial);
     if (!std::isfinite(value)) break;
+    // A trial whose test value exceeds the step's ends' several times over has left the step's
+    // arc: where the branch turns sharply, the hyperplane at sigma cuts it again elsewhere and the
+    // corrector converges there (magnetic_b's folds, docs/benchmarks.md "Locating special
+    // points"). A failed trial: keeping it as an end of the bracket stalls the location.
+    if (std::abs(value) > kOffArc * std::max(std::abs(f_a), std::abs(f_b))) {
+      if (++failures > 6) break;
+      continue;
+    }
+    failures = 0;
     if (std::abs(value) < best) {
       best = std::abs(value);
       out = std::move(trial);
