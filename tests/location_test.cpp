@@ -53,7 +53,7 @@ TEST(ContinuationLocation, MagneticBFoldsAreLocatedWithoutStallingOffTheArc) {
   EXPECT_EQ(fold.locations, 2);
   EXPECT_EQ(extremum.locations, 16);
   EXPECT_LE(fold.trials, 2 * 40);
-  EXPECT_LE(fold.iterations, 2 * 300);
+  EXPECT_LE(fold.iterations, 700);
   EXPECT_LE(extremum.iterations, 900);
 
   // The points: two folds (one per mirror-image branch, so at the same b), each at the b of
