@@ -85,10 +85,10 @@ double rounding_level(double f_a, double f_b, const Eigen::VectorXd& u_a, const 
 // --- Location -----------------------------------------------------------------------------------
 
 namespace {
-// Arclength from a to b along a's tangent, in the continuation norm.
 // A trial's test value beyond this multiple of the larger end value is off the step's arc.
 constexpr double kOffArc = 2.0;
 
+// Arclength from a to b along a's tangent, in the continuation norm.
 double arclength(const ContinuationRun::Impl& impl, const PointState& a, const PointState& b) {
   const int N = impl.N;
   return impl.weighted(a.point.tangent)
@@ -156,8 +156,8 @@ std::optional<LocatedEvent> EventLocator::zero_of(const TestFunction& test, cons
     PointState trial = impl_.make_node(uu, ll, t, its, sigma, &needs);
     const double value = test.value(trial);
     if (!std::isfinite(value)) break;
-    // A trial whose test value exceeds the step's ends' several times over has left the step's
-    // arc: where the branch turns sharply, the hyperplane at sigma cuts it again elsewhere and the
+    // A trial whose test value exceeds twice the step's ends' has left the step's arc (docs/theory.md
+    // section 7): where the branch turns sharply, the hyperplane at sigma cuts it again elsewhere and the
     // corrector converges there (magnetic_b's folds, docs/benchmarks.md "Locating special
     // points"). A failed trial: keeping it as an end of the bracket stalls the location.
     if (std::abs(value) > kOffArc * std::max(std::abs(f_a), std::abs(f_b))) {
