@@ -13,6 +13,7 @@
 #include "core/ode_integrator.hpp"
 #include "core/orbit_observables.hpp"
 #include "output/branch_table.hpp"
+#include "output/orbit_files.hpp"
 
 #include <pybind11/complex.h>
 #include <pybind11/eigen.h>
@@ -639,6 +640,12 @@ void bind_orbits(py::module_& m) {
         for (Eigen::Index i = 0; i < s.size(); ++i) z.row(i) = o.orbit.system->evaluate(o.orbit.u, s[i]).transpose();
         return z;
       });
+
+  // A labelled orbit of an output folder (profiles/label_<k>.json, output/orbit_files.hpp), with
+  // the label's parameters: what `start: {run, label}` gives the command line.
+  m.def("read_orbit", [](const std::shared_ptr<LoadedModel>& model, const fs::path& folder, int64_t label) {
+    return OrbitHandle{model, read_labelled_orbit(folder, label, *model->model, model->parameters)};
+  });
 
   m.def("solve_orbit", [](const std::shared_ptr<LoadedModel>& model, const Eigen::VectorXd& parameters,
                           OrbitSettings settings) {

@@ -22,7 +22,7 @@ from .results import (Branch, Diagram, GaitOptimum, Model, OptimisationTerminati
                       OrbitStatus, PitchforkCurve, Profile, RunInfo, SimulationStop, Simulation, SpecialPoint,
                       SpecialPointTable, SpecialPointType, StopReason, Sweep, Table)
 
-__all__ = ["load_model", "simulate", "solve_orbit", "continuation", "switch", "follow_pitchfork", "optimise",
+__all__ = ["load_model", "simulate", "solve_orbit", "read_orbit", "continuation", "switch", "follow_pitchfork", "optimise",
            "sweep", "read", "plot", "Model", "Profile", "RunInfo", "Sweep", "Orbit", "OrbitSolution", "Simulation", "Diagram", "Branch", "SpecialPoint",
            "PitchforkCurve", "GaitOptimum", "Table", "SpecialPointType", "StopReason", "OrbitStatus",
            "SimulationStop", "OptimisationTermination", "SwimcontError", "SettingsError", "UnknownNameError",
@@ -160,6 +160,14 @@ def solve_orbit(model, *, parameters=None, **keywords):
     except SettingsError as e:
         raise _settings_error("solve_orbit", e) from None
     return OrbitSolution(OrbitStatus(status), message, Orbit(handle, model) if handle is not None else None)
+
+
+def read_orbit(model, folder, label):
+    """The orbit at labelled point `label` of an output folder of `swimcont continue` or `optimise`
+    (profiles/label_<k>.json: its exact discretisation), with that point's parameters: a start for
+    continuation, switch or optimise, as `start: {run, label}` is on the command line. `model` must
+    be the run's (plugin and options); SwimcontError says why a folder or label cannot give one."""
+    return Orbit(_swimcont.read_orbit(model._handle, str(folder), int(label)), model)
 
 
 def _orbit_handle(function, start):

@@ -131,3 +131,20 @@ def test_fig9_pitchfork_curves_equal_the_command_line(run_cli):
         assert np.array_equal(live.first, back.first) and np.array_equal(live.second, back.second)
         assert (live.from_label, live.direction, live.stop, live.stop_reason) == \
             (back.from_label, back.direction, back.stop, back.stop_reason)
+
+
+def test_a_labelled_orbit_of_a_command_line_run_is_a_start(run_cli):
+    """read_orbit: the user point omega = 2 on an asymmetric branch of the command line's case-4
+    run, read back exactly (its measures equal the file's to the last digit), then continued from
+    in Python."""
+    folder = run_cli("continue", "case4_continue.yaml")
+    user = read_json(folder / "user_points.json")[0]
+    model = swimcont.load_model("nlink", links=3, omega=1, A_1=0.5, A_2=0, k_1=0.01, k_2=1)
+    orbit = swimcont.read_orbit(model, folder, user["label"])
+    assert orbit.parameters["omega"] == 2.0  # the label's, not the model's omega = 1
+    assert orbit.formulation == user["formulation"] == "full"
+    assert orbit.measures["d"] == user["d"]
+    d = swimcont.continuation(orbit, parameter="omega", range=(1.5, 2.5), trace_down=False, switch="none")
+    assert d.branches[0].parameter[0] == 2.0 and d.branches[0].parameter[-1] == pytest.approx(2.5, rel=1e-12)
+    with pytest.raises(swimcont.SwimcontError, match="label"):
+        swimcont.read_orbit(model, folder, 9999)
