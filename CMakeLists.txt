@@ -143,15 +143,19 @@ install(DIRECTORY include/swimcont DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(SWIMCONT_API_CORE_HEADERS collocation.hpp collocation_mesh.hpp errors.hpp floquet.hpp model.hpp
   ode_integrator.hpp orbit_observables.hpp plugin_loader.hpp settings_rules.hpp simulation.hpp sparse_linear_solver.hpp)
 set(SWIMCONT_API_CONTINUATION_HEADERS branch.hpp continuation.hpp gait_optimisation.hpp pitchfork_curve.hpp)
+# The output module (output/: the reader and writers of an output folder, swimcont::output).
+set(SWIMCONT_API_OUTPUT_HEADERS branch_table.hpp diagram_files.hpp number_format.hpp orbit_files.hpp run_folder.hpp)
+list(TRANSFORM SWIMCONT_API_OUTPUT_HEADERS PREPEND output/)
 list(TRANSFORM SWIMCONT_API_CORE_HEADERS PREPEND core/)
 list(TRANSFORM SWIMCONT_API_CONTINUATION_HEADERS PREPEND continuation/)
 install(FILES ${SWIMCONT_API_CORE_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/core)
 install(FILES ${SWIMCONT_API_CONTINUATION_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/continuation)
+install(FILES ${SWIMCONT_API_OUTPUT_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swimcont/output)
 # Two export sets, one per component of the package (cmake/swimcontConfig.cmake.in): sdk, the
 # header-only SDK (needs Eigen only), and api, the static libraries (their dependencies named by
 # imported target, found again by the package on the consumer's machine).
 install(TARGETS swimcont_sdk EXPORT swimcontSdkTargets)
-install(TARGETS swimcont_core swimcont_continuation swimcont_api EXPORT swimcontApiTargets
+install(TARGETS swimcont_core swimcont_continuation swimcont_api swimcont_output EXPORT swimcontApiTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(component Sdk Api)
   install(EXPORT swimcont${component}Targets NAMESPACE swimcont:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/swimcont)

@@ -4,3 +4,5 @@
 file(GLOB SWIMCONT_OUTPUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(swimcont_output STATIC ${SWIMCONT_OUTPUT_SOURCES})
 target_link_libraries(swimcont_output PUBLIC swimcont_api swimcont_continuation swimcont_core nlohmann_json::nlohmann_json)
+# Installed with the library API (component api): swimcont::output.
+set_target_properties(swimcont_output PROPERTIES EXPORT_NAME output)

@@ -11,7 +11,10 @@
 #      installed swimcont finds <prefix>/lib/swimcont/plugins by itself,
 #   5. build tests/external_api (a program on the library API: load_model, solve_orbit,
 #      measures_of) against the installed package and check the d of case 1's orbit that it
-#      prints against examples/case1_simulate.expected.json (value and tolerance from there).
+#      prints against examples/case1_simulate.expected.json (value and tolerance from there);
+#      and its read_folder (the installed output module: read_run_folder, read_labelled_orbit)
+#      on the installed swimcont's case-4 run: the manifest's branches, the pitchforks, and the
+#      first user point's d recomputed from its orbit, equal to the file's to the last digit,
 #   6. build a copy of models/magnetic (the second swimmer, written as a user writes one) under
 #      the name external_magnetic against the installed SDK with docs/plugin-guide.md's
 #      CMakeLists.txt, check it with the installed `swimcont check-plugin`, and check that a short
@@ -212,6 +215,30 @@ d, want, tol = float(printed[2]), check["value"], check["rel_tol"]
 ok = abs(d - want) <= tol * abs(want)
 print(("ok   " if ok else "FAIL ") + f"d of case 1 through the installed API: {d} (simulation: {want}, rel_tol {tol})")
 sys.exit(0 if ok else 1)
+PY
+echo "== the installed output module reads the installed swimcont's case-4 folder"
+"$prefix/bin/swimcont" continue "$source/examples/case4_continue.yaml" --output "$work/case4_run" --quiet
+SWIMCONT_PLUGIN_PATH="$prefix/lib/swimcont/plugins" "$work/external_api/read_folder" "$work/case4_run" > "$work/read_folder.txt"
+cat "$work/read_folder.txt"
+"$python" - "$work/read_folder.txt" "$work/case4_run" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+folder = sys.argv[2]
+manifest = json.load(open(f"{folder}/manifest.json"))
+specials = json.load(open(f"{folder}/special_points.json"))
+want = sorted(s["parameters"]["omega"] for s in specials if s["type"] == "pitchfork" and s["formulation"] == "symmetric")
+got = sorted(float(l.split()[2]) for l in lines if l.startswith("pitchfork = "))
+user = [l.split() for l in lines if l.startswith("user d = ")]
+failures = []
+def expect(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failures.append(what)
+expect(f"branches = {len(manifest['branches'])}" in lines, f"the manifest's {len(manifest['branches'])} branches")
+expect(got == want, f"the symmetric pitchforks {got} (special_points.json: {want})")
+expect(len(user) == 1 and user[0][3] == user[0][5].rstrip(")"),
+       f"the first user point's d recomputed from its orbit equals the file's: {user}")
+sys.exit(1 if failures else 0)
 PY
 echo "== build a copy of models/magnetic against the installed SDK"
 mkdir -p "$work/magnetic_src"
