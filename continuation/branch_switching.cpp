@@ -50,6 +50,26 @@ bool end_at_known_pitchfork(ContinuationRun::Impl& impl, PointState& a, const Po
   return false;
 }
 
+// The sign of a null vector from inverse iteration follows the rounding of the nearly singular
+// factorisation, so the two switched branches would come out in either order. Oriented here:
+// the first branch is the one along which the mean of the first state it moves lowers
+// (docs/theory.md section 8), so branch numbers do not depend on the last digits of the
+// pitchfork. Each state's mean over the period is a linear functional of the node values,
+// sum_i w_i x_i over that state's nodes (the weights of the arclength inner product).
+void orient_symmetry_breaking(const CollocationSystem& system, Eigen::VectorXd& x) {
+  const int n = system.state_dimension();
+  const Eigen::VectorXd& w = system.inner_product_weights();
+  Eigen::VectorXd mean_change = Eigen::VectorXd::Zero(n);
+  for (int i = 0; i < w.size(); ++i) mean_change[i % n] += w[i] * x[i];
+  const double largest = mean_change.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) return;
+  for (int k = 0; k < n; ++k)
+    if (std::abs(mean_change[k]) > 1e-3 * largest) {
+      if (mean_change[k] < 0.0) x = -x;
+      return;
+    }
+}
+
 }  // namespace detail
 
 void ContinuationRun::add_known_pitchfork(const SpecialPoint& pitchfork) {
@@ -84,6 +104,7 @@ std::vector<int> ContinuationRun::switch_at(const SpecialPoint& pitchfork) {
     x[N] = 0.0;
     x /= impl.norm(x);
   }
+  detail::orient_symmetry_breaking(*full, x);
   Branch* parent = nullptr;
   for (auto& b : branches_)
     if (b.id == pitchfork.branch) parent = &b;

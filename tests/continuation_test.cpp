@@ -1,6 +1,7 @@
 // Pseudo-arclength continuation, special points and branch switching, each result checked
 // against an independent computation (shooting with the variational equations) or against
 // the paper's numbers with the tolerance they plausibly have.
+#include "continuation/branch_switching.hpp"
 #include "continuation/continuation.hpp"
 #include "continuation/pitchfork_curve.hpp"
 #include "core/errors.hpp"
@@ -217,6 +218,33 @@ TEST_F(Case4Diagram, AsymmetricBranchesEndOnThePitchforks) {
     for (const auto& w : at_2[1]) best = std::min(best, (z - w).lpNorm<Eigen::Infinity>());
     EXPECT_LT(best, 1e-8) << "z(0) = " << z.transpose();
   }
+}
+
+// The two branches switched onto at a pitchfork come in a fixed order (docs/theory.md section
+// 8): first the one along which the mean of phi_1 rises. The null vector's sign from inverse
+// iteration alone follows rounding, so either order would otherwise be a coin flip; and the
+// orientation is the same for a null vector and its negative.
+TEST_F(Case4Diagram, SwitchedBranchesComeFirstWithTheMeanOfTheFirstStateRising) {
+  int pairs = 0;
+  for (const ContinuationRun* run : {run_, down_run_}) {
+    std::vector<const Branch*> switched;
+    for (const auto& b : run->branches())
+      if (b.symmetry == OrbitSymmetry::none) switched.push_back(&b);
+    ASSERT_EQ(switched.size(), 2u);
+    ASSERT_GE(switched[0]->points.size(), 2u);
+    ASSERT_GE(switched[1]->points.size(), 2u);
+    EXPECT_GT(switched[0]->points[1].measures.mean_state[0], 1e-3);
+    EXPECT_LT(switched[1]->points[1].measures.mean_state[0], -1e-3);
+    const CollocationSystem& full = *switched[0]->points[0].system;
+    Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(full.size() + 1, -1.0, 2.0);  // mean of each state > 0
+    Eigen::VectorXd minus_x = -x;
+    detail::orient_symmetry_breaking(full, x);
+    detail::orient_symmetry_breaking(full, minus_x);
+    EXPECT_EQ(x, minus_x);
+    EXPECT_LT(x[0], 0.0) << "a rising mean of the first state keeps its sign";
+    ++pairs;
+  }
+  EXPECT_EQ(pairs, 2);
 }
 
 // The pitchfork curve in (omega, k_1) (Fig. 9), from the lower case-4 pitchfork (k_1 = 0.01,
