@@ -47,7 +47,7 @@ AtomicFile::~AtomicFile() {
   fs::remove(temporary_, ec);
 }
 
-void AtomicFile::commit() {
+void AtomicFile::commit(FolderSync folder_sync) {
   if (committed_) return;
   out_.flush();
   const bool written = static_cast<bool>(out_);
@@ -57,13 +57,15 @@ void AtomicFile::commit() {
   if (std::rename(temporary_.c_str(), target_.c_str()) != 0)
     throw Error("cannot rename " + temporary_.string() + " to " + target_.string() + ": " + std::strerror(errno));
   committed_ = true;
-  sync_path(target_.has_parent_path() ? target_.parent_path() : fs::path("."), true);
+  if (folder_sync == FolderSync::now) sync_folder(target_.has_parent_path() ? target_.parent_path() : fs::path("."));
 }
 
-void write_file_atomically(const fs::path& target, std::string_view content) {
+bool sync_folder(const fs::path& folder) { return sync_path(folder, true); }
+
+void write_file_atomically(const fs::path& target, std::string_view content, FolderSync folder_sync) {
   AtomicFile file(target);
   file.stream().write(content.data(), static_cast<std::streamsize>(content.size()));
-  file.commit();
+  file.commit(folder_sync);
 }
 
 }  // namespace swimcont::app

@@ -11,6 +11,11 @@
 
 namespace swimcont::app {
 
+// Whether commit() also syncs the target's folder (what makes the rename itself durable), or
+// leaves that to the caller, who writes several files and syncs their folder once
+// (OutputFolder::write_group).
+enum class FolderSync { now, by_caller };
+
 // Streams into "<folder>/.<name>.tmp-<pid>-<n>"; commit() renames it to the target.
 // Destroying an uncommitted AtomicFile removes the temporary file and leaves the target as it was.
 class AtomicFile {
@@ -23,7 +28,7 @@ class AtomicFile {
   std::ostream& stream() { return out_; }
   const std::filesystem::path& target() const { return target_; }
   // Flushes, syncs to disk and renames onto the target; throws Error on any failure.
-  void commit();
+  void commit(FolderSync folder_sync = FolderSync::now);
 
  private:
   std::filesystem::path target_, temporary_;
@@ -32,6 +37,9 @@ class AtomicFile {
 };
 
 // The whole content at once.
-void write_file_atomically(const std::filesystem::path& target, std::string_view content);
+void write_file_atomically(const std::filesystem::path& target, std::string_view content,
+                           FolderSync folder_sync = FolderSync::now);
+// fsync of a folder, so that the renames into it are durable (best effort: false on failure).
+bool sync_folder(const std::filesystem::path& folder);
 
 }  // namespace swimcont::app

@@ -326,16 +326,18 @@ class RunRecord {
     const int index_offset = static_cast<int>(rec->rows.size()) - static_cast<int>(first);
     next_label = renumber_job_branch(b, first, label_offset, rec->id, index_offset, next_label);
     std::filesystem::create_directories(folder.path() / "profiles");
+    std::vector<OutputFolder::NamedContent> profiles;
     for (size_t i = first; i < b.points.size(); ++i) {
       const BranchPoint& pt = b.points[i];
       if (pt.label > 0) {
         rec->labels.push_back(pt.label);
         const std::string base = "profiles/label_" + std::to_string(pt.label);
-        folder.write(base + ".csv", profile_csv(pt, model_));
-        folder.write(base + ".json", json_text(profile_json(pt, model_, rec->id), -1));
+        profiles.emplace_back(base + ".csv", profile_csv(pt, model_));
+        profiles.emplace_back(base + ".json", json_text(profile_json(pt, model_, rec->id), -1));
       }
       rec->rows.push_back(table.row_of(pt, rec->id, static_cast<int>(rec->rows.size()), model_.parameter_index(parameter_)));
     }
+    folder.write_group(profiles);
     for (const SpecialPoint& sp : b.special_points)
       (sp.type == SpecialPointType::user ? users : specials).push_back(special_point_json(sp, model_, parameter_));
     rec->stop = b.stop;
@@ -530,10 +532,10 @@ class FolderStore final : public DiagramStore {
   // Writes the tables and puts the branches into the manifest, which is written after them
   // (last: it is what a resumed run trusts): after every job, and by the session at the end.
   void save_tables(RunStatus status) {
-    folder_.write("branches.csv", record_.branches_csv());
-    folder_.write("special_points.json", json_text(record_.specials));
-    folder_.write("user_points.json", json_text(record_.users));
-    folder_.write("summary.json", json_text(record_.summary(to_string(status))));
+    folder_.write_group({{"branches.csv", record_.branches_csv()},
+                         {"special_points.json", json_text(record_.specials)},
+                         {"user_points.json", json_text(record_.users)},
+                         {"summary.json", json_text(record_.summary(to_string(status)))}});
     manifest_.data()["branches"] = record_.manifest_branches();
     manifest_.data()["switched_at"] = record_.switched;
   }

@@ -81,6 +81,26 @@ void OutputFolder::write(const std::string& name, std::string_view content) {
   record(name);
 }
 
+void OutputFolder::write_group(const std::vector<NamedContent>& files) {
+  std::vector<fs::path> folders;
+  auto sync_folders = [&folders] {
+    for (const fs::path& folder : folders) sync_folder(folder);
+  };
+  try {
+    for (const auto& [name, content] : files) {
+      const fs::path target = file(name);
+      write_file_atomically(target, content, FolderSync::by_caller);
+      record(name);
+      if (std::find(folders.begin(), folders.end(), target.parent_path()) == folders.end())
+        folders.push_back(target.parent_path());
+    }
+  } catch (...) {
+    sync_folders();  // the files written before the failure stay durable
+    throw;
+  }
+  sync_folders();
+}
+
 std::unique_ptr<AtomicFile> OutputFolder::open(const std::string& name) const {
   return std::make_unique<AtomicFile>(file(name));
 }

@@ -24,6 +24,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace swimcont::app {
@@ -52,6 +53,12 @@ class OutputFolder {
   std::filesystem::path file(const std::string& name) const { return folder_ / name; }
   // Writes a whole file atomically and records it.
   void write(const std::string& name, std::string_view content);
+  // Several whole files (name, content), each atomically and recorded, in order; their folders
+  // are synced once at the end instead of once per file (the tables of a checkpoint, the
+  // profiles of a branch: half the fsyncs). Each file is complete before it is renamed into
+  // place, so an interrupted group leaves every file either old or new.
+  using NamedContent = std::pair<std::string, std::string>;
+  void write_group(const std::vector<NamedContent>& files);
   // For streamed files: an AtomicFile in this folder; call record(name) after its commit().
   std::unique_ptr<AtomicFile> open(const std::string& name) const;
   void record(const std::string& name);

@@ -5,11 +5,14 @@
 #include "apps/folder_lock.hpp"
 #include "apps/interrupt.hpp"
 #include "apps/run_output.hpp"
+#include "core/errors.hpp"
 #include "cli_helpers.hpp"
 
 #include <sys/resource.h>
 
 #include <csignal>
+#include <fstream>
+#include <iterator>
 
 namespace {
 
@@ -256,6 +259,31 @@ TEST(SecondSignal, AbortsAtOnceLeavingAnInterruptedManifest) {
   EXPECT_TRUE(contains(manifest["message"].get<std::string>(), "second signal"));
   EXPECT_FALSE(manifest["end_time"].is_null());
   for (const auto& entry : fs::directory_iterator(folder))
+    EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp-")) << entry.path();
+  fs::remove_all(folder);
+}
+
+// A group of files (a checkpoint's tables, a branch's profiles) is written file by file, each
+// complete before it is renamed, their folders synced once at the end: every file in place and
+// recorded in order; a file that cannot be written stops the group with an error, the files
+// before it in place, no temporary left behind.
+TEST(OutputFolderGroup, WritesEachFileAtomicallyAndStopsAtTheFirstFailure) {
+  const fs::path folder = fs::temp_directory_path() / ("swimcont_group_" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  {
+    app::OutputFolder out(folder, false);
+    fs::create_directories(folder / "profiles");
+    out.write_group({{"a.csv", "x\n1\n"}, {"profiles/label_1.csv", "s\n0\n"}, {"b.json", "{}\n"}});
+    EXPECT_EQ(out.files(), (std::vector<std::string>{"a.csv", "profiles/label_1.csv", "b.json"}));
+    std::ifstream in(folder / "profiles" / "label_1.csv");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, "s\n0\n");
+    EXPECT_THROW(out.write_group({{"c.csv", "c\n"}, {"missing/d.csv", "d\n"}, {"e.csv", "e\n"}}), swimcont::Error);
+    EXPECT_TRUE(fs::exists(folder / "c.csv"));
+    EXPECT_FALSE(fs::exists(folder / "e.csv"));
+    EXPECT_EQ(out.files().back(), "c.csv");
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(folder))
     EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp-")) << entry.path();
   fs::remove_all(folder);
 }
