@@ -1,6 +1,7 @@
 // Pseudo-arclength continuation, special points and branch switching, each result checked
 // against an independent computation (shooting with the variational equations) or against
 // the paper's numbers with the tolerance they plausibly have.
+#include "case4_setup.hpp"
 #include "continuation/branch_switching.hpp"
 #include "continuation/continuation.hpp"
 #include "continuation/pitchfork_curve.hpp"
@@ -19,19 +20,9 @@
 namespace swimcont {
 namespace {
 
+using swimcont_test::case4_parameters;
 std::unique_ptr<Model> load(const std::string& name, std::vector<std::pair<std::string, int64_t>> options = {}) {
-  return PluginLoader::instantiate(PluginLoader({SWIMCONT_BUILD_PLUGIN_DIR}).open(name), options);
-}
-
-// Case 4 of the paper (eq. case 4): A_1 = 0.5, A_2 = 0, k_1 = 0.01, k_2 = 1.
-Eigen::VectorXd case4_parameters(const Model& m, double omega) {
-  Eigen::VectorXd p = m.default_parameters();
-  p[m.parameter_index("A_1")] = 0.5;
-  p[m.parameter_index("A_2")] = 0.0;
-  p[m.parameter_index("k_1")] = 0.01;
-  p[m.parameter_index("k_2")] = 1.0;
-  p[m.parameter_index("omega")] = omega;
-  return p;
+  return swimcont_test::load_build_plugin(name, std::move(options));
 }
 
 std::vector<const SpecialPoint*> of_type(const Branch& b, SpecialPointType type) {

@@ -1,6 +1,7 @@
 // The corrector's stopping test (continuation/corrector.hpp, newton_converged): the contraction
 // bound stops Newton an iteration early only when it proves the tolerance, and on the case-4
 // branch it saves iterations without moving the pitchfork.
+#include "case4_setup.hpp"
 #include "continuation/continuation.hpp"
 #include "continuation/corrector.hpp"
 #include "core/collocation.hpp"
@@ -93,14 +94,8 @@ struct BranchWork {
   int omega = 0;  // the parameter's index
 };
 BranchWork case4_symmetric_branch(double newton_tolerance, int direction = +1) {
-  static const auto model =
-      PluginLoader::instantiate(PluginLoader({SWIMCONT_BUILD_PLUGIN_DIR}).open("nlink"), {{"links", 3}});
-  Eigen::VectorXd p = model->default_parameters();
-  p[model->parameter_index("A_1")] = 0.5;
-  p[model->parameter_index("A_2")] = 0.0;
-  p[model->parameter_index("k_1")] = 0.01;
-  p[model->parameter_index("k_2")] = 1.0;
-  p[model->parameter_index("omega")] = 2.0;
+  static const auto model = swimcont_test::load_three_link_swimmer();
+  Eigen::VectorXd p = swimcont_test::case4_parameters(*model, 2.0);
   ContinuationSettings s;
   s.parameter = "omega";
   s.lower = 0.085;

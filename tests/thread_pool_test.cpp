@@ -3,6 +3,7 @@
 // linearisation up to a case-4-like continuation with a pitchfork and the branches switched
 // onto there. Also: the multipliers from the condensation's factors against the period map of
 // the assembled Jacobian, and no allocation in a Newton iteration once its workspaces exist.
+#include "case4_setup.hpp"
 #include "continuation/continuation.hpp"
 #include "core/collocation.hpp"
 #include "core/condensation_solver.hpp"
@@ -46,19 +47,8 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); 
 namespace swimcont {
 namespace {
 
-std::unique_ptr<Model> load_nlink() {
-  return PluginLoader::instantiate(PluginLoader({SWIMCONT_BUILD_PLUGIN_DIR}).open("nlink"), {{"links", 3}});
-}
-
-Eigen::VectorXd case4_parameters(const Model& m, double omega) {
-  Eigen::VectorXd p = m.default_parameters();
-  p[m.parameter_index("A_1")] = 0.5;
-  p[m.parameter_index("A_2")] = 0.0;
-  p[m.parameter_index("k_1")] = 0.01;
-  p[m.parameter_index("k_2")] = 1.0;
-  p[m.parameter_index("omega")] = omega;
-  return p;
-}
+using swimcont_test::case4_parameters;
+std::unique_ptr<Model> load_nlink() { return swimcont_test::load_three_link_swimmer(); }
 
 template <typename A, typename B>
 bool same_bits(const Eigen::MatrixBase<A>& a, const Eigen::MatrixBase<B>& b) {
