@@ -127,7 +127,6 @@ std::optional<LocatedEvent> EventLocator::zero_of(const TestFunction& test, cons
   const double c0 = border.head(N).dot(a.point.u) + border[N] * a.lambda;
   CorrectorCounts::Use& counted = corrector_counts().of(location_use(test.type()));
   counted.locations.fetch_add(1, std::memory_order_relaxed);
-  const bool off_arc_rejected = test.type() != SpecialPointType::fold;
   int side = 0;
   std::optional<PointState> out;
   double best = std::numeric_limits<double>::infinity();  // |test| of the point kept in out
@@ -161,10 +160,7 @@ std::optional<LocatedEvent> EventLocator::zero_of(const TestFunction& test, cons
     // section 7): where the branch turns sharply, the hyperplane at sigma cuts it again elsewhere and the
     // corrector converges there (magnetic_b's folds, docs/benchmarks.md "Locating special
     // points"). A failed trial: keeping it as an end of the bracket stalls the location.
-    // Not for the fold test, for now: at those corners the fold's orbit is determined only to
-    // about 1.5e-4 in mean theta_1 either side of the symmetric orbit, and the rule moves it
-    // across (3e-4), past the 1e-5 the example's expected file holds it to (docs/benchmarks.md).
-    if (off_arc_rejected && std::abs(value) > kOffArc * std::max(std::abs(f_a), std::abs(f_b))) {
+    if (std::abs(value) > kOffArc * std::max(std::abs(f_a), std::abs(f_b))) {
       if (++failures > 6) break;
       continue;
     }

@@ -3,6 +3,7 @@
 #include "output/number_format.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace swimcont {
 
@@ -44,6 +45,26 @@ json special_point_json(const SpecialPoint& sp, const Model& model, const std::s
   return j;
 }
 
+namespace {
+
+// The special points in the order of the free parameter. Points equal in it to the location's
+// accuracy (relative 1e-7: mirror images, such as the folds of two branches switched at one
+// pitchfork, located 5e-9 apart) keep the order of their labels, so that their indices in the
+// summary do not depend on the last digits of the location.
+void sort_by_parameter(std::vector<json>& points, const std::string& parameter) {
+  auto value = [&parameter](const json& p) { return p["parameters"][parameter].get<double>(); };
+  std::stable_sort(points.begin(), points.end(), [&](const json& a, const json& b) { return value(a) < value(b); });
+  for (auto first = points.begin(); first != points.end();) {
+    const double tie = 1e-7 * std::max(1.0, std::abs(value(*first)));
+    auto last = first;
+    while (last != points.end() && value(*last) - value(*first) <= tie) ++last;
+    std::stable_sort(first, last, [](const json& a, const json& b) { return a["label"] < b["label"]; });
+    first = last;
+  }
+}
+
+}  // namespace
+
 // summary.json: the special points grouped by type (zeros and extrema also by observable),
 // each group sorted by the free parameter; each branch's stop reason; the status.
 json diagram_summary_json(const DiagramRecord& r, const std::string& status) {
@@ -53,9 +74,7 @@ json diagram_summary_json(const DiagramRecord& r, const std::string& status) {
   std::vector<json> all;
   for (const auto& list : {&r.specials, &r.users})
     for (const auto& s : *list) all.push_back(s);
-  std::stable_sort(all.begin(), all.end(), [&](const json& a, const json& b) {
-    return a["parameters"][parameter].get<double>() < b["parameters"][parameter].get<double>();
-  });
+  sort_by_parameter(all, parameter);
   json s;
   s["parameter"] = parameter;
   s["status"] = status;

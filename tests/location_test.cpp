@@ -39,8 +39,8 @@ UseCount since(const UseCount& before, CorrectionUse use) {
 // branch a second time, on the far side of the corner, and the corrector converges there (the
 // fold test -0.93 against ends of 0.04): kept as an end of the bracket, such a trial stalled the
 // location (60 trials and 590 iterations per fold, 42-54 trials per extremum; 3302 iterations
-// for the 2 folds and 16 extrema in all, of the job's 3716). Off-arc trials now count as failed
-// (for the extremum tests; the fold test keeps its old trials, docs/benchmarks.md).
+// for the 2 folds and 16 extrema in all, of the job's 3716). Off-arc trials now count as failed,
+// for every test function (docs/benchmarks.md, "Locating special points").
 TEST(ContinuationLocation, MagneticBCornerExtremaAreLocatedWithoutStallingOffTheArc) {
   setenv("SWIMCONT_PLUGIN_PATH", SWIMCONT_BUILD_PLUGIN_DIR, 0);
   const fs::path out = fs::temp_directory_path() / ("location_test_" + std::to_string(::getpid()));
@@ -55,6 +55,7 @@ TEST(ContinuationLocation, MagneticBCornerExtremaAreLocatedWithoutStallingOffThe
   EXPECT_EQ(extremum.locations, 16);
   EXPECT_LE(extremum.trials, 200);  // 134 (270 before)
   EXPECT_LE(extremum.iterations, 900);  // 654 (2118 before)
+  EXPECT_LE(fold.iterations, 800);  // 1184 with the folds exempt from the rule, 1180 before it
 
   // The points: two folds (one per mirror-image branch, so at the same b), each at the b of
   // the extrema located at its corner by other test functions, within the location tolerance.

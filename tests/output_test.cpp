@@ -2,9 +2,11 @@
 // folder `swimcont continue` wrote, read_run_folder gives typed records of it, and a truncated,
 // edited or foreign file is refused with its file and line.
 #include "output/branch_table.hpp"
+#include "output/diagram_files.hpp"
 #include "output/number_format.hpp"
 #include "output/run_folder.hpp"
 
+#include "case4_setup.hpp"
 #include "cli_helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -159,6 +161,25 @@ TEST_F(OutputFolderTest, AForeignFileIsRefusedAtItsHeader) {
   EXPECT_NO_THROW(swimcont::read_run_folder(dir_ / "out"));
   fs::remove(dir_ / "out" / "manifest.json");
   EXPECT_THROW(swimcont::read_run_folder(dir_ / "out"), OutputFormatError);
+}
+
+// summary.json lists the special points of a type in the order of the free parameter; those
+// equal in it to the location's accuracy (mirror images on two branches, 5e-9 apart) in the order
+// of their labels, so their indices do not follow the last digits of the location.
+TEST(DiagramSummary, PointsEqualInTheParameterComeInTheOrderOfTheirLabels) {
+  const auto model = load_build_plugin("duffing");
+  const std::string parameter = "omega";
+  const BranchTable table = BranchTable::for_model(*model, parameter);
+  const std::vector<swimcont::BranchRecord> branches;
+  nlohmann::ordered_json specials = nlohmann::ordered_json::array();
+  for (auto [label, omega] : {std::pair{5, 2.0}, std::pair{3, 2.0 + 4e-9}, std::pair{4, 1.0}, std::pair{2, 2.5}})
+    specials.push_back({{"label", label}, {"branch", 1}, {"type", "fold"}, {"parameters", {{parameter, omega}}}});
+  const nlohmann::ordered_json none = nlohmann::ordered_json::array();
+  const swimcont::DiagramRecord record{*model, parameter, table, branches, specials, none, none};
+  const auto summary = swimcont::diagram_summary_json(record, "completed");
+  std::vector<int> labels;
+  for (const auto& fold : summary.at("fold")) labels.push_back(fold.at("label").get<int>());
+  EXPECT_EQ(labels, (std::vector<int>{4, 3, 5, 2}));
 }
 
 TEST(NumberFormat, NumbersReadBackExactly) {
