@@ -56,11 +56,14 @@ inline int resolve_body_link(int links, int body_link_option) {
 
 // Joint torques tau_i = A_i sin(omega t + gamma_i - (i-1) psi) - k_i phi_i (paper eq. 6 with
 // the six-link phase lag of case 7); i 1-based here, 0-based `joint` in code.
+// forcing_phase is the sine's argument, shared with the derivatives' cosines.
+inline double forcing_phase(const ParameterLayout& at, int joint, double t, const double* p) {
+  return p[at.omega] * t + p[at.phase(joint)] - joint * p[at.psi];
+}
 inline void joint_torques(int joints, double t, const double* phi, const double* p, double* tau) {
   const ParameterLayout at{joints};
   for (int j = 0; j < joints; ++j)
-    tau[j] = p[at.amplitude(j)] * std::sin(p[at.omega] * t + p[at.phase(j)] - j * p[at.psi]) -
-             p[at.stiffness(j)] * phi[j];
+    tau[j] = p[at.amplitude(j)] * std::sin(forcing_phase(at, j, t, p)) - p[at.stiffness(j)] * phi[j];
 }
 
 // The drag law's constants in the units above (paper eq. 1): c_t, and the rotational drag of a
@@ -138,15 +141,22 @@ class LinkChain {
   // Link angles, axes, centres and joint positions in the body frame.
   void update_shape(const double* phi) const {
     const int r = reference_, N = links_count();
-    beta_[r] = 0.0;
-    for (int i = r + 1; i < N; ++i) beta_[i] = beta_[i - 1] + phi[i - 1];
-    for (int i = r - 1; i >= 0; --i) beta_[i] = beta_[i + 1] - phi[i];
-    for (int i = 0; i < N; ++i) {
-      const double c = std::cos(beta_[i]), s = std::sin(beta_[i]);
+    auto set_axes = [this](int i, double c, double s) {
       tangent_(0, i) = c;
       tangent_(1, i) = s;
       normal_(0, i) = -s;
       normal_(1, i) = c;
+    };
+    // beta_r = 0: cos 1 and sin 0 exactly, without the trigonometric calls (the same bits).
+    beta_[r] = 0.0;
+    set_axes(r, 1.0, 0.0);
+    for (int i = r + 1; i < N; ++i) {
+      beta_[i] = beta_[i - 1] + phi[i - 1];
+      set_axes(i, std::cos(beta_[i]), std::sin(beta_[i]));
+    }
+    for (int i = r - 1; i >= 0; --i) {
+      beta_[i] = beta_[i + 1] - phi[i];
+      set_axes(i, std::cos(beta_[i]), std::sin(beta_[i]));
     }
     // Joint k sits at the kAxisSign end of link k: P_k = rho_k + (kAxisSign / 2) t_k = rho_{k+1} - (kAxisSign / 2) t_{k+1}.
     const double half = 0.5 * kAxisSign;

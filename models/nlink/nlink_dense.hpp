@@ -5,9 +5,15 @@
 // nlink_swimmer.hpp (tests/nlink_long_chain_test.cpp), and the plugin's choice for N = 2 and 3,
 // where its fixed-size 5 x 5 factorisation takes fewer instructions than the sweeps
 // (docs/benchmarks.md, "Long chains").
+//
+// A compile-time N (the plugin's N = 2, 3) takes the small-chain kernels (docs/benchmarks.md,
+// "The N-link model's evaluation for small chains"): R's lower triangle only (R is symmetric),
+// the unrolled SmallCholesky, and X = R^{-1}(0; I) with every shape, xi = X tau a matrix-vector
+// product. Any N (Eigen::Dynamic) keeps Eigen's products, blocked LLT and direct solve.
 #pragma once
 
 #include "nlink_chain.hpp"
+#include "nlink_small_cholesky.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -16,6 +22,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace swimcont::nlink {
@@ -34,6 +41,7 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   using Chain::n_links_, Chain::n_joints_, Chain::n_gen_, Chain::reference_;
   using Chain::tangent_, Chain::normal_, Chain::centre_, Chain::joint_;
   using Chain::joint_sign, Chain::is_distal, Chain::sigma;
+  using Chain::links_count, Chain::joints_count;  // compile-time for a fixed N: unrolled loops
 
  public:
   using typename Chain::LinkVector, typename Chain::JointVector, typename Chain::GeneralizedVector,
@@ -45,7 +53,7 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
 
   // links: N >= 2; body_link: 1-based reference link, 0 = auto (resolve_body_link).
   DenseNLinkSwimmer(int links, int body_link_option)
-      : Chain(links, body_link_option, "DenseNLinkSwimmer"), cholesky_(links + 2) {
+      : Chain(links, body_link_option, "DenseNLinkSwimmer"), cholesky_(make_factor(links + 2)) {
     jt_.resize(n_links_, n_gen_);
     jn_.resize(n_links_, n_gen_);
     jw_.setZero(n_links_, n_gen_);
@@ -53,6 +61,8 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     resistance_.resize(n_gen_, n_gen_);
     inverse_columns_.resize(n_gen_, n_joints_);
     torque_.resize(n_joints_);
+    forcing_sin_.resize(n_joints_);
+    forcing_cos_.resize(n_joints_);
     rhs_.resize(n_gen_);
     xi_.resize(n_gen_);
     ut_.resize(n_links_);
@@ -63,35 +73,48 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     drag_derivative_.resize(n_gen_, n_joints_);
     work_.resize(n_gen_);
     unit_.resize(n_gen_);
+    sigma_.resize(n_links_, n_joints_);
+    force_.resize(2, n_links_);
+    farther_.resize(n_joints_, n_joints_);
     // Angular rates w_i = thetadot + sum_k sigma_ik phidot_k do not depend on the shape.
     for (int i = 0; i < n_links_; ++i) {
       jw_(i, 2) = 1.0;
-      for (int k = 0; k < n_joints_; ++k) jw_(i, 3 + k) = sigma(i, k);
+      for (int k = 0; k < n_joints_; ++k) jw_(i, 3 + k) = sigma_(i, k) = sigma(i, k);
     }
     rotational_.noalias() = jw_.transpose() * jw_;
+    // B_k's joint rows (accumulate_shape_derivative): the farther of joints k and l from the
+    // reference link when both lie on its same side, -1 otherwise.
+    for (int k = 0; k < n_joints_; ++k)
+      for (int l = 0; l < n_joints_; ++l)
+        farther_(l, k) = k >= reference_ && l >= reference_ ? std::max(k, l)
+                         : k < reference_ && l < reference_ ? std::min(k, l)
+                                                            : -1;
   }
 
   // The resistance matrix R(phi) of Q = -R xi, xi = (v_x, v_y, thetadot, phidot) (N+2).
   const ResistanceMatrix& resistance(const double* phi, double drag_ratio) const {
     prepare(phi, drag_ratio);
+    if constexpr (!kDynamic)  // the small-chain assembly fills the lower triangle only
+      for (int a = 0; a < n_gen_; ++a)
+        for (int b = 0; b < a; ++b) resistance_(b, a) = resistance_(a, b);
     return resistance_;
   }
 
   // Generalised velocity xi = R^{-1} (0, 0, 0, tau) at (t, phi, p).
   const GeneralizedVector& generalized_velocity(double t, const double* phi, const double* p) const {
-    solve_velocity(t, phi, p);
+    solve_velocity(t, phi, p, false);
     return xi_;
   }
 
   // Shape equations phidot = H(phi) tau (paper eq. 4).
   void rhs(double t, const double* z, const double* p, double* f) const {
-    solve_velocity(t, z, p);
+    solve_velocity(t, z, p, false);
     for (int k = 0; k < n_joints_; ++k) f[k] = xi_[3 + k];
   }
 
   // (v_x, v_y, thetadot) of the reference link in body coordinates, and tau . phidot.
   void observables(double t, const double* z, const double* p, double* g) const {
-    solve_velocity(t, z, p);
+    solve_velocity(t, z, p, false);
     g[0] = xi_[0];
     g[1] = xi_[1];
     g[2] = xi_[2];
@@ -104,24 +127,18 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   // changed drag of each link (its orientation and velocity), B_k from the changed lever
   // arms of the generalised forces; both exact, O(N^3) in all.
   void jacobian_state(double t, const double* z, const double* p, double* dfdz) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
-    state_jacobian(p, dfdz);
+    evaluate(t, z, p, nullptr, dfdz, -1, nullptr, nullptr);
   }
 
   // df/dp, column-major (N-1) x (3 + 3(N-1)): torque parameters through H dtau/dp,
   // drag_ratio through -X^T (dR/dc_n) xi.
   void jacobian_parameters(double t, const double* z, const double* p, double* dfdp) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
-    parameter_jacobian(t, z, p, dfdp);
+    evaluate(t, z, p, nullptr, nullptr, -1, dfdp, nullptr);
   }
 
   // df/dt = H dtau/dt.
   void jacobian_time(double t, const double* z, const double* p, double* dfdt) const {
-    solve_velocity(t, z, p);
-    prepare_inverse();
-    time_derivative(t, p, dfdt);
+    evaluate(t, z, p, nullptr, nullptr, -1, nullptr, dfdt);
   }
 
   // Everything Newton and continuation need at one point, sharing the velocity solve and
@@ -129,11 +146,13 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   // (N-1) x (3 + 3(N-1)) matrix for parameter < 0, else only its column `parameter`.
   void evaluate(double t, const double* z, const double* p, double* f, double* dfdz, int parameter, double* dfdp,
                 double* dfdt) const {
-    solve_velocity(t, z, p);
+    const bool derivatives = dfdz || dfdp || dfdt;
+    solve_velocity(t, z, p, derivatives);
     if (f)
-      for (int k = 0; k < n_joints_; ++k) f[k] = xi_[3 + k];
-    if (!dfdz && !dfdp && !dfdt) return;
+      for (int k = 0; k < joints_count(); ++k) f[k] = xi_[3 + k];
+    if (!derivatives) return;
     prepare_inverse();
+    link_velocities();
     if (dfdz) state_jacobian(p, dfdz);
     if (dfdp && parameter < 0) parameter_jacobian(t, z, p, dfdp);
     if (dfdp && parameter >= 0) parameter_column(t, z, p, parameter, dfdp);
@@ -141,29 +160,33 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   }
 
  private:
+  // The joint rows 3..N+1 of a generalised vector or matrix (fixed-size for a fixed N).
+  template <class M>
+  auto joint_rows(M&& m) const {
+    if constexpr (kDynamic) return m.bottomRows(n_joints_);
+    else return m.template bottomRows<kJoints>();
+  }
+
   // The Jacobians once solve_velocity and prepare_inverse have run at the point.
   void state_jacobian(const double* p, double* dfdz) const {
-    drag_derivative_.setZero();  // holds dR_k xi, column k
     accumulate_shape_derivative(p[ParameterLayout::drag_ratio]);
     Eigen::Map<Eigen::Matrix<double, kJoints, kJoints>> out(dfdz, n_joints_, n_joints_);
     out.noalias() = -inverse_columns_.transpose() * drag_derivative_;
     const ParameterLayout at{n_joints_};
-    for (int k = 0; k < n_joints_; ++k) out.col(k) -= p[at.stiffness(k)] * inverse_columns_.col(k).tail(n_joints_);
+    for (int k = 0; k < joints_count(); ++k) out.col(k) -= p[at.stiffness(k)] * joint_rows(inverse_columns_.col(k));
   }
 
   void parameter_jacobian(double t, const double* z, const double* p, double* dfdp) const {
     const ParameterLayout at{n_joints_};
     Eigen::Map<Eigen::MatrixXd> out(dfdp, n_joints_, at.count());
     out.setZero();
-    const auto H = inverse_columns_.bottomRows(n_joints_);  // symmetric
-    const double omega = p[at.omega];
-    for (int j = 0; j < n_joints_; ++j) {
-      const double argument = omega * t + p[at.phase(j)] - j * p[at.psi];
-      const double a_cos = p[at.amplitude(j)] * std::cos(argument);
+    const auto H = joint_rows(inverse_columns_);  // symmetric
+    for (int j = 0; j < joints_count(); ++j) {
+      const double a_cos = p[at.amplitude(j)] * forcing_cos_[j];
       // dtau_j/dp is nonzero in joint j only for the per-joint parameters.
       out.col(at.omega) += H.col(j) * (a_cos * t);
       out.col(at.psi) += H.col(j) * (-j * a_cos);
-      out.col(at.amplitude(j)) = H.col(j) * std::sin(argument);
+      out.col(at.amplitude(j)) = H.col(j) * forcing_sin_[j];
       out.col(at.stiffness(j)) = H.col(j) * (-z[j]);
       out.col(at.phase(j)) = H.col(j) * a_cos;
     }
@@ -177,9 +200,8 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   void parameter_column(double t, const double* z, const double* p, int parameter, double* column) const {
     const ParameterLayout at{n_joints_};
     Eigen::Map<Eigen::Matrix<double, kJoints, 1>> out(column, n_joints_);
-    const auto H = inverse_columns_.bottomRows(n_joints_);
-    const double omega = p[at.omega];
-    auto a_cos = [&](int j) { return p[at.amplitude(j)] * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]); };
+    const auto H = joint_rows(inverse_columns_);
+    auto a_cos = [&](int j) { return p[at.amplitude(j)] * forcing_cos_[j]; };
     if (parameter == at.drag_ratio) {
       work_.noalias() = jn_.transpose() * un_;
       work_.noalias() += rotational_drag(1.0) * (jw_.transpose() * w_);
@@ -188,11 +210,11 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     }
     out.setZero();
     if (parameter == at.omega || parameter == at.psi) {
-      for (int j = 0; j < n_joints_; ++j) out += H.col(j) * (parameter == at.omega ? a_cos(j) * t : -j * a_cos(j));
+      for (int j = 0; j < joints_count(); ++j) out += H.col(j) * (parameter == at.omega ? a_cos(j) * t : -j * a_cos(j));
       return;
     }
-    for (int j = 0; j < n_joints_; ++j) {
-      if (parameter == at.amplitude(j)) out = H.col(j) * std::sin(omega * t + p[at.phase(j)] - j * p[at.psi]);
+    for (int j = 0; j < joints_count(); ++j) {
+      if (parameter == at.amplitude(j)) out = H.col(j) * forcing_sin_[j];
       else if (parameter == at.stiffness(j)) out = H.col(j) * (-z[j]);
       else if (parameter == at.phase(j)) out = H.col(j) * a_cos(j);
     }
@@ -203,20 +225,38 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     const double omega = p[at.omega];
     Eigen::Map<Eigen::Matrix<double, kJoints, 1>> out(dfdt, n_joints_);
     out.setZero();
-    for (int j = 0; j < n_joints_; ++j)
-      out += inverse_columns_.col(j).tail(n_joints_) *
-             (p[at.amplitude(j)] * omega * std::cos(omega * t + p[at.phase(j)] - j * p[at.psi]));
+    for (int j = 0; j < joints_count(); ++j)
+      out += joint_rows(inverse_columns_.col(j)) * (p[at.amplitude(j)] * omega * forcing_cos_[j]);
   }
 
   static double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 
-  // Geometry, R and its Cholesky factor for (phi, c_n), unless cached.
+  // The factorisation of R: Eigen's blocked LLT for any N, the unrolled one for a fixed N.
+  using Factor = std::conditional_t<kDynamic, Eigen::LLT<ResistanceMatrix>, SmallCholesky<kGeneralized>>;
+  static Factor make_factor(int size) {
+    if constexpr (kDynamic) return Factor(size);
+    else return Factor();
+  }
+
+  // Geometry, R, its Cholesky factor (and for a fixed N, X) for (phi, c_n), unless cached.
   void prepare(const double* phi, double drag_ratio) const {
     if (this->shape_cached(phi, drag_ratio)) return;
     this->update_shape(phi);
-    // Rows of the link velocity maps, tangential and normal components:
-    //   u_i = v + thetadot J rho_i + sum_k sigma_ik phidot_k J (rho_i - P_k), t.(J a) = a x t.
-    for (int i = 0; i < n_links_; ++i) {
+    velocity_map_rows();
+    const bool positive_definite = factorise_resistance(drag_ratio);
+    if (!positive_definite)
+      throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
+                               std::to_string(drag_ratio) + ")");
+    this->cache_shape(phi, drag_ratio);
+    inverse_valid_ = false;
+    if constexpr (!kDynamic) prepare_inverse();  // solve_velocity takes xi = X tau
+  }
+
+  // Rows of the link velocity maps, tangential and normal components:
+  //   u_i = v + thetadot J rho_i + sum_k sigma_ik phidot_k J (rho_i - P_k), t.(J a) = a x t
+  // (docs/model.md, "Link velocities"); sigma_ik = 0 gives the zeros without a branch.
+  void velocity_map_rows() const {
+    for (int i = 0; i < links_count(); ++i) {
       const double tx = tangent_(0, i), ty = tangent_(1, i), nx = normal_(0, i), ny = normal_(1, i);
       const double rx = centre_(0, i), ry = centre_(1, i);
       jt_(i, 0) = tx;
@@ -225,28 +265,41 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
       jn_(i, 0) = nx;
       jn_(i, 1) = ny;
       jn_(i, 2) = cross(rx, ry, nx, ny);
-      for (int k = 0; k < n_joints_; ++k) {
-        if (!is_distal(i, k)) {
-          jt_(i, 3 + k) = 0.0;
-          jn_(i, 3 + k) = 0.0;
-          continue;
-        }
-        const double s = joint_sign(k), dx = rx - joint_(0, k), dy = ry - joint_(1, k);
+      for (int k = 0; k < joints_count(); ++k) {
+        const double s = sigma_(i, k), dx = rx - joint_(0, k), dy = ry - joint_(1, k);
         jt_(i, 3 + k) = s * cross(dx, dy, tx, ty);
         jn_(i, 3 + k) = s * cross(dx, dy, nx, ny);
       }
     }
-    // R = sum_i J_i^T diag(c_t t t^T + c_n n n^T, c_n / 12) J_i  (paper eq. 1, l = 1).
-    const double cn = drag_ratio;
-    resistance_.noalias() = jt_.transpose() * jt_;
-    resistance_.noalias() += cn * (jn_.transpose() * jn_);
-    resistance_ += rotational_drag(cn) * rotational_;
-    cholesky_.compute(resistance_);
-    if (cholesky_.info() != Eigen::Success)
-      throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
-                               std::to_string(drag_ratio) + ")");
-    this->cache_shape(phi, drag_ratio);
-    inverse_valid_ = false;
+  }
+
+  // R = sum_i J_i^T diag(c_t t t^T + c_n n n^T, c_n / 12) J_i  (paper eq. 1, l = 1), and its
+  // Cholesky factor; false unless R is positive definite.
+  bool factorise_resistance(double cn) const {
+    if constexpr (kDynamic) {
+      resistance_.noalias() = jt_.transpose() * jt_;
+      resistance_.noalias() += cn * (jn_.transpose() * jn_);
+      resistance_ += rotational_drag(cn) * rotational_;
+      cholesky_.compute(resistance_);
+      return cholesky_.info() == Eigen::Success;
+    } else {
+      // R is symmetric: its lower triangle (15 of 25 entries for N = 3) is all the factor reads.
+      // Fully unrolled (the pragma: GCC's own limit stops short of these 45 terms for N = 3).
+      const double cr = rotational_drag(cn);
+#pragma GCC unroll 8
+      for (int a = 0; a < kGeneralized; ++a)
+#pragma GCC unroll 8
+        for (int b = 0; b <= a; ++b) {
+          double tangential = 0.0, normal = 0.0;
+#pragma GCC unroll 8
+          for (int i = 0; i < kLinks; ++i) {
+            tangential += jt_(i, a) * jt_(i, b);
+            normal += jn_(i, a) * jn_(i, b);
+          }
+          resistance_(a, b) = tangential + cn * normal + cr * rotational_(a, b);
+        }
+      return cholesky_.compute(resistance_);
+    }
   }
 
   // X = R^{-1} (0; I): its lower block is H (eq. 4), its upper block G H (eq. 3).
@@ -257,89 +310,110 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
       inverse_columns_.bottomRows(n_joints_).setIdentity();
       cholesky_.solveInPlace(inverse_columns_);  // blocked: the better choice for many links
     } else {
-      // Column by column: Eigen's matrix triangular solve has a blocking overhead that costs
-      // more than the arithmetic at these fixed small sizes (measured: ~1 us per call for N = 3).
-      for (int k = 0; k < n_joints_; ++k) {
+      // Column by column, each unit column's leading zeros skipped by the forward sweep.
+      for (int k = 0; k < kJoints; ++k) {
         unit_.setZero();
         unit_[3 + k] = 1.0;
-        cholesky_.solveInPlace(unit_);
+        cholesky_.solve_in_place(unit_.data(), 3 + k);
         inverse_columns_.col(k) = unit_;
       }
     }
     inverse_valid_ = true;
   }
 
-  void solve_velocity(double t, const double* phi, const double* p) const {
+  // The torques tau_j = A_j sin(phase_j) - k_j phi_j (eq. 6), keeping sin(phase_j) and, for the
+  // derivatives (df/dt, df/domega, df/dpsi, df/dgamma), cos(phase_j): one sincos per joint.
+  void forcing(double t, const double* phi, const double* p, bool with_cosines) const {
+    const ParameterLayout at{n_joints_};
+    for (int j = 0; j < joints_count(); ++j) {
+      const double phase = forcing_phase(at, j, t, p);
+      if (with_cosines) {
+        forcing_sin_[j] = std::sin(phase);
+        forcing_cos_[j] = std::cos(phase);
+      } else {
+        forcing_sin_[j] = std::sin(phase);
+      }
+      torque_[j] = p[at.amplitude(j)] * forcing_sin_[j] - p[at.stiffness(j)] * phi[j];
+    }
+  }
+
+  // xi = R^{-1} (0, tau); `derivatives`: the Jacobians follow (forcing's cosines).
+  void solve_velocity(double t, const double* phi, const double* p, bool derivatives) const {
     prepare(phi, p[ParameterLayout::drag_ratio]);
-    joint_torques(n_joints_, t, phi, p, torque_.data());
-    rhs_.head(3).setZero();
-    rhs_.tail(n_joints_) = torque_;
-    xi_ = cholesky_.solve(rhs_);
+    forcing(t, phi, p, derivatives);
+    if constexpr (kDynamic) {
+      rhs_.head(3).setZero();
+      rhs_.tail(n_joints_) = torque_;
+      xi_ = cholesky_.solve(rhs_);
+    } else {
+      xi_.noalias() = inverse_columns_ * torque_;  // X from prepare: N - 1 multiply-adds per row
+    }
+  }
+
+  // Link velocities u_i = (ut_i, un_i) in (t_i, n_i) components and w_i, for the Jacobians.
+  void link_velocities() const {
     ut_.noalias() = jt_ * xi_;
     un_.noalias() = jn_ * xi_;
     w_.noalias() = jw_ * xi_;
   }
 
-  // Adds dR_k xi (k = 0..N-2) to drag_derivative_ (needs solve_velocity first).
+  // Sets drag_derivative_ to dR_k xi (k = 0..N-2) (needs link_velocities first).
   void accumulate_shape_derivative(double cn) const {
     const double ct = kTangentialDrag, half = 0.5 * kAxisSign;
     // A_k = sum_{i distal to k} s_k J_i^T (J h_i - C_i J U_k): the drag on link i changes as
     // it turns (dC_i) and as its velocity turns (du_i = sigma_ik J (u_i - U_k)); h_i = C_i u_i
     // is the resistive force and U_k the velocity of joint point P_k (a point of link k).
     // In (t_i, n_i) components: t.(J h) = -c_n un, n.(J h) = c_t ut, t.(C J U) = -c_t n.U,
-    // n.(C J U) = c_n t.U.
-    for (int k = 0; k < n_joints_; ++k) {
+    // n.(C J U) = c_n t.U. sigma_ik (s_k or 0) selects the distal links without a branch.
+    for (int k = 0; k < joints_count(); ++k) {
       const double ux = ut_[k] * tangent_(0, k) + un_[k] * normal_(0, k) + w_[k] * half * normal_(0, k);
       const double uy = ut_[k] * tangent_(1, k) + un_[k] * normal_(1, k) + w_[k] * half * normal_(1, k);
-      const double s = joint_sign(k);
-      for (int i = 0; i < n_links_; ++i) {
-        if (!is_distal(i, k)) {
-          et_(i, k) = 0.0;
-          en_(i, k) = 0.0;
-          continue;
-        }
+      for (int i = 0; i < links_count(); ++i) {
+        const double s = sigma_(i, k);
         const double t_dot_u = tangent_(0, i) * ux + tangent_(1, i) * uy;
         const double n_dot_u = normal_(0, i) * ux + normal_(1, i) * uy;
         et_(i, k) = s * (-cn * un_[i] + ct * n_dot_u);
         en_(i, k) = s * (ct * ut_[i] - cn * t_dot_u);
       }
     }
-    drag_derivative_.noalias() += jt_.transpose() * et_;
+    drag_derivative_.noalias() = jt_.transpose() * et_;
     drag_derivative_.noalias() += jn_.transpose() * en_;
     // B_k = sum_i (dJ_i/dphi_k)^T h_i: with W_k = sum_{i distal to k} (rho_i - P_k) . h_i,
     // row theta gets -s_k W_k, row phi_l gets -W_m with m the farther of (k, l) from the
-    // reference link when both lie on the same side, 0 otherwise.
+    // reference link when both lie on the same side, 0 otherwise (farther_).
+    for (int i = 0; i < links_count(); ++i) {
+      force_(0, i) = ct * ut_[i] * tangent_(0, i) + cn * un_[i] * normal_(0, i);
+      force_(1, i) = ct * ut_[i] * tangent_(1, i) + cn * un_[i] * normal_(1, i);
+    }
     double* moment = work_.data();  // W_k, k < N-1 <= N+2 entries
-    for (int k = 0; k < n_joints_; ++k) {
+    for (int k = 0; k < joints_count(); ++k) {
       double sum = 0.0;
-      for (int i = 0; i < n_links_; ++i) {
-        if (!is_distal(i, k)) continue;
-        const double hx = ct * ut_[i] * tangent_(0, i) + cn * un_[i] * normal_(0, i);
-        const double hy = ct * ut_[i] * tangent_(1, i) + cn * un_[i] * normal_(1, i);
-        sum += (centre_(0, i) - joint_(0, k)) * hx + (centre_(1, i) - joint_(1, k)) * hy;
+      for (int i = 0; i < links_count(); ++i) {
+        const double lever =
+            (centre_(0, i) - joint_(0, k)) * force_(0, i) + (centre_(1, i) - joint_(1, k)) * force_(1, i);
+        sum += sigma_(i, k) * sigma_(i, k) * lever;  // sigma^2: 1 for a distal link, else 0
       }
       moment[k] = sum;
     }
-    const int r = reference_;
-    for (int k = 0; k < n_joints_; ++k) {
+    for (int k = 0; k < joints_count(); ++k) {
       drag_derivative_(2, k) -= joint_sign(k) * moment[k];
-      for (int l = 0; l < n_joints_; ++l) {
-        const bool tail_side = k >= r && l >= r, head_side = k < r && l < r;
-        if (tail_side) drag_derivative_(3 + l, k) -= moment[std::max(k, l)];
-        else if (head_side) drag_derivative_(3 + l, k) -= moment[std::min(k, l)];
-      }
+      for (int l = 0; l < joints_count(); ++l)
+        if (farther_(l, k) >= 0) drag_derivative_(3 + l, k) -= moment[farther_(l, k)];
     }
   }
 
   // Cache and workspace beyond the chain's geometry (mutable: evaluations are logically const).
   mutable LinkMatrix jt_, jn_, jw_;
   mutable ResistanceMatrix rotational_, resistance_;
-  mutable Eigen::LLT<ResistanceMatrix> cholesky_;
+  mutable Factor cholesky_;
   mutable GeneralizedJointMatrix inverse_columns_, drag_derivative_;
-  mutable JointVector torque_;
+  mutable JointVector torque_, forcing_sin_, forcing_cos_;
   mutable GeneralizedVector rhs_, xi_, work_, unit_;
   mutable LinkVector ut_, un_, w_;
   mutable LinkJointMatrix et_, en_;
+  mutable typename Chain::Points force_;            // h_i = C_i u_i, body frame
+  LinkJointMatrix sigma_;                          // sigma_ik = d beta_i / d phi_k (nlink_chain.hpp)
+  Eigen::Matrix<int, kJoints, kJoints> farther_;  // see accumulate_shape_derivative
   mutable bool inverse_valid_ = false;
 };
 
