@@ -100,8 +100,12 @@ class LinkChain {
   // Joint k (0-based) moves the links on its far side from the reference link, its
   // "distal" links: k+1..N-1 (sign +1, they turn by +dphi_k) when k >= r, 0..k (sign -1)
   // when k < r. sigma(i, k) = d beta_i / d phi_k.
-  double joint_sign(int k) const { return k >= reference_ ? 1.0 : -1.0; }
-  bool is_distal(int i, int k) const { return k >= reference_ ? i > k : i <= k; }
+  // The static forms take the reference link r, a compile-time constant in the dense
+  // formulation's small-chain kernels (nlink_dense.hpp), so that the zeros fold away.
+  static constexpr double joint_sign(int r, int k) { return k >= r ? 1.0 : -1.0; }
+  static constexpr bool is_distal(int r, int i, int k) { return k >= r ? i > k : i <= k; }
+  double joint_sign(int k) const { return joint_sign(reference_, k); }
+  bool is_distal(int i, int k) const { return is_distal(reference_, i, k); }
   double sigma(int i, int k) const { return is_distal(i, k) ? joint_sign(k) : 0.0; }
 
   // Body-frame shape: link angles beta_i (relative to the reference link) and link centres
@@ -138,9 +142,12 @@ class LinkChain {
   }
   int joints_count() const { return links_count() - 1; }
 
-  // Link angles, axes, centres and joint positions in the body frame.
-  void update_shape(const double* phi) const {
-    const int r = reference_, N = links_count();
+  // Link angles, axes, centres and joint positions in the body frame. `Reference`: an int, or
+  // the reference link as a std::integral_constant (the loops then have constant bounds).
+  void update_shape(const double* phi) const { update_shape(phi, reference_); }
+  template <class Reference>
+  void update_shape(const double* phi, Reference reference) const {
+    const int r = reference, N = links_count();
     auto set_axes = [this](int i, double c, double s) {
       tangent_(0, i) = c;
       tangent_(1, i) = s;

@@ -23,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace swimcont::nlink {
@@ -40,7 +41,7 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   using Chain::kDynamic, Chain::kGeneralized, Chain::kJoints, Chain::kLinks;
   using Chain::n_links_, Chain::n_joints_, Chain::n_gen_, Chain::reference_;
   using Chain::tangent_, Chain::normal_, Chain::centre_, Chain::joint_;
-  using Chain::joint_sign, Chain::is_distal, Chain::sigma;
+  using Chain::joint_sign, Chain::is_distal, Chain::sigma;  // with a static form taking r
   using Chain::links_count, Chain::joints_count;  // compile-time for a fixed N: unrolled loops
 
  public:
@@ -73,22 +74,13 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     drag_derivative_.resize(n_gen_, n_joints_);
     work_.resize(n_gen_);
     unit_.resize(n_gen_);
-    sigma_.resize(n_links_, n_joints_);
     force_.resize(2, n_links_);
-    farther_.resize(n_joints_, n_joints_);
     // Angular rates w_i = thetadot + sum_k sigma_ik phidot_k do not depend on the shape.
     for (int i = 0; i < n_links_; ++i) {
       jw_(i, 2) = 1.0;
-      for (int k = 0; k < n_joints_; ++k) jw_(i, 3 + k) = sigma_(i, k) = sigma(i, k);
+      for (int k = 0; k < n_joints_; ++k) jw_(i, 3 + k) = sigma(i, k);
     }
     rotational_.noalias() = jw_.transpose() * jw_;
-    // B_k's joint rows (accumulate_shape_derivative): the farther of joints k and l from the
-    // reference link when both lie on its same side, -1 otherwise.
-    for (int k = 0; k < n_joints_; ++k)
-      for (int l = 0; l < n_joints_; ++l)
-        farther_(l, k) = k >= reference_ && l >= reference_ ? std::max(k, l)
-                         : k < reference_ && l < reference_ ? std::min(k, l)
-                                                            : -1;
   }
 
   // The resistance matrix R(phi) of Q = -R xi, xi = (v_x, v_y, thetadot, phidot) (N+2).
@@ -152,7 +144,10 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
       for (int k = 0; k < joints_count(); ++k) f[k] = xi_[3 + k];
     if (!derivatives) return;
     prepare_inverse();
-    link_velocities();
+    with_reference([&](auto r) {
+      link_velocities(r);
+      if (dfdz) accumulate_shape_derivative(r, p[ParameterLayout::drag_ratio]);
+    });
     if (dfdz) state_jacobian(p, dfdz);
     if (dfdp && parameter < 0) parameter_jacobian(t, z, p, dfdp);
     if (dfdp && parameter >= 0) parameter_column(t, z, p, parameter, dfdp);
@@ -167,9 +162,9 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     else return m.template bottomRows<kJoints>();
   }
 
-  // The Jacobians once solve_velocity and prepare_inverse have run at the point.
+  // The Jacobians once solve_velocity, prepare_inverse, link_velocities and (for df/dz)
+  // accumulate_shape_derivative have run at the point.
   void state_jacobian(const double* p, double* dfdz) const {
-    accumulate_shape_derivative(p[ParameterLayout::drag_ratio]);
     Eigen::Map<Eigen::Matrix<double, kJoints, kJoints>> out(dfdz, n_joints_, n_joints_);
     out.noalias() = -inverse_columns_.transpose() * drag_derivative_;
     const ParameterLayout at{n_joints_};
@@ -238,12 +233,34 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     else return Factor();
   }
 
+  // Calls kernel(r) with the reference link r: for a fixed N as a std::integral_constant, one
+  // instantiation per reference link, so that the velocity maps' structural zeros (links a
+  // joint does not move, is_distal) are known at compile time and their terms vanish from the
+  // unrolled loops; for any N the run-time int (the loops branch on is_distal).
+  template <class Kernel>
+  void with_reference(Kernel&& kernel) const {
+    if constexpr (kDynamic) {
+      kernel(reference_);
+    } else {
+      [&]<int... r>(std::integer_sequence<int, r...>) {
+        ((reference_ == r ? kernel(std::integral_constant<int, r>{}) : void()), ...);
+      }(std::make_integer_sequence<int, FixedLinks>{});
+    }
+  }
+
+  // Column a of link i's velocity map can be nonzero: the body columns always, joint column
+  // 3 + k when joint k moves link i.
+  static constexpr bool in_map(int r, int i, int a) { return a < 3 || Chain::is_distal(r, i, a - 3); }
+
   // Geometry, R, its Cholesky factor (and for a fixed N, X) for (phi, c_n), unless cached.
   void prepare(const double* phi, double drag_ratio) const {
     if (this->shape_cached(phi, drag_ratio)) return;
-    this->update_shape(phi);
-    velocity_map_rows();
-    const bool positive_definite = factorise_resistance(drag_ratio);
+    bool positive_definite = false;
+    with_reference([&](auto r) {
+      this->update_shape(phi, r);
+      velocity_map_rows(r);
+      positive_definite = factorise_resistance(r, drag_ratio);
+    });
     if (!positive_definite)
       throw std::runtime_error("nlink: resistance matrix is not positive definite (drag_ratio = " +
                                std::to_string(drag_ratio) + ")");
@@ -254,8 +271,9 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
 
   // Rows of the link velocity maps, tangential and normal components:
   //   u_i = v + thetadot J rho_i + sum_k sigma_ik phidot_k J (rho_i - P_k), t.(J a) = a x t
-  // (docs/model.md, "Link velocities"); sigma_ik = 0 gives the zeros without a branch.
-  void velocity_map_rows() const {
+  // (docs/model.md, "Link velocities").
+  template <class Reference>
+  void velocity_map_rows(Reference r) const {
     for (int i = 0; i < links_count(); ++i) {
       const double tx = tangent_(0, i), ty = tangent_(1, i), nx = normal_(0, i), ny = normal_(1, i);
       const double rx = centre_(0, i), ry = centre_(1, i);
@@ -266,7 +284,12 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
       jn_(i, 1) = ny;
       jn_(i, 2) = cross(rx, ry, nx, ny);
       for (int k = 0; k < joints_count(); ++k) {
-        const double s = sigma_(i, k), dx = rx - joint_(0, k), dy = ry - joint_(1, k);
+        if (!is_distal(r, i, k)) {
+          jt_(i, 3 + k) = 0.0;
+          jn_(i, 3 + k) = 0.0;
+          continue;
+        }
+        const double s = joint_sign(r, k), dx = rx - joint_(0, k), dy = ry - joint_(1, k);
         jt_(i, 3 + k) = s * cross(dx, dy, tx, ty);
         jn_(i, 3 + k) = s * cross(dx, dy, nx, ny);
       }
@@ -275,7 +298,8 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
 
   // R = sum_i J_i^T diag(c_t t t^T + c_n n n^T, c_n / 12) J_i  (paper eq. 1, l = 1), and its
   // Cholesky factor; false unless R is positive definite.
-  bool factorise_resistance(double cn) const {
+  template <class Reference>
+  bool factorise_resistance(Reference r, double cn) const {
     if constexpr (kDynamic) {
       resistance_.noalias() = jt_.transpose() * jt_;
       resistance_.noalias() += cn * (jn_.transpose() * jn_);
@@ -283,8 +307,9 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
       cholesky_.compute(resistance_);
       return cholesky_.info() == Eigen::Success;
     } else {
-      // R is symmetric: its lower triangle (15 of 25 entries for N = 3) is all the factor reads.
-      // Fully unrolled (the pragma: GCC's own limit stops short of these 45 terms for N = 3).
+      // R is symmetric: its lower triangle is all the factor reads, and only the links whose
+      // map columns a and b are both nonzero add to entry (a, b) (26 of 45 terms for N = 3 with
+      // the middle link as reference). Fully unrolled: GCC's own limit stops short of it.
       const double cr = rotational_drag(cn);
 #pragma GCC unroll 8
       for (int a = 0; a < kGeneralized; ++a)
@@ -293,6 +318,7 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
           double tangential = 0.0, normal = 0.0;
 #pragma GCC unroll 8
           for (int i = 0; i < kLinks; ++i) {
+            if (!in_map(r, i, a) || !in_map(r, i, b)) continue;
             tangential += jt_(i, a) * jt_(i, b);
             normal += jn_(i, a) * jn_(i, b);
           }
@@ -322,17 +348,13 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   }
 
   // The torques tau_j = A_j sin(phase_j) - k_j phi_j (eq. 6), keeping sin(phase_j) and, for the
-  // derivatives (df/dt, df/domega, df/dpsi, df/dgamma), cos(phase_j): one sincos per joint.
+  // derivatives (df/dt, df/domega, df/dpsi, df/dgamma), cos(phase_j): each computed once.
   void forcing(double t, const double* phi, const double* p, bool with_cosines) const {
     const ParameterLayout at{n_joints_};
     for (int j = 0; j < joints_count(); ++j) {
       const double phase = forcing_phase(at, j, t, p);
-      if (with_cosines) {
-        forcing_sin_[j] = std::sin(phase);
-        forcing_cos_[j] = std::cos(phase);
-      } else {
-        forcing_sin_[j] = std::sin(phase);
-      }
+      forcing_sin_[j] = std::sin(phase);
+      if (with_cosines) forcing_cos_[j] = std::cos(phase);
       torque_[j] = p[at.amplitude(j)] * forcing_sin_[j] - p[at.stiffness(j)] * phi[j];
     }
   }
@@ -351,36 +373,75 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   }
 
   // Link velocities u_i = (ut_i, un_i) in (t_i, n_i) components and w_i, for the Jacobians.
-  void link_velocities() const {
-    ut_.noalias() = jt_ * xi_;
-    un_.noalias() = jn_ * xi_;
-    w_.noalias() = jw_ * xi_;
+  template <class Reference>
+  void link_velocities(Reference r) const {
+    if constexpr (kDynamic) {
+      ut_.noalias() = jt_ * xi_;
+      un_.noalias() = jn_ * xi_;
+      w_.noalias() = jw_ * xi_;
+    } else {
+      for (int i = 0; i < kLinks; ++i) {
+        double ut = 0.0, un = 0.0, w = xi_[2];
+        for (int a = 0; a < kGeneralized; ++a) {
+          if (!in_map(r, i, a)) continue;
+          ut += jt_(i, a) * xi_[a];
+          un += jn_(i, a) * xi_[a];
+          if (a >= 3) w += joint_sign(r, a - 3) * xi_[a];
+        }
+        ut_[i] = ut;
+        un_[i] = un;
+        w_[i] = w;
+      }
+    }
+  }
+
+  // B_k's joint rows (accumulate_shape_derivative): the farther of joints k and l from the
+  // reference link r when both lie on its same side, -1 otherwise.
+  static constexpr int farther(int r, int k, int l) {
+    return k >= r && l >= r ? std::max(k, l) : k < r && l < r ? std::min(k, l) : -1;
   }
 
   // Sets drag_derivative_ to dR_k xi (k = 0..N-2) (needs link_velocities first).
-  void accumulate_shape_derivative(double cn) const {
+  template <class Reference>
+  void accumulate_shape_derivative(Reference r, double cn) const {
     const double ct = kTangentialDrag, half = 0.5 * kAxisSign;
     // A_k = sum_{i distal to k} s_k J_i^T (J h_i - C_i J U_k): the drag on link i changes as
     // it turns (dC_i) and as its velocity turns (du_i = sigma_ik J (u_i - U_k)); h_i = C_i u_i
     // is the resistive force and U_k the velocity of joint point P_k (a point of link k).
     // In (t_i, n_i) components: t.(J h) = -c_n un, n.(J h) = c_t ut, t.(C J U) = -c_t n.U,
-    // n.(C J U) = c_n t.U. sigma_ik (s_k or 0) selects the distal links without a branch.
+    // n.(C J U) = c_n t.U.
     for (int k = 0; k < joints_count(); ++k) {
       const double ux = ut_[k] * tangent_(0, k) + un_[k] * normal_(0, k) + w_[k] * half * normal_(0, k);
       const double uy = ut_[k] * tangent_(1, k) + un_[k] * normal_(1, k) + w_[k] * half * normal_(1, k);
+      const double s = joint_sign(r, k);
       for (int i = 0; i < links_count(); ++i) {
-        const double s = sigma_(i, k);
+        if (!is_distal(r, i, k)) {
+          et_(i, k) = 0.0;
+          en_(i, k) = 0.0;
+          continue;
+        }
         const double t_dot_u = tangent_(0, i) * ux + tangent_(1, i) * uy;
         const double n_dot_u = normal_(0, i) * ux + normal_(1, i) * uy;
         et_(i, k) = s * (-cn * un_[i] + ct * n_dot_u);
         en_(i, k) = s * (ct * ut_[i] - cn * t_dot_u);
       }
     }
-    drag_derivative_.noalias() = jt_.transpose() * et_;
-    drag_derivative_.noalias() += jn_.transpose() * en_;
+    if constexpr (kDynamic) {
+      drag_derivative_.noalias() = jt_.transpose() * et_;
+      drag_derivative_.noalias() += jn_.transpose() * en_;
+    } else {
+      // The same products over the nonzero entries only (distal links, their map columns).
+      drag_derivative_.setZero();
+      for (int k = 0; k < kJoints; ++k)
+        for (int i = 0; i < kLinks; ++i) {
+          if (!is_distal(r, i, k)) continue;
+          for (int a = 0; a < kGeneralized; ++a)
+            if (in_map(r, i, a)) drag_derivative_(a, k) += jt_(i, a) * et_(i, k) + jn_(i, a) * en_(i, k);
+        }
+    }
     // B_k = sum_i (dJ_i/dphi_k)^T h_i: with W_k = sum_{i distal to k} (rho_i - P_k) . h_i,
     // row theta gets -s_k W_k, row phi_l gets -W_m with m the farther of (k, l) from the
-    // reference link when both lie on the same side, 0 otherwise (farther_).
+    // reference link when both lie on the same side, 0 otherwise.
     for (int i = 0; i < links_count(); ++i) {
       force_(0, i) = ct * ut_[i] * tangent_(0, i) + cn * un_[i] * normal_(0, i);
       force_(1, i) = ct * ut_[i] * tangent_(1, i) + cn * un_[i] * normal_(1, i);
@@ -389,16 +450,15 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     for (int k = 0; k < joints_count(); ++k) {
       double sum = 0.0;
       for (int i = 0; i < links_count(); ++i) {
-        const double lever =
-            (centre_(0, i) - joint_(0, k)) * force_(0, i) + (centre_(1, i) - joint_(1, k)) * force_(1, i);
-        sum += sigma_(i, k) * sigma_(i, k) * lever;  // sigma^2: 1 for a distal link, else 0
+        if (!is_distal(r, i, k)) continue;
+        sum += (centre_(0, i) - joint_(0, k)) * force_(0, i) + (centre_(1, i) - joint_(1, k)) * force_(1, i);
       }
       moment[k] = sum;
     }
     for (int k = 0; k < joints_count(); ++k) {
-      drag_derivative_(2, k) -= joint_sign(k) * moment[k];
+      drag_derivative_(2, k) -= joint_sign(r, k) * moment[k];
       for (int l = 0; l < joints_count(); ++l)
-        if (farther_(l, k) >= 0) drag_derivative_(3 + l, k) -= moment[farther_(l, k)];
+        if (farther(r, k, l) >= 0) drag_derivative_(3 + l, k) -= moment[farther(r, k, l)];
     }
   }
 
@@ -411,9 +471,7 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   mutable GeneralizedVector rhs_, xi_, work_, unit_;
   mutable LinkVector ut_, un_, w_;
   mutable LinkJointMatrix et_, en_;
-  mutable typename Chain::Points force_;            // h_i = C_i u_i, body frame
-  LinkJointMatrix sigma_;                          // sigma_ik = d beta_i / d phi_k (nlink_chain.hpp)
-  Eigen::Matrix<int, kJoints, kJoints> farther_;  // see accumulate_shape_derivative
+  mutable typename Chain::Points force_;  // h_i = C_i u_i, body frame
   mutable bool inverse_valid_ = false;
 };
 
