@@ -61,26 +61,29 @@ Point point_for(const Model& m) {
   return x;
 }
 
-// The requests as callables: rhs, df/dz, the continuation request, the full request.
+// The requests as callables: rhs, df/dz, the continuation request, the full request; and the
+// observables alone (the orbit measures' request; --kernel only, models only).
 struct Requests {
-  std::function<void()> rhs, dfdz, continuation, full;
+  std::function<void()> rhs, dfdz, continuation, full, observables;
 };
 
 Requests model_requests(const Model& m, Point& x) {
   const int n = m.state_dimension(), np = m.parameter_count();
-  auto buffers = std::make_shared<std::vector<double>>(n + n * n + n * np + 2 * n);
+  auto buffers = std::make_shared<std::vector<double>>(n + n * n + n * np + 2 * n + m.observable_count());
   double* f = buffers->data();
   double* J = f + n;
   double* P = J + n * n;
   double* column = P + n * np;
   double* T = column + n;
+  double* g = T + n;
   return {[&m, &x, f, buffers] { x.step(); m.rhs(x.t, x.z.data(), x.p.data(), f); },
           [&m, &x, J] { x.step(); m.jacobian_state(x.t, x.z.data(), x.p.data(), J); },
           [&m, &x, f, J, column, T] {
             x.step();
             m.evaluate(x.t, x.z.data(), x.p.data(), f, J, x.omega, column, T);
           },
-          [&m, &x, f, J, P, T] { x.step(); m.evaluate(x.t, x.z.data(), x.p.data(), f, J, P, T); }};
+          [&m, &x, f, J, P, T] { x.step(); m.evaluate(x.t, x.z.data(), x.p.data(), f, J, P, T); },
+          [&m, &x, g] { x.step(); m.observables(x.t, x.z.data(), x.p.data(), g); }};
 }
 
 // The hand-written magnetic evaluation, asked the same four requests.
@@ -99,7 +102,8 @@ Requests hand_written_requests(const swimcont::magnetic::HandWrittenJacobian<N>&
             x.step();
             h.evaluate(x.t, x.z.data(), x.p.data(), f, J, x.omega, column, T);
           },
-          [&h, &x, f, J, P, T] { x.step(); h.evaluate(x.t, x.z.data(), x.p.data(), f, J, P, T); }};
+          [&h, &x, f, J, P, T] { x.step(); h.evaluate(x.t, x.z.data(), x.p.data(), f, J, P, T); },
+          {}};  // no observables
 }
 
 void print_row(const char* label, const Requests& r) {
@@ -113,13 +117,15 @@ void print_row(const char* label, const Requests& r) {
 
 int main(int argc, char** argv) {
   swimcont::PluginLoader loader({SWIMCONT_BUILD_PLUGIN_DIR});
+  const auto nlink2 = swimcont::PluginLoader::instantiate(loader.open("nlink"), {{"links", 2}});
   const auto nlink3 = swimcont::PluginLoader::instantiate(loader.open("nlink"), {{"links", 3}});
   const auto magnetic3 = swimcont::PluginLoader::instantiate(loader.open("magnetic"), {{"links", 3}});
   const auto magnetic4 = swimcont::PluginLoader::instantiate(loader.open("magnetic"), {{"links", 4}});
   const swimcont::magnetic::HandWrittenJacobian<3> hand3;
   const swimcont::magnetic::HandWrittenJacobian<4> hand4;
-  Point xn = point_for(*nlink3), x3 = point_for(*magnetic3), x4 = point_for(*magnetic4);
+  Point xn2 = point_for(*nlink2), xn = point_for(*nlink3), x3 = point_for(*magnetic3), x4 = point_for(*magnetic4);
   const std::map<std::string, Requests> kernels = {
+      {"nlink_N2", model_requests(*nlink2, xn2)},
       {"nlink_N3", model_requests(*nlink3, xn)},
       {"magnetic_ad_N3", model_requests(*magnetic3, x3)},
       {"magnetic_hand_N3", hand_written_requests(hand3, x3)},
@@ -127,8 +133,10 @@ int main(int argc, char** argv) {
       {"magnetic_hand_N4", hand_written_requests(hand4, x4)}};
 
   if (argc >= 2 && std::strcmp(argv[1], "--list") == 0) {
-    for (const auto& [name, requests] : kernels)
+    for (const auto& [name, requests] : kernels) {
       for (const char* request : {"rhs", "dfdz", "continuation", "full"}) std::printf("%s_%s\n", name.c_str(), request);
+      if (requests.observables) std::printf("%s_observables\n", name.c_str());
+    }
     return 0;
   }
   if (argc == 5 && std::strcmp(argv[1], "--kernel") == 0 && std::strcmp(argv[3], "--calls") == 0) {
@@ -136,8 +144,9 @@ int main(int argc, char** argv) {
     const long calls = std::stol(argv[4]);
     for (const auto& [name, r] : kernels)
       for (const auto& [request, call] : {std::pair{"rhs", &r.rhs}, {"dfdz", &r.dfdz},
-                                           {"continuation", &r.continuation}, {"full", &r.full}})
-        if (kernel == name + "_" + request) {
+                                           {"continuation", &r.continuation}, {"full", &r.full},
+                                           {"observables", &r.observables}})
+        if (kernel == name + "_" + request && *call) {
           for (long i = 0; i < calls; ++i) (*call)();
           return 0;
         }

@@ -64,6 +64,9 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     torque_.resize(n_joints_);
     forcing_sin_.resize(n_joints_);
     forcing_cos_.resize(n_joints_);
+    offset_sin_.resize(n_joints_);
+    offset_cos_.resize(n_joints_);
+    cached_gamma_.resize(n_joints_);
     rhs_.resize(n_gen_);
     xi_.resize(n_gen_);
     ut_.resize(n_links_);
@@ -347,19 +350,43 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     inverse_valid_ = true;
   }
 
-  // The torques tau_j = A_j sin(phase_j) - k_j phi_j (eq. 6), keeping sin(phase_j) and, for the
-  // derivatives (df/dt, df/domega, df/dpsi, df/dgamma), cos(phase_j): each computed once.
-  void forcing(double t, const double* phi, const double* p, bool with_cosines) const {
+  // The torques tau_j = A_j sin(omega t + c_j) - k_j phi_j, c_j = gamma_j - j psi (eq. 6), and
+  // the phases' sines and cosines the derivatives share (df/dt, df/domega, df/dpsi, df/dgamma).
+  // By angle addition for two joints or more: one sincos of omega t per evaluation, those of
+  // c_j once per (psi, gamma) (cached), instead of a sine and a cosine per joint.
+  // `derivatives`: the cosines are wanted (a single joint's sine alone is cheaper).
+  void forcing(double t, const double* phi, const double* p, bool derivatives) const {
     const ParameterLayout at{n_joints_};
-    for (int j = 0; j < joints_count(); ++j) {
-      const double phase = forcing_phase(at, j, t, p);
-      forcing_sin_[j] = std::sin(phase);
-      if (with_cosines) forcing_cos_[j] = std::cos(phase);
-      torque_[j] = p[at.amplitude(j)] * forcing_sin_[j] - p[at.stiffness(j)] * phi[j];
+    if (joints_count() == 1) {  // N = 2: nothing to share
+      const double phase = forcing_phase(at, 0, t, p);
+      forcing_sin_[0] = std::sin(phase);
+      if (derivatives) forcing_cos_[0] = std::cos(phase);
+    } else {
+      update_phase_offsets(p);
+      const double omega_t = p[at.omega] * t, s = std::sin(omega_t), c = std::cos(omega_t);
+      for (int j = 0; j < joints_count(); ++j) {
+        forcing_sin_[j] = s * offset_cos_[j] + c * offset_sin_[j];
+        forcing_cos_[j] = c * offset_cos_[j] - s * offset_sin_[j];
+      }
     }
+    for (int j = 0; j < joints_count(); ++j)
+      torque_[j] = p[at.amplitude(j)] * forcing_sin_[j] - p[at.stiffness(j)] * phi[j];
+  }
+  void update_phase_offsets(const double* p) const {
+    const ParameterLayout at{n_joints_};
+    bool same = p[at.psi] == cached_psi_;
+    for (int j = 0; j < joints_count() && same; ++j) same = p[at.phase(j)] == cached_gamma_[j];
+    if (same) return;
+    for (int j = 0; j < joints_count(); ++j) {
+      const double offset = p[at.phase(j)] - j * p[at.psi];
+      offset_sin_[j] = std::sin(offset);
+      offset_cos_[j] = std::cos(offset);
+      cached_gamma_[j] = p[at.phase(j)];
+    }
+    cached_psi_ = p[at.psi];
   }
 
-  // xi = R^{-1} (0, tau); `derivatives`: the Jacobians follow (forcing's cosines).
+  // xi = R^{-1} (0, tau); `derivatives`: the Jacobians follow.
   void solve_velocity(double t, const double* phi, const double* p, bool derivatives) const {
     prepare(phi, p[ParameterLayout::drag_ratio]);
     forcing(t, phi, p, derivatives);
@@ -468,6 +495,8 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   mutable Factor cholesky_;
   mutable GeneralizedJointMatrix inverse_columns_, drag_derivative_;
   mutable JointVector torque_, forcing_sin_, forcing_cos_;
+  mutable JointVector offset_sin_, offset_cos_, cached_gamma_;  // sin c_j, cos c_j at gamma_j (forcing)
+  mutable double cached_psi_ = std::nan("");
   mutable GeneralizedVector rhs_, xi_, work_, unit_;
   mutable LinkVector ut_, un_, w_;
   mutable LinkJointMatrix et_, en_;
