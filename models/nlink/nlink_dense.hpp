@@ -3,13 +3,14 @@
 // exact Jacobian df/dphi_k = H dtau_k - X^T (dR_k xi) with X = R^{-1}(0; I): O(N^3) per point
 // (docs/model.md, "Exact Jacobians"). The reference for the recursive formulation of
 // nlink_swimmer.hpp (tests/nlink_long_chain_test.cpp), and the plugin's choice for N = 2 and 3,
-// where its fixed-size 5 x 5 factorisation takes fewer instructions than the sweeps
-// (docs/benchmarks.md, "Long chains").
+// where it takes fewer instructions than the sweeps (docs/benchmarks.md, "Long chains").
 //
 // A compile-time N (the plugin's N = 2, 3) takes the small-chain kernels (docs/benchmarks.md,
-// "The N-link model's evaluation for small chains"): R's lower triangle only (R is symmetric),
-// the unrolled SmallCholesky, and X = R^{-1}(0; I) with every shape, xi = X tau a matrix-vector
-// product. Any N (Eigen::Dynamic) keeps Eigen's products, blocked LLT and direct solve.
+// "The N-link model's evaluation for small chains"): the reference link as a compile-time
+// constant, so that the velocity maps' structural zeros drop out of the unrolled loops; R's
+// lower triangle only (R is symmetric); the unrolled SmallCholesky; X = R^{-1}(0; I) with every
+// shape and xi = X tau, a matrix-vector product. Any N (Eigen::Dynamic) keeps Eigen's products,
+// blocked LLT and direct solve.
 #pragma once
 
 #include "nlink_chain.hpp"

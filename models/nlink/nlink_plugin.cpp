@@ -21,9 +21,10 @@ namespace sdk = swimcont::sdk;
 namespace nlink = swimcont::nlink;
 
 // Small paper sizes get fixed-size Eigen types (faster); every other N the dynamic one. N = 2
-// and 3 take the dense formulation (a fixed 5 x 5 Cholesky: about 25 % fewer instructions per
-// evaluation than the recursive sweeps there), N >= 4 the recursive one (docs/model.md, "Long
-// chains"); tests/nlink_long_chain_test.cpp holds the two to each other.
+// and 3 take the dense formulation (its small-chain kernels: less than half the instructions
+// of the recursive sweeps there, docs/benchmarks.md "The N-link model's evaluation for small
+// chains"), N >= 4 the recursive one (docs/model.md, "Long chains");
+// tests/nlink_long_chain_test.cpp holds the two to each other.
 using SwimmerVariant = std::variant<nlink::DenseNLinkSwimmer<2>, nlink::DenseNLinkSwimmer<3>, nlink::NLinkSwimmer<6>,
                                     nlink::NLinkSwimmer<Eigen::Dynamic>>;
 
