@@ -56,11 +56,14 @@ inline int resolve_body_link(int links, int body_link_option) {
 
 // Joint torques tau_i = A_i sin(omega t + gamma_i - (i-1) psi) - k_i phi_i (paper eq. 6 with
 // the six-link phase lag of case 7); i 1-based here, 0-based `joint` in code.
+// forcing_phase is the sine's argument, shared with the derivatives' cosines.
+inline double forcing_phase(const ParameterLayout& at, int joint, double t, const double* p) {
+  return p[at.omega] * t + p[at.phase(joint)] - joint * p[at.psi];
+}
 inline void joint_torques(int joints, double t, const double* phi, const double* p, double* tau) {
   const ParameterLayout at{joints};
   for (int j = 0; j < joints; ++j)
-    tau[j] = p[at.amplitude(j)] * std::sin(p[at.omega] * t + p[at.phase(j)] - j * p[at.psi]) -
-             p[at.stiffness(j)] * phi[j];
+    tau[j] = p[at.amplitude(j)] * std::sin(forcing_phase(at, j, t, p)) - p[at.stiffness(j)] * phi[j];
 }
 
 // The drag law's constants in the units above (paper eq. 1): c_t, and the rotational drag of a
@@ -97,8 +100,12 @@ class LinkChain {
   // Joint k (0-based) moves the links on its far side from the reference link, its
   // "distal" links: k+1..N-1 (sign +1, they turn by +dphi_k) when k >= r, 0..k (sign -1)
   // when k < r. sigma(i, k) = d beta_i / d phi_k.
-  double joint_sign(int k) const { return k >= reference_ ? 1.0 : -1.0; }
-  bool is_distal(int i, int k) const { return k >= reference_ ? i > k : i <= k; }
+  // The static forms take the reference link r, a compile-time constant in the dense
+  // formulation's small-chain kernels (nlink_dense.hpp), so that the zeros fold away.
+  static constexpr double joint_sign(int r, int k) { return k >= r ? 1.0 : -1.0; }
+  static constexpr bool is_distal(int r, int i, int k) { return k >= r ? i > k : i <= k; }
+  double joint_sign(int k) const { return joint_sign(reference_, k); }
+  bool is_distal(int i, int k) const { return is_distal(reference_, i, k); }
   double sigma(int i, int k) const { return is_distal(i, k) ? joint_sign(k) : 0.0; }
 
   // Body-frame shape: link angles beta_i (relative to the reference link) and link centres
@@ -135,18 +142,28 @@ class LinkChain {
   }
   int joints_count() const { return links_count() - 1; }
 
-  // Link angles, axes, centres and joint positions in the body frame.
-  void update_shape(const double* phi) const {
-    const int r = reference_, N = links_count();
-    beta_[r] = 0.0;
-    for (int i = r + 1; i < N; ++i) beta_[i] = beta_[i - 1] + phi[i - 1];
-    for (int i = r - 1; i >= 0; --i) beta_[i] = beta_[i + 1] - phi[i];
-    for (int i = 0; i < N; ++i) {
-      const double c = std::cos(beta_[i]), s = std::sin(beta_[i]);
+  // Link angles, axes, centres and joint positions in the body frame. `Reference`: an int, or
+  // the reference link as a std::integral_constant (the loops then have constant bounds).
+  void update_shape(const double* phi) const { update_shape(phi, reference_); }
+  template <class Reference>
+  void update_shape(const double* phi, Reference reference) const {
+    const int r = reference, N = links_count();
+    auto set_axes = [this](int i, double c, double s) {
       tangent_(0, i) = c;
       tangent_(1, i) = s;
       normal_(0, i) = -s;
       normal_(1, i) = c;
+    };
+    // beta_r = 0: cos 1 and sin 0 exactly, without the trigonometric calls (the same bits).
+    beta_[r] = 0.0;
+    set_axes(r, 1.0, 0.0);
+    for (int i = r + 1; i < N; ++i) {
+      beta_[i] = beta_[i - 1] + phi[i - 1];
+      set_axes(i, std::cos(beta_[i]), std::sin(beta_[i]));
+    }
+    for (int i = r - 1; i >= 0; --i) {
+      beta_[i] = beta_[i + 1] - phi[i];
+      set_axes(i, std::cos(beta_[i]), std::sin(beta_[i]));
     }
     // Joint k sits at the kAxisSign end of link k: P_k = rho_k + (kAxisSign / 2) t_k = rho_{k+1} - (kAxisSign / 2) t_{k+1}.
     const double half = 0.5 * kAxisSign;
