@@ -1,11 +1,11 @@
 // The small-chain kernels of the dense N-link formulation (models/nlink/nlink_dense.hpp for a
-// compile-time N, the plugin's N = 2 and 3; docs/benchmarks.md, "The N-link model's evaluation
+// compile-time N, the plugin's N = 2, 3 and 6; docs/benchmarks.md, "The N-link model's evaluation
 // for small chains"):
 //  - SmallCholesky (nlink_small_cholesky.hpp) against Eigen's LLT on random SPD matrices, its
 //    solves with leading zeros skipped, and its refusal of indefinite and NaN matrices;
-//  - DenseNLinkSwimmer<2>, <3> against the run-time sized DenseNLinkSwimmer<> (Eigen's
+//  - DenseNLinkSwimmer<2>, <3>, <6> against the run-time sized DenseNLinkSwimmer<> (Eigen's
 //    products, blocked LLT and direct solve: an independent code path) at random points for
-//    every reference link, every output and request, to 1e-13 relative;
+//    every reference link, every output and request, to 1e-13 relative (1e-12 for 6 links);
 //  - the rhs against the long-double reference solve (nlink_reference.hpp);
 //  - the per-shape cache: parameters changed between calls, and a failed shape.
 #include "models/nlink/nlink_dense.hpp"
@@ -154,13 +154,16 @@ void expect_fixed_matches_dynamic(std::mt19937& rng) {
       const nlink::DenseNLinkSwimmer<> dynamic(Links, body_link);
       const Point x = random_point(Links, rng);
       const Outputs a = evaluate_all(fixed, x), b = evaluate_all(dynamic, x);
+      // R's condition grows with N (lever arms of up to N links; docs/model.md, "Performance and
+      // conditioning"), and the solves' rounding with it: 1e-13 for 2 and 3 links, 1e-12 for 6.
+      const double tol = Links <= 3 ? 1e-13 : 1e-12;
       EXPECT_LE(relative_error(a.R, b.R), 1e-14);
       EXPECT_LE((a.R - a.R.transpose()).cwiseAbs().maxCoeff(), 0.0);  // both triangles filled
-      EXPECT_LE(relative_error(a.f, b.f), 1e-13);
-      EXPECT_LE(relative_error(a.g, b.g), 1e-13);
-      EXPECT_LE(relative_error(a.dfdz, b.dfdz), 1e-13);
-      EXPECT_LE(relative_error(a.dfdp, b.dfdp), 1e-13);
-      EXPECT_LE(relative_error(a.dfdt, b.dfdt), 1e-13);
+      EXPECT_LE(relative_error(a.f, b.f), tol);
+      EXPECT_LE(relative_error(a.g, b.g), tol);
+      EXPECT_LE(relative_error(a.dfdz, b.dfdz), tol);
+      EXPECT_LE(relative_error(a.dfdp, b.dfdp), tol);
+      EXPECT_LE(relative_error(a.dfdt, b.dfdt), tol);
       // The rhs against the long-double solve of the reference (an independent assembly).
       const int J = Links - 1;
       const std::vector<long double> phi(x.z.data(), x.z.data() + J);
@@ -169,7 +172,7 @@ void expect_fixed_matches_dynamic(std::mt19937& rng) {
           x.p[nlink::ParameterLayout::drag_ratio]);
       Eigen::VectorXd truth(J);
       for (int j = 0; j < J; ++j) truth[j] = static_cast<double>(xi[3 + j]);
-      EXPECT_LE(relative_error(a.f, truth), 1e-13);
+      EXPECT_LE(relative_error(a.f, truth), tol);
     }
 }
 
@@ -177,6 +180,7 @@ TEST(NLinkSmallChain, FixedSizeKernelsMatchTheDynamicFormulation) {
   std::mt19937 rng(32);
   expect_fixed_matches_dynamic<2>(rng);
   expect_fixed_matches_dynamic<3>(rng);
+  expect_fixed_matches_dynamic<6>(rng);  // the paper's six-link swimmer (cases 7-9)
 }
 
 // Changing any parameter between calls at the same shape (the cache keys on phi and drag_ratio
@@ -213,6 +217,7 @@ TEST(NLinkSmallChain, CacheFollowsParametersAndSurvivesAFailedShape) {
   std::mt19937 rng(33);
   expect_cache_follows_parameters<2>(rng);
   expect_cache_follows_parameters<3>(rng);
+  expect_cache_follows_parameters<6>(rng);
 }
 
 }  // namespace

@@ -2,10 +2,10 @@
 // assembled from the link velocity maps, factorised by Cholesky, xi = R^{-1}(0, tau), and the
 // exact Jacobian df/dphi_k = H dtau_k - X^T (dR_k xi) with X = R^{-1}(0; I): O(N^3) per point
 // (docs/model.md, "Exact Jacobians"). The reference for the recursive formulation of
-// nlink_swimmer.hpp (tests/nlink_long_chain_test.cpp), and the plugin's choice for N = 2 and 3,
+// nlink_swimmer.hpp (tests/nlink_long_chain_test.cpp), and the plugin's choice for N = 2, 3 and 6,
 // where it takes fewer instructions than the sweeps (docs/benchmarks.md, "Long chains").
 //
-// A compile-time N (the plugin's N = 2, 3) takes the small-chain kernels (docs/benchmarks.md,
+// A compile-time N (the plugin's N = 2, 3, 6) takes the small-chain kernels (docs/benchmarks.md,
 // "The N-link model's evaluation for small chains"): the reference link as a compile-time
 // constant, so that the velocity maps' structural zeros drop out of the unrolled loops; R's
 // lower triangle only (R is symmetric); the unrolled SmallCholesky; X = R^{-1}(0; I) with every

@@ -20,12 +20,12 @@ namespace {
 namespace sdk = swimcont::sdk;
 namespace nlink = swimcont::nlink;
 
-// Small paper sizes get fixed-size Eigen types (faster); every other N the dynamic one. N = 2
-// and 3 take the dense formulation (its small-chain kernels: less than half the instructions
-// of the recursive sweeps there, docs/benchmarks.md "The N-link model's evaluation for small
-// chains"), N >= 4 the recursive one (docs/model.md, "Long chains");
+// The paper's sizes (N = 2, 3 and the six-link swimmer of cases 7-9) take the dense formulation
+// with fixed sizes (its small-chain kernels: less than half the instructions of the recursive
+// sweeps at N = 2, 3 and 0.72 times them at N = 6, docs/benchmarks.md "The N-link model's
+// evaluation for small chains"); every other N the recursive one (docs/model.md, "Long chains");
 // tests/nlink_long_chain_test.cpp holds the two to each other.
-using SwimmerVariant = std::variant<nlink::DenseNLinkSwimmer<2>, nlink::DenseNLinkSwimmer<3>, nlink::NLinkSwimmer<6>,
+using SwimmerVariant = std::variant<nlink::DenseNLinkSwimmer<2>, nlink::DenseNLinkSwimmer<3>, nlink::DenseNLinkSwimmer<6>,
                                     nlink::NLinkSwimmer<Eigen::Dynamic>>;
 
 SwimmerVariant make_swimmer(int links, int body_link) {
