@@ -125,6 +125,7 @@ CollocationSystem::Workspace& CollocationSystem::workspace(int worker) const {
     w.fz.resize(n_, n_);
     w.fp.resize(n_, parameter_count_);
     w.fp_column.resize(n_);
+    w.block_start.resize(static_cast<size_t>(kMaxNodes) * n_);
   }
   return w;
 }
@@ -141,10 +142,10 @@ std::shared_ptr<const IntervalExecutor> CollocationSystem::executor() const {
   return e;
 }
 
-const double* CollocationSystem::node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const {
+const double* CollocationSystem::node_pointer(const double* u, int j, int l, double* wrapped) const {
   const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
-  if (l < ncol) return u.data() + n_ * (j * ncol + l);
-  if (j + 1 < ntst) return u.data() + n_ * (j + 1) * ncol;
+  if (l < ncol) return u + n_ * (j * ncol + l);
+  if (j + 1 < ntst) return u + n_ * (j + 1) * ncol;
   for (int i = 0; i < n_; ++i) wrapped[i] = boundary_sign_[i] * u[i] + boundary_offset_[i];
   return wrapped;
 }
@@ -164,7 +165,7 @@ void CollocationSystem::residual(const Eigen::VectorXd& u, const Eigen::VectorXd
       w.z.setZero();
       w.dz.setZero();
       for (int l = 0; l <= ncol; ++l) {
-        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u, j, l, w.wrapped.data()), n_);
+        Eigen::Map<const Eigen::VectorXd> node(node_pointer(u.data(), j, l, w.wrapped.data()), n_);
         w.z.noalias() += L(c, l) * node;
         w.dz.noalias() += D(c, l) * node;
       }
@@ -210,75 +211,109 @@ void CollocationSystem::build_pattern(bool bordered, Eigen::SparseMatrix<double>
   std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
 }
 
-void CollocationSystem::linearise_interval(int j, int worker, const Model& model, const Eigen::VectorXd& u,
-                                           const Eigen::VectorXd& p, int free_parameter, double* values,
-                                           bool bordered, bool summed, double* border_column,
-                                           Eigen::VectorXd& residual) const {
+template <int N>
+void CollocationSystem::linearise_interval(int j, int worker, const Model& model, const LineariseTask& task) const {
+  const int n = N > 0 ? N : n_;
   const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
-  const int omega_index = model_->frequency_parameter();
-  const double omega = p[omega_index];
-  const double period = model_->period(p);
-  const Eigen::MatrixXd& L = mesh_.basis_at_gauss();
-  const Eigen::MatrixXd& D = mesh_.derivative_at_gauss();
-  const Eigen::VectorXd& gauss = mesh_.gauss_points();
+  const double* L = mesh_.basis_at_gauss().data();  // column-major ncol x (ncol + 1): L(c, l) = L[c + l ncol]
+  const double* D = mesh_.derivative_at_gauss().data();
+  const double* gauss = mesh_.gauss_points().data();
   Workspace& w = workspaces_[worker];
-  double* z = w.z.data();
-  double* dz = w.dz.data();
-  const double* f = w.f.data();
-  const double* fz = w.fz.data();
-  {
-    const double h = mesh_.width(j), s0 = mesh_.points()[j];
-    const double scale = h * period;
-    const double* node[kMaxNodes];  // the interval's ncol + 1 node values
-    for (int l = 0; l <= ncol; ++l) node[l] = node_pointer(u, j, l, w.wrapped.data());
-    for (int c = 0; c < ncol; ++c) {
-      for (int i = 0; i < n_; ++i) z[i] = dz[i] = 0.0;
-      for (int l = 0; l <= ncol; ++l) {
-        const double lc = L(c, l), dc = D(c, l);
-        const double* x = node[l];
-        for (int i = 0; i < n_; ++i) {
-          z[i] += lc * x[i];
-          dz[i] += dc * x[i];
-        }
+  // Few states: the point's values on the stack, where the compiler keeps them in registers.
+  constexpr int kLocal = N > 0 ? N : 1;
+  double z_local[kLocal], dz_local[kLocal], f_local[kLocal], ft_local[kLocal], fp_local[kLocal],
+      fz_local[kLocal * kLocal];
+  double* z = N > 0 ? z_local : w.z.data();
+  double* dz = N > 0 ? dz_local : w.dz.data();
+  double* f = N > 0 ? f_local : w.f.data();
+  double* ft = N > 0 ? ft_local : w.ft.data();
+  double* fp = N > 0 ? fp_local : w.fp_column.data();
+  double* fz = N > 0 ? fz_local : w.fz.data();
+  const double h = mesh_.width(j), s0 = mesh_.points()[j];
+  const double scale = h * task.period;
+  const bool last = j + 1 == ntst;
+  const double* node[kMaxNodes];  // the interval's ncol + 1 node values
+  for (int l = 0; l <= ncol; ++l) node[l] = node_pointer(task.u, j, l, w.wrapped.data());
+  // Where block (l, k)'s column of ncol n rows starts in the values (its Gauss point c, component i
+  // at + c n + i); in the bordered matrix every column before it holds one more entry (the border row).
+  int* starts = w.block_start.data();
+  for (int l = 0; l <= ncol; ++l) {
+    const int column0 = (l == ncol) ? n * ((last ? 0 : j + 1) * ncol) : n * (j * ncol + l);
+    const int* position = value_positions_.data() + (j * (ncol + 1) + l) * n;
+    for (int k = 0; k < n; ++k) starts[l * n + k] = position[k] + (task.bordered ? column0 + k : 0);
+  }
+  for (int c = 0; c < ncol; ++c) {
+    for (int i = 0; i < n; ++i) z[i] = dz[i] = 0.0;
+    for (int l = 0; l <= ncol; ++l) {
+      const double lc = L[c + l * ncol], dc = D[c + l * ncol];
+      const double* x = node[l];
+      for (int i = 0; i < n; ++i) {
+        z[i] += lc * x[i];
+        dz[i] += dc * x[i];
       }
-      const double s = s0 + h * gauss[c];
-      const double t = period * s;
-      const int row0 = n_ * (j * ncol + c);
-      // One plugin call for f, f_z and, when bordered, the free parameter's column of f_p
-      // (and f_t for omega).
-      model.evaluate(t, z, p.data(), w.f.data(), w.fz.data(), free_parameter,
-                       bordered ? w.fp_column.data() : nullptr,
-                       bordered && free_parameter == omega_index ? w.ft.data() : nullptr);
-      for (int i = 0; i < n_; ++i) residual[row0 + i] = dz[i] - scale * f[i];
+    }
+    const double s = s0 + h * gauss[c];
+    const double t = task.period * s;
+    const int row0 = n * (j * ncol + c);
+    // One plugin call for f, f_z and, when bordered, the free parameter's column of f_p
+    // (and f_t for omega).
+    model.evaluate(t, z, task.p, f, fz, task.free_parameter, task.bordered ? fp : nullptr,
+                   task.omega_free ? ft : nullptr);
+    for (int i = 0; i < n; ++i) task.residual[row0 + i] = dz[i] - scale * f[i];
 
-      // Block (c, l) = D(c, l) I - h T L(c, l) f_z, times B for the wrapped end node.
-      for (int l = 0; l <= ncol; ++l) {
-        const bool wraps = (l == ncol && j + 1 == ntst);
-        const double d = D(c, l), b = scale * L(c, l);
-        const int* position = value_positions_.data() + (j * (ncol + 1) + l) * n_;
-        const int column0 = (l == ncol) ? n_ * ((j + 1 < ntst ? j + 1 : 0) * ncol) : n_ * (j * ncol + l);
-        for (int k = 0; k < n_; ++k) {
-          double* v = values + position[k] + c * n_ + (bordered ? column0 + k : 0);
+    // Block (c, l) = D(c, l) I - h T L(c, l) f_z, times B for the wrapped end node (docs/theory.md
+    // section 2). 0.0 - b f_ik off the diagonal, as the identity's zero minus the product (the
+    // same bits as before, a zero's sign included).
+    for (int l = 0; l <= ncol; ++l) {
+      const bool wraps = l == ncol && last;
+      const double d = D[c + l * ncol], b = scale * L[c + l * ncol];
+      const int* start = starts + l * n;
+      if (task.summed) {
+        for (int k = 0; k < n; ++k) {
+          double* v = task.values + start[k] + c * n;
+          const double* fzk = fz + static_cast<size_t>(k) * n;
           const double sign = wraps ? boundary_sign_[k] : 1.0;
-          const double* fzk = fz + static_cast<size_t>(k) * n_;
-          if (summed) {
-            for (int i = 0; i < n_; ++i) v[i] += sign * ((i == k ? d : 0.0) - b * fzk[i]);
-          } else {
-            for (int i = 0; i < n_; ++i) v[i] = sign * ((i == k ? d : 0.0) - b * fzk[i]);
-          }
+          for (int i = 0; i < n; ++i) v[i] += sign * ((i == k ? d : 0.0) - b * fzk[i]);
         }
-      }
-
-      if (bordered) {
-        // dr/dp_k at fixed s. For omega: T = 2 pi / omega and t = T s move too (dT/domega = -T/omega).
-        if (free_parameter == omega_index) {
-          for (int i = 0; i < n_; ++i)
-            border_column[row0 + i] = scale / omega * (w.f[i] + t * w.ft[i]) - scale * w.fp_column[i];
-        } else {
-          for (int i = 0; i < n_; ++i) border_column[row0 + i] = -scale * w.fp_column[i];
+      } else if (wraps) {
+        for (int k = 0; k < n; ++k) {
+          double* v = task.values + start[k] + c * n;
+          const double* fzk = fz + static_cast<size_t>(k) * n;
+          const double sign = boundary_sign_[k];
+          for (int i = 0; i < n; ++i) v[i] = sign * ((i == k ? d : 0.0) - b * fzk[i]);
+        }
+      } else {
+#pragma GCC unroll 8
+        for (int k = 0; k < n; ++k) {
+          double* v = task.values + start[k] + c * n;
+          const double* fzk = fz + static_cast<size_t>(k) * n;
+#pragma GCC unroll 8
+          for (int i = 0; i < n; ++i) v[i] = (i == k ? d : 0.0) - b * fzk[i];
         }
       }
     }
+
+    if (task.bordered) {
+      // dr/dp_k at fixed s. For omega: T = 2 pi / omega and t = T s move too (dT/domega = -T/omega).
+      double* column = task.border_column + row0;
+      if (task.omega_free) {
+        for (int i = 0; i < n; ++i) column[i] = scale / task.omega * (f[i] + t * ft[i]) - scale * fp[i];
+      } else {
+        for (int i = 0; i < n; ++i) column[i] = -scale * fp[i];
+      }
+    }
+  }
+}
+
+void CollocationSystem::linearise_intervals(int begin, int end, int worker, const Model& model,
+                                            const LineariseTask& task) const {
+  switch (n_) {
+    case 1: for (int j = begin; j < end; ++j) linearise_interval<1>(j, worker, model, task); return;
+    case 2: for (int j = begin; j < end; ++j) linearise_interval<2>(j, worker, model, task); return;
+    case 3: for (int j = begin; j < end; ++j) linearise_interval<3>(j, worker, model, task); return;
+    case 4: for (int j = begin; j < end; ++j) linearise_interval<4>(j, worker, model, task); return;
+    case 5: for (int j = begin; j < end; ++j) linearise_interval<5>(j, worker, model, task); return;
+    default: for (int j = begin; j < end; ++j) linearise_interval<0>(j, worker, model, task); return;
   }
 }
 
@@ -301,19 +336,19 @@ void CollocationSystem::linearise(const Eigen::VectorXd& u, const Eigen::VectorX
   if (summed) std::fill(values, values + jacobian.nonZeros(), 0.0);
 
   residual.resize(size_);
-  double* border_column = bordered ? values + jacobian.outerIndexPtr()[size_] : nullptr;
+  const int omega_index = model_->frequency_parameter();
+  const LineariseTask task{u.data(), p.data(), free_parameter, bordered, summed, bordered && free_parameter == omega_index,
+                           model_->period(p), p[omega_index], values,
+                           bordered ? values + jacobian.outerIndexPtr()[size_] : nullptr, residual.data()};
   // Intervals are independent (each writes its own blocks, residual rows and border column rows):
   // in parallel when an executor is set, except with one interval (summed blocks).
   const std::shared_ptr<const IntervalExecutor> parallel = summed ? nullptr : executor();
   if (parallel) {
     parallel->for_chunks(ntst, [&](int worker, int begin, int end) {
-      const Model& model = parallel->model(worker);
-      for (int j = begin; j < end; ++j)
-        linearise_interval(j, worker, model, u, p, free_parameter, values, bordered, summed, border_column, residual);
+      linearise_intervals(begin, end, worker, parallel->model(worker), task);
     });
   } else {
-    for (int j = 0; j < ntst; ++j)
-      linearise_interval(j, 0, *model_, u, p, free_parameter, values, bordered, summed, border_column, residual);
+    linearise_intervals(0, ntst, 0, *model_, task);
   }
 
   if (bordered) {
@@ -339,7 +374,7 @@ Eigen::MatrixXd CollocationSystem::parameter_derivatives(const Eigen::VectorXd& 
     for (int c = 0; c < ncol; ++c) {
       w.z.setZero();
       for (int l = 0; l <= ncol; ++l)
-        w.z.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, w.wrapped.data()), n_);
+        w.z.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u.data(), j, l, w.wrapped.data()), n_);
       const double t = period * (s0 + h * gauss[c]);
       const int row0 = n_ * (j * ncol + c);
       model_->evaluate(t, w.z.data(), p.data(), w.f.data(), nullptr, w.fp.data(), w.ft.data());
@@ -398,7 +433,7 @@ Eigen::MatrixXd CollocationSystem::period_map_jacobian(const Eigen::VectorXd& u,
     for (int c = 0; c < ncol; ++c) {
       w.z.setZero();
       for (int l = 0; l <= ncol; ++l)
-        w.z.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u, j, l, w.wrapped.data()), n_);
+        w.z.noalias() += L(c, l) * Eigen::Map<const Eigen::VectorXd>(node_pointer(u.data(), j, l, w.wrapped.data()), n_);
       const double t = period * (s0 + h * gauss[c]);
       model.jacobian_state(t, w.z.data(), p.data(), w.fz.data());
       for (int l = 0; l <= ncol; ++l) {

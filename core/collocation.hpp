@@ -148,7 +148,7 @@ class CollocationSystem {
   Eigen::VectorXd boundary_offset_;  // z(span) = B z(0) + boundary_offset_
   Eigen::VectorXd weights_;
   // The node values of interval j (l = 0..ncol); the right end of the last interval is B z(0) + offset.
-  const double* node_pointer(const Eigen::VectorXd& u, int j, int l, double* wrapped) const;
+  const double* node_pointer(const double* u, int j, int l, double* wrapped) const;
   // Node values of interval j combined with weights (ncol + 1 of them), into z (n values).
   void combine_nodes(const Eigen::VectorXd& u, int j, const double* weight, double* z) const;
   static constexpr int kMaxNodes = 8;  // ncol + 1 for the largest NCOL (7)
@@ -177,14 +177,30 @@ class CollocationSystem {
   struct Workspace {
     Eigen::VectorXd z, dz, f, ft, wrapped, fp_column;
     Eigen::MatrixXd fz, fp;
+    std::vector<int> block_start;  // linearise_interval: where each block column starts, (ncol + 1) n
   };
   Workspace& workspace(int worker) const;
   mutable std::vector<Workspace> workspaces_;
   mutable std::weak_ptr<const IntervalExecutor> executor_;
-  // Interval j of linearise (see there), with worker's model and workspace.
-  void linearise_interval(int j, int worker, const Model& model, const Eigen::VectorXd& u, const Eigen::VectorXd& p,
-                          int free_parameter, double* values, bool bordered, bool summed, double* border_column,
-                          Eigen::VectorXd& residual) const;
+  // What every interval of one linearise call shares (see there).
+  struct LineariseTask {
+    const double* u;
+    const double* p;
+    int free_parameter;        // < 0: unbordered
+    bool bordered, summed;     // summed: one interval, whose blocks share positions
+    bool omega_free;           // the free parameter is omega (f_t needed)
+    double period, omega;
+    double* values;            // the Jacobian's CSC values
+    double* border_column;     // its last column's values (bordered)
+    double* residual;
+  };
+  // Interval j of linearise, with worker's model and workspace. N > 0 is the state dimension
+  // fixed at compile time (few-state models, where the loops over the n components would cost
+  // more in overhead than in arithmetic), 0 takes it from n_; the same arithmetic either way.
+  template <int N>
+  void linearise_interval(int j, int worker, const Model& model, const LineariseTask& task) const;
+  // linearise_interval for intervals begin..end - 1, dispatched on the state dimension.
+  void linearise_intervals(int begin, int end, int worker, const Model& model, const LineariseTask& task) const;
 };
 
 // The distance of two orbits of one model modulo its angle states (docs/theory.md section 12):

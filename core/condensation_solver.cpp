@@ -31,11 +31,16 @@ inline int pivot_row(const double* ak, int k, int rows, double& best) {
 // swaps whole rows (all cols columns), so that P a = L U on the pivot columns with the unit
 // lower L's multipliers below the diagonal, U on and above it, and the trailing columns updated
 // (L^-1 P a there). Returns the first column without a nonzero pivot, or -1.
-// Rows > 0 fixes the row count at compile time (the small blocks of few-state models, where
-// loop overhead would otherwise cost more than the arithmetic); 0 takes it from `rows`.
-template <int Rows>
-int eliminate_rows(double* a, int runtime_rows, int cols, int pivots, int* pivot_rows) {
+// Rows, Cols, Pivots > 0 fix those sizes at compile time (the small blocks of few-state models,
+// where loop overhead would otherwise cost more than the arithmetic: with all three fixed the
+// loops unroll completely); 0 takes them from the arguments. The operations, and their order for
+// each entry, are the same whatever is fixed: the results are bit for bit equal.
+template <int Rows, int Cols = 0, int Pivots = 0>
+int eliminate_rows(double* a, int runtime_rows, int runtime_cols, int runtime_pivots, int* pivot_rows) {
   const int rows = Rows > 0 ? Rows : runtime_rows;
+  const int cols = Cols > 0 ? Cols : runtime_cols;
+  const int pivots = Pivots > 0 ? Pivots : runtime_pivots;
+#pragma GCC unroll 16
   for (int k = 0; k < pivots; ++k) {
     double* ak = a + static_cast<size_t>(k) * rows;
     double best = 0.0;
@@ -109,6 +114,13 @@ int eliminate_blocked(double* a, int rows, int cols, int pivots, int* pivot_rows
   return -1;
 }
 
+// The elimination of one block of the condensation of an n-state system at NCOL (n = 0: any),
+// bordered (E = 1) or not: the interval's interior (n NCOL rows, n (NCOL - 1) pivots, columns
+// [interior | x_j | x_{j+1} | lambda]), the coupling of two mesh points (2n rows, n pivots,
+// [x_j | x_0 | x_{j+1} | lambda]) or the final system ((n + E) square).
+enum class Block { interval, coupling, final };
+using Elimination = int (*)(double* a, int rows, int cols, int pivots, int* pivot_rows);
+
 int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
   if (pivots >= kBlockedFrom) return eliminate_blocked(a, rows, cols, pivots, pivot_rows);
   switch (rows) {
@@ -123,6 +135,32 @@ int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
     case 16: return eliminate_rows<16>(a, rows, cols, pivots, pivot_rows);
     default: return eliminate_rows<0>(a, rows, cols, pivots, pivot_rows);
   }
+}
+
+// Fully fixed sizes for the block `B` of an N-state system at NCOL, bordered or not (E).
+template <int N, int NCOL, int E, Block B>
+int eliminate_fixed(double* a, int, int, int, int* pivot_rows) {
+  constexpr int rows = B == Block::interval ? N * NCOL : B == Block::coupling ? 2 * N : N + E;
+  constexpr int pivots = B == Block::interval ? N * (NCOL - 1) : B == Block::coupling ? N : N + E;
+  constexpr int cols = B == Block::interval ? N * (NCOL - 1) + 2 * N + E : B == Block::coupling ? 3 * N + E : N + E;
+  return eliminate_rows<rows, cols, pivots>(a, rows, cols, pivots, pivot_rows);
+}
+
+template <int N, int NCOL, int E>
+Elimination fixed_elimination(Block block) {
+  switch (block) {
+    case Block::interval: return &eliminate_fixed<N, NCOL, E, Block::interval>;
+    case Block::coupling: return &eliminate_fixed<N, NCOL, E, Block::coupling>;
+    default: return &eliminate_fixed<N, NCOL, E, Block::final>;
+  }
+}
+
+// The elimination for `block` of an n-state system at ncol, bordered or not: a fully unrolled
+// one for the paper's swimmers (n = 2 states: three links, or Purcell's swimmer) at the NCOL
+// its examples use (4), else the general one.
+Elimination elimination_for(Block block, int n, int ncol, bool bordered) {
+  if (n == 2 && ncol == 4) return bordered ? fixed_elimination<2, 4, 1>(block) : fixed_elimination<2, 4, 0>(block);
+  return &eliminate;
 }
 
 // The same interchanges and multipliers applied to a vector r (length rows): P r, then L^-1.
@@ -183,6 +221,9 @@ class CondensationSolver final : public SparseLinearSolver {
     e_ = bordered_ ? 1 : 0;
     wcols_ = q_ + 2 * n_ + e_;
     gcols_ = 3 * n_ + e_;
+    eliminate_interval_ = elimination_for(Block::interval, n_, ncol_, bordered_);
+    eliminate_coupling_ = elimination_for(Block::coupling, n_, ncol_, bordered_);
+    eliminate_final_ = elimination_for(Block::final, n_, ncol_, bordered_);
     interval_.assign(static_cast<size_t>(ntst_) * m_ * wcols_, 0.0);
     interval_pivots_.assign(static_cast<size_t>(ntst_) * q_, 0);
     coupling_.assign(static_cast<size_t>(ntst_) * 2 * n_ * gcols_, 0.0);
@@ -284,7 +325,7 @@ class CondensationSolver final : public SparseLinearSolver {
       if (bordered_)
         for (int i = 0; i < n; ++i) g[static_cast<size_t>(lambda) * rows + n + i] = w[static_cast<size_t>(parameter) * m + q + i];
       int* cpivots = coupling_pivots_.data() + static_cast<size_t>(j) * n;
-      if (eliminate(g, rows, gcols_, n, cpivots) >= 0) singular(j);
+      if (eliminate_coupling_(g, rows, gcols_, n, cpivots) >= 0) singular(j);
       if (bordered_) {
         double* gamma = point_border_.data() + static_cast<size_t>(j) * n;
         std::copy(border_work_.begin() + j * n, border_work_.begin() + (j + 1) * n, gamma);
@@ -311,7 +352,7 @@ class CondensationSolver final : public SparseLinearSolver {
       for (int k = 0; k < n; ++k) final_[static_cast<size_t>(k) * f + n] = border_work_[k];
       final_[static_cast<size_t>(n) * f + n] = border_lambda;
     }
-    if (eliminate(final_.data(), f, f, f, final_pivots_.data()) >= 0)
+    if (eliminate_final_(final_.data(), f, f, f, final_pivots_.data()) >= 0)
       throw NumericalError("condensation: the matrix is singular (the reduced system in x_0" +
                            std::string(bordered_ ? " and the parameter" : "") + " has a zero pivot)");
     factorised_ = true;
@@ -482,7 +523,7 @@ class CondensationSolver final : public SparseLinearSolver {
       std::copy(source, source + m, w + static_cast<size_t>(parameter) * m);
     }
     int* pivots = interval_pivots_.data() + static_cast<size_t>(j) * q;
-    if (eliminate(w, m, wcols_, q, pivots) >= 0) return false;
+    if (eliminate_interval_(w, m, wcols_, q, pivots) >= 0) return false;
     if (bordered_) {
       // The border row minus beta^T (pivot rows) has no interior entries left.
       double* beta = interior_border_.data() + static_cast<size_t>(j) * q;
@@ -510,6 +551,8 @@ class CondensationSolver final : public SparseLinearSolver {
   int e_ = 0;       // 1 when bordered (the parameter column and border row)
   int wcols_ = 0;   // interval block: q interior + n left + n right + e parameter columns
   int gcols_ = 0;   // coupling block: n (x_j) + n (x_0) + n (x_{j+1}) + e (lambda) columns
+  // The eliminations of the three kinds of block (elimination_for: fixed sizes where they fit).
+  Elimination eliminate_interval_ = &eliminate, eliminate_coupling_ = &eliminate, eliminate_final_ = &eliminate;
   std::vector<double> interval_;        // NTST blocks m x wcols, eliminated
   std::vector<int> interval_pivots_;    // NTST x q
   std::vector<double> coupling_;        // NTST blocks 2n x gcols (block 0 unused), eliminated

@@ -3,10 +3,12 @@
 #include "core/errors.hpp"
 #include "core/plugin_loader.hpp"
 
-#include <charconv>
 #include <algorithm>
+#include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 
@@ -136,6 +138,20 @@ void Model::fail(const char* call, double t, const double* z, const double* p, c
   throw ModelEvaluationError(s.str());
 }
 
+namespace {
+// True when no entry of x[0..count) is NaN or infinite: an entry is not finite exactly when its
+// exponent bits are all ones. Branch-free (an OR over the entries) so that the compiler
+// vectorises it: the scan of f_z at n = 23 states costs a few instructions per entry, and the
+// two-state swimmer's outputs a handful in all (docs/benchmarks.md, "The assembly and the
+// condensation for small systems").
+bool all_finite(const double* x, size_t count) {
+  constexpr uint64_t exponent = 0x7ff0000000000000ULL;
+  uint64_t bad = 0;
+  for (size_t i = 0; i < count; ++i) bad |= static_cast<uint64_t>((std::bit_cast<uint64_t>(x[i]) & exponent) == exponent);
+  return bad == 0;
+}
+}  // namespace
+
 void Model::check(int status, const char* call, const char* output, double t, const double* z, const double* p,
                   const double* out, int count) const {
   auto name = [&] {
@@ -147,7 +163,7 @@ void Model::check(int status, const char* call, const char* output, double t, co
     fail(name().c_str(), t, z, p, msg && *msg ? msg : "the model reported an error");
   }
   for (int i = 0; i < count; ++i)
-    if (!std::isfinite(out[i])) fail(name().c_str(), t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
+    if (!all_finite(out + i, 1)) fail(name().c_str(), t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
 }
 
 void Model::call(const char* what, double t, const double* z, const double* p, const int64_t* columns,
@@ -155,6 +171,13 @@ void Model::call(const char* what, double t, const double* z, const double* p, c
                  double* dgdz) const {
   const swimcont_evaluation e{t, z, p, columns, column_count, f, dfdz, dfdp, dfdt, g, dgdz};
   const int status = table_->evaluate(instance_, &e);
+  // The common case, a success with finite outputs, in one scan per output; anything else takes
+  // the checks below, which find the first failure and name it (the same message either way).
+  const size_t n = static_cast<size_t>(n_), ng = static_cast<size_t>(ng_);
+  if (status == SWIMCONT_OK && (!f || all_finite(f, n)) &&
+      (!dfdz || all_finite(dfdz, n * n)) && (!dfdp || all_finite(dfdp, n * column_count)) &&
+      (!dfdt || all_finite(dfdt, n)) && (!g || all_finite(g, ng)) && (!dgdz || all_finite(dgdz, ng * n)))
+    return;
   // A message names the output: "rhs" for f alone (what empty), "evaluate (jacobian_state)" for one of several.
   // A failure is reported by the first output asked for (as version 1 named its separate calls).
   if (!f && !dfdz && !dfdp && !dfdt && !g && !dgdz) check(status, *what ? what : "evaluate", nullptr, t, z, p, nullptr, 0);

@@ -424,6 +424,81 @@ TEST(ModelSdk, OneEvaluationGivesEachOutputAsAskedFor) {
   EXPECT_EQ(G, (Eigen::MatrixXd(3, 2) << 0.0, 1.0, z[1], z[0], 0.0, 0.0).finished());
 }
 
+// A plugin's output made not finite after a correct evaluation: which output (the ABI's order:
+// f, f_z, f_p, f_t, g, dg/dz) and entry, and its value. The evaluate below writes it.
+struct Corruption {
+  int output = -1;  // -1: none
+  int entry = 0;
+  double value = 0.0;
+};
+Corruption corruption;
+int corrupting_evaluate(const swimcont_model_instance* instance, const swimcont_evaluation* e) {
+  const int status = ValidTable::table()->evaluate(instance, e);
+  double* outputs[] = {e->f, e->dfdz, e->dfdp, e->dfdt, e->g, e->dgdz};
+  if (corruption.output >= 0 && outputs[corruption.output]) outputs[corruption.output][corruption.entry] = corruption.value;
+  return status;
+}
+
+// Every evaluation is checked (core/model.cpp): a NaN or an infinity in any entry of any output
+// asked for is a ModelEvaluationError naming the model, the call with that output, the entry and
+// the point; an entry that is finite, however large, is not.
+TEST(Model, ANonFiniteEntryOfAnyOutputIsNamed) {
+  swimcont_model_table table = *ValidTable::table();
+  table.evaluate = &corrupting_evaluate;
+  const auto model = build_model(&table, "/x/valid.so", {});
+  const Eigen::Vector2d z(0.3, -0.7);
+  const Eigen::Vector3d p(1.3, 0.8, 0.5);
+  Eigen::Vector2d f, dfdt;
+  Eigen::Matrix2d dfdz;
+  Eigen::MatrixXd dfdp(2, 3), dgdz(3, 2);
+  Eigen::Vector3d g;
+  // One call per output asked for alone (the names of the single calls), then all of f, f_z,
+  // f_p and f_t in one evaluate.
+  const char* alone[] = {"rhs", "jacobian_state", "jacobian_parameters", "jacobian_time", "observables",
+                         "observables_jacobian_state"};
+  const int sizes[] = {2, 4, 6, 2, 3, 6};
+  auto call_alone = [&](int output) {
+    switch (output) {
+      case 0: model->rhs(0.4, z.data(), p.data(), f.data()); break;
+      case 1: model->jacobian_state(0.4, z.data(), p.data(), dfdz.data()); break;
+      case 2: model->jacobian_parameters(0.4, z.data(), p.data(), dfdp.data()); break;
+      case 3: model->jacobian_time(0.4, z.data(), p.data(), dfdt.data()); break;
+      case 4: model->observables(0.4, z.data(), p.data(), g.data()); break;
+      default: model->observables_jacobian_state(0.4, z.data(), p.data(), dgdz.data()); break;
+    }
+  };
+  auto message = [](const std::function<void()>& body) -> std::string {
+    try {
+      body();
+    } catch (const ModelEvaluationError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    for (int output = 0; output < 6; ++output)
+      for (int entry = 0; entry < sizes[output]; ++entry) {
+        corruption = {output, entry, bad};
+        const std::string what = message([&] { call_alone(output); });
+        const std::string where = " failed at t = 0.4, state (phi_1 = 0.3, phi_2 = -0.7), parameters (omega = 1.3, "
+                                  "A = 0.8, c = 0.5): the result is not finite (entry " + std::to_string(entry) + ")";
+        EXPECT_EQ(what, "model 'valid' (/x/valid.so): " + std::string(alone[output]) + where) << output << " " << entry;
+        if (output > 3) continue;
+        const std::string both = message([&] {
+          model->evaluate(0.4, z.data(), p.data(), f.data(), dfdz.data(), dfdp.data(), dfdt.data());
+        });
+        EXPECT_EQ(both, "model 'valid' (/x/valid.so): evaluate (" + std::string(alone[output]) + ")" + where)
+            << output << " " << entry;
+      }
+  }
+  corruption = {1, 3, 1e308};
+  EXPECT_EQ(message([&] { model->evaluate(0.4, z.data(), p.data(), f.data(), dfdz.data(), dfdp.data(), dfdt.data()); }),
+            "");
+  EXPECT_EQ(dfdz(1, 1), 1e308);
+  corruption = {};
+}
+
 // Names are looked up, not counted: an unknown name is refused when the instance is created.
 struct UnknownName {
   static constexpr const char* name = "unknown_name";
