@@ -157,18 +157,25 @@ Elimination fixed_elimination(Block block) {
 
 // The elimination for `block` of an n-state system at ncol, bordered or not: a fully unrolled
 // one for the paper's swimmers (n = 2 states: three links, or Purcell's swimmer) at the NCOL
-// its examples use (4), else the general one.
+// its examples use (4), else the general one. The solve's substitutions likewise (for the
+// interval and coupling blocks, which do not depend on the border).
+bool fixed_sizes(int n, int ncol) { return n == 2 && ncol == 4; }
 Elimination elimination_for(Block block, int n, int ncol, bool bordered) {
-  if (n == 2 && ncol == 4) return bordered ? fixed_elimination<2, 4, 1>(block) : fixed_elimination<2, 4, 0>(block);
+  if (fixed_sizes(n, ncol)) return bordered ? fixed_elimination<2, 4, 1>(block) : fixed_elimination<2, 4, 0>(block);
   return &eliminate;
 }
 
 // The same interchanges and multipliers applied to a vector r (length rows): P r, then L^-1.
 // (For the unblocked factors this is, operation for operation, the interleaved replay of the
 // elimination: each entry sees the same subtractions in the same order.)
-void apply_elimination(const double* a, int rows, int pivots, const int* pivot_rows, double* r) {
+// Rows, Pivots > 0 fix those sizes at compile time (as in eliminate_rows: the same operations).
+template <int Rows = 0, int Pivots = 0>
+void apply_elimination(const double* a, int runtime_rows, int runtime_pivots, const int* pivot_rows, double* r) {
+  const int rows = Rows > 0 ? Rows : runtime_rows;
+  const int pivots = Pivots > 0 ? Pivots : runtime_pivots;
   for (int k = 0; k < pivots; ++k)
     if (pivot_rows[k] != k) std::swap(r[k], r[pivot_rows[k]]);
+#pragma GCC unroll 16
   for (int k = 0; k < pivots; ++k) {
     const double rk = r[k];
     if (rk == 0.0) continue;
@@ -178,13 +185,27 @@ void apply_elimination(const double* a, int rows, int pivots, const int* pivot_r
 }
 
 // y := U^-1 y with U the leading pivots x pivots upper triangle of a.
-void back_substitute(const double* a, int rows, int pivots, double* y) {
+template <int Rows = 0, int Pivots = 0>
+void back_substitute(const double* a, int runtime_rows, int runtime_pivots, double* y) {
+  const int rows = Rows > 0 ? Rows : runtime_rows;
+  const int pivots = Pivots > 0 ? Pivots : runtime_pivots;
+#pragma GCC unroll 16
   for (int k = pivots - 1; k >= 0; --k) {
     const double* ak = a + static_cast<size_t>(k) * rows;
     y[k] /= ak[k];
     const double yk = y[k];
     for (int i = 0; i < k; ++i) y[i] -= ak[i] * yk;
   }
+}
+using Forward = void (*)(const double* a, int rows, int pivots, const int* pivot_rows, double* r);
+using Backward = void (*)(const double* a, int rows, int pivots, double* y);
+Forward forward_for(Block block, int n, int ncol) {
+  if (!fixed_sizes(n, ncol)) return &apply_elimination<>;
+  return block == Block::interval ? &apply_elimination<8, 6> : &apply_elimination<4, 2>;
+}
+Backward backward_for(Block block, int n, int ncol) {
+  if (!fixed_sizes(n, ncol)) return &back_substitute<>;
+  return block == Block::interval ? &back_substitute<8, 6> : &back_substitute<4, 2>;
 }
 
 // y := U^-T y: the multipliers that cancel a row's entries in the pivot columns.
@@ -221,9 +242,14 @@ class CondensationSolver final : public SparseLinearSolver {
     e_ = bordered_ ? 1 : 0;
     wcols_ = q_ + 2 * n_ + e_;
     gcols_ = 3 * n_ + e_;
+    fixed_ = fixed_sizes(n_, ncol_);
     eliminate_interval_ = elimination_for(Block::interval, n_, ncol_, bordered_);
     eliminate_coupling_ = elimination_for(Block::coupling, n_, ncol_, bordered_);
     eliminate_final_ = elimination_for(Block::final, n_, ncol_, bordered_);
+    forward_interval_ = forward_for(Block::interval, n_, ncol_);
+    forward_coupling_ = forward_for(Block::coupling, n_, ncol_);
+    backward_interval_ = backward_for(Block::interval, n_, ncol_);
+    backward_coupling_ = backward_for(Block::coupling, n_, ncol_);
     interval_.assign(static_cast<size_t>(ntst_) * m_ * wcols_, 0.0);
     interval_pivots_.assign(static_cast<size_t>(ntst_) * q_, 0);
     coupling_.assign(static_cast<size_t>(ntst_) * 2 * n_ * gcols_, 0.0);
@@ -269,7 +295,7 @@ class CondensationSolver final : public SparseLinearSolver {
     //    interior, and keep what the border row loses by it; applied below in interval order.
     auto interval_step = [&](int, int begin, int end) {
       for (int j = begin; j < end; ++j)
-        if (!eliminate_interval(j, values, outer)) {
+        if (!(fixed_ ? eliminate_interval<2, 4>(j, values, outer) : eliminate_interval(j, values, outer))) {
           interval_failed_[j] = 1;
           return;  // later intervals of this chunk are not needed: the first failure is reported
         }
@@ -382,7 +408,7 @@ class CondensationSolver final : public SparseLinearSolver {
         const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
         double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
         std::copy(rhs.data() + j * m, rhs.data() + (j + 1) * m, r);
-        apply_elimination(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
+        forward_interval_(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
         if (bordered_) reduced_border_rhs_[j] = dot(interior_border_.data() + static_cast<size_t>(j) * q, r, q);
       }
     };
@@ -399,7 +425,7 @@ class CondensationSolver final : public SparseLinearSolver {
       const double* top = (j == 1) ? reduced_rhs_.data() + q : coupling_rhs_.data() + static_cast<size_t>(j - 1) * rows + n;
       std::copy(top, top + n, c);
       std::copy(r + q, r + m, c + n);
-      apply_elimination(g, rows, n, coupling_pivots_.data() + static_cast<size_t>(j) * n, c);
+      forward_coupling_(g, rows, n, coupling_pivots_.data() + static_cast<size_t>(j) * n, c);
       if (bordered_) border_rhs -= dot(point_border_.data() + static_cast<size_t>(j) * n, c, n);
     }
     // The reduced system.
@@ -428,7 +454,7 @@ class CondensationSolver final : public SparseLinearSolver {
         if (bordered_) s -= g[static_cast<size_t>(lambda) * rows + i] * dlambda;
         xj[i] = s;
       }
-      back_substitute(g, rows, n, xj);
+      backward_coupling_(g, rows, n, xj);
     }
     auto interiors = [&](int, int begin, int end) {
       for (int j = begin; j < end; ++j) {
@@ -448,7 +474,7 @@ class CondensationSolver final : public SparseLinearSolver {
           const double* wp = w + static_cast<size_t>(parameter) * m;
           for (int i = 0; i < q; ++i) y[i] -= wp[i] * dlambda;
         }
-        back_substitute(w, m, q, y);
+        backward_interval_(w, m, q, y);
       }
     };
     if (parallel)
@@ -506,13 +532,16 @@ class CondensationSolver final : public SparseLinearSolver {
 
   // Step 1 of factorize for interval j: copy its blocks, eliminate the interior, and the border
   // row's losses (border_left_, border_right_, border_parameter_). False: a zero pivot.
+  // N, NCOL > 0: the sizes fixed at compile time (fixed_sizes), the same operations.
+  template <int N = 0, int NCOL = 0>
   bool eliminate_interval(int j, const double* values, const int* outer) {
-    const int n = n_, m = m_, q = q_;
+    const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
+    const int m = n * ncol, q = n * (ncol - 1);
     const int left = q, right = q + n, parameter = q + 2 * n;
     // 1. Interval j: [interior | x_j | x_{j+1} | dr/dlambda], m rows; eliminate the interior.
     double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
-    for (int l = 0; l <= ncol_; ++l) {
-      const int column0 = l == 0 ? left : (l == ncol_ ? right : (l - 1) * n);
+    for (int l = 0; l <= ncol; ++l) {
+      const int column0 = l == 0 ? left : (l == ncol ? right : (l - 1) * n);
       for (int k = 0; k < n; ++k) {
         const double* source = values + system_.block_value_position(j, l, k, bordered_);
         std::copy(source, source + m, w + static_cast<size_t>(column0 + k) * m);
@@ -527,8 +556,8 @@ class CondensationSolver final : public SparseLinearSolver {
     if (bordered_) {
       // The border row minus beta^T (pivot rows) has no interior entries left.
       double* beta = interior_border_.data() + static_cast<size_t>(j) * q;
-      for (int l = 1; l < ncol_; ++l)
-        for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol_ + l) + k + 1] - 1];
+      for (int l = 1; l < ncol; ++l)
+        for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol + l) + k + 1] - 1];
       transposed_substitute(w, m, q, beta);
       for (int k = 0; k < n; ++k) {
         border_left_[j * n + k] = dot(beta, w + static_cast<size_t>(left + k) * m, q);
@@ -548,11 +577,14 @@ class CondensationSolver final : public SparseLinearSolver {
   const CollocationSystem& system_;
   const int n_, ncol_, ntst_, m_, q_, size_;
   bool analysed_ = false, factorised_ = false, bordered_ = false;
+  bool fixed_ = false;  // fixed_sizes(n, ncol): the blocks' loops unrolled at compile time
   int e_ = 0;       // 1 when bordered (the parameter column and border row)
   int wcols_ = 0;   // interval block: q interior + n left + n right + e parameter columns
   int gcols_ = 0;   // coupling block: n (x_j) + n (x_0) + n (x_{j+1}) + e (lambda) columns
   // The eliminations of the three kinds of block (elimination_for: fixed sizes where they fit).
   Elimination eliminate_interval_ = &eliminate, eliminate_coupling_ = &eliminate, eliminate_final_ = &eliminate;
+  Forward forward_interval_ = &apply_elimination<>, forward_coupling_ = &apply_elimination<>;
+  Backward backward_interval_ = &back_substitute<>, backward_coupling_ = &back_substitute<>;
   std::vector<double> interval_;        // NTST blocks m x wcols, eliminated
   std::vector<int> interval_pivots_;    // NTST x q
   std::vector<double> coupling_;        // NTST blocks 2n x gcols (block 0 unused), eliminated
