@@ -211,10 +211,10 @@ void CollocationSystem::build_pattern(bool bordered, Eigen::SparseMatrix<double>
   std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
 }
 
-template <int N>
+template <int N, int NCOL>
 void CollocationSystem::linearise_interval(int j, int worker, const Model& model, const LineariseTask& task) const {
   const int n = N > 0 ? N : n_;
-  const int ntst = mesh_.ntst(), ncol = mesh_.ncol();
+  const int ntst = mesh_.ntst(), ncol = NCOL > 0 ? NCOL : mesh_.ncol();
   const double* L = mesh_.basis_at_gauss().data();  // column-major ncol x (ncol + 1): L(c, l) = L[c + l ncol]
   const double* D = mesh_.derivative_at_gauss().data();
   const double* gauss = mesh_.gauss_points().data();
@@ -307,6 +307,10 @@ void CollocationSystem::linearise_interval(int j, int worker, const Model& model
 
 void CollocationSystem::linearise_intervals(int begin, int end, int worker, const Model& model,
                                             const LineariseTask& task) const {
+  if (n_ == 2 && mesh_.ncol() == 4) {  // the paper's swimmers at the examples' NCOL: every loop unrolled
+    for (int j = begin; j < end; ++j) linearise_interval<2, 4>(j, worker, model, task);
+    return;
+  }
   switch (n_) {
     case 1: for (int j = begin; j < end; ++j) linearise_interval<1>(j, worker, model, task); return;
     case 2: for (int j = begin; j < end; ++j) linearise_interval<2>(j, worker, model, task); return;

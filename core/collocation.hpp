@@ -196,8 +196,9 @@ class CollocationSystem {
   };
   // Interval j of linearise, with worker's model and workspace. N > 0 is the state dimension
   // fixed at compile time (few-state models, where the loops over the n components would cost
-  // more in overhead than in arithmetic), 0 takes it from n_; the same arithmetic either way.
-  template <int N>
+  // more in overhead than in arithmetic), 0 takes it from n_; NCOL > 0 likewise the mesh's NCOL.
+  // The same arithmetic either way.
+  template <int N, int NCOL = 0>
   void linearise_interval(int j, int worker, const Model& model, const LineariseTask& task) const;
   // linearise_interval for intervals begin..end - 1, dispatched on the state dimension.
   void linearise_intervals(int begin, int end, int worker, const Model& model, const LineariseTask& task) const;

@@ -4,7 +4,6 @@
 #include "core/plugin_loader.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -139,17 +138,16 @@ void Model::fail(const char* call, double t, const double* z, const double* p, c
 }
 
 namespace {
-// True when no entry of x[0..count) is NaN or infinite: an entry is not finite exactly when its
-// exponent bits are all ones. Branch-free (an OR over the entries) so that the compiler
-// vectorises it: the scan of f_z at n = 23 states costs a few instructions per entry, and the
-// two-state swimmer's outputs a handful in all (docs/benchmarks.md, "The assembly and the
-// condensation for small systems").
-bool all_finite(const double* x, size_t count) {
-  constexpr uint64_t exponent = 0x7ff0000000000000ULL;
-  uint64_t bad = 0;
-  for (size_t i = 0; i < count; ++i) bad |= static_cast<uint64_t>((std::bit_cast<uint64_t>(x[i]) & exponent) == exponent);
-  return bad == 0;
+// x - x is 0 for a finite x and NaN for a NaN or an infinity, and a sum with a NaN term is NaN:
+// the sum is 0 exactly when every entry is finite. No branch per entry (the common case, all
+// finite, costs a subtraction and an addition per entry: docs/benchmarks.md, "The assembly and
+// the condensation for small systems").
+double non_finite_sum(const double* x, size_t count) {
+  double sum = 0.0;
+  for (size_t i = 0; i < count; ++i) sum += x[i] - x[i];
+  return sum;
 }
+bool all_finite(const double* x, size_t count) { return non_finite_sum(x, count) == 0.0; }
 }  // namespace
 
 void Model::check(int status, const char* call, const char* output, double t, const double* z, const double* p,
@@ -174,10 +172,14 @@ void Model::call(const char* what, double t, const double* z, const double* p, c
   // The common case, a success with finite outputs, in one scan per output; anything else takes
   // the checks below, which find the first failure and name it (the same message either way).
   const size_t n = static_cast<size_t>(n_), ng = static_cast<size_t>(ng_);
-  if (status == SWIMCONT_OK && (!f || all_finite(f, n)) &&
-      (!dfdz || all_finite(dfdz, n * n)) && (!dfdp || all_finite(dfdp, n * column_count)) &&
-      (!dfdt || all_finite(dfdt, n)) && (!g || all_finite(g, ng)) && (!dgdz || all_finite(dgdz, ng * n)))
-    return;
+  double sum = 0.0;
+  if (f) sum += non_finite_sum(f, n);
+  if (dfdz) sum += non_finite_sum(dfdz, n * n);
+  if (dfdp) sum += non_finite_sum(dfdp, n * column_count);
+  if (dfdt) sum += non_finite_sum(dfdt, n);
+  if (g) sum += non_finite_sum(g, ng);
+  if (dgdz) sum += non_finite_sum(dgdz, ng * n);
+  if (status == SWIMCONT_OK && sum == 0.0) return;
   // A message names the output: "rhs" for f alone (what empty), "evaluate (jacobian_state)" for one of several.
   // A failure is reported by the first output asked for (as version 1 named its separate calls).
   if (!f && !dfdz && !dfdp && !dfdt && !g && !dgdz) check(status, *what ? what : "evaluate", nullptr, t, z, p, nullptr, 0);
