@@ -280,9 +280,8 @@ class CondensationSolver final : public SparseLinearSolver {
     factorised_ = false;
     const double* values = matrix.valuePtr();
     const int* outer = matrix.outerIndexPtr();
-    const int n = n_, m = m_, q = q_;
-    const int left = q, right = q + n, parameter = q + 2 * n;  // column offsets in an interval block
-    const int cur = 0, first = n, next = 2 * n, lambda = 3 * n;  // ... and in a coupling block
+    const int n = n_, m = m_;
+    const int first = n, next = 2 * n, lambda = 3 * n;  // column offsets in a coupling block
     // Border row entries on the mesh-point values, x_j = node (j, 0); accumulated as the
     // interior and the earlier mesh points are eliminated.
     double border_lambda = 0.0;
@@ -319,49 +318,11 @@ class CondensationSolver final : public SparseLinearSolver {
       }
       if (j == 0) continue;
 
-      // 2. Eliminate x_j from the n rows left over so far (top) and interval j's n (bottom):
-      //    columns [x_j | x_0 | x_{j+1} | lambda], 2n rows.
-      double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
-      const int rows = 2 * n;
-      auto put_top = [&](int column, const double* source) {  // the leftover rows
-        for (int i = 0; i < n; ++i) g[static_cast<size_t>(column) * rows + i] = source[i];
-      };
-      if (j == 1) {
-        const double* w0 = interval_.data();
-        for (int k = 0; k < n; ++k) {
-          put_top(cur + k, w0 + static_cast<size_t>(right + k) * m + q);
-          put_top(first + k, w0 + static_cast<size_t>(left + k) * m + q);
-        }
-        if (bordered_) put_top(lambda, w0 + static_cast<size_t>(parameter) * m + q);
-      } else {
-        const double* previous = coupling_.data() + static_cast<size_t>(j - 1) * 2 * n * gcols_;
-        for (int k = 0; k < n; ++k) {
-          put_top(cur + k, previous + static_cast<size_t>(next + k) * rows + n);
-          put_top(first + k, previous + static_cast<size_t>(first + k) * rows + n);
-        }
-        if (bordered_) put_top(lambda, previous + static_cast<size_t>(lambda) * rows + n);
-      }
-      for (int k = 0; k < n; ++k)
-        for (int i = 0; i < n; ++i) {
-          g[static_cast<size_t>(next + k) * rows + i] = 0.0;
-          g[static_cast<size_t>(cur + k) * rows + n + i] = w[static_cast<size_t>(left + k) * m + q + i];
-          g[static_cast<size_t>(first + k) * rows + n + i] = 0.0;
-          g[static_cast<size_t>(next + k) * rows + n + i] = w[static_cast<size_t>(right + k) * m + q + i];
-        }
-      if (bordered_)
-        for (int i = 0; i < n; ++i) g[static_cast<size_t>(lambda) * rows + n + i] = w[static_cast<size_t>(parameter) * m + q + i];
-      int* cpivots = coupling_pivots_.data() + static_cast<size_t>(j) * n;
-      if (eliminate_coupling_(g, rows, gcols_, n, cpivots) >= 0) singular(j);
-      if (bordered_) {
-        double* gamma = point_border_.data() + static_cast<size_t>(j) * n;
-        std::copy(border_work_.begin() + j * n, border_work_.begin() + (j + 1) * n, gamma);
-        transposed_substitute(g, rows, n, gamma);
-        for (int k = 0; k < n; ++k) {
-          border_work_[k] -= dot(gamma, g + static_cast<size_t>(first + k) * rows, n);
-          border_work_[x_next * n + k] -= dot(gamma, g + static_cast<size_t>(next + k) * rows, n);
-        }
-        border_lambda -= dot(gamma, g + static_cast<size_t>(lambda) * rows, n);
-      }
+      // 2. Eliminate x_j from the n rows left over so far and interval j's n.
+      if (fixed_)
+        eliminate_point<2, 4>(j, x_next, w, border_lambda);
+      else
+        eliminate_point(j, x_next, w, border_lambda);
     }
 
     // 3. The n rows left, on x_0 (their x_0 and x_NTST = x_0 columns summed) and lambda, with
@@ -528,6 +489,59 @@ class CondensationSolver final : public SparseLinearSolver {
       product.swap(next);
     }
     return product;
+  }
+
+  // Step 2 of factorize for mesh point x_j, j >= 1 (w: interval j's eliminated block):
+  // eliminate x_j from the n rows left over so far (top) and interval j's n (bottom), and the
+  // border row's x_j entries. N, NCOL > 0: the sizes fixed at compile time, the same operations.
+  template <int N = 0, int NCOL = 0>
+  void eliminate_point(int j, int x_next, const double* w, double& border_lambda) {
+    const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
+    const int m = n * ncol, q = n * (ncol - 1);
+    const int left = q, right = q + n, parameter = q + 2 * n;  // column offsets in an interval block
+    const int cur = 0, first = n, next = 2 * n, lambda = 3 * n;  // ... and in a coupling block
+    // Columns [x_j | x_0 | x_{j+1} | lambda], 2n rows.
+    double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
+    const int rows = 2 * n;
+    auto put_top = [&](int column, const double* source) {  // the leftover rows
+      for (int i = 0; i < n; ++i) g[static_cast<size_t>(column) * rows + i] = source[i];
+    };
+    if (j == 1) {
+      const double* w0 = interval_.data();
+      for (int k = 0; k < n; ++k) {
+        put_top(cur + k, w0 + static_cast<size_t>(right + k) * m + q);
+        put_top(first + k, w0 + static_cast<size_t>(left + k) * m + q);
+      }
+      if (bordered_) put_top(lambda, w0 + static_cast<size_t>(parameter) * m + q);
+    } else {
+      const double* previous = coupling_.data() + static_cast<size_t>(j - 1) * 2 * n * gcols_;
+      for (int k = 0; k < n; ++k) {
+        put_top(cur + k, previous + static_cast<size_t>(next + k) * rows + n);
+        put_top(first + k, previous + static_cast<size_t>(first + k) * rows + n);
+      }
+      if (bordered_) put_top(lambda, previous + static_cast<size_t>(lambda) * rows + n);
+    }
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < n; ++i) {
+        g[static_cast<size_t>(next + k) * rows + i] = 0.0;
+        g[static_cast<size_t>(cur + k) * rows + n + i] = w[static_cast<size_t>(left + k) * m + q + i];
+        g[static_cast<size_t>(first + k) * rows + n + i] = 0.0;
+        g[static_cast<size_t>(next + k) * rows + n + i] = w[static_cast<size_t>(right + k) * m + q + i];
+      }
+    if (bordered_)
+      for (int i = 0; i < n; ++i) g[static_cast<size_t>(lambda) * rows + n + i] = w[static_cast<size_t>(parameter) * m + q + i];
+    int* cpivots = coupling_pivots_.data() + static_cast<size_t>(j) * n;
+    if (eliminate_coupling_(g, rows, gcols_, n, cpivots) >= 0) singular(j);
+    if (bordered_) {
+      double* gamma = point_border_.data() + static_cast<size_t>(j) * n;
+      std::copy(border_work_.begin() + j * n, border_work_.begin() + (j + 1) * n, gamma);
+      transposed_substitute(g, rows, n, gamma);
+      for (int k = 0; k < n; ++k) {
+        border_work_[k] -= dot(gamma, g + static_cast<size_t>(first + k) * rows, n);
+        border_work_[x_next * n + k] -= dot(gamma, g + static_cast<size_t>(next + k) * rows, n);
+      }
+      border_lambda -= dot(gamma, g + static_cast<size_t>(lambda) * rows, n);
+    }
   }
 
   // Step 1 of factorize for interval j: copy its blocks, eliminate the interior, and the border
