@@ -22,7 +22,9 @@
 // blocks, linear in NTST; the library overhead of a general sparse LU disappears. Blocks with
 // 32 or more pivots (long chains: n (NCOL - 1) >= 32 interior unknowns per interval, or n >= 32
 // states in step 2) are eliminated blocked, most of the flops in matrix products (measured in
-// docs/benchmarks.md, "Long chains"); smaller ones by the plain loop, bit for bit as before.
+// docs/benchmarks.md, "Long chains"); smaller ones by the plain loop, bit for bit as before, with
+// every size fixed at compile time for n = 2 states at NCOL 4 (the paper's swimmers: the same
+// operations, unrolled; docs/benchmarks.md, "The assembly and the condensation for small systems").
 // Measured against KLU and UMFPACK in docs/benchmarks.md. determinant_sign() is not provided (0).
 // Solves may follow one factorisation any number of times (the corrector, then the tangent).
 #pragma once
