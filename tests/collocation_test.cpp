@@ -296,8 +296,10 @@ TEST(Collocation, JacobianAndParameterDerivativesMatchCentralDifferences) {
     int ntst, ncol;
     OrbitSymmetry symmetry;
   };
+  // NCOL 4 with two states takes linearise_interval's fully unrolled path, the others the loops.
   for (const Setup& setup : {Setup{3, 3, OrbitSymmetry::none}, Setup{1, 4, OrbitSymmetry::none},
-                             Setup{2, 2, OrbitSymmetry::half_period}, Setup{1, 3, OrbitSymmetry::half_period}}) {
+                             Setup{2, 2, OrbitSymmetry::half_period}, Setup{1, 3, OrbitSymmetry::half_period},
+                             Setup{3, 4, OrbitSymmetry::none}, Setup{2, 4, OrbitSymmetry::half_period}}) {
     const double span = setup.symmetry == OrbitSymmetry::none ? 1.0 : 0.5;
     std::vector<double> points{0.0};
     for (int j = 1; j <= setup.ntst; ++j) points.push_back(span * std::pow(static_cast<double>(j) / setup.ntst, 1.3));

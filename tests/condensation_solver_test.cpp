@@ -95,9 +95,9 @@ void expect_round_off(const Comparison& c, const std::string& what) {
 
 // A converged orbit and its bordered (omega free) and unbordered Jacobians compared.
 void compare_at_orbit(const Model& model, const Eigen::VectorXd& p, OrbitSymmetry symmetry, int ntst,
-                      const std::string& what, double* smallest_multiplier = nullptr) {
+                      const std::string& what, double* smallest_multiplier = nullptr, int ncol = 4) {
   const double span = symmetry == OrbitSymmetry::none ? 1.0 : 0.5;
-  CollocationSystem system(model, CollocationMesh(ntst, 4, span), symmetry);
+  CollocationSystem system(model, CollocationMesh(ntst, ncol, span), symmetry);
   Eigen::VectorXd u = orbit_from_initial_state(system, p, Eigen::VectorXd::Zero(model.state_dimension()), 10);
   NewtonOptions options;
   options.linear_solver = "condensation";
@@ -125,6 +125,21 @@ TEST(CondensationSolver, MatchesKluOnSwimmerCase4Orbits) {
     compare_at_orbit(*model, p, OrbitSymmetry::half_period, 50, "case 4 half, omega " + std::to_string(omega));
     compare_at_orbit(*model, p, OrbitSymmetry::none, 100, "case 4 full, omega " + std::to_string(omega));
   }
+}
+
+// The blocks of a two-state system at NCOL 4 are eliminated by kernels with every size fixed at
+// compile time, all others by the general loops: both against KLU, at the NCOL around 4 and with
+// three states (four links).
+TEST(CondensationSolver, MatchesKluAtOtherNcolAndStateCounts) {
+  auto three_links = load("nlink", {{"links", 3}});
+  const Eigen::VectorXd p3 =
+      with(*three_links, {{"A_1", 0.5}, {"A_2", 0.0}, {"k_1", 0.01}, {"k_2", 1.0}, {"omega", 2.0}});
+  for (int ncol : {2, 3, 5, 7})
+    compare_at_orbit(*three_links, p3, OrbitSymmetry::half_period, 30, "case 4 half, NCOL " + std::to_string(ncol),
+                     nullptr, ncol);
+  auto four_links = load("nlink", {{"links", 4}});
+  const Eigen::VectorXd p4 = with(*four_links, {{"A_1", 0.5}, {"omega", 2.0}});
+  compare_at_orbit(*four_links, p4, OrbitSymmetry::none, 30, "four links, NCOL 4");
 }
 
 // Case 1 at low omega: the orbit contracts by a factor ~1e-40 per period. A solver that
