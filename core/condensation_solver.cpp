@@ -357,7 +357,17 @@ class CondensationSolver final : public SparseLinearSolver {
     if (rhs.size() != dim) throw Error("condensation solve: the right-hand side has the wrong length");
     if (&rhs == &x) throw Error("condensation solve: the right-hand side and the solution must differ");
     x.resize(dim);
-    const int n = n_, m = m_, q = q_, rows = 2 * n;
+    if (fixed_)
+      solve_sized<2, 4>(rhs, x);
+    else
+      solve_sized(rhs, x);
+  }
+
+  // solve_into's work; N, NCOL > 0: the sizes fixed at compile time (fixed_sizes), the same operations.
+  template <int N = 0, int NCOL = 0>
+  void solve_sized(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) const {
+    const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
+    const int m = n * ncol, q = n * (ncol - 1), rows = 2 * n;
     const int left = q, right = q + n, parameter = q + 2 * n;
     const int first = n, next = 2 * n, lambda = 3 * n;
     const std::shared_ptr<const IntervalExecutor> parallel = system_.executor();
@@ -402,7 +412,7 @@ class CondensationSolver final : public SparseLinearSolver {
     const double dlambda = bordered_ ? reduced[n] : 0.0;
     if (bordered_) x[size_] = dlambda;
     // Back: mesh points x_{NTST-1}, ..., x_1 from their pivot rows, then every interior.
-    auto point = [&](int j) { return x.data() + static_cast<size_t>(n) * j * ncol_; };
+    auto point = [&](int j) { return x.data() + static_cast<size_t>(n) * j * ncol; };
     for (int j = ntst_ - 1; j >= 1; --j) {
       const double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
       const double* c = coupling_rhs_.data() + static_cast<size_t>(j) * rows;
@@ -423,7 +433,7 @@ class CondensationSolver final : public SparseLinearSolver {
         const double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
         const double* xj = point(j);
         const double* xn = point(j + 1 < ntst_ ? j + 1 : 0);
-        double* y = x.data() + static_cast<size_t>(n) * (j * ncol_ + 1);  // nodes (j, 1..ncol-1)
+        double* y = x.data() + static_cast<size_t>(n) * (j * ncol + 1);  // nodes (j, 1..ncol-1)
         for (int i = 0; i < q; ++i) y[i] = r[i];
         for (int k = 0; k < n; ++k) {
           const double* wl = w + static_cast<size_t>(left + k) * m;
