@@ -31,11 +31,16 @@ inline int pivot_row(const double* ak, int k, int rows, double& best) {
 // swaps whole rows (all cols columns), so that P a = L U on the pivot columns with the unit
 // lower L's multipliers below the diagonal, U on and above it, and the trailing columns updated
 // (L^-1 P a there). Returns the first column without a nonzero pivot, or -1.
-// Rows > 0 fixes the row count at compile time (the small blocks of few-state models, where
-// loop overhead would otherwise cost more than the arithmetic); 0 takes it from `rows`.
-template <int Rows>
-int eliminate_rows(double* a, int runtime_rows, int cols, int pivots, int* pivot_rows) {
+// Rows, Cols, Pivots > 0 fix those sizes at compile time (the small blocks of few-state models,
+// where loop overhead would otherwise cost more than the arithmetic: with all three fixed the
+// loops unroll completely); 0 takes them from the arguments. The operations, and their order for
+// each entry, are the same whatever is fixed: the results are bit for bit equal.
+template <int Rows, int Cols = 0, int Pivots = 0>
+int eliminate_rows(double* a, int runtime_rows, int runtime_cols, int runtime_pivots, int* pivot_rows) {
   const int rows = Rows > 0 ? Rows : runtime_rows;
+  const int cols = Cols > 0 ? Cols : runtime_cols;
+  const int pivots = Pivots > 0 ? Pivots : runtime_pivots;
+#pragma GCC unroll 16
   for (int k = 0; k < pivots; ++k) {
     double* ak = a + static_cast<size_t>(k) * rows;
     double best = 0.0;
@@ -109,6 +114,13 @@ int eliminate_blocked(double* a, int rows, int cols, int pivots, int* pivot_rows
   return -1;
 }
 
+// The elimination of one block of the condensation of an n-state system at NCOL (n = 0: any),
+// bordered (E = 1) or not: the interval's interior (n NCOL rows, n (NCOL - 1) pivots, columns
+// [interior | x_j | x_{j+1} | lambda]), the coupling of two mesh points (2n rows, n pivots,
+// [x_j | x_0 | x_{j+1} | lambda]) or the final system ((n + E) square).
+enum class Block { interval, coupling, final };
+using Elimination = int (*)(double* a, int rows, int cols, int pivots, int* pivot_rows);
+
 int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
   if (pivots >= kBlockedFrom) return eliminate_blocked(a, rows, cols, pivots, pivot_rows);
   switch (rows) {
@@ -125,12 +137,45 @@ int eliminate(double* a, int rows, int cols, int pivots, int* pivot_rows) {
   }
 }
 
+// Fully fixed sizes for the block `B` of an N-state system at NCOL, bordered or not (E).
+template <int N, int NCOL, int E, Block B>
+int eliminate_fixed(double* a, int, int, int, int* pivot_rows) {
+  constexpr int rows = B == Block::interval ? N * NCOL : B == Block::coupling ? 2 * N : N + E;
+  constexpr int pivots = B == Block::interval ? N * (NCOL - 1) : B == Block::coupling ? N : N + E;
+  constexpr int cols = B == Block::interval ? N * (NCOL - 1) + 2 * N + E : B == Block::coupling ? 3 * N + E : N + E;
+  return eliminate_rows<rows, cols, pivots>(a, rows, cols, pivots, pivot_rows);
+}
+
+template <int N, int NCOL, int E>
+Elimination fixed_elimination(Block block) {
+  switch (block) {
+    case Block::interval: return &eliminate_fixed<N, NCOL, E, Block::interval>;
+    case Block::coupling: return &eliminate_fixed<N, NCOL, E, Block::coupling>;
+    default: return &eliminate_fixed<N, NCOL, E, Block::final>;
+  }
+}
+
+// The elimination for `block` of an n-state system at ncol, bordered or not: a fully unrolled
+// one for the paper's swimmers (n = 2 states: three links, or Purcell's swimmer) at the NCOL
+// its examples use (4), else the general one. The solve's substitutions likewise (for the
+// interval and coupling blocks, which do not depend on the border).
+bool fixed_sizes(int n, int ncol) { return n == 2 && ncol == 4; }
+Elimination elimination_for(Block block, int n, int ncol, bool bordered) {
+  if (fixed_sizes(n, ncol)) return bordered ? fixed_elimination<2, 4, 1>(block) : fixed_elimination<2, 4, 0>(block);
+  return &eliminate;
+}
+
 // The same interchanges and multipliers applied to a vector r (length rows): P r, then L^-1.
 // (For the unblocked factors this is, operation for operation, the interleaved replay of the
 // elimination: each entry sees the same subtractions in the same order.)
-void apply_elimination(const double* a, int rows, int pivots, const int* pivot_rows, double* r) {
+// Rows, Pivots > 0 fix those sizes at compile time (as in eliminate_rows: the same operations).
+template <int Rows = 0, int Pivots = 0>
+void apply_elimination(const double* a, int runtime_rows, int runtime_pivots, const int* pivot_rows, double* r) {
+  const int rows = Rows > 0 ? Rows : runtime_rows;
+  const int pivots = Pivots > 0 ? Pivots : runtime_pivots;
   for (int k = 0; k < pivots; ++k)
     if (pivot_rows[k] != k) std::swap(r[k], r[pivot_rows[k]]);
+#pragma GCC unroll 16
   for (int k = 0; k < pivots; ++k) {
     const double rk = r[k];
     if (rk == 0.0) continue;
@@ -140,13 +185,27 @@ void apply_elimination(const double* a, int rows, int pivots, const int* pivot_r
 }
 
 // y := U^-1 y with U the leading pivots x pivots upper triangle of a.
-void back_substitute(const double* a, int rows, int pivots, double* y) {
+template <int Rows = 0, int Pivots = 0>
+void back_substitute(const double* a, int runtime_rows, int runtime_pivots, double* y) {
+  const int rows = Rows > 0 ? Rows : runtime_rows;
+  const int pivots = Pivots > 0 ? Pivots : runtime_pivots;
+#pragma GCC unroll 16
   for (int k = pivots - 1; k >= 0; --k) {
     const double* ak = a + static_cast<size_t>(k) * rows;
     y[k] /= ak[k];
     const double yk = y[k];
     for (int i = 0; i < k; ++i) y[i] -= ak[i] * yk;
   }
+}
+using Forward = void (*)(const double* a, int rows, int pivots, const int* pivot_rows, double* r);
+using Backward = void (*)(const double* a, int rows, int pivots, double* y);
+Forward forward_for(Block block, int n, int ncol) {
+  if (!fixed_sizes(n, ncol)) return &apply_elimination<>;
+  return block == Block::interval ? &apply_elimination<8, 6> : &apply_elimination<4, 2>;
+}
+Backward backward_for(Block block, int n, int ncol) {
+  if (!fixed_sizes(n, ncol)) return &back_substitute<>;
+  return block == Block::interval ? &back_substitute<8, 6> : &back_substitute<4, 2>;
 }
 
 // y := U^-T y: the multipliers that cancel a row's entries in the pivot columns.
@@ -183,6 +242,14 @@ class CondensationSolver final : public SparseLinearSolver {
     e_ = bordered_ ? 1 : 0;
     wcols_ = q_ + 2 * n_ + e_;
     gcols_ = 3 * n_ + e_;
+    fixed_ = fixed_sizes(n_, ncol_);
+    eliminate_interval_ = elimination_for(Block::interval, n_, ncol_, bordered_);
+    eliminate_coupling_ = elimination_for(Block::coupling, n_, ncol_, bordered_);
+    eliminate_final_ = elimination_for(Block::final, n_, ncol_, bordered_);
+    forward_interval_ = forward_for(Block::interval, n_, ncol_);
+    forward_coupling_ = forward_for(Block::coupling, n_, ncol_);
+    backward_interval_ = backward_for(Block::interval, n_, ncol_);
+    backward_coupling_ = backward_for(Block::coupling, n_, ncol_);
     interval_.assign(static_cast<size_t>(ntst_) * m_ * wcols_, 0.0);
     interval_pivots_.assign(static_cast<size_t>(ntst_) * q_, 0);
     coupling_.assign(static_cast<size_t>(ntst_) * 2 * n_ * gcols_, 0.0);
@@ -213,9 +280,8 @@ class CondensationSolver final : public SparseLinearSolver {
     factorised_ = false;
     const double* values = matrix.valuePtr();
     const int* outer = matrix.outerIndexPtr();
-    const int n = n_, m = m_, q = q_;
-    const int left = q, right = q + n, parameter = q + 2 * n;  // column offsets in an interval block
-    const int cur = 0, first = n, next = 2 * n, lambda = 3 * n;  // ... and in a coupling block
+    const int n = n_, m = m_;
+    const int first = n, next = 2 * n, lambda = 3 * n;  // column offsets in a coupling block
     // Border row entries on the mesh-point values, x_j = node (j, 0); accumulated as the
     // interior and the earlier mesh points are eliminated.
     double border_lambda = 0.0;
@@ -228,7 +294,7 @@ class CondensationSolver final : public SparseLinearSolver {
     //    interior, and keep what the border row loses by it; applied below in interval order.
     auto interval_step = [&](int, int begin, int end) {
       for (int j = begin; j < end; ++j)
-        if (!eliminate_interval(j, values, outer)) {
+        if (!(fixed_ ? eliminate_interval<2, 4>(j, values, outer) : eliminate_interval(j, values, outer))) {
           interval_failed_[j] = 1;
           return;  // later intervals of this chunk are not needed: the first failure is reported
         }
@@ -252,49 +318,11 @@ class CondensationSolver final : public SparseLinearSolver {
       }
       if (j == 0) continue;
 
-      // 2. Eliminate x_j from the n rows left over so far (top) and interval j's n (bottom):
-      //    columns [x_j | x_0 | x_{j+1} | lambda], 2n rows.
-      double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
-      const int rows = 2 * n;
-      auto put_top = [&](int column, const double* source) {  // the leftover rows
-        for (int i = 0; i < n; ++i) g[static_cast<size_t>(column) * rows + i] = source[i];
-      };
-      if (j == 1) {
-        const double* w0 = interval_.data();
-        for (int k = 0; k < n; ++k) {
-          put_top(cur + k, w0 + static_cast<size_t>(right + k) * m + q);
-          put_top(first + k, w0 + static_cast<size_t>(left + k) * m + q);
-        }
-        if (bordered_) put_top(lambda, w0 + static_cast<size_t>(parameter) * m + q);
-      } else {
-        const double* previous = coupling_.data() + static_cast<size_t>(j - 1) * 2 * n * gcols_;
-        for (int k = 0; k < n; ++k) {
-          put_top(cur + k, previous + static_cast<size_t>(next + k) * rows + n);
-          put_top(first + k, previous + static_cast<size_t>(first + k) * rows + n);
-        }
-        if (bordered_) put_top(lambda, previous + static_cast<size_t>(lambda) * rows + n);
-      }
-      for (int k = 0; k < n; ++k)
-        for (int i = 0; i < n; ++i) {
-          g[static_cast<size_t>(next + k) * rows + i] = 0.0;
-          g[static_cast<size_t>(cur + k) * rows + n + i] = w[static_cast<size_t>(left + k) * m + q + i];
-          g[static_cast<size_t>(first + k) * rows + n + i] = 0.0;
-          g[static_cast<size_t>(next + k) * rows + n + i] = w[static_cast<size_t>(right + k) * m + q + i];
-        }
-      if (bordered_)
-        for (int i = 0; i < n; ++i) g[static_cast<size_t>(lambda) * rows + n + i] = w[static_cast<size_t>(parameter) * m + q + i];
-      int* cpivots = coupling_pivots_.data() + static_cast<size_t>(j) * n;
-      if (eliminate(g, rows, gcols_, n, cpivots) >= 0) singular(j);
-      if (bordered_) {
-        double* gamma = point_border_.data() + static_cast<size_t>(j) * n;
-        std::copy(border_work_.begin() + j * n, border_work_.begin() + (j + 1) * n, gamma);
-        transposed_substitute(g, rows, n, gamma);
-        for (int k = 0; k < n; ++k) {
-          border_work_[k] -= dot(gamma, g + static_cast<size_t>(first + k) * rows, n);
-          border_work_[x_next * n + k] -= dot(gamma, g + static_cast<size_t>(next + k) * rows, n);
-        }
-        border_lambda -= dot(gamma, g + static_cast<size_t>(lambda) * rows, n);
-      }
+      // 2. Eliminate x_j from the n rows left over so far and interval j's n.
+      if (fixed_)
+        eliminate_point<2, 4>(j, x_next, w, border_lambda);
+      else
+        eliminate_point(j, x_next, w, border_lambda);
     }
 
     // 3. The n rows left, on x_0 (their x_0 and x_NTST = x_0 columns summed) and lambda, with
@@ -311,7 +339,7 @@ class CondensationSolver final : public SparseLinearSolver {
       for (int k = 0; k < n; ++k) final_[static_cast<size_t>(k) * f + n] = border_work_[k];
       final_[static_cast<size_t>(n) * f + n] = border_lambda;
     }
-    if (eliminate(final_.data(), f, f, f, final_pivots_.data()) >= 0)
+    if (eliminate_final_(final_.data(), f, f, f, final_pivots_.data()) >= 0)
       throw NumericalError("condensation: the matrix is singular (the reduced system in x_0" +
                            std::string(bordered_ ? " and the parameter" : "") + " has a zero pivot)");
     factorised_ = true;
@@ -329,7 +357,17 @@ class CondensationSolver final : public SparseLinearSolver {
     if (rhs.size() != dim) throw Error("condensation solve: the right-hand side has the wrong length");
     if (&rhs == &x) throw Error("condensation solve: the right-hand side and the solution must differ");
     x.resize(dim);
-    const int n = n_, m = m_, q = q_, rows = 2 * n;
+    if (fixed_)
+      solve_sized<2, 4>(rhs, x);
+    else
+      solve_sized(rhs, x);
+  }
+
+  // solve_into's work; N, NCOL > 0: the sizes fixed at compile time (fixed_sizes), the same operations.
+  template <int N = 0, int NCOL = 0>
+  void solve_sized(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) const {
+    const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
+    const int m = n * ncol, q = n * (ncol - 1), rows = 2 * n;
     const int left = q, right = q + n, parameter = q + 2 * n;
     const int first = n, next = 2 * n, lambda = 3 * n;
     const std::shared_ptr<const IntervalExecutor> parallel = system_.executor();
@@ -341,7 +379,7 @@ class CondensationSolver final : public SparseLinearSolver {
         const double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
         double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
         std::copy(rhs.data() + j * m, rhs.data() + (j + 1) * m, r);
-        apply_elimination(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
+        forward_interval_(w, m, q, interval_pivots_.data() + static_cast<size_t>(j) * q, r);
         if (bordered_) reduced_border_rhs_[j] = dot(interior_border_.data() + static_cast<size_t>(j) * q, r, q);
       }
     };
@@ -358,7 +396,7 @@ class CondensationSolver final : public SparseLinearSolver {
       const double* top = (j == 1) ? reduced_rhs_.data() + q : coupling_rhs_.data() + static_cast<size_t>(j - 1) * rows + n;
       std::copy(top, top + n, c);
       std::copy(r + q, r + m, c + n);
-      apply_elimination(g, rows, n, coupling_pivots_.data() + static_cast<size_t>(j) * n, c);
+      forward_coupling_(g, rows, n, coupling_pivots_.data() + static_cast<size_t>(j) * n, c);
       if (bordered_) border_rhs -= dot(point_border_.data() + static_cast<size_t>(j) * n, c, n);
     }
     // The reduced system.
@@ -374,7 +412,7 @@ class CondensationSolver final : public SparseLinearSolver {
     const double dlambda = bordered_ ? reduced[n] : 0.0;
     if (bordered_) x[size_] = dlambda;
     // Back: mesh points x_{NTST-1}, ..., x_1 from their pivot rows, then every interior.
-    auto point = [&](int j) { return x.data() + static_cast<size_t>(n) * j * ncol_; };
+    auto point = [&](int j) { return x.data() + static_cast<size_t>(n) * j * ncol; };
     for (int j = ntst_ - 1; j >= 1; --j) {
       const double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
       const double* c = coupling_rhs_.data() + static_cast<size_t>(j) * rows;
@@ -387,7 +425,7 @@ class CondensationSolver final : public SparseLinearSolver {
         if (bordered_) s -= g[static_cast<size_t>(lambda) * rows + i] * dlambda;
         xj[i] = s;
       }
-      back_substitute(g, rows, n, xj);
+      backward_coupling_(g, rows, n, xj);
     }
     auto interiors = [&](int, int begin, int end) {
       for (int j = begin; j < end; ++j) {
@@ -395,7 +433,7 @@ class CondensationSolver final : public SparseLinearSolver {
         const double* r = reduced_rhs_.data() + static_cast<size_t>(j) * m;
         const double* xj = point(j);
         const double* xn = point(j + 1 < ntst_ ? j + 1 : 0);
-        double* y = x.data() + static_cast<size_t>(n) * (j * ncol_ + 1);  // nodes (j, 1..ncol-1)
+        double* y = x.data() + static_cast<size_t>(n) * (j * ncol + 1);  // nodes (j, 1..ncol-1)
         for (int i = 0; i < q; ++i) y[i] = r[i];
         for (int k = 0; k < n; ++k) {
           const double* wl = w + static_cast<size_t>(left + k) * m;
@@ -407,7 +445,7 @@ class CondensationSolver final : public SparseLinearSolver {
           const double* wp = w + static_cast<size_t>(parameter) * m;
           for (int i = 0; i < q; ++i) y[i] -= wp[i] * dlambda;
         }
-        back_substitute(w, m, q, y);
+        backward_interval_(w, m, q, y);
       }
     };
     if (parallel)
@@ -463,15 +501,71 @@ class CondensationSolver final : public SparseLinearSolver {
     return product;
   }
 
+  // Step 2 of factorize for mesh point x_j, j >= 1 (w: interval j's eliminated block):
+  // eliminate x_j from the n rows left over so far (top) and interval j's n (bottom), and the
+  // border row's x_j entries. N, NCOL > 0: the sizes fixed at compile time, the same operations.
+  template <int N = 0, int NCOL = 0>
+  void eliminate_point(int j, int x_next, const double* w, double& border_lambda) {
+    const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
+    const int m = n * ncol, q = n * (ncol - 1);
+    const int left = q, right = q + n, parameter = q + 2 * n;  // column offsets in an interval block
+    const int cur = 0, first = n, next = 2 * n, lambda = 3 * n;  // ... and in a coupling block
+    // Columns [x_j | x_0 | x_{j+1} | lambda], 2n rows.
+    double* g = coupling_.data() + static_cast<size_t>(j) * 2 * n * gcols_;
+    const int rows = 2 * n;
+    auto put_top = [&](int column, const double* source) {  // the leftover rows
+      for (int i = 0; i < n; ++i) g[static_cast<size_t>(column) * rows + i] = source[i];
+    };
+    if (j == 1) {
+      const double* w0 = interval_.data();
+      for (int k = 0; k < n; ++k) {
+        put_top(cur + k, w0 + static_cast<size_t>(right + k) * m + q);
+        put_top(first + k, w0 + static_cast<size_t>(left + k) * m + q);
+      }
+      if (bordered_) put_top(lambda, w0 + static_cast<size_t>(parameter) * m + q);
+    } else {
+      const double* previous = coupling_.data() + static_cast<size_t>(j - 1) * 2 * n * gcols_;
+      for (int k = 0; k < n; ++k) {
+        put_top(cur + k, previous + static_cast<size_t>(next + k) * rows + n);
+        put_top(first + k, previous + static_cast<size_t>(first + k) * rows + n);
+      }
+      if (bordered_) put_top(lambda, previous + static_cast<size_t>(lambda) * rows + n);
+    }
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < n; ++i) {
+        g[static_cast<size_t>(next + k) * rows + i] = 0.0;
+        g[static_cast<size_t>(cur + k) * rows + n + i] = w[static_cast<size_t>(left + k) * m + q + i];
+        g[static_cast<size_t>(first + k) * rows + n + i] = 0.0;
+        g[static_cast<size_t>(next + k) * rows + n + i] = w[static_cast<size_t>(right + k) * m + q + i];
+      }
+    if (bordered_)
+      for (int i = 0; i < n; ++i) g[static_cast<size_t>(lambda) * rows + n + i] = w[static_cast<size_t>(parameter) * m + q + i];
+    int* cpivots = coupling_pivots_.data() + static_cast<size_t>(j) * n;
+    if (eliminate_coupling_(g, rows, gcols_, n, cpivots) >= 0) singular(j);
+    if (bordered_) {
+      double* gamma = point_border_.data() + static_cast<size_t>(j) * n;
+      std::copy(border_work_.begin() + j * n, border_work_.begin() + (j + 1) * n, gamma);
+      transposed_substitute(g, rows, n, gamma);
+      for (int k = 0; k < n; ++k) {
+        border_work_[k] -= dot(gamma, g + static_cast<size_t>(first + k) * rows, n);
+        border_work_[x_next * n + k] -= dot(gamma, g + static_cast<size_t>(next + k) * rows, n);
+      }
+      border_lambda -= dot(gamma, g + static_cast<size_t>(lambda) * rows, n);
+    }
+  }
+
   // Step 1 of factorize for interval j: copy its blocks, eliminate the interior, and the border
   // row's losses (border_left_, border_right_, border_parameter_). False: a zero pivot.
+  // N, NCOL > 0: the sizes fixed at compile time (fixed_sizes), the same operations.
+  template <int N = 0, int NCOL = 0>
   bool eliminate_interval(int j, const double* values, const int* outer) {
-    const int n = n_, m = m_, q = q_;
+    const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
+    const int m = n * ncol, q = n * (ncol - 1);
     const int left = q, right = q + n, parameter = q + 2 * n;
     // 1. Interval j: [interior | x_j | x_{j+1} | dr/dlambda], m rows; eliminate the interior.
     double* w = interval_.data() + static_cast<size_t>(j) * m * wcols_;
-    for (int l = 0; l <= ncol_; ++l) {
-      const int column0 = l == 0 ? left : (l == ncol_ ? right : (l - 1) * n);
+    for (int l = 0; l <= ncol; ++l) {
+      const int column0 = l == 0 ? left : (l == ncol ? right : (l - 1) * n);
       for (int k = 0; k < n; ++k) {
         const double* source = values + system_.block_value_position(j, l, k, bordered_);
         std::copy(source, source + m, w + static_cast<size_t>(column0 + k) * m);
@@ -482,12 +576,12 @@ class CondensationSolver final : public SparseLinearSolver {
       std::copy(source, source + m, w + static_cast<size_t>(parameter) * m);
     }
     int* pivots = interval_pivots_.data() + static_cast<size_t>(j) * q;
-    if (eliminate(w, m, wcols_, q, pivots) >= 0) return false;
+    if (eliminate_interval_(w, m, wcols_, q, pivots) >= 0) return false;
     if (bordered_) {
       // The border row minus beta^T (pivot rows) has no interior entries left.
       double* beta = interior_border_.data() + static_cast<size_t>(j) * q;
-      for (int l = 1; l < ncol_; ++l)
-        for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol_ + l) + k + 1] - 1];
+      for (int l = 1; l < ncol; ++l)
+        for (int k = 0; k < n; ++k) beta[(l - 1) * n + k] = values[outer[n * (j * ncol + l) + k + 1] - 1];
       transposed_substitute(w, m, q, beta);
       for (int k = 0; k < n; ++k) {
         border_left_[j * n + k] = dot(beta, w + static_cast<size_t>(left + k) * m, q);
@@ -507,9 +601,14 @@ class CondensationSolver final : public SparseLinearSolver {
   const CollocationSystem& system_;
   const int n_, ncol_, ntst_, m_, q_, size_;
   bool analysed_ = false, factorised_ = false, bordered_ = false;
+  bool fixed_ = false;  // fixed_sizes(n, ncol): the blocks' loops unrolled at compile time
   int e_ = 0;       // 1 when bordered (the parameter column and border row)
   int wcols_ = 0;   // interval block: q interior + n left + n right + e parameter columns
   int gcols_ = 0;   // coupling block: n (x_j) + n (x_0) + n (x_{j+1}) + e (lambda) columns
+  // The eliminations of the three kinds of block (elimination_for: fixed sizes where they fit).
+  Elimination eliminate_interval_ = &eliminate, eliminate_coupling_ = &eliminate, eliminate_final_ = &eliminate;
+  Forward forward_interval_ = &apply_elimination<>, forward_coupling_ = &apply_elimination<>;
+  Backward backward_interval_ = &back_substitute<>, backward_coupling_ = &back_substitute<>;
   std::vector<double> interval_;        // NTST blocks m x wcols, eliminated
   std::vector<int> interval_pivots_;    // NTST x q
   std::vector<double> coupling_;        // NTST blocks 2n x gcols (block 0 unused), eliminated

@@ -3,10 +3,11 @@
 #include "core/errors.hpp"
 #include "core/plugin_loader.hpp"
 
-#include <charconv>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 
@@ -136,6 +137,19 @@ void Model::fail(const char* call, double t, const double* z, const double* p, c
   throw ModelEvaluationError(s.str());
 }
 
+namespace {
+// x - x is 0 for a finite x and NaN for a NaN or an infinity, and a sum with a NaN term is NaN:
+// the sum is 0 exactly when every entry is finite. No branch per entry (the common case, all
+// finite, costs a subtraction and an addition per entry: docs/benchmarks.md, "The assembly and
+// the condensation for small systems").
+double non_finite_sum(const double* x, size_t count) {
+  double sum = 0.0;
+  for (size_t i = 0; i < count; ++i) sum += x[i] - x[i];
+  return sum;
+}
+bool all_finite(const double* x, size_t count) { return non_finite_sum(x, count) == 0.0; }
+}  // namespace
+
 void Model::check(int status, const char* call, const char* output, double t, const double* z, const double* p,
                   const double* out, int count) const {
   auto name = [&] {
@@ -147,7 +161,7 @@ void Model::check(int status, const char* call, const char* output, double t, co
     fail(name().c_str(), t, z, p, msg && *msg ? msg : "the model reported an error");
   }
   for (int i = 0; i < count; ++i)
-    if (!std::isfinite(out[i])) fail(name().c_str(), t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
+    if (!all_finite(out + i, 1)) fail(name().c_str(), t, z, p, "the result is not finite (entry " + std::to_string(i) + ")");
 }
 
 void Model::call(const char* what, double t, const double* z, const double* p, const int64_t* columns,
@@ -155,6 +169,17 @@ void Model::call(const char* what, double t, const double* z, const double* p, c
                  double* dgdz) const {
   const swimcont_evaluation e{t, z, p, columns, column_count, f, dfdz, dfdp, dfdt, g, dgdz};
   const int status = table_->evaluate(instance_, &e);
+  // The common case, a success with finite outputs, in one scan per output; anything else takes
+  // the checks below, which find the first failure and name it (the same message either way).
+  const size_t n = static_cast<size_t>(n_), ng = static_cast<size_t>(ng_);
+  double sum = 0.0;
+  if (f) sum += non_finite_sum(f, n);
+  if (dfdz) sum += non_finite_sum(dfdz, n * n);
+  if (dfdp) sum += non_finite_sum(dfdp, n * column_count);
+  if (dfdt) sum += non_finite_sum(dfdt, n);
+  if (g) sum += non_finite_sum(g, ng);
+  if (dgdz) sum += non_finite_sum(dgdz, ng * n);
+  if (status == SWIMCONT_OK && sum == 0.0) return;
   // A message names the output: "rhs" for f alone (what empty), "evaluate (jacobian_state)" for one of several.
   // A failure is reported by the first output asked for (as version 1 named its separate calls).
   if (!f && !dfdz && !dfdp && !dfdt && !g && !dgdz) check(status, *what ? what : "evaluate", nullptr, t, z, p, nullptr, 0);
