@@ -52,7 +52,7 @@ bool end_at_known_pitchfork(ContinuationRun::Impl& impl, PointState& a, const Po
 
 // The sign of a null vector from inverse iteration follows the rounding of the nearly singular
 // factorisation, so the two switched branches would come out in either order. Oriented here:
-// the first branch is the one along which the mean of the first state it moves lowers
+// the first branch is the one along which the mean of the first state it moves rises
 // (docs/theory.md section 8), so branch numbers do not depend on the last digits of the
 // pitchfork. Each state's mean over the period is a linear functional of the node values,
 // sum_i w_i x_i over that state's nodes (the weights of the arclength inner product).

@@ -14,7 +14,7 @@ namespace swimcont::detail {
 bool end_at_known_pitchfork(ContinuationRun::Impl& impl, PointState& a, const PointState& b, PointState& end);
 
 // Orients the symmetry-breaking null vector x (node values and parameter, on `system`'s mesh) so
-// that the first branch switched onto lowers the mean of the first state whose mean x changes
+// that the first branch switched onto raises the mean of the first state whose mean x changes
 // (by more than 1e-3 of the largest change): a deterministic branch order (docs/theory.md section 8).
 void orient_symmetry_breaking(const CollocationSystem& system, Eigen::VectorXd& x);
 
