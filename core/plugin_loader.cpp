@@ -20,12 +20,7 @@ namespace swimcont {
 std::string plugin_file_name(const std::string& name) { return "swimcont_model_" + name + ".so"; }
 
 PluginLibrary::PluginLibrary(const fs::path& path) : path_(path.string()) {
-  // RTLD_NODELETE: the library stays mapped after its last model is gone. The SDK keeps each
-  // calling thread's error text in the plugin's thread-local storage (include/swimcont/model_sdk.hpp);
-  // unmapped under a thread's live dynamic TLS block, it left LeakSanitizer's scan at exit reading a
-  // stale block, which crashed it (the sanitize stage of scripts/test.sh). Opening the same plugin
-  // again reuses the mapping.
-  handle_ = dlopen(path_.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE);
+  handle_ = dlopen(path_.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle_) {
     const char* why = dlerror();
     throw PluginError("cannot open plugin " + path_ + ": " + (why ? why : "unknown dlopen error"));
