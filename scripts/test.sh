@@ -27,12 +27,16 @@ jobs=$(nproc 2>/dev/null || echo 2)
 summary=""
 
 now() { date +%s; }
-# The sanitize stage's tests (their output also in $build/sanitize/ctest.log); extra ctest arguments.
+# The sanitize stage's tests. intercept_tls_get_addr=0: LeakSanitizer's tracking of dynamic TLS
+# misreads a plugin's block when glibc places it in the static TLS surplus (a bogus range, and
+# the exit scan crashes: "Tracer caught signal 11"; Continuation.NewtonFailureHalvesTheStepThen-
+# StopsWithTheBranchSaved whenever its output went to a pipe). Leaks are still found: such
+# blocks are scanned with the static TLS, the others are heap blocks reachable from the DTV.
 sanitize_tests() {
   (cd "$build/sanitize" &&
-   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1 \
+   ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:intercept_tls_get_addr=0 \
    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-   ctest --output-on-failure -j "$jobs" -E '^(example\.|sdk_install$)' --output-log ctest.log "$@")
+   ctest --output-on-failure -j "$jobs" -E '^(example\.|sdk_install$)')
 }
 stage_done() { summary="$summary$(printf '  %-9s %5s s' "$1" "$(($(now) - $2))")
 "; }
@@ -60,20 +64,7 @@ for stage in $stages; do
       cmake --build "$build/sanitize" -j "$jobs"
       # Any report fails the test that triggered it (halt, non-zero exit); leaks included. Left to
       # stage 1: the examples and the SDK install test (they rerun the paper's cases end to end).
-      if ! sanitize_tests; then
-        # LeakSanitizer's own stop-the-world tracer crashes now and then at a process's exit,
-        # after the test has passed ("Tracer caught signal 11 ... LeakSanitizer has encountered a
-        # fatal error": google/sanitizers#1353). Only when every failure is that crash are the
-        # failed tests run once more; any other failure fails the stage as it is.
-        failed=$(wc -l < "$build/sanitize/Testing/Temporary/LastTestsFailed.log")
-        crashes=$(grep -c "LeakSanitizer has encountered a fatal error" "$build/sanitize/ctest.log" || true)
-        if [ "$failed" -gt 0 ] && [ "$crashes" -ge "$failed" ]; then
-          echo "== sanitize: $failed test(s) failed only by LeakSanitizer's tracer crashing at exit; once more:"
-          sanitize_tests --rerun-failed
-        else
-          exit 1
-        fi
-      fi
+      sanitize_tests
       ;;
     fuzz)
       echo "== stage fuzz: libFuzzer on the configuration loader ($fuzz_seconds s), whole runs ($fuzz_run_seconds s) and plugin tables ($fuzz_table_seconds s), in $build/fuzz"
