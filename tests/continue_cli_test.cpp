@@ -22,7 +22,9 @@ const std::string kCase4Model =
     "model:\n  plugin: nlink\n  options: {links: 3}\n  parameters: {omega: 2, A_1: 0.5, A_2: 0, k_1: 0.01, k_2: 1}\n";
 
 // The case-4 diagram (both symmetric branches, both pitchforks, the two asymmetric branches)
-// with a small constant step: about 1000 points, several seconds, long enough to interrupt.
+// with a small constant step: about 1080 points, 0.7 s in a release build (0.1 s to the end of
+// the first branch, 91 points; the second has 605). A signal 0 or 0.1 s after the first branch is
+// saved lands in the second branch; if the solver gets much faster, make this slower.
 std::string case4_slow(const std::string& output) {
   return kCase4Model +
          "continue:\n  parameter: omega\n  range: [0.085, 10]\n  scale: log\n  user_points: [2]\n"

@@ -43,7 +43,32 @@ class SweepCli : public CliTest {
     EXPECT_NE(it, header.end()) << name;
     return it == header.end() ? "" : rows.at(row).at(static_cast<size_t>(it - header.begin()));
   }
+  // Runs `swimcont args` (a sweep of the test plugin gated_duffing, models/gated_duffing) and
+  // interrupts it inside its first cell with A > gate_above: that cell's evaluations wait for a
+  // gate file, the test signals the run while it waits, sees the signal received, then opens the
+  // gate. The cell runs to its end and the sweep stops, however fast its cells are.
+  RunResult interrupt_at_the_gate(const std::vector<std::string>& args) const {
+    const fs::path gate = dir_ / "gate";
+    fs::remove(gate);
+    fs::remove(dir_ / "gate.waiting");
+    const pid_t pid = start(args, {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}, {"SWIMCONT_TEST_GATE", gate.string()}});
+    EXPECT_TRUE(wait_for_file(dir_ / "gate.waiting", 60)) << "the run never reached the gate";
+    EXPECT_EQ(::kill(pid, SIGINT), 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!contains(read_file(dir_ / ".stderr"), "interrupt received") && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::ofstream(gate).put('\n');
+    return finish(pid);
+  }
 };
+
+// The sweep of kFolds on the test plugin gated_duffing: cells with A > 0.75 wait at its gate when
+// SWIMCONT_TEST_GATE names a file (and never otherwise).
+std::string gated(std::string config) {
+  config.replace(config.find("plugin: duffing"), 15, "plugin: gated_duffing");
+  config.replace(config.find("A: 0.5}"), 7, "A: 0.5, gate_above: 0.75}");
+  return config;
+}
 
 TEST_F(SweepCli, BadInputGetsOneErrorAtItsKey) {
   struct Case {
@@ -203,29 +228,25 @@ TEST_F(SweepCli, NlinkGridIsTheSameOnOneThreadAndTwo) {
 }
 
 TEST_F(SweepCli, AnInterruptedSweepResumesToTheSameTable) {
-  write("case.yaml", kFolds);
-  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "whole"}).status, 0);
-  const pid_t pid = start({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part"});
-  ASSERT_TRUE(wait_for_file(dir_ / "part" / "cells" / "0" / "summary.json", 60));
-  ::kill(pid, SIGINT);
-  const RunResult stopped = finish(pid);
+  write("case.yaml", gated(kFolds));
+  const Environment plugins = {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}};
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "whole"}, plugins).status, 0);
+  // Interrupted in the second cell (A = 1): it is finished, the third is not run.
+  const RunResult stopped = interrupt_at_the_gate({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part"});
   EXPECT_EQ(stopped.status, 130) << stopped.err;
   const auto manifest = read_json(dir_ / "part" / "manifest.json");
   EXPECT_EQ(manifest["status"], "interrupted");
-  const long finished = manifest["sweep"]["finished"].get<long>();
-  EXPECT_GE(finished, 1);
-  EXPECT_LT(finished, 3);
+  EXPECT_EQ(manifest["sweep"]["finished"].get<long>(), 2);
   EXPECT_TRUE(contains(read_file(dir_ / "part" / "cells.csv"), "not_run"));
-  const RunResult resumed = run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part", "--resume"});
+  const RunResult resumed = run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part", "--resume"}, plugins);
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(read_file(dir_ / "part" / "cells.csv"), read_file(dir_ / "whole" / "cells.csv"));
   EXPECT_EQ(read_json(dir_ / "part" / "manifest.json")["status"], "completed");
   // Another file is not this sweep's.
-  write("other.yaml", kFolds + "");
-  std::string other = kFolds;
+  std::string other = gated(kFolds);
   other.replace(other.find("[0.5, 1.0, 2.0]"), 15, "[0.5, 1.0]");
   write("other.yaml", other);
-  EXPECT_EQ(run({"sweep", "other.yaml", "-q", "-o", "part", "--resume"}).status, 2);
+  EXPECT_EQ(run({"sweep", "other.yaml", "-q", "-o", "part", "--resume"}, plugins).status, 2);
 }
 
 TEST_F(SweepCli, MpiRanksGiveTheThreadedTable) {
@@ -272,34 +293,34 @@ TEST_F(SweepCli, MpiRanksGiveTheThreadedTable) {
 // predecessor's orbit, so the table is the same on one thread, two, three MPI ranks and after an
 // interrupted sweep resumes (docs/user-guide.md, "Warm starts").
 TEST_F(SweepCli, WarmStartsGiveOneTableOnThreadsRanksAndAResume) {
-  std::string config = kFolds;
+  std::string config = gated(kFolds);
   const std::string values = "values: {A: [0.5, 1.0, 2.0]}";
-  config.replace(config.find(values), values.size(), "values: {A: [0.5, 1.0], c: [0.2, 0.22, 0.24]}\n  warm_start: true");
+  config.replace(config.find(values), values.size(), "values: {c: [0.2, 0.22], A: [0.5, 1.0, 2.0]}\n  warm_start: true");
   write("case.yaml", config);
-  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "one"}).status, 0);
-  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "two"}).status, 0);
+  const Environment plugins = {{"SWIMCONT_PLUGIN_PATH", test_plugin_dir().string()}};
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "one"}, plugins).status, 0);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "two"}, plugins).status, 0);
   const std::string one = read_file(dir_ / "one" / "cells.csv");
   EXPECT_EQ(one, read_file(dir_ / "two" / "cells.csv"));
   const auto rows = table("one");
   ASSERT_EQ(rows.size(), 7u);
   for (size_t row = 1; row < rows.size(); ++row) {
     EXPECT_EQ(column(rows, row, "status"), "completed");
-    // The first cell of each row (c = 0.2) has no predecessor; the others start warm.
+    // The first cell of each row (A = 0.5) has no predecessor; the others start warm.
     EXPECT_EQ(column(rows, row, "start"), (row - 1) % 3 == 0 ? "cold" : "warm") << "row " << row;
   }
   // The same hysteresis as the cold starts find: two folds at A = 1.
-  EXPECT_EQ(column(rows, 4, "folds"), "2");
-  const pid_t pid = start({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part"});
-  ASSERT_TRUE(wait_for_file(dir_ / "part" / "cells" / "1" / "summary.json", 60));
-  ::kill(pid, SIGINT);
-  EXPECT_EQ(finish(pid).status, 130);
-  EXPECT_LT(read_json(dir_ / "part" / "manifest.json")["sweep"]["finished"].get<long>(), 6);
-  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "part", "--resume"}).status, 0);
+  EXPECT_EQ(column(rows, 2, "folds"), "2");
+  // Interrupted inside a row, in its second cell (A = 1): the resumed third cell starts warm from
+  // the saved second.
+  ASSERT_EQ(interrupt_at_the_gate({"sweep", "case.yaml", "--jobs", "1", "-q", "-o", "part"}).status, 130);
+  EXPECT_EQ(read_json(dir_ / "part" / "manifest.json")["sweep"]["finished"].get<long>(), 2);
+  ASSERT_EQ(run({"sweep", "case.yaml", "--jobs", "2", "-q", "-o", "part", "--resume"}, plugins).status, 0);
   EXPECT_EQ(one, read_file(dir_ / "part" / "cells.csv"));
 #ifdef SWIMCONT_MPI_EXECUTABLE
-  const std::string command = "cd " + dir_.string() +
-                              " && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
-                              SWIMCONT_MPIEXEC + " --oversubscribe -n 3 " + SWIMCONT_MPI_EXECUTABLE +
+  const std::string command = "cd " + dir_.string() + " && SWIMCONT_PLUGIN_PATH=" + test_plugin_dir().string() +
+                              " OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 " +
+                              SWIMCONT_MPIEXEC + " --oversubscribe -x SWIMCONT_PLUGIN_PATH -n 3 " + SWIMCONT_MPI_EXECUTABLE +
                               " sweep case.yaml -q --jobs 0 -o ranks > mpi.log 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << read_file(dir_ / "mpi.log");
   EXPECT_EQ(one, read_file(dir_ / "ranks" / "cells.csv"));
