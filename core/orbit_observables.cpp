@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <complex>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <vector>
 
 namespace swimcont {
 
@@ -242,27 +244,37 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
   const int orientation = model.orientation_state();
   double theta = orientation >= 0 ? u[orientation] : 0.0, theta_integral = 0.0, x = 0.0, y = 0.0;
   const double theta_start = theta;
-  Eigen::VectorXd rate(ncol), theta_c(ncol);
+  Eigen::VectorXd rate(ncol);
   const Eigen::MatrixXd& basis = mesh.basis_at_gauss();  // (gauss point, node)
-  std::vector<Eigen::VectorXd> vel(ncol, Eigen::VectorXd(2));
   const int halves = half ? 2 : 1;
   const int ntst = mesh.ntst();
-  // The orbit and the observables at every collocation point of both halves: independent per
-  // interval (in parallel on the system's executor, each worker with its own model instance),
-  // then accumulated below in the order of the points (the same sums with any thread count).
+  const std::shared_ptr<const IntervalExecutor> parallel = system.executor();
+  // Runs body(worker's model, first interval, end) over the intervals hj = h ntst + j of both
+  // halves, in parallel on the system's executor (each worker with its own model instance).
+  auto for_intervals = [&](const auto& body) {
+    if (parallel)
+      parallel->for_chunks(halves * ntst, [&](int worker, int begin, int stop) { body(parallel->model(worker), begin, stop); });
+    else
+      body(model, 0, halves * ntst);
+  };
+  // Collocation point q = (h ntst + j) ncol + c is at s = mesh point j + width gauss c, plus 1/2
+  // on the second half.
+  auto point_s = [&](int hj, int c) { return mesh.points()[hj % ntst] + mesh.width(hj % ntst) * gauss[c] + 0.5 * (hj / ntst); };
+  // Everything per collocation point that does not depend on the points before it (the orbit, the
+  // observables, the first harmonic's e^{-2 pi i s}) is computed in parallel; the sums are then
+  // taken in the order of the points, so that they are the same with any thread count.
   const int points = halves * ntst * ncol;
   Eigen::MatrixXd z_at(n, points), g_at(ng, points);
+  std::vector<std::complex<double>> phase(points);
   const Eigen::VectorXd end = sign.cwiseProduct(u.head(n)) + system.boundary_offset();
-  auto evaluate_points = [&](int worker, const Model& worker_model, int begin, int stop) {
-    (void)worker;
+  for_intervals([&](const Model& worker_model, int begin, int stop) {
     const double* nodes[kMaxNodes];
     for (int hj = begin; hj < stop; ++hj) {
       const int h = hj / ntst, j = hj % ntst;
-      const double width = mesh.width(j);
       for (int l = 0; l <= ncol; ++l) nodes[l] = node_of(system, u, j, l, end);
       for (int c = 0; c < ncol; ++c) {
-        const double s_local = mesh.points()[j] + width * gauss[c];
-        double* z = z_at.col(hj * ncol + c).data();
+        const int q = hj * ncol + c;
+        double* z = z_at.col(q).data();
         for (int i = 0; i < n; ++i) z[i] = 0.0;
         for (int l = 0; l <= ncol; ++l) {
           const double w = basis(c, l);
@@ -270,45 +282,52 @@ OrbitMeasures measure_orbit(const CollocationSystem& system, const Eigen::Vector
         }
         if (h == 1)
           for (int i = 0; i < n; ++i) z[i] = sign[i] * z[i];
-        const double s = s_local + 0.5 * h;
-        const double t = T * s;
-        worker_model.observables(t, z, p.data(), g_at.col(hj * ncol + c).data());
+        const double s = point_s(hj, c);
+        worker_model.observables(T * s, z, p.data(), g_at.col(q).data());
+        phase[q] = std::polar(1.0, -2.0 * std::numbers::pi * s);
       }
     }
-  };
-  if (const auto parallel = system.executor())
-    parallel->for_chunks(halves * ntst, [&](int worker, int begin, int end) {
-      evaluate_points(worker, parallel->model(worker), begin, end);
-    });
-  else
-    evaluate_points(0, model, 0, halves * ntst);
-  for (int h = 0; h < halves; ++h) {
-    for (int j = 0; j < ntst; ++j) {
-      const double width = mesh.width(j);
-      for (int c = 0; c < ncol; ++c) {
-        const double s_local = mesh.points()[j] + width * gauss[c];
-        const auto z = z_at.col((h * ntst + j) * ncol + c);
-        const auto g = g_at.col((h * ntst + j) * ncol + c);
-        const double s = s_local + 0.5 * h;
-        const double w = width * gw[c];
-        mean += w * z;
-        obs_mean += w * g;
-        harmonic += w * z.cast<std::complex<double>>() * std::polar(1.0, -2.0 * std::numbers::pi * s);
-        if (locomotion) {
-          rate[c] = g[b + 2];
-          vel[c] << g[b], g[b + 1];
+  });
+  // theta at the Gauss points (Gauss collocation of theta' = T omega_b): a running sum.
+  std::vector<double> theta_at(locomotion ? points : 0);
+  for (int hj = 0; hj < halves * ntst; ++hj) {
+    const double width = mesh.width(hj % ntst);
+    for (int c = 0; c < ncol; ++c) {
+      const int q = hj * ncol + c;
+      const double w = width * gw[c];
+      for (int i = 0; i < n; ++i) {
+        mean[i] += w * z_at(i, q);
+        const double a = w * z_at(i, q);
+        harmonic[i] += std::complex<double>(a * phase[q].real(), a * phase[q].imag());
+      }
+      obs_mean += w * g_at.col(q);
+      if (locomotion) rate[c] = g_at(b + 2, q);
+    }
+    if (!locomotion) continue;
+    for (int c = 0; c < ncol; ++c) {
+      theta_at[hj * ncol + c] = theta + width * T * A.row(c).dot(rate);
+      theta_integral += width * gw[c] * theta_at[hj * ncol + c];
+    }
+    theta += width * T * gw.dot(rate);
+  }
+  if (locomotion) {
+    // The displacement: the body velocity turned by theta, in parallel, then summed in order.
+    std::vector<double> dx(points), dy(points);
+    for_intervals([&](const Model&, int begin, int stop) {
+      for (int hj = begin; hj < stop; ++hj) {
+        const double width = mesh.width(hj % ntst);
+        for (int c = 0; c < ncol; ++c) {
+          const int q = hj * ncol + c;
+          const double ct = std::cos(theta_at[q]), st = std::sin(theta_at[q]);
+          const double vx = g_at(b, q), vy = g_at(b + 1, q);
+          dx[q] = width * T * gw[c] * (ct * vx - st * vy);
+          dy[q] = width * T * gw[c] * (st * vx + ct * vy);
         }
       }
-      if (!locomotion) continue;
-      // theta at the Gauss points and at the interval end (Gauss collocation of theta' = T omega_b).
-      for (int c = 0; c < ncol; ++c) theta_c[c] = theta + width * T * A.row(c).dot(rate);
-      for (int c = 0; c < ncol; ++c) {
-        const double ct = std::cos(theta_c[c]), st = std::sin(theta_c[c]);
-        x += width * T * gw[c] * (ct * vel[c][0] - st * vel[c][1]);
-        y += width * T * gw[c] * (st * vel[c][0] + ct * vel[c][1]);
-        theta_integral += width * gw[c] * theta_c[c];
-      }
-      theta += width * T * gw.dot(rate);
+    });
+    for (int q = 0; q < points; ++q) {
+      x += dx[q];
+      y += dy[q];
     }
   }
 
