@@ -130,7 +130,9 @@ Outputs evaluate_all(const Swimmer& s, const Point& x) {
   s.jacobian_parameters(x.t, x.z.data(), x.p.data(), dfdp.data());
   s.jacobian_time(x.t, x.z.data(), x.p.data(), dfdt.data());
   const double scale = std::max(1.0, o.dfdp.cwiseAbs().maxCoeff());
-  EXPECT_LE((f - o.f).cwiseAbs().maxCoeff(), 1e-15 * std::max(1.0, o.f.cwiseAbs().maxCoeff()));
+  // rhs solves R xi = (0, tau) with R's factor, evaluate with derivatives forms X = R^-1 (0; I)
+  // and takes X tau: the same f to rounding (a few ulps times R's condition for six links).
+  EXPECT_LE((f - o.f).cwiseAbs().maxCoeff(), 1e-14 * std::max(1.0, o.f.cwiseAbs().maxCoeff()));
   EXPECT_LE((dfdz - o.dfdz).cwiseAbs().maxCoeff(), 1e-15 * std::max(1.0, o.dfdz.cwiseAbs().maxCoeff()));
   EXPECT_LE((dfdp - o.dfdp).cwiseAbs().maxCoeff(), 1e-15 * scale);
   EXPECT_LE((dfdt - o.dfdt).cwiseAbs().maxCoeff(), 1e-15 * std::max(1.0, o.dfdt.cwiseAbs().maxCoeff()));

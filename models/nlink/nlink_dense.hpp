@@ -256,7 +256,8 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
   // 3 + k when joint k moves link i.
   static constexpr bool in_map(int r, int i, int a) { return a < 3 || Chain::is_distal(r, i, a - 3); }
 
-  // Geometry, R, its Cholesky factor (and for a fixed N, X) for (phi, c_n), unless cached.
+  // Geometry, R and its Cholesky factor for (phi, c_n), unless cached (X follows when asked for:
+  // prepare_inverse).
   void prepare(const double* phi, double drag_ratio) const {
     if (this->shape_cached(phi, drag_ratio)) return;
     bool positive_definite = false;
@@ -270,7 +271,6 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
                                std::to_string(drag_ratio) + ")");
     this->cache_shape(phi, drag_ratio);
     inverse_valid_ = false;
-    if constexpr (!kDynamic) prepare_inverse();  // solve_velocity takes xi = X tau
   }
 
   // Rows of the link velocity maps, tangential and normal components:
@@ -387,7 +387,11 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
     cached_psi_ = p[at.psi];
   }
 
-  // xi = R^{-1} (0, tau); `derivatives`: the Jacobians follow.
+  // xi = R^{-1} (0, tau); `derivatives`: the Jacobians follow. For a fixed N with derivatives,
+  // xi = X tau (N - 1 multiply-adds per row: X is needed by the Jacobians anyway); without, one
+  // solve with the factor, a fifth of forming X for six links (the simulations and the
+  // observables ask for no derivatives). Which of the two depends only on `derivatives`, never
+  // on what the shape cache holds, so that a result does not depend on the calls before it.
   void solve_velocity(double t, const double* phi, const double* p, bool derivatives) const {
     prepare(phi, p[ParameterLayout::drag_ratio]);
     forcing(t, phi, p, derivatives);
@@ -395,8 +399,13 @@ class DenseNLinkSwimmer : public LinkChain<FixedLinks> {
       rhs_.head(3).setZero();
       rhs_.tail(n_joints_) = torque_;
       xi_ = cholesky_.solve(rhs_);
+    } else if (derivatives) {
+      prepare_inverse();
+      xi_.noalias() = inverse_columns_ * torque_;
     } else {
-      xi_.noalias() = inverse_columns_ * torque_;  // X from prepare: N - 1 multiply-adds per row
+      xi_.template head<3>().setZero();
+      xi_.template tail<kJoints>() = torque_;
+      cholesky_.solve_in_place(xi_.data(), 3);
     }
   }
 
