@@ -5,10 +5,27 @@
 #include "continuation/test_functions.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 
 namespace swimcont::detail {
+
+std::vector<size_t> storage_order(const std::vector<double>& arclength) {
+  std::vector<size_t> order(arclength.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return arclength[a] < arclength[b]; });
+  // Runs of coincident events (each within 1e-9 of the run's first), in the order of their tests.
+  for (size_t first = 0; first < order.size();) {
+    const double start = arclength[order[first]];
+    size_t end = first + 1;
+    while (end < order.size() && arclength[order[end]] - start <= 1e-9 * std::max(std::abs(start), std::abs(arclength[order[end]])))
+      ++end;
+    std::sort(order.begin() + static_cast<std::ptrdiff_t>(first), order.begin() + static_cast<std::ptrdiff_t>(end));
+    first = end;
+  }
+  return order;
+}
 
 void set_stop(Branch& branch, StopReason reason, std::string message) {
   branch.stop = reason;
@@ -231,9 +248,9 @@ class BranchTracer {
   // dropped); true when the branch ended there.
   bool store_special_points(std::vector<std::pair<double, PointState>>& found, std::vector<SpecialPoint>& specials,
                             int step) {
-    std::vector<size_t> order(found.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return found[a].first < found[b].first; });
+    std::vector<double> arclength(found.size());
+    for (size_t i = 0; i < found.size(); ++i) arclength[i] = found[i].first;
+    const std::vector<size_t> order = storage_order(arclength);
     bool stop_here = false;
     double end_sigma = std::numeric_limits<double>::infinity();  // where the branch meets the symmetric one
     for (size_t i = 0; i < specials.size(); ++i)

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <vector>
 
 namespace swimcont::detail {
 
@@ -25,6 +26,12 @@ struct BranchStart {
   const Eigen::VectorXd* tangent = nullptr;
   double first_step = 0.0;  // 0: settings.ds
 };
+
+// The order in which the events located on one step are stored (and labelled): by their
+// arclength from the step's start; events that coincide to 1e-9 of it (two tests with the same
+// zero, as the extrema of d and of V_bar = d / T at a fixed period, located apart only by
+// rounding) in the order of their tests, so that rounding does not decide their labels.
+std::vector<size_t> storage_order(const std::vector<double>& arclength);
 
 // Traces one branch on the corrector's current system into `branch` (its points, special points
 // labelled from next_label, stop reason); an error ends the branch with StopReason::error.

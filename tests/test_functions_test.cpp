@@ -1,6 +1,8 @@
 // The test-function interface of continuation/test_functions.hpp on hand-made steps: which
 // tests a branch gets, in which order, and when each says that a step crosses its event. The
 // numerics of location are tested on real branches in continuation_test.cpp and the examples.
+// Also the order in which a step's located events are stored (stepper.hpp, storage_order).
+#include "continuation/stepper.hpp"
 #include "continuation/test_functions.hpp"
 #include "core/collocation.hpp"
 #include "core/plugin_loader.hpp"
@@ -104,6 +106,17 @@ TEST(TestFunctions, ANonFiniteValueIsNoSignChange) {
   EXPECT_FALSE(sign_change(1.0, 0.0));
   EXPECT_FALSE(sign_change(kNaN, -1.0));
   EXPECT_FALSE(sign_change(1.0, -std::numeric_limits<double>::infinity()));
+}
+
+// Events by arclength; those that coincide to 1e-9 of it in the order of their tests (found
+// in that order), whichever rounding put first (the extrema of d and of V_bar at a fixed period).
+TEST(StorageOrder, CoincidentEventsKeepTheOrderOfTheirTests) {
+  EXPECT_EQ(storage_order({0.3, 0.1, 0.2}), (std::vector<size_t>{1, 2, 0}));
+  EXPECT_EQ(storage_order({0.2 + 1e-16, 0.2, 0.05}), (std::vector<size_t>{2, 0, 1}));
+  EXPECT_EQ(storage_order({0.2, 0.2 + 1e-16, 0.05}), (std::vector<size_t>{2, 0, 1}));
+  // Apart by more than 1e-9 of the arclength: by arclength again.
+  EXPECT_EQ(storage_order({0.2 + 1e-9, 0.2}), (std::vector<size_t>{1, 0}));
+  EXPECT_EQ(storage_order({}), std::vector<size_t>{});
 }
 
 }  // namespace
