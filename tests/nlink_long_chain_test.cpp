@@ -12,6 +12,8 @@
 #include "models/nlink/nlink_reference.hpp"
 #include "models/nlink/nlink_swimmer.hpp"
 
+#include "nlink_test_points.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -28,26 +30,12 @@ namespace {
 
 namespace ref = nlink::reference;
 
-struct Point {
-  double t;
-  Eigen::VectorXd z, p;
-};
+using Point = swimcont_test::NLinkPoint;
 
-// A random state and random parameters (every joint forced, phases and stiffnesses varied).
+// The test's random points (tests/nlink_test_points.hpp).
 Point random_point(int links, std::mt19937& rng) {
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const nlink::ParameterLayout at{links - 1};
-  Point x{1.7 * unit(rng), Eigen::VectorXd(links - 1), Eigen::VectorXd::Zero(at.count())};
-  x.p[at.omega] = 1.3 + 0.5 * unit(rng);
-  x.p[at.drag_ratio] = 2.0 + 0.5 * unit(rng);
-  x.p[at.psi] = 0.4 * unit(rng);
-  for (int j = 0; j < links - 1; ++j) {
-    x.z[j] = 1.5 * unit(rng);
-    x.p[at.amplitude(j)] = unit(rng);
-    x.p[at.stiffness(j)] = 1.0 + 0.5 * unit(rng);
-    x.p[at.phase(j)] = 3.0 * unit(rng);
-  }
-  return x;
+  constexpr swimcont_test::PointSpread kLongChainSpread{1.7, 0.5, 0.5, 0.4, 1.5};
+  return swimcont_test::random_point(links, rng, kLongChainSpread);
 }
 
 double relative_error(const Eigen::MatrixXd& value, const Eigen::MatrixXd& truth) {

@@ -12,6 +12,8 @@
 #include "models/nlink/nlink_reference.hpp"
 #include "models/nlink/nlink_small_cholesky.hpp"
 
+#include "nlink_test_points.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -87,26 +89,12 @@ TEST(NLinkSmallChain, CholeskyMatchesEigensLLT) {
   expect_cholesky_matches_eigen<7>(rng);
 }
 
-struct Point {
-  double t;
-  Eigen::VectorXd z, p;
-};
+using Point = swimcont_test::NLinkPoint;
 
-// A random state and random parameters (every joint forced, phases and stiffnesses varied).
+// The test's random points (tests/nlink_test_points.hpp).
 Point random_point(int links, std::mt19937& rng) {
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const nlink::ParameterLayout at{links - 1};
-  Point x{4.0 * unit(rng), Eigen::VectorXd(links - 1), Eigen::VectorXd::Zero(at.count())};
-  x.p[at.omega] = 1.3 + unit(rng);
-  x.p[at.drag_ratio] = 2.0 + 1.5 * unit(rng);
-  x.p[at.psi] = 0.8 * unit(rng);
-  for (int j = 0; j < links - 1; ++j) {
-    x.z[j] = 2.0 * unit(rng);
-    x.p[at.amplitude(j)] = unit(rng);
-    x.p[at.stiffness(j)] = 1.0 + 0.5 * unit(rng);
-    x.p[at.phase(j)] = 3.0 * unit(rng);
-  }
-  return x;
+  constexpr swimcont_test::PointSpread kSmallChainSpread{4.0, 1.0, 1.5, 0.8, 2.0};
+  return swimcont_test::random_point(links, rng, kSmallChainSpread);
 }
 
 struct Outputs {
