@@ -156,13 +156,21 @@ Elimination fixed_elimination(Block block) {
 }
 
 // The elimination for `block` of an n-state system at ncol, bordered or not: a fully unrolled
-// one for the paper's swimmers (n = 2 states: three links, or Purcell's swimmer) at the NCOL
-// its examples use (4), else the general one. The solve's substitutions likewise (for the
-// interval and coupling blocks, which do not depend on the border).
-bool fixed_sizes(int n, int ncol) { return n == 2 && ncol == 4; }
+// one for the paper's swimmers at the NCOL their examples use (4): n = 2 states (three links, or
+// Purcell's swimmer) and n = 5 (six links, cases 7-9); else the general one. The solve's
+// substitutions likewise (for the interval and coupling blocks, which do not depend on the border).
+constexpr int kFixedNcol = 4;
+int fixed_states(int n, int ncol) { return ncol == kFixedNcol && (n == 2 || n == 5) ? n : 0; }
+template <int N>
+Elimination fixed_elimination_for(Block block, bool bordered) {
+  return bordered ? fixed_elimination<N, kFixedNcol, 1>(block) : fixed_elimination<N, kFixedNcol, 0>(block);
+}
 Elimination elimination_for(Block block, int n, int ncol, bool bordered) {
-  if (fixed_sizes(n, ncol)) return bordered ? fixed_elimination<2, 4, 1>(block) : fixed_elimination<2, 4, 0>(block);
-  return &eliminate;
+  switch (fixed_states(n, ncol)) {
+    case 2: return fixed_elimination_for<2>(block, bordered);
+    case 5: return fixed_elimination_for<5>(block, bordered);
+    default: return &eliminate;
+  }
 }
 
 // The same interchanges and multipliers applied to a vector r (length rows): P r, then L^-1.
@@ -199,13 +207,28 @@ void back_substitute(const double* a, int runtime_rows, int runtime_pivots, doub
 }
 using Forward = void (*)(const double* a, int rows, int pivots, const int* pivot_rows, double* r);
 using Backward = void (*)(const double* a, int rows, int pivots, double* y);
+// Rows and pivots of an interval (n NCOL, n (NCOL - 1)) and a coupling block (2n, n) at NCOL 4.
+template <int N>
+Forward fixed_forward(Block block) {
+  return block == Block::interval ? &apply_elimination<N * kFixedNcol, N * (kFixedNcol - 1)> : &apply_elimination<2 * N, N>;
+}
+template <int N>
+Backward fixed_backward(Block block) {
+  return block == Block::interval ? &back_substitute<N * kFixedNcol, N * (kFixedNcol - 1)> : &back_substitute<2 * N, N>;
+}
 Forward forward_for(Block block, int n, int ncol) {
-  if (!fixed_sizes(n, ncol)) return &apply_elimination<>;
-  return block == Block::interval ? &apply_elimination<8, 6> : &apply_elimination<4, 2>;
+  switch (fixed_states(n, ncol)) {
+    case 2: return fixed_forward<2>(block);
+    case 5: return fixed_forward<5>(block);
+    default: return &apply_elimination<>;
+  }
 }
 Backward backward_for(Block block, int n, int ncol) {
-  if (!fixed_sizes(n, ncol)) return &back_substitute<>;
-  return block == Block::interval ? &back_substitute<8, 6> : &back_substitute<4, 2>;
+  switch (fixed_states(n, ncol)) {
+    case 2: return fixed_backward<2>(block);
+    case 5: return fixed_backward<5>(block);
+    default: return &back_substitute<>;
+  }
 }
 
 // y := U^-T y: the multipliers that cancel a row's entries in the pivot columns.
@@ -242,7 +265,7 @@ class CondensationSolver final : public SparseLinearSolver {
     e_ = bordered_ ? 1 : 0;
     wcols_ = q_ + 2 * n_ + e_;
     gcols_ = 3 * n_ + e_;
-    fixed_ = fixed_sizes(n_, ncol_);
+    fixed_states_ = fixed_states(n_, ncol_);
     eliminate_interval_ = elimination_for(Block::interval, n_, ncol_, bordered_);
     eliminate_coupling_ = elimination_for(Block::coupling, n_, ncol_, bordered_);
     eliminate_final_ = elimination_for(Block::final, n_, ncol_, bordered_);
@@ -294,7 +317,7 @@ class CondensationSolver final : public SparseLinearSolver {
     //    interior, and keep what the border row loses by it; applied below in interval order.
     auto interval_step = [&](int, int begin, int end) {
       for (int j = begin; j < end; ++j)
-        if (!(fixed_ ? eliminate_interval<2, 4>(j, values, outer) : eliminate_interval(j, values, outer))) {
+        if (!with_sizes([&](auto sizes) { return eliminate_interval<decltype(sizes)::n, decltype(sizes)::ncol>(j, values, outer); })) {
           interval_failed_[j] = 1;
           return;  // later intervals of this chunk are not needed: the first failure is reported
         }
@@ -319,10 +342,7 @@ class CondensationSolver final : public SparseLinearSolver {
       if (j == 0) continue;
 
       // 2. Eliminate x_j from the n rows left over so far and interval j's n.
-      if (fixed_)
-        eliminate_point<2, 4>(j, x_next, w, border_lambda);
-      else
-        eliminate_point(j, x_next, w, border_lambda);
+      with_sizes([&](auto sizes) { eliminate_point<decltype(sizes)::n, decltype(sizes)::ncol>(j, x_next, w, border_lambda); });
     }
 
     // 3. The n rows left, on x_0 (their x_0 and x_NTST = x_0 columns summed) and lambda, with
@@ -357,13 +377,10 @@ class CondensationSolver final : public SparseLinearSolver {
     if (rhs.size() != dim) throw Error("condensation solve: the right-hand side has the wrong length");
     if (&rhs == &x) throw Error("condensation solve: the right-hand side and the solution must differ");
     x.resize(dim);
-    if (fixed_)
-      solve_sized<2, 4>(rhs, x);
-    else
-      solve_sized(rhs, x);
+    with_sizes([&](auto sizes) { solve_sized<decltype(sizes)::n, decltype(sizes)::ncol>(rhs, x); });
   }
 
-  // solve_into's work; N, NCOL > 0: the sizes fixed at compile time (fixed_sizes), the same operations.
+  // solve_into's work; N, NCOL > 0: the sizes fixed at compile time (fixed_states), the same operations.
   template <int N = 0, int NCOL = 0>
   void solve_sized(const Eigen::VectorXd& rhs, Eigen::VectorXd& x) const {
     const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
@@ -556,7 +573,7 @@ class CondensationSolver final : public SparseLinearSolver {
 
   // Step 1 of factorize for interval j: copy its blocks, eliminate the interior, and the border
   // row's losses (border_left_, border_right_, border_parameter_). False: a zero pivot.
-  // N, NCOL > 0: the sizes fixed at compile time (fixed_sizes), the same operations.
+  // N, NCOL > 0: the sizes fixed at compile time (fixed_states), the same operations.
   template <int N = 0, int NCOL = 0>
   bool eliminate_interval(int j, const double* values, const int* outer) {
     const int n = N > 0 ? N : n_, ncol = NCOL > 0 ? NCOL : ncol_;
@@ -601,7 +618,21 @@ class CondensationSolver final : public SparseLinearSolver {
   const CollocationSystem& system_;
   const int n_, ncol_, ntst_, m_, q_, size_;
   bool analysed_ = false, factorised_ = false, bordered_ = false;
-  bool fixed_ = false;  // fixed_sizes(n, ncol): the blocks' loops unrolled at compile time
+  int fixed_states_ = 0;  // fixed_states(n, ncol): n when the blocks' loops unroll at compile time, else 0
+  // body(sizes) with sizes.n, sizes.ncol compile-time constants: (n, 4) for the fixed sizes, else
+  // (0, 0), the run-time sizes.
+  template <int N, int NCOL>
+  struct Sizes {
+    static constexpr int n = N, ncol = NCOL;
+  };
+  template <class Body>
+  auto with_sizes(Body&& body) const -> decltype(body(Sizes<0, 0>{})) {
+    switch (fixed_states_) {
+      case 2: return body(Sizes<2, kFixedNcol>{});
+      case 5: return body(Sizes<5, kFixedNcol>{});
+      default: return body(Sizes<0, 0>{});
+    }
+  }
   int e_ = 0;       // 1 when bordered (the parameter column and border row)
   int wcols_ = 0;   // interval block: q interior + n left + n right + e parameter columns
   int gcols_ = 0;   // coupling block: n (x_j) + n (x_0) + n (x_{j+1}) + e (lambda) columns

@@ -127,9 +127,9 @@ TEST(CondensationSolver, MatchesKluOnSwimmerCase4Orbits) {
   }
 }
 
-// The blocks of a two-state system at NCOL 4 are eliminated by kernels with every size fixed at
-// compile time, all others by the general loops: both against KLU, at the NCOL around 4 and with
-// three states (four links).
+// The blocks of two- and five-state systems at NCOL 4 are eliminated by kernels with every size
+// fixed at compile time, all others by the general loops: both against KLU, at the NCOL around 4,
+// with three states (four links) and with five (six links: the fixed kernels, half and full period).
 TEST(CondensationSolver, MatchesKluAtOtherNcolAndStateCounts) {
   auto three_links = load("nlink", {{"links", 3}});
   const Eigen::VectorXd p3 =
@@ -140,6 +140,11 @@ TEST(CondensationSolver, MatchesKluAtOtherNcolAndStateCounts) {
   auto four_links = load("nlink", {{"links", 4}});
   const Eigen::VectorXd p4 = with(*four_links, {{"A_1", 0.5}, {"omega", 2.0}});
   compare_at_orbit(*four_links, p4, OrbitSymmetry::none, 30, "four links, NCOL 4");
+  auto six_links = load("nlink", {{"links", 6}, {"body_link", 1}});
+  const Eigen::VectorXd p6 = with(*six_links, {{"A_1", 1.0}, {"k_1", 0.01}, {"omega", 0.7}});
+  compare_at_orbit(*six_links, p6, OrbitSymmetry::half_period, 30, "six links half, NCOL 4");
+  compare_at_orbit(*six_links, p6, OrbitSymmetry::none, 30, "six links full, NCOL 4");
+  compare_at_orbit(*six_links, p6, OrbitSymmetry::half_period, 30, "six links half, NCOL 5", nullptr, 5);
 }
 
 // Case 1 at low omega: the orbit contracts by a factor ~1e-40 per period. A solver that
