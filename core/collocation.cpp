@@ -307,8 +307,14 @@ void CollocationSystem::linearise_interval(int j, int worker, const Model& model
 
 void CollocationSystem::linearise_intervals(int begin, int end, int worker, const Model& model,
                                             const LineariseTask& task) const {
-  if (n_ == 2 && mesh_.ncol() == 4) {  // the paper's swimmers at the examples' NCOL: every loop unrolled
+  // The paper's swimmers (three links: n = 2; six links: n = 5) at the examples' NCOL: every loop's
+  // length fixed at compile time.
+  if (n_ == 2 && mesh_.ncol() == 4) {
     for (int j = begin; j < end; ++j) linearise_interval<2, 4>(j, worker, model, task);
+    return;
+  }
+  if (n_ == 5 && mesh_.ncol() == 4) {
+    for (int j = begin; j < end; ++j) linearise_interval<5, 4>(j, worker, model, task);
     return;
   }
   switch (n_) {
