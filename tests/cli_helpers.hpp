@@ -59,6 +59,21 @@ inline bool wait_for_file(const fs::path& p, double seconds) {
   return true;
 }
 
+// Waits up to `seconds` until a continue run's manifest in `out` lists a saved branch (written
+// after the branch's tables: a resume trusts the manifest alone); true if it did.
+inline bool wait_for_saved_branch(const fs::path& out, double seconds) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    try {
+      const nlohmann::json m = read_json(out / "manifest.json");
+      if (m.contains("branches") && m["branches"].is_array() && !m["branches"].empty()) return true;
+    } catch (const std::exception&) {  // not there yet, or being replaced
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
 // A scratch folder per test, removed afterwards.
 // A mistake in one command section of a config file, and where its one message must point
 // (the parameterised bad-input tests of continue and optimise).

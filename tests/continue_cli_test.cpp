@@ -243,21 +243,11 @@ std::map<std::string, std::vector<double>> special_points(const fs::path& out) {
 
 class ContinueRunTest : public CliTest {
  protected:
-  // Signals a run once its first branch is saved (branches.csv exists), `delay` later.
+  // Signals a run once its first branch is saved (listed by the manifest), `delay` later.
   RunResult interrupt_after_first_branch(pid_t pid, const fs::path& out, int signal_number, double delay_seconds) {
-    // Saved means listed by the manifest (written after the tables; a resume trusts it alone),
-    // not only begun in branches.csv: the files after the table take tens of ms under load.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    bool saved = false;
-    while (!saved && std::chrono::steady_clock::now() < deadline) {
-      try {
-        const nlohmann::json m = read_json(out / "manifest.json");
-        saved = m.contains("branches") && m["branches"].is_array() && !m["branches"].empty();
-      } catch (const std::exception&) {  // not there yet
-      }
-      if (!saved) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    EXPECT_TRUE(saved) << "the first branch was never saved";
+    // Saved means listed by the manifest, not only begun in branches.csv: the files after the
+    // table take tens of ms under load.
+    EXPECT_TRUE(wait_for_saved_branch(out, 120)) << "the first branch was never saved";
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_seconds));
     EXPECT_EQ(::kill(pid, signal_number), 0);
     return finish(pid);

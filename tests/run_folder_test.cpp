@@ -152,8 +152,9 @@ TEST_F(RunFolderTest, TwoSimultaneousResumesOneRuns) {
 TEST_F(RunFolderTest, KilledRunsLockAndTemporariesAreClearedByResume) {
   write("case.yaml", kCase4Slow);
   const pid_t pid = start({"continue", "case.yaml", "--quiet"});
-  ASSERT_TRUE(wait_for_file(dir_ / "run" / "branches.csv", 60));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // past the manifest written after it
+  // Killed as soon as the manifest lists the first branch (the second still has most of the run's
+  // 0.7 s to go: a fixed wait instead lost the race once the solver got faster).
+  ASSERT_TRUE(wait_for_saved_branch(dir_ / "run", 60));
   ASSERT_EQ(stop(pid, SIGKILL).status, 128 + SIGKILL);
   EXPECT_TRUE(fs::exists(dir_ / "run" / app::kLockFileName)) << "SIGKILL leaves the file (not the flock)";
   write("run/.branches.csv.tmp-999999-3", "half a table");
