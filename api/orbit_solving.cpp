@@ -28,6 +28,8 @@ std::span<const FieldRule<OrbitSettings>> OrbitSettings::field_rules() {
       {"transient_periods", &S::transient_periods, at_least(0).at_most(1e6)},
       {"ntst", &S::ntst, at_least(2)},
       {"ncol", &S::ncol, between(2, 7), "Gauss points per interval"},
+      {"mesh_tolerance", &S::mesh_tolerance, at_least(0.0)},
+      {"max_ntst", &S::max_ntst, at_least(2)},
       {"newton_max_iterations", &S::newton_max_iterations, at_least(1)},
   };
   return rules;
@@ -123,6 +125,13 @@ OrbitSolution solve_orbit(const Model& model, const Eigen::VectorXd& parameters,
                                                     OrbitSymmetry::half_period);
     Eigen::VectorXd u = out.orbit.system->transfer(out.orbit.u, *half);
     if (solve_collocation(*half, parameters, u, newton).converged) out.orbit = Orbit{half, std::move(u), parameters};
+  }
+  if (out.converged()) {
+    // The mesh's error control (docs/theory.md section 2), up to max_ntst (never below the mesh
+    // asked for).
+    const int limit = std::max(settings.ntst, settings.max_ntst);
+    out.mesh_error =
+        refine_to_mesh_tolerance(out.orbit.system, out.orbit.u, parameters, settings.mesh_tolerance, limit, newton);
   }
   return out;
 }

@@ -186,7 +186,7 @@ std::vector<std::string> sweep_columns(const Model& model, const SweepJob& job) 
       for (const auto& s : model.state_names()) c.push_back("amplitude_" + s);
       break;
     case SweepJobKind::orbit:
-      c = {"symmetric", "norm"};
+      c = {"symmetric", "norm", "ntst", "mesh_error"};
       for (const auto& n : measure_columns(model)) c.push_back(n);
       c.emplace_back("max_multiplier");
       c.emplace_back("stable");
@@ -278,7 +278,9 @@ void run_orbit(const Model& model, const Eigen::VectorXd& parameters, const Swee
   if (!orbit) return;
   const OrbitMeasures m = measures_of(*orbit);
   const FloquetMultipliers mu = multipliers_of(*orbit);
-  r.values = {orbit->system->symmetry() == OrbitSymmetry::half_period ? 1.0 : 0.0, orbit_norm(*orbit->system, orbit->u)};
+  r.values = {orbit->system->symmetry() == OrbitSymmetry::half_period ? 1.0 : 0.0, orbit_norm(*orbit->system, orbit->u),
+              static_cast<double>(orbit->system->mesh().ntst()),
+              estimate_mesh_error(*orbit->system, orbit->u).relative_error};
   add_measures(r.values, model, m);
   r.values.push_back(mu.largest_modulus());
   r.values.push_back(mu.stable(ContinuationSettings{}.stability_tolerance) ? 1.0 : 0.0);

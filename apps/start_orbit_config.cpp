@@ -7,6 +7,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <climits>
 #include <fstream>
 #include <optional>
 
@@ -76,6 +78,8 @@ StartOrbit start_from_simulation(const ConfigSection& start, const ConfigSection
                                              : OrbitSymmetryChoice::automatic;
   settings.ntst = static_cast<int>(mesh_section.integer("ntst"));
   settings.ncol = static_cast<int>(mesh_section.integer("ncol"));
+  settings.mesh_tolerance = mesh_section.real("tolerance");
+  settings.max_ntst = static_cast<int>(std::min<long long>(max_ntst_of(mesh_section), INT_MAX / 2));
   settings.transient_periods = static_cast<int>(start.integer("transient_periods"));
   settings.integrator = integrator;
   settings.interrupt = interrupt_flag();

@@ -47,15 +47,11 @@ std::string joined(const std::vector<std::string>& names, const std::string& sep
 
 std::shared_ptr<const OptionTable> orbit_section_table() {
   static const auto table = [] {
-    auto mesh = std::make_shared<OptionTable>("mesh", "the collocation mesh");
-    const OrbitSettings orbit;
-    mesh->add(integer_option("ntst", "mesh intervals (on the half period for symmetric orbits)").of_field(orbit, "ntst"));
-    mesh->add(integer_option("ncol", "Gauss collocation points per interval").of_field(orbit, "ncol"));
     auto t = std::make_shared<OptionTable>(
         "orbit", "one periodic orbit per cell: a simulated transient refined by Newton on the collocation equations, "
                  "its measures and Floquet multipliers");
     t->add(table_option("start", start_section_table()));
-    t->add(table_option("mesh", mesh));
+    t->add(table_option("mesh", mesh_section_table(false)));
     return t;
   }();
   return table;
@@ -161,6 +157,8 @@ OrbitSettings orbit_settings(const ConfigSection& start, const ConfigSection& me
                                       : OrbitSymmetryChoice::automatic;
   s.ntst = static_cast<int>(std::min<int64_t>(mesh.integer("ntst"), 1 << 20));
   s.ncol = static_cast<int>(mesh.integer("ncol"));
+  s.mesh_tolerance = mesh.real("tolerance");
+  s.max_ntst = static_cast<int>(std::min<long long>(max_ntst_of(mesh), 1 << 20));
   s.transient_periods = static_cast<int>(start.integer("transient_periods"));
   s.integrator = integrator_options(start.section("integrator"));
   return s;

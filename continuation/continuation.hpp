@@ -54,8 +54,8 @@ struct ContinuationSettings {
   // period on symmetric branches, twice that on full-period ones), else an uneven mesh is
   // redistributed (equidistribution of the estimate, as AUTO-07p does).
   int adapt_mesh_every = 3;
-  double mesh_tolerance = 1e-7;
-  int max_ntst = 400;
+  double mesh_tolerance = kDefaultMeshTolerance;
+  int max_ntst = kDefaultMaxNtst;
   // Linear algebra.
   std::string linear_solver = "condensation";  // or "klu", "umfpack" (docs/benchmarks.md)
   // Threads for the per-interval work (model evaluations, the condensation's local

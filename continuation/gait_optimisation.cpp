@@ -477,14 +477,6 @@ const char* solver_return_name(Ipopt::SolverReturn status) {
   return "UNKNOWN";
 }
 
-// NTST for which the estimated error meets the tolerance: the error scales as h^(NCOL+1).
-int refined_ntst(const CollocationSystem& system, double relative_error, double tolerance, int max_ntst) {
-  const int ntst = system.mesh().ntst();
-  const double factor = std::pow(relative_error / tolerance, 1.0 / (system.mesh().ncol() + 1));
-  const int wanted = static_cast<int>(std::ceil(1.2 * factor * ntst));
-  return std::min(max_ntst, std::max(wanted, ntst + 1));
-}
-
 struct Checked {
   std::vector<int> variables;
   std::vector<std::string> measures;  // objective first, then the constraints'

@@ -83,8 +83,8 @@ struct GaitOptimisationOptions {
   NewtonOptions newton;      // the orbit at each trial point
   // Estimated relative mesh error (estimate_mesh_error) above which NTST grows after a solve
   // and the solve is repeated on the finer mesh; 0: the mesh stays.
-  double mesh_tolerance = 1e-7;
-  int max_ntst = 400;
+  double mesh_tolerance = kDefaultMeshTolerance;
+  int max_ntst = kDefaultMaxNtst;
   double stability_tolerance = 1e-9;  // |mu| <= 1 + this is stable
   // The optimality check after Ipopt returns (check_optimality, docs/theory.md 11): the largest
   // projected, scaled gradient of the Lagrangian and the constraint violation allowed at a point

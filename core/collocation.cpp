@@ -729,4 +729,27 @@ NewtonReport solve_collocation(const CollocationSystem& system, const Eigen::Vec
   return report;
 }
 
+int refined_ntst(const CollocationSystem& system, double relative_error, double tolerance, int max_ntst) {
+  const int ntst = system.mesh().ntst();
+  const double factor = std::pow(relative_error / tolerance, 1.0 / (system.mesh().ncol() + 1));
+  const int wanted = static_cast<int>(std::ceil(1.2 * factor * ntst));
+  return std::min(max_ntst, std::max(wanted, ntst + 1));
+}
+
+double refine_to_mesh_tolerance(std::shared_ptr<const CollocationSystem>& system, Eigen::VectorXd& u,
+                                const Eigen::VectorXd& p, double tolerance, int max_ntst, const NewtonOptions& newton) {
+  double error = estimate_mesh_error(*system, u).relative_error;
+  while (tolerance > 0 && error > tolerance && system->mesh().ntst() < max_ntst) {
+    const int ntst = refined_ntst(*system, error, tolerance, max_ntst);
+    auto finer = std::make_shared<CollocationSystem>(system->model(), adapt_mesh(*system, u, ntst), system->symmetry(),
+                                                     system->winding());
+    Eigen::VectorXd moved = system->transfer(u, *finer);
+    if (!solve_collocation(*finer, p, moved, newton).converged) break;
+    system = std::move(finer);
+    u = std::move(moved);
+    error = estimate_mesh_error(*system, u).relative_error;
+  }
+  return error;
+}
+
 }  // namespace swimcont

@@ -249,4 +249,22 @@ struct NewtonReport {
 NewtonReport solve_collocation(const CollocationSystem& system, const Eigen::VectorXd& p, Eigen::VectorXd& u,
                                const NewtonOptions& options = {});
 
+// The defaults of the mesh's error control, for every orbit a run computes (continuation,
+// optimisation, single orbits): the estimated relative error above which NTST grows, and the
+// largest NTST it may reach (on the half period of a symmetric orbit).
+constexpr double kDefaultMeshTolerance = 1e-7;
+constexpr int kDefaultMaxNtst = 400;
+
+// The NTST whose equidistributed mesh brings an error estimate relative_error down to tolerance
+// (the local error is O(h^(NCOL+1))), with a margin of 1.2; at least one more than now, at most max_ntst.
+int refined_ntst(const CollocationSystem& system, double relative_error, double tolerance, int max_ntst);
+
+// A solved orbit u of `system` re-solved on finer meshes until its error estimate
+// (estimate_mesh_error) is within tolerance or NTST reaches max_ntst (tolerance 0: the mesh
+// stays). The last mesh whose Newton converged is kept (system and u replaced); returns the
+// estimated relative error of the orbit returned.
+double refine_to_mesh_tolerance(std::shared_ptr<const CollocationSystem>& system, Eigen::VectorXd& u,
+                                const Eigen::VectorXd& p, double tolerance, int max_ntst,
+                                const NewtonOptions& newton = {});
+
 }  // namespace swimcont

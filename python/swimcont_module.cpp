@@ -437,8 +437,8 @@ void bind_settings(py::module_& m) {
       });
   py::class_<OrbitSettings>(m, "OrbitSettings")
       .def(py::init<>()) FIELD(OrbitSettings, initial_state) FIELD(OrbitSettings, transient_periods)
-          FIELD(OrbitSettings, ntst) FIELD(OrbitSettings, ncol) FIELD(OrbitSettings, newton_max_iterations)
-              FIELD(OrbitSettings, integrator)
+          FIELD(OrbitSettings, ntst) FIELD(OrbitSettings, ncol) FIELD(OrbitSettings, mesh_tolerance)
+              FIELD(OrbitSettings, max_ntst) FIELD(OrbitSettings, newton_max_iterations) FIELD(OrbitSettings, integrator)
       .def_property(
           "symmetry",
           [](const OrbitSettings& s) {
@@ -455,7 +455,7 @@ void bind_settings(py::module_& m) {
           })
       .def_property_readonly_static("_fields", [](py::object) {
         return std::vector<std::string>{"initial_state", "transient_periods", "symmetry", "ntst", "ncol",
-                                        "newton_max_iterations", "integrator"};
+                                        "mesh_tolerance", "max_ntst", "newton_max_iterations", "integrator"};
       });
   py::class_<ContinuationSettings>(m, "ContinuationSettings")
       .def(py::init<>()) FIELD(ContinuationSettings, parameter) FIELD(ContinuationSettings, lower)
@@ -658,7 +658,7 @@ void bind_orbits(py::module_& m) {
       s = solve_orbit(*model->model, parameters, settings);
     }
     py::object orbit = s.converged() ? py::cast(OrbitHandle{model, s.orbit}) : py::none();
-    return py::make_tuple(to_string(s.status), s.message, orbit);
+    return py::make_tuple(to_string(s.status), s.message, orbit, s.mesh_error);
   });
 }
 

@@ -238,5 +238,48 @@ TEST(LibraryApi, SolveOrbitReportsNewtonFailureAsAStatus) {
   EXPECT_FALSE(s.message.empty());
 }
 
+// A six-link full-period orbit at low frequency with a free joint (k_1 = 0) winding it far: on
+// the default NTST 50 its measures were off by up to 2.3e-5 relative. solve_orbit re-solves it on
+// finer meshes until the error estimate is within mesh_tolerance (docs/theory.md section 2).
+// Expected values: an independent implementation of the model (resistive force theory as
+// docs/model.md states it, in Python with SciPy: DOP853 at rtol 1e-12 to the periodic state,
+// Newton on the period map), held to 2e-7 relative (the mesh tolerance with a margin).
+TEST(LibraryApi, SolveOrbitRefinesTheMeshToItsTolerance) {
+  ModelSpec spec;
+  spec.plugin = "nlink";
+  spec.options = {{"links", 6}, {"body_link", 5}};
+  spec.parameters = {{"omega", 0.4097580348530407}, {"psi", -0.40066668029136476}, {"drag_ratio", 1.8774977663722865},
+                     {"A_1", 0.9210814807411634},  {"k_1", 0.0},                  {"gamma_1", 0.27637434381763226},
+                     {"A_2", -0.796065637126447},  {"k_2", 0.8067927578606024},   {"gamma_2", 0.6487397868056761},
+                     {"A_3", 1.0486994941987966},  {"k_3", 0.01},                 {"gamma_3", 0.8803210957738212},
+                     {"A_4", 0.0},                 {"k_4", 2.8755436935315317},   {"gamma_4", -0.4247492443396137},
+                     {"A_5", -0.8971715384218695}, {"k_5", 1.1498465680850327},   {"gamma_5", 2.4311680255548245}};
+  spec.search_path = {SWIMCONT_BUILD_PLUGIN_DIR};
+  const LoadedModel m = load_model(spec);
+  OrbitSettings o;
+  o.transient_periods = 100;
+  o.initial_state.resize(5);
+  o.initial_state << 0.3356760923639591, 0.4333577853920362, -0.05409435837675158, 0.23008591447430238,
+      -0.06930421321372704;
+  const OrbitSolution refined = solve_orbit(*m.model, m.parameters, o);
+  ASSERT_TRUE(refined.converged()) << refined.message;
+  EXPECT_LE(refined.mesh_error, o.mesh_tolerance);
+  EXPECT_GT(refined.orbit.system->mesh().ntst(), o.ntst);
+  const OrbitMeasures measures = measures_of(refined.orbit);
+  const std::map<std::string, double> independent = {{"d", -0.08957046890444438},
+                                                     {"theta_bar", -0.15140084792930258},
+                                                     {"delta_theta", -0.13133469128952444},
+                                                     {"mean_phi_3", -0.5819394458279691}};
+  for (const auto& [name, value] : independent) EXPECT_NEAR(measures.get(name), value, 2e-7 * std::abs(value)) << name;
+  EXPECT_NEAR(multipliers_of(refined.orbit).largest_modulus(), 0.9002078021756964, 2e-7);
+  // Without the error control the mesh stays, and its estimate says it is too coarse.
+  o.mesh_tolerance = 0.0;
+  const OrbitSolution fixed = solve_orbit(*m.model, m.parameters, o);
+  ASSERT_TRUE(fixed.converged());
+  EXPECT_EQ(fixed.orbit.system->mesh().ntst(), o.ntst);
+  EXPECT_GT(fixed.mesh_error, 1e-7);
+  EXPECT_GT(std::abs(measures_of(fixed.orbit).get("mean_phi_3") - independent.at("mean_phi_3")), 1e-6);
+}
+
 }  // namespace
 }  // namespace swimcont

@@ -109,6 +109,11 @@ struct OrbitSettings {
   OrbitSymmetryChoice symmetry = OrbitSymmetryChoice::automatic;
   int ntst = 50;  // mesh intervals (per period, or per half period when symmetric)
   int ncol = 4;   // collocation points per interval
+  // The converged orbit is re-solved on finer meshes until its estimated error (relative to
+  // max(1, max |z|)) is within mesh_tolerance, NTST up to max_ntst (or ntst if larger), as
+  // continuation's mesh control does; mesh_tolerance 0: NTST stays ntst.
+  double mesh_tolerance = kDefaultMeshTolerance;
+  int max_ntst = kDefaultMaxNtst;
   int newton_max_iterations = 40;
   IntegratorOptions integrator;
   const std::atomic<bool>* interrupt = nullptr;
@@ -129,6 +134,7 @@ struct OrbitSolution {
   OrbitStatus status = OrbitStatus::not_converged;
   std::string message;
   Orbit orbit;  // set when converged
+  double mesh_error = std::numeric_limits<double>::quiet_NaN();  // the orbit's estimated relative error, when converged
   bool converged() const { return status == OrbitStatus::converged; }
 };
 

@@ -145,8 +145,11 @@ def solve_orbit(model, *, parameters=None, **keywords):
     """A periodic orbit from a simulated transient refined by Newton (solve_orbit of the library).
 
     Keywords: the fields of OrbitSettings (initial_state, transient_periods, symmetry = "auto",
-    "symmetric" or "full", ntst, ncol, newton_max_iterations, integrator={...}) and parameter values.
-    Returns an OrbitSolution: status (OrbitStatus), message, orbit (None unless converged)."""
+    "symmetric" or "full", ntst, ncol, mesh_tolerance, max_ntst, newton_max_iterations,
+    integrator={...}) and parameter values. The converged orbit is re-solved on finer meshes until
+    its estimated error is within mesh_tolerance (1e-7; 0: NTST stays ntst), NTST up to max_ntst.
+    Returns an OrbitSolution: status (OrbitStatus), message, orbit (None unless converged),
+    mesh_error (the orbit's estimated relative error; nan unless converged)."""
     settings = _swimcont.OrbitSettings()
     fields = set(type(settings)._fields)
     p = _parameters(model, "solve_orbit",
@@ -156,10 +159,11 @@ def solve_orbit(model, *, parameters=None, **keywords):
         given["initial_state"] = np.asarray(given["initial_state"], dtype=float).ravel()
     try:
         apply("solve_orbit", settings, given, nested={"integrator": _swimcont.IntegratorOptions})
-        status, message, handle = _swimcont.solve_orbit(model._handle, p, settings)
+        status, message, handle, mesh_error = _swimcont.solve_orbit(model._handle, p, settings)
     except SettingsError as e:
         raise _settings_error("solve_orbit", e) from None
-    return OrbitSolution(OrbitStatus(status), message, Orbit(handle, model) if handle is not None else None)
+    return OrbitSolution(OrbitStatus(status), message, Orbit(handle, model) if handle is not None else None,
+                         mesh_error)
 
 
 def read_orbit(model, folder, label):

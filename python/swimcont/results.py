@@ -189,6 +189,7 @@ class OrbitSolution:
     status: OrbitStatus
     message: str
     orbit: Optional[Orbit]
+    mesh_error: float = float("nan")  # the orbit's estimated relative error (docs/theory.md section 2)
 
     @property
     def converged(self):
