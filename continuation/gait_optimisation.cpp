@@ -630,14 +630,11 @@ bool refine_mesh(std::shared_ptr<const CollocationSystem>& system, Eigen::Vector
   if (options.mesh_tolerance <= 0) return false;
   const MeshErrorEstimate e = estimate_mesh_error(*system, u);
   if (e.relative_error <= options.mesh_tolerance || system->mesh().ntst() >= options.max_ntst) return false;
+  // One step of the shared refinement: capped at the NTST this step asks for, it stops there.
   const int ntst = refined_ntst(*system, e.relative_error, options.mesh_tolerance, options.max_ntst);
-  auto finer = std::make_shared<CollocationSystem>(system->model(), adapt_mesh(*system, u, ntst), system->symmetry(),
-                                                   system->winding());
-  Eigen::VectorXd moved = system->transfer(u, *finer);
-  if (!solve_collocation(*finer, p, moved, options.newton).converged) return false;
-  system = finer;
-  u = moved;
-  return true;
+  const int before = system->mesh().ntst();
+  refine_to_mesh_tolerance(system, u, p, options.mesh_tolerance, ntst, options.newton);
+  return system->mesh().ntst() != before;
 }
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> configured_ipopt(const GaitOptimisationOptions& options) {
