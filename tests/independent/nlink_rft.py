@@ -34,52 +34,9 @@ class Swimmer:
         self.gamma = np.zeros(m) if gamma is None else np.asarray(gamma, float)
         self.T = 2 * np.pi / omega
 
-    def geometry(self, phi):
-        """Body-frame angles beta_i, centres rho_i, and their derivatives wrt phi."""
-        N, r = self.N, self.r - 1  # 0-based r
-        m = N - 1
-        beta = np.zeros(N)
-        dbeta = np.zeros((N, m))
-        for i in range(r + 1, N):
-            beta[i] = beta[i - 1] + phi[i - 1]
-            dbeta[i] = dbeta[i - 1]
-            dbeta[i, i - 1] += 1.0
-        for i in range(r - 1, -1, -1):
-            # phi_i (0-based joint index i) joins links i and i+1: beta_{i+1} = beta_i + phi_i
-            beta[i] = beta[i + 1] - phi[i]
-            dbeta[i] = dbeta[i + 1]
-            dbeta[i, i] -= 1.0
-        t = np.stack([np.cos(beta), np.sin(beta)], axis=1)  # N x 2
-        dt = np.einsum('ab,ib,ik->iak', Jrot, t, dbeta)  # N x 2 x m
-        rho = np.zeros((N, 2))
-        drho = np.zeros((N, 2, m))
-        for i in range(r + 1, N):
-            rho[i] = rho[i - 1] - 0.5 * (t[i - 1] + t[i])
-            drho[i] = drho[i - 1] - 0.5 * (dt[i - 1] + dt[i])
-        for i in range(r - 1, -1, -1):
-            rho[i] = rho[i + 1] + 0.5 * (t[i] + t[i + 1])
-            drho[i] = drho[i + 1] + 0.5 * (dt[i] + dt[i + 1])
-        return beta, dbeta, t, rho, drho
-
     def resistance(self, phi):
-        N = self.N
-        m = N - 1
-        nx = m + 3
-        beta, dbeta, t, rho, drho = self.geometry(phi)
-        R = np.zeros((nx, nx))
-        for i in range(N):
-            Ju = np.zeros((2, nx))
-            Ju[:, 0:2] = np.eye(2)
-            Ju[:, 2] = Jrot @ rho[i]
-            Ju[:, 3:] = drho[i]
-            Jw = np.zeros(nx)
-            Jw[2] = 1.0
-            Jw[3:] = dbeta[i]
-            ti = t[i]
-            ni = Jrot @ ti
-            C = self.ct * np.outer(ti, ti) + self.cn * np.outer(ni, ni)
-            R += Ju.T @ C @ Ju + (self.cn / 12.0) * np.outer(Jw, Jw)
-        return R
+        """R(phi) for real phi (the complex-safe assembly below, whose imaginary parts are then zero)."""
+        return self.resistance_c(np.asarray(phi, dtype=complex)).real
 
     def tau(self, t, phi):
         j = np.arange(self.N - 1)
